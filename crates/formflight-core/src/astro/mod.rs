@@ -1,0 +1,4 @@
+//! Astrodynamics basics: constants, Keplerian elements, anomalies.
+
+pub mod constants;
+pub mod kepler;

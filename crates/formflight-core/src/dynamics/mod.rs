@@ -1,0 +1,9 @@
+//! Force models: point-mass and zonal gravity, exponential-atmosphere drag, thrust input.
+
+pub mod drag;
+pub mod force_model;
+pub mod gravity;
+
+pub use drag::{Atmosphere, Drag};
+pub use force_model::ForceModel;
+pub use gravity::Gravity;

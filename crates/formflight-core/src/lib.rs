@@ -1,0 +1,19 @@
+//! formflight-core: the per-time-step machinery of formflight.
+//!
+//! Everything here is pure Rust in SI units (m, m/s, s, kg, N, rad). Frames follow
+//! `docs/frames.md`: `eci` is Earth-centred inertial; `hill` is centred on the chief with
+//! x radial outward, z along the chief's orbital angular momentum and y = z × x.
+
+pub mod astro;
+pub mod dynamics;
+pub mod error;
+pub mod frames;
+pub mod integrators;
+pub mod propagation;
+
+pub use error::{FfError, FfResult};
+
+/// Cartesian state `[x, y, z, vx, vy, vz]` [m, m/s].
+pub type State6 = nalgebra::SVector<f64, 6>;
+pub type Vec3 = nalgebra::Vector3<f64>;
+pub type Mat3 = nalgebra::Matrix3<f64>;

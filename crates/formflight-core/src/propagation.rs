@@ -1,0 +1,135 @@
+//! Propagation of single spacecraft and of batches, with validated inputs.
+
+use crate::dynamics::ForceModel;
+use crate::error::{require_finite, require_positive, FfError, FfResult};
+use crate::integrators::{dop853_integrate, rk4_step};
+use crate::{State6, Vec3};
+use rayon::prelude::*;
+
+/// Which integrator and its settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Fixed-step RK4, `step_s` [s].
+    Rk4 { step_s: f64 },
+    /// Adaptive DOP853 with relative/absolute tolerances; output every `output_step_s`.
+    Dop853 { rtol: f64, atol: f64, output_step_s: f64 },
+}
+
+/// A propagated trajectory: times [s] and ECI states [m, m/s].
+#[derive(Debug, Clone, Default)]
+pub struct Trajectory {
+    pub t_s: Vec<f64>,
+    pub states: Vec<State6>,
+    /// Force-model evaluations spent.
+    pub evaluations: usize,
+}
+
+/// Reject a state that is non-finite or inside the body.
+pub fn validate_state(field: &str, x: &State6, body_radius_m: f64) -> FfResult<()> {
+    require_finite(field, x.as_slice())?;
+    let r = Vec3::new(x[0], x[1], x[2]).norm();
+    if r < body_radius_m {
+        return Err(FfError::invalid(
+            field,
+            format!("|r| = {r:.1} m"),
+            &format!("position must be outside the body (|r| >= {body_radius_m:.1} m)"),
+        ));
+    }
+    Ok(())
+}
+
+/// Output grid t = 0, dt, 2 dt, ..., with the last point exactly at `duration_s`.
+pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
+    let n = (duration_s / dt - 1e-9).ceil().max(1.0) as usize;
+    let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+    t.push(duration_s);
+    t
+}
+
+/// Propagate one spacecraft (no thrust) for `duration_s`.
+pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<Trajectory> {
+    validate_state("state0", x0, body_floor(fm))?;
+    require_positive("duration", duration_s)?;
+    let zero = Vec3::zeros();
+    let f = |_t: f64, x: &State6| fm.derivative(x, &zero);
+    match integ {
+        Integrator::Rk4 { step_s } => {
+            require_positive("step", step_s)?;
+            let times = output_times(duration_s, step_s);
+            let mut states = Vec::with_capacity(times.len());
+            let mut x = *x0;
+            states.push(x);
+            for w in times.windows(2) {
+                x = rk4_step(&f, w[0], &x, w[1] - w[0]);
+                if !x.iter().all(|v| v.is_finite()) {
+                    return Err(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
+                }
+                states.push(x);
+            }
+            let n = times.len() - 1;
+            Ok(Trajectory { t_s: times, states, evaluations: 4 * n })
+        }
+        Integrator::Dop853 { rtol, atol, output_step_s } => {
+            require_positive("step", output_step_s)?;
+            let times = output_times(duration_s, output_step_s);
+            let (mut states, stats) = dop853_integrate(&f, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
+            states.insert(0, *x0);
+            Ok(Trajectory { t_s: times, states, evaluations: stats.evaluations })
+        }
+    }
+}
+
+/// Final states only of many spacecraft, propagated in parallel on the rayon pool.
+pub fn propagate_batch_final(
+    x0s: &[State6],
+    duration_s: f64,
+    integ: Integrator,
+    fm: &ForceModel,
+) -> FfResult<Vec<State6>> {
+    x0s.par_iter()
+        .enumerate()
+        .map(|(k, x0)| {
+            propagate_final(x0, duration_s, integ, fm).map_err(|e| match e {
+                FfError::InvalidInput { field, value, allowed } => FfError::InvalidInput {
+                    field: format!("states0[{k}].{field}"),
+                    value,
+                    allowed,
+                },
+                other => other,
+            })
+        })
+        .collect()
+}
+
+/// Final state of one spacecraft without storing the history.
+pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<State6> {
+    validate_state("state0", x0, body_floor(fm))?;
+    require_positive("duration", duration_s)?;
+    let zero = Vec3::zeros();
+    let f = |_t: f64, x: &State6| fm.derivative(x, &zero);
+    match integ {
+        Integrator::Rk4 { step_s } => {
+            require_positive("step", step_s)?;
+            let n = (duration_s / step_s - 1e-9).ceil().max(1.0) as usize;
+            let h = duration_s / n as f64;
+            let mut x = *x0;
+            for k in 0..n {
+                x = rk4_step(&f, k as f64 * h, &x, h);
+            }
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(FfError::NumericalBlowup { t_s: duration_s, state: format!("{:?}", x.as_slice()) });
+            }
+            Ok(x)
+        }
+        Integrator::Dop853 { rtol, atol, .. } => {
+            let (xs, _) = dop853_integrate(&f, 0.0, x0, &[duration_s], rtol, atol, 0.0)?;
+            Ok(xs[0])
+        }
+    }
+}
+
+/// Radius below which a state is rejected: the equatorial radius less 30 km, so that
+/// polar states of an oblate Earth (polar radius ~21 km less) stay valid.
+fn body_floor(fm: &ForceModel) -> f64 {
+    fm.gravity.radius_m - 30_000.0
+}

@@ -1,0 +1,51 @@
+//! Conversions between numpy arrays and core types, with shape checks that name the argument.
+
+use formflight_core::{FfError, State6};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyFloatingPointError, PyValueError};
+use pyo3::prelude::*;
+
+/// Map a core error to a Python exception (ValueError for bad input).
+pub fn to_py_err(e: FfError) -> PyErr {
+    match e {
+        FfError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
+        FfError::NumericalBlowup { .. } => PyFloatingPointError::new_err(e.to_string()),
+    }
+}
+
+pub fn state6(name: &str, a: &PyReadonlyArray1<f64>) -> PyResult<State6> {
+    let s = a.as_slice().map_err(|_| PyValueError::new_err(format!("{name}: array must be contiguous")))?;
+    if s.len() != 6 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: shape ({},) is not allowed; expected shape (6,) [m, m/s]",
+            s.len()
+        )));
+    }
+    Ok(State6::from_column_slice(s))
+}
+
+pub fn states6(name: &str, a: &PyReadonlyArray2<f64>) -> PyResult<Vec<State6>> {
+    let shape = a.shape();
+    if shape.len() != 2 || shape[1] != 6 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: shape {:?} is not allowed; expected shape (N, 6) [m, m/s]",
+            shape
+        )));
+    }
+    let arr = a.as_array();
+    Ok((0..shape[0])
+        .map(|i| State6::from_iterator(arr.row(i).iter().copied()))
+        .collect())
+}
+
+pub fn states_to_py<'py>(py: Python<'py>, states: &[State6]) -> Bound<'py, PyArray2<f64>> {
+    let rows: Vec<Vec<f64>> = states.iter().map(|s| s.as_slice().to_vec()).collect();
+    if rows.is_empty() {
+        return PyArray2::zeros_bound(py, [0, 6], false);
+    }
+    PyArray2::from_vec2_bound(py, &rows).expect("rows of equal length")
+}
+
+pub fn state_to_py<'py>(py: Python<'py>, s: &State6) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice_bound(py, s.as_slice())
+}

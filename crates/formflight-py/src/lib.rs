@@ -1,0 +1,18 @@
+//! formflight._core: thin PyO3 bindings over formflight-core.
+//!
+//! Arrays cross the boundary as numpy float64 arrays that Rust copies on entry, so no
+//! Rust object ever reads memory that Python owns later. Long runs release the GIL.
+
+use pyo3::prelude::*;
+
+mod convert;
+mod py_astro;
+mod py_propagation;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    py_astro::register(m)?;
+    py_propagation::register(m)?;
+    Ok(())
+}

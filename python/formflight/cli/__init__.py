@@ -1,0 +1,1 @@
+"""The `formflight` command line."""

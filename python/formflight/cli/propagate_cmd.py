@@ -1,0 +1,67 @@
+"""`formflight propagate`: propagate one orbit from elements and write the trajectory."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import typer
+
+
+def propagate_cmd(
+    altitude_m: float = typer.Option(650e3, help="Altitude of the circular-equivalent semi-major axis above the equatorial radius [m]."),
+    e: float = typer.Option(0.001, help="Eccentricity [-], 0 <= e < 1."),
+    inc_deg: float = typer.Option(98.0, help="Inclination [deg]."),
+    raan_deg: float = typer.Option(0.0, help="RAAN [deg]."),
+    argp_deg: float = typer.Option(0.0, help="Argument of periapsis [deg]."),
+    nu_deg: float = typer.Option(0.0, help="True anomaly [deg]."),
+    orbits: float = typer.Option(1.0, help="Duration in orbital periods [-]."),
+    integrator: str = typer.Option("rk4", help="rk4 or dop853."),
+    step_s: float = typer.Option(10.0, help="RK4 step, or DOP853 output interval [s]."),
+    degree: int = typer.Option(6, help="Zonal gravity degree: 1 (point mass) to 6 (J2..J6)."),
+    out: Path = typer.Option(None, help="Write the trajectory to this .csv or .parquet file."),
+) -> None:
+    """Propagate an orbit from Keplerian elements and print a short table."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from formflight import Gravity, propagate
+    from formflight.cli.main import fail
+    from formflight.elements import elements_to_state
+
+    try:
+        grav = Gravity.egm2008(degree)
+        a = grav.radius + altitude_m
+        x0 = elements_to_state(a, e, math.radians(inc_deg), math.radians(raan_deg),
+                               math.radians(argp_deg), math.radians(nu_deg), gravity=grav)
+        period = 2 * math.pi * math.sqrt(a**3 / grav.mu)
+        duration = orbits * period
+        if out is not None and out.suffix not in (".csv", ".parquet"):
+            fail(f"--out = {str(out)!r}: the file must end in .csv or .parquet")
+        from rich.progress import Progress
+
+        with Progress(transient=True) as prog:
+            task = prog.add_task("propagating", total=1)
+            res = propagate(x0, duration, integrator=integrator, step=step_s, gravity=grav)
+            prog.update(task, completed=1)
+    except ValueError as exc:
+        fail(str(exc))
+        return
+    table = Table(title=f"{integrator}, J2..J{degree}" if degree > 1 else f"{integrator}, point mass")
+    for col in ("t_s", "pos_eci_x_m", "pos_eci_y_m", "pos_eci_z_m", "radius_m"):
+        table.add_column(col, justify="right")
+    idx = np.unique(np.linspace(0, len(res.t) - 1, 6).astype(int))
+    for i in idx:
+        s = res.states[i]
+        table.add_row(f"{res.t[i]:.1f}", f"{s[0]:.3f}", f"{s[1]:.3f}", f"{s[2]:.3f}", f"{np.linalg.norm(s[:3]):.3f}")
+    Console().print(table)
+    if out is not None:
+        from formflight.io.tables import write_table
+
+        cols = {"t_s": res.t}
+        for k, name in enumerate(("pos_eci_x_m", "pos_eci_y_m", "pos_eci_z_m",
+                                  "vel_eci_x_m_s", "vel_eci_y_m_s", "vel_eci_z_m_s")):
+            cols[name] = res.states[:, k]
+        write_table(out, cols)
+        typer.echo(f"wrote {out} ({len(res.t)} rows)")

@@ -1,0 +1,36 @@
+"""ECI <-> Hill frame rotations and relative states (see docs/frames.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from formflight import _core
+from formflight._checks import float_array
+
+
+def _rows(name, x):
+    arr = np.asarray(x, dtype=float)
+    single = arr.ndim == 1
+    return float_array(name, arr.reshape(1, -1) if single else arr, (None, 6)), single
+
+
+def hill_from_eci(chief) -> np.ndarray:
+    """Rotation (3, 3) with rows = Hill axes in ECI, so v_hill = hill_from_eci(chief) @ v_eci."""
+    return _core.hill_from_eci(float_array("chief", chief, (6,)))
+
+
+def rel_state_hill(chief, deputy) -> np.ndarray:
+    """Deputy relative to chief in the chief's Hill frame [m, m/s]; (6,) or (N, 6) inputs.
+    The velocity is the one seen in the rotating frame (includes -omega x r)."""
+    c, single = _rows("chief", chief)
+    d, _ = _rows("deputy", deputy)
+    out = _core.rel_states_hill(c, d)
+    return out[0] if single else out
+
+
+def eci_from_rel_hill(chief, rel) -> np.ndarray:
+    """Deputy ECI state from the chief's ECI state and a Hill relative state; (6,) or (N, 6)."""
+    c, single = _rows("chief", chief)
+    r, _ = _rows("rel", rel)
+    out = _core.eci_states_from_rel_hill(c, r)
+    return out[0] if single else out

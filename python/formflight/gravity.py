@@ -1,0 +1,78 @@
+"""Force-model settings: zonal gravity and drag (SI units)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from formflight._checks import finite_non_negative, finite_positive
+
+# EGM2008 (Pavlis et al. 2012), tide-free; J_n = -sqrt(2n+1) * Cbar_n0.
+_EGM2008_GM = 3.986004415e14
+_EGM2008_RADIUS = 6378136.3
+_EGM2008_CBAR = (-4.84165143790815e-4, 9.57161207093473e-7, 5.39965866638991e-7,
+                 6.86702913736681e-8, -1.49953927978527e-7)
+
+
+@dataclass(frozen=True)
+class Gravity:
+    """Point mass plus zonal harmonics.
+
+    mu: gravitational parameter [m^3/s^2]; radius: reference equatorial radius [m];
+    zonal: (J2, J3, ..., Jn) [-], empty for point mass.
+    """
+
+    mu: float = _EGM2008_GM
+    radius: float = _EGM2008_RADIUS
+    zonal: tuple[float, ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mu", finite_positive("mu", self.mu))
+        object.__setattr__(self, "radius", finite_positive("radius", self.radius))
+        zs = tuple(float(z) for z in self.zonal)
+        for k, z in enumerate(zs):
+            if not math.isfinite(z):
+                raise ValueError(f"zonal[{k}] (J{k + 2}) = {z}: must be finite")
+        if len(zs) > 30:
+            raise ValueError(f"zonal: {len(zs)} coefficients is not allowed; at most 30 (J2..J31)")
+        object.__setattr__(self, "zonal", zs)
+
+    @classmethod
+    def egm2008(cls, degree: int = 6) -> "Gravity":
+        """EGM2008 truncated at zonal degree `degree` (1 = point mass, 6 = J2..J6)."""
+        if not isinstance(degree, int) or not 1 <= degree <= 6:
+            raise ValueError(f"degree = {degree!r}: must be an integer from 1 (point mass) to 6 (J2..J6)")
+        zonal = tuple(-math.sqrt(2 * n + 1) * c for n, c in zip(range(2, 7), _EGM2008_CBAR))
+        return cls(_EGM2008_GM, _EGM2008_RADIUS, zonal[: degree - 1])
+
+    @classmethod
+    def point_mass(cls) -> "Gravity":
+        return cls(_EGM2008_GM, _EGM2008_RADIUS, ())
+
+
+@dataclass(frozen=True)
+class Drag:
+    """Drag with ballistic coefficient m/(C_D A) [kg/m^2].
+
+    atmosphere: "vallado" (piecewise exponential, Vallado Table 8-4) or a tuple
+    (rho0_kg_m3, h0_m, scale_height_m) for one exponential layer.
+    """
+
+    ballistic_coeff_kg_m2: float
+    atmosphere: str | tuple[float, float, float] = "vallado"
+
+    def __post_init__(self) -> None:
+        finite_positive("ballistic_coeff_kg_m2", self.ballistic_coeff_kg_m2)
+        if isinstance(self.atmosphere, str):
+            if self.atmosphere != "vallado":
+                raise ValueError(f"atmosphere = {self.atmosphere!r}: must be \"vallado\" or (rho0_kg_m3, h0_m, scale_height_m)")
+        else:
+            rho0, h0, hs = self.atmosphere
+            finite_non_negative("rho0_kg_m3", rho0)
+            if not math.isfinite(h0):
+                raise ValueError(f"h0_m = {h0}: must be finite")
+            finite_positive("scale_height_m", hs)
+
+    def to_core(self):
+        atm = None if isinstance(self.atmosphere, str) else tuple(float(v) for v in self.atmosphere)
+        return (float(self.ballistic_coeff_kg_m2), atm)

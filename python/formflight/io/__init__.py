@@ -1,0 +1,1 @@
+"""Results on disk: tables (Parquet, CSV), JSON summaries and manifests, CCSDS OEM."""

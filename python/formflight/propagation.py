@@ -1,0 +1,75 @@
+"""Orbit propagation of one spacecraft or of a batch (Rust core, GIL released)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from formflight import _core
+from formflight._checks import finite_positive, float_array
+from formflight.gravity import Drag, Gravity
+
+_INTEGRATORS = ("rk4", "dop853")
+
+
+@dataclass(frozen=True)
+class Propagation:
+    """A propagated trajectory.
+
+    t: times since the initial state [s], shape (N,);
+    states: ECI states [m, m/s], shape (N, 6);
+    evaluations: force-model evaluations spent.
+    """
+
+    t: np.ndarray
+    states: np.ndarray
+    evaluations: int
+
+
+def _settings(integrator, step, rtol, atol, gravity, drag):
+    if integrator not in _INTEGRATORS:
+        raise ValueError(f"integrator = {integrator!r}: must be one of {', '.join(map(repr, _INTEGRATORS))}")
+    if step is not None:
+        step = finite_positive("step", step)
+    if rtol is not None:
+        rtol = finite_positive("rtol", rtol)
+    if atol is not None:
+        atol = finite_positive("atol", atol)
+    gravity = Gravity.egm2008(6) if gravity is None else gravity
+    if not isinstance(gravity, Gravity):
+        raise ValueError(f"gravity = {gravity!r}: must be a formflight.Gravity")
+    if drag is not None and not isinstance(drag, Drag):
+        raise ValueError(f"drag = {drag!r}: must be None or a formflight.Drag")
+    return step, rtol, atol, gravity, (None if drag is None else drag.to_core())
+
+
+def propagate(state0, duration, *, integrator="rk4", step=None, rtol=None, atol=None,
+              gravity=None, drag=None) -> Propagation:
+    """Propagate an ECI state `state0` (6,) [m, m/s] for `duration` [s].
+
+    integrator: "rk4" (fixed `step`, default 1 s; one row per step) or "dop853"
+    (adaptive, `rtol` default 1e-12, `atol` default 1e-6; output every `step`, default 60 s).
+    gravity: a Gravity (default EGM2008 J2..J6); drag: a Drag or None.
+    """
+    x0 = float_array("state0", state0, (6,))
+    duration = finite_positive("duration", duration)
+    step, rtol, atol, gravity, drag_core = _settings(integrator, step, rtol, atol, gravity, drag)
+    t, states, n_eval = _core.propagate(x0, duration, integrator, step, rtol, atol,
+                                        gravity.mu, gravity.radius, list(gravity.zonal), drag_core)
+    return Propagation(t=t, states=states, evaluations=n_eval)
+
+
+def propagate_batch(states0, duration, *, integrator="rk4", step=None, rtol=None, atol=None,
+                    gravity=None, drag=None, threads=None) -> np.ndarray:
+    """Propagate many ECI states (N, 6) for `duration` [s] on all cores; final states (N, 6).
+
+    threads: worker threads (default: all cores).
+    """
+    x0s = float_array("states0", states0, (None, 6))
+    duration = finite_positive("duration", duration)
+    step, rtol, atol, gravity, drag_core = _settings(integrator, step, rtol, atol, gravity, drag)
+    if threads is not None and (not isinstance(threads, int) or threads < 1):
+        raise ValueError(f"threads = {threads!r}: must be a whole number >= 1")
+    return _core.propagate_batch(x0s, duration, integrator, step, rtol, atol, gravity.mu,
+                                 gravity.radius, list(gravity.zonal), drag_core, threads)
