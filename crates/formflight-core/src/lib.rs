@@ -10,6 +10,7 @@ pub mod error;
 pub mod frames;
 pub mod integrators;
 pub mod propagation;
+pub mod relative;
 
 pub use error::{FfError, FfResult};
 
