@@ -5,7 +5,11 @@
 //! `[x, y, z, vx, vy, vz]` [m, m/s]; see docs/models/ for the equations of each model.
 
 pub mod clohessy_wiltshire;
+pub mod orbital_rate;
+pub mod reconfiguration;
+pub mod references;
 pub mod two_impulse;
+pub mod yamanaka_ankersen;
 
 /// A 6x6 matrix acting on a relative state (STM, system matrix) [SI, mixed units].
 pub type Mat6 = nalgebra::Matrix6<f64>;

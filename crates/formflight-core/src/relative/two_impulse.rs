@@ -13,6 +13,7 @@
 //! impulse; any other singular case is an error, never a NaN.
 
 use super::clohessy_wiltshire::hcw_stm;
+use super::yamanaka_ankersen::ya_stm;
 use super::Mat6;
 use crate::error::{require_finite, require_positive, FfError, FfResult};
 use crate::{State6, Vec3};
@@ -27,6 +28,25 @@ pub fn hcw_two_impulse(rel0: &State6, rel_target: &State6, n: f64, tf_s: f64) ->
     require_positive("n", n)?;
     require_positive("tf_s", tf_s)?;
     two_impulse_from_stm(&hcw_stm(n, tf_s), rel0, rel_target).map_err(|e| with_time(e, tf_s, n))
+}
+
+/// Impulses (dv1 at t = 0, dv2 at t = tf) [m/s, Hill frame] taking `rel0` to
+/// `rel_target` in `tf_s` [s] under the Yamanaka-Ankersen model of a chief with
+/// eccentricity `e`, true anomaly `nu0` [rad] at the first impulse, semi-major axis
+/// `a_m` [m] and gravitational parameter `mu` [m^3/s^2].
+pub fn ya_two_impulse(
+    rel0: &State6,
+    rel_target: &State6,
+    e: f64,
+    nu0: f64,
+    a_m: f64,
+    mu: f64,
+    tf_s: f64,
+) -> FfResult<(Vec3, Vec3)> {
+    require_positive("tf_s", tf_s)?;
+    let phi = ya_stm(e, nu0, a_m, mu, tf_s)?;
+    let n = (mu / a_m.powi(3)).sqrt();
+    two_impulse_from_stm(&phi, rel0, rel_target).map_err(|err| with_time(err, tf_s, n))
 }
 
 fn with_time(e: FfError, tf_s: f64, n: f64) -> FfError {
@@ -159,6 +179,29 @@ mod tests {
         let x0 = State6::new(dr0.x, dr0.y, 0.0, dv0.x, dv0.y, 0.0);
         let (dv1, _) = hcw_two_impulse(&x0, &State6::zeros(), n, tf).unwrap();
         assert!((dv1.x - want.x).abs() < 1e-12 && (dv1.y - want.y).abs() < 1e-12 && dv1.z == 0.0);
+    }
+
+    #[test]
+    fn yamanaka_ankersen_targeting_reaches_its_target() {
+        let (e, a, nu0, mu): (f64, f64, f64, f64) = (0.1, 7.4e6, 0.6, 3.986004415e14);
+        let x0 = State6::new(120.0, -800.0, 35.0, 0.05, -0.2, 0.01);
+        let xt = State6::new(-40.0, 500.0, -60.0, 0.1, 0.02, -0.03);
+        let tf = 2000.0;
+        let (dv1, dv2) = ya_two_impulse(&x0, &xt, e, nu0, a, mu, tf).unwrap();
+        let mut x = x0;
+        for k in 0..3 {
+            x[3 + k] += dv1[k];
+        }
+        let mut xf = ya_stm(e, nu0, a, mu, tf).unwrap() * x;
+        for k in 0..3 {
+            xf[3 + k] += dv2[k];
+        }
+        assert!((xf - xt).fixed_rows::<3>(0).norm() < 1e-9);
+        assert!((xf - xt).fixed_rows::<3>(3).norm() < 1e-12);
+        // A full orbit is singular in-plane for the elliptic model too.
+        let period = 2.0 * PI * (a.powi(3) / mu).sqrt();
+        assert!(ya_two_impulse(&x0, &xt, e, nu0, a, mu, period).is_err());
+        assert!(ya_two_impulse(&x0, &xt, 1.2, nu0, a, mu, tf).is_err());
     }
 
     #[test]
