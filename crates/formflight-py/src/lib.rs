@@ -8,11 +8,13 @@ use pyo3::prelude::*;
 mod convert;
 mod py_astro;
 mod py_propagation;
+mod py_relative;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     py_astro::register(m)?;
     py_propagation::register(m)?;
+    py_relative::register(m)?;
     Ok(())
 }

@@ -1,0 +1,320 @@
+"""Linearized relative motion: HCW and Yamanaka-Ankersen STMs, ATO/PCO reference
+trajectories (circular HCW and elliptical Lawden), the true-anomaly rate estimate,
+two-impulse targeting and the two-thrust reconfiguration solve (eq. 28).
+
+Frame: every relative state is the deputy minus the chief in the chief's Hill frame
+(x radial outward, z along the chief's orbital angular momentum, y = z x x), with the
+velocity seen in the rotating frame: ``[x, y, z, vx, vy, vz]`` [m, m/s].
+Units: SI throughout (m, m/s, s, rad, rad/s). Functions accept batches: a time or
+anomaly argument may be a scalar or an array of shape (N,), states (6,) or (N, 6); the
+output carries the leading N (or none, for scalar/single input).
+The numerics run in the Rust core (formflight._core); see docs/models/ for the equations.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from formflight import _core
+from formflight._checks import finite_non_negative, finite_positive, float_array
+
+__all__ = [
+    "FORMATIONS",
+    "hcw_system_matrix",
+    "hcw_input_matrix",
+    "hcw_stm",
+    "hcw_burn_input_matrix",
+    "hcw_propagate",
+    "ya_stm",
+    "ya_propagate",
+    "lerm_system_matrix",
+    "true_anomaly_after",
+    "circular_reference",
+    "elliptical_reference",
+    "elliptical_reference_from_chief",
+    "backward_difference_rate",
+    "eq17_rate_of_states",
+    "hcw_two_impulse",
+    "ya_two_impulse",
+    "solve_two_thrusts",
+    "hcw_state_with_thrusts",
+]
+
+FORMATIONS = ("ato", "pco")
+
+
+def _finite(name: str, value: Any) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r}: must be a finite number") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name} = {value!r}: must be a finite number")
+    return v
+
+
+def _times(name: str, t) -> tuple[np.ndarray, bool]:
+    arr = np.asarray(t, dtype=float) if not isinstance(t, np.ndarray) else t.astype(float, copy=False)
+    scalar = arr.ndim == 0
+    return float_array(name, arr.reshape(-1) if scalar else arr, (None,)), scalar
+
+
+def _states(name: str, x) -> tuple[np.ndarray, bool]:
+    arr = np.asarray(x, dtype=float)
+    single = arr.ndim == 1
+    return float_array(name, arr.reshape(1, -1) if single else arr, (None, 6)), single
+
+
+def _formation(formation: str) -> str:
+    if not isinstance(formation, str) or formation.lower() not in FORMATIONS:
+        raise ValueError(f"formation = {formation!r}: must be one of 'ato', 'pco'")
+    return formation.lower()
+
+
+def _eccentricity(e) -> float:
+    v = _finite("e", e)
+    if not 0.0 <= v < 1.0:
+        raise ValueError(f"e = {e!r}: must satisfy 0 <= e < 1 (elliptic chief orbit)")
+    return v
+
+
+def _broadcast_rows(name: str, arr: np.ndarray, n: int) -> np.ndarray:
+    if arr.shape[0] == n:
+        return arr
+    if arr.shape[0] == 1:
+        return np.ascontiguousarray(np.broadcast_to(arr, (n,) + arr.shape[1:]))
+    raise ValueError(f"{name}: {arr.shape[0]} rows is not allowed; expected 1 or {n}")
+
+
+# ---------------------------------------------------------------- HCW
+
+
+def hcw_system_matrix(n) -> np.ndarray:
+    """HCW system matrix A (6, 6) of x' = A x + B u for chief mean motion n [rad/s]."""
+    return _core.relative_hcw_system_matrix(finite_positive("n", n))
+
+
+def hcw_input_matrix() -> np.ndarray:
+    """HCW input matrix B = [0; I] (6, 3): a Hill-frame acceleration [m/s^2] drives velocity."""
+    return _core.relative_hcw_input_matrix()
+
+
+def hcw_stm(n, t) -> np.ndarray:
+    """HCW state transition matrix exp(A t).
+
+    n: chief mean motion [rad/s]; t: time(s) [s], scalar or (N,), any sign.
+    Returns (6, 6) or (N, 6, 6), acting on Hill relative states [m, m/s].
+    """
+    ts, scalar = _times("t", t)
+    out = _core.relative_hcw_stm(finite_positive("n", n), ts)
+    return out[0] if scalar else out
+
+
+def hcw_burn_input_matrix(n, duration) -> np.ndarray:
+    """G(D) = int_0^D exp(A s) B ds: state [m, m/s] reached from rest after a constant
+    Hill-frame acceleration u [m/s^2] held for D [s] is G u. Returns (6, 3) or (N, 6, 3)."""
+    ds, scalar = _times("duration", duration)
+    if np.any(ds < 0):
+        raise ValueError(f"duration = {ds[ds < 0][0]}: must be >= 0")
+    out = _core.relative_hcw_burn_input_matrix(finite_positive("n", n), ds)
+    return out[0] if scalar else out
+
+
+def hcw_propagate(x0, n, t) -> np.ndarray:
+    """HCW relative state(s) at time(s) t [s] from x0 (6,) [m, m/s]; (6,) or (N, 6)."""
+    x = float_array("x0", x0, (6,))
+    phi = hcw_stm(n, t)
+    return phi @ x
+
+
+# ---------------------------------------------------------------- Yamanaka-Ankersen
+
+
+def ya_stm(e, nu0, a_m, mu, dt) -> np.ndarray:
+    """Yamanaka-Ankersen STM for an elliptic Keplerian chief.
+
+    e: chief eccentricity [-], 0 <= e < 1; nu0: chief true anomaly at the start [rad];
+    a_m: chief semi-major axis [m]; mu: gravitational parameter [m^3/s^2];
+    dt: elapsed time(s) [s], scalar or (N,). Returns (6, 6) or (N, 6, 6) on Hill
+    relative states [m, m/s]. Reduces to the HCW STM at e = 0.
+    """
+    ts, scalar = _times("dt", dt)
+    out = _core.relative_ya_stm(_eccentricity(e), _finite("nu0", nu0), finite_positive("a_m", a_m),
+                                finite_positive("mu", mu), ts)
+    return out[0] if scalar else out
+
+
+def ya_propagate(x0, e, nu0, a_m, mu, dt) -> np.ndarray:
+    """Yamanaka-Ankersen relative state(s) after dt [s] from x0 (6,) [m, m/s]."""
+    x = float_array("x0", x0, (6,))
+    return ya_stm(e, nu0, a_m, mu, dt) @ x
+
+
+def lerm_system_matrix(e, nu, a_m, mu) -> np.ndarray:
+    """System matrix A(nu) (6, 6) or (N, 6, 6) of the linearized relative motion about an
+    elliptic Keplerian chief at true anomaly nu [rad] (scalar or (N,))."""
+    nus, scalar = _times("nu", nu)
+    out = _core.relative_lerm_system_matrix(_eccentricity(e), nus, finite_positive("a_m", a_m),
+                                            finite_positive("mu", mu))
+    return out[0] if scalar else out
+
+
+def true_anomaly_after(e, nu0, n, dt) -> np.ndarray | float:
+    """Keplerian true anomaly [rad] after dt [s] (scalar or (N,)) from nu0, for mean
+    motion n [rad/s]; continuous in dt (keeps counting past 2 pi)."""
+    ts, scalar = _times("dt", dt)
+    out = _core.relative_true_anomaly_after(_eccentricity(e), _finite("nu0", nu0), finite_positive("n", n), ts)
+    return float(out[0]) if scalar else out
+
+
+# ---------------------------------------------------------------- references
+
+
+def circular_reference(formation: str, d_m, n, t, *, alpha_rad=0.0) -> np.ndarray:
+    """Circular HCW reference (paper eqs. 9-11) with velocity, Hill frame [m, m/s].
+
+    formation: "ato" (c1 = c2 = 0, c3 = d: constant along-track offset d) or "pco"
+    (c1 = c2 = d, c3 = 0: y^2 + z^2 = d^2); d_m: separation [m]; n: chief mean motion
+    [rad/s]; t: time(s) since the reference epoch [s], scalar or (N,); alpha_rad: phase.
+    Returns (6,) or (N, 6).
+    """
+    ts, scalar = _times("t", t)
+    out = _core.relative_circular_reference(_formation(formation), _finite("d_m", d_m),
+                                            _finite("alpha_rad", alpha_rad), finite_positive("n", n), ts)
+    return out[0] if scalar else out
+
+
+def elliptical_reference(formation: str, d_m, e, nu, nu_dot, *, alpha_rad=math.pi / 2) -> np.ndarray:
+    """Elliptical (Lawden / Tschauner-Hempel) reference (eqs. 12-14, corrected), Hill frame.
+
+    e: chief eccentricity; nu: chief true anomaly(s) [rad], scalar or (N,); nu_dot: its
+    rate [rad/s], same shape (e.g. from backward_difference_rate or eq17_rate_of_states).
+    The default alpha_rad = pi/2 gives the paper's form (ATO: y = d / (1 + e cos nu);
+    PCO: x = (d/2) cos nu, z = d cos nu / (1 + e cos nu)); as e -> 0 the result equals
+    circular_reference(formation, d_m, n, nu / n, alpha_rad=alpha_rad).
+    Returns (6,) or (N, 6) [m, m/s].
+    """
+    nus, scalar = _times("nu", nu)
+    rates, _ = _times("nu_dot", nu_dot)
+    rates = _broadcast_rows("nu_dot", rates, nus.shape[0])
+    out = _core.relative_elliptical_reference(_formation(formation), _finite("d_m", d_m),
+                                              _finite("alpha_rad", alpha_rad), _eccentricity(e), nus, rates)
+    return out[0] if scalar else out
+
+
+def elliptical_reference_from_chief(formation: str, d_m, chief, nu_dot, *, mu) -> np.ndarray:
+    """Elliptical reference driven by chief ECI state(s) (6,) or (N, 6) [m, m/s]: e is the
+    osculating eccentricity and nu the true anomaly of eqs. 15-16; nu_dot [rad/s] scalar or
+    (N,). Returns (6,) or (N, 6)."""
+    c, single = _states("chief", chief)
+    rates, _ = _times("nu_dot", nu_dot)
+    rates = _broadcast_rows("nu_dot", rates, c.shape[0])
+    out = _core.relative_elliptical_reference_from_chief(_formation(formation), _finite("d_m", d_m), c,
+                                                         finite_positive("mu", mu), rates)
+    return out[0] if single else out
+
+
+def backward_difference_rate(t, nu, *, interval_s=5.0, rate0=0.0) -> np.ndarray:
+    """FIONA's true-anomaly rate estimate (section 4.3): nu [rad] sampled at t [s] (both
+    (N,), t non-decreasing) is differenced once per interval_s [s] (angle differences
+    wrapped to (-pi, pi]); the estimate is held between updates. Returns (N,) [rad/s],
+    equal to rate0 until the first difference."""
+    ts, _ = _times("t", t)
+    nus, _ = _times("nu", nu)
+    if nus.shape != ts.shape:
+        raise ValueError(f"nu: shape {nus.shape} is not allowed; expected the shape of t {ts.shape}")
+    return _core.relative_backward_difference_rates(ts, nus, finite_positive("interval_s", interval_s),
+                                                    _finite("rate0", rate0))
+
+
+def eq17_rate_of_states(states, *, mu) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 17 on the osculating elements of ECI state(s) (6,) or (N, 6) [m, m/s].
+    Returns (nu [rad] from eqs. 15-16, nu_dot [rad/s] from eq. 17), each () or (N,)."""
+    xs, single = _states("states", states)
+    nu, rate = _core.relative_eq17_rates_of_states(xs, finite_positive("mu", mu))
+    return (float(nu[0]), float(rate[0])) if single else (nu, rate)
+
+
+# ---------------------------------------------------------------- targeting
+
+
+def _two_impulse_args(rel0, rel_target, tf_s):
+    x0, single = _states("rel0", rel0)
+    xt, single_t = _states("rel_target", rel_target)
+    tf, tf_scalar = _times("tf_s", tf_s)
+    n = max(x0.shape[0], xt.shape[0], tf.shape[0])
+    x0 = _broadcast_rows("rel0", x0, n)
+    xt = _broadcast_rows("rel_target", xt, n)
+    tf = _broadcast_rows("tf_s", tf, n)
+    if np.any(tf <= 0):
+        raise ValueError(f"tf_s = {tf[tf <= 0][0]}: must be > 0")
+    return x0, xt, tf, single and single_t and tf_scalar
+
+
+def hcw_two_impulse(rel0, rel_target, n, tf_s) -> tuple[np.ndarray, np.ndarray]:
+    """Two-impulse transfer under HCW (Kimmich's deltaV, 3D, moving target).
+
+    rel0, rel_target: Hill relative states (6,) or (N, 6) [m, m/s]; n: chief mean motion
+    [rad/s]; tf_s: transfer time(s) [s], scalar or (N,). Returns (dv1, dv2) [m/s, Hill]:
+    dv1 applied at t = 0, dv2 at t = tf; each (3,) or (N, 3). Raises ValueError for a
+    transfer time at which the target cannot be reached (whole periods in-plane, half
+    periods out-of-plane unless the coast meets the target's z).
+    """
+    x0, xt, tf, single = _two_impulse_args(rel0, rel_target, tf_s)
+    dv1, dv2 = _core.relative_hcw_two_impulse(x0, xt, finite_positive("n", n), tf)
+    return (dv1[0], dv2[0]) if single else (dv1, dv2)
+
+
+def ya_two_impulse(rel0, rel_target, e, nu0, a_m, mu, tf_s) -> tuple[np.ndarray, np.ndarray]:
+    """Two-impulse transfer under the Yamanaka-Ankersen model of an elliptic chief (e,
+    true anomaly nu0 [rad] at the first impulse, semi-major axis a_m [m], mu [m^3/s^2]).
+    Shapes and units as hcw_two_impulse."""
+    x0, xt, tf, single = _two_impulse_args(rel0, rel_target, tf_s)
+    dv1, dv2 = _core.relative_ya_two_impulse(x0, xt, _eccentricity(e), _finite("nu0", nu0),
+                                             finite_positive("a_m", a_m), finite_positive("mu", mu), tf)
+    return (dv1[0], dv2[0]) if single else (dv1, dv2)
+
+
+def _thrust_times(starts_s, durations_s):
+    st = float_array("starts_s", starts_s, (2,))
+    du = float_array("durations_s", durations_s, (2,))
+    for k in range(2):
+        finite_non_negative(f"starts_s[{k}]", st[k])
+        finite_non_negative(f"durations_s[{k}]", du[k])
+    return (float(st[0]), float(st[1])), (float(du[0]), float(du[1]))
+
+
+def solve_two_thrusts(x0, x_target, n, t_end_s, starts_s, durations_s) -> tuple[np.ndarray, np.ndarray]:
+    """Two-thrust reconfiguration of eq. 28 under HCW.
+
+    x0, x_target: Hill relative states (6,) or (N, 6) [m, m/s]; n [rad/s]; t_end_s [s]:
+    time at which x_target is to be met; starts_s, durations_s: (2,) [s] burn start
+    times and durations (duration 0 = impulse). Returns (u1, u2), each (3,) or (N, 3):
+    constant Hill-frame accelerations [m/s^2] for finite burns or velocity changes [m/s]
+    for impulses.
+    """
+    a, single = _states("x0", x0)
+    b, single_t = _states("x_target", x_target)
+    rows = max(a.shape[0], b.shape[0])
+    a = _broadcast_rows("x0", a, rows)
+    b = _broadcast_rows("x_target", b, rows)
+    st, du = _thrust_times(starts_s, durations_s)
+    u1, u2 = _core.relative_solve_two_thrusts(a, b, finite_positive("n", n), finite_positive("t_end_s", t_end_s),
+                                              st, du)
+    return (u1[0], u2[0]) if single and single_t else (u1, u2)
+
+
+def hcw_state_with_thrusts(x0, n, t, starts_s, durations_s, u1, u2) -> np.ndarray:
+    """HCW relative state(s) at t [s] (scalar or (N,)) from x0 (6,) with the two thrusts of
+    solve_two_thrusts applied (thrusts under way count up to t). Returns (6,) or (N, 6)."""
+    x = float_array("x0", x0, (6,))
+    ts, scalar = _times("t", t)
+    st, du = _thrust_times(starts_s, durations_s)
+    a = float_array("u1", u1, (3,))
+    b = float_array("u2", u2, (3,))
+    out = _core.relative_hcw_state_with_thrusts(x, finite_positive("n", n), ts, st, du,
+                                                [float(v) for v in a], [float(v) for v in b])
+    return out[0] if scalar else out
