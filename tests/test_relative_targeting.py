@@ -100,6 +100,9 @@ def test_nonlinear_j2_j6_miss_of_a_1_km_half_orbit_transfer():
     assert rest[1000.0] == pytest.approx(0.0550, rel=0.02)
     assert rest[1000.0] / rest[500.0] == pytest.approx(4.0, rel=0.02)
     assert rest[500.0] / rest[250.0] == pytest.approx(4.0, rel=0.02)
+    # And it is the same second-order term as in point-mass gravity.
+    pm = np.linalg.norm(_half_orbit_miss(1000.0, ff.Gravity.point_mass())[:3])
+    assert rest[1000.0] == pytest.approx(pm, rel=0.01)
 
 
 def test_nonlinear_point_mass_miss_shrinks_quadratically():
@@ -135,13 +138,15 @@ def _ode_truth(x0, n, t_end, starts, durations, u1, u2):
 def test_eq28_solve_reproduces_its_target(durations):
     x0 = np.array([0.0, -1000.0, 0.0, 0.0, 0.0, 0.0])           # 1 km trailing ATO
     xt = rel.circular_reference("pco", 100.0, N_LEO, 0.0)        # onto a 100 m PCO
-    t_end, starts = 4500.0, (200.0, 3100.0)
+    t_end, starts = 4500.0, (200.0, 2200.0)
     u1, u2 = rel.solve_two_thrusts(x0, xt, N_LEO, t_end, starts, durations)
     lin = rel.hcw_state_with_thrusts(x0, N_LEO, t_end, starts, durations, u1, u2)
     assert np.abs(lin[:3] - xt[:3]).max() < 1e-9
     assert np.abs(lin[3:] - xt[3:]).max() < 1e-12
+    # Independent check: the HCW ODE integrated by scipy with the burns applied.
     ode = _ode_truth(x0, N_LEO, t_end, starts, durations, u1, u2)
-    assert np.abs(ode[:3] - xt[:3]).max() < 1e-6
+    assert np.abs(ode[:3] - xt[:3]).max() < 1e-9
+    assert np.abs(ode[3:] - xt[3:]).max() < 1e-12
 
 
 def test_eq28_rejects_degenerate_burns():
