@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import formflight as ff
+from formflight import frames
 from formflight import relative as rel
 from formflight.elements import elements_to_state, mean_from_true, true_anomaly, true_from_mean
 
@@ -124,3 +125,34 @@ def test_backward_difference_vs_eq17_point_mass_and_j2_j6():
     assert err_bd < 3.0e-6
     assert err17 > 30 * err_bd
     assert np.abs(bd6 - eq176).max() > 300 * two_body_gap
+
+
+
+def test_state_driven_elliptical_reference_is_a_natural_trajectory():
+    # A deputy started on the elliptical PCO (e from the chief's state, nu from eqs.
+    # 15-16, nu_dot by the 5 s backward difference) stays on the reference built from the
+    # chief's propagated state: two-body, e = 0.05, d = 100 m, one orbit sampled at 1 s.
+    g = ff.Gravity.point_mass()
+    a, e = 7.2e6, 0.05
+    chief0 = elements_to_state(a, e, 1.2, 0.1, 0.7, 0.0, gravity=g)
+    _, rate0 = rel.eq17_rate_of_states(chief0, mu=g.mu)
+    ref0 = rel.elliptical_reference_from_chief("pco", 100.0, chief0, rate0, mu=g.mu)
+    # Same as the explicit form at the chief's true anomaly 0.
+    np.testing.assert_allclose(ref0, rel.elliptical_reference("pco", 100.0, e, 0.0, rate0), atol=1e-9)
+    period = 2 * np.pi * np.sqrt(a**3 / g.mu)
+    chief = ff.propagate(chief0, period, integrator="rk4", step=1.0, gravity=g)
+    dep = ff.propagate(frames.eci_from_rel_hill(chief0, ref0), period, integrator="rk4", step=1.0, gravity=g)
+    actual = frames.rel_state_hill(chief.states, dep.states)
+    nu, eq17 = rel.eq17_rate_of_states(chief.states, mu=g.mu)
+    bd = rel.backward_difference_rate(chief.t, nu, interval_s=5.0, rate0=rate0)
+    err = {}
+    for name, nu_dot in (("bd", bd), ("eq17", eq17)):
+        ref = rel.elliptical_reference_from_chief("pco", 100.0, chief.states, nu_dot, mu=g.mu)
+        err[name] = (np.linalg.norm(actual[:, :3] - ref[:, :3], axis=1).max(),
+                     np.linalg.norm(actual[:, 3:] - ref[:, 3:], axis=1).max())
+    # Position: the nonlinearity, ~ (d / a) d = 1.4e-3 m times O(10): 1.04 cm.
+    assert err["bd"][0] == pytest.approx(1.035e-2, rel=0.02)
+    # Velocity: eq. 17 is exact in two-body (3.0e-6 m/s, nonlinearity only); the
+    # backward difference adds its lag, |d pos / d nu| * 3.6e-7 rad/s ~ 8e-5 m/s.
+    assert err["eq17"][1] < 5e-6
+    assert err["bd"][1] < 1e-4

@@ -78,7 +78,7 @@ pub fn solve_two_thrusts(
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
     let rcond = if smax > 0.0 { smin / smax } else { 0.0 };
-    if !(rcond > SINGULAR_RCOND) {
+    if rcond.is_nan() || rcond <= SINGULAR_RCOND {
         return Err(FfError::invalid(
             "thrusts",
             format!(

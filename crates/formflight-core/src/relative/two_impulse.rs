@@ -83,7 +83,7 @@ fn in_plane(phi: &Mat6, x0: &State6, xt: &State6) -> FfResult<(Vector2<f64>, Vec
     // |det| / (|M|_F^2 / 2) is 1 for a multiple of a rotation and 0 for a singular block.
     let scale = 0.5 * prv.norm_squared();
     let rcond = if scale > 0.0 { prv.determinant().abs() / scale } else { 0.0 };
-    if !(rcond > SINGULAR_RCOND) {
+    if rcond.is_nan() || rcond <= SINGULAR_RCOND {
         return Err(FfError::invalid(
             "stm",
             format!("in-plane position-from-velocity block has reciprocal condition {rcond:.3e}"),

@@ -280,6 +280,39 @@ mod tests {
         assert!(err < 1e-9, "relative position difference {err:e}");
     }
 
+    /// Position error of YA against two-body propagation of both spacecraft after one
+    /// orbit, deputy started `d` metres away along a fixed direction with zero
+    /// rotating-frame velocity; returns (error [m], separation [m]).
+    fn nonlinear_miss(d: f64) -> (f64, f64) {
+        use crate::astro::kepler::KeplerElements;
+        use crate::dynamics::{ForceModel, Gravity};
+        use crate::frames::{eci_state_from_rel_hill, rel_state_hill};
+        use crate::propagation::{propagate_final, Integrator};
+        let (a, e, nu0) = (7.5e6, 0.1, 0.4);
+        let el = KeplerElements { a_m: a, e, inc: 0.9, raan: 0.3, argp: 0.5, nu: nu0 };
+        let fm = ForceModel::new(Gravity::point_mass(), None);
+        let chief0 = el.to_cartesian(fm.gravity.mu);
+        let dir = nalgebra::Vector3::new(0.3, 0.9, 0.3).normalize() * d;
+        let rel0 = State6::new(dir.x, dir.y, dir.z, 0.0, 0.0, 0.0);
+        let dep0 = eci_state_from_rel_hill(&chief0, &rel0);
+        let period = std::f64::consts::TAU * (a.powi(3) / fm.gravity.mu).sqrt();
+        let integ = Integrator::Dop853 { rtol: 1e-13, atol: 1e-9, output_step_s: period };
+        let c = propagate_final(&chief0, period, integ, &fm).unwrap();
+        let dd = propagate_final(&dep0, period, integ, &fm).unwrap();
+        let truth = rel_state_hill(&c, &dd);
+        let pred = ya_stm(e, nu0, a, fm.gravity.mu, period).unwrap() * rel0;
+        ((truth - pred).fixed_rows::<3>(0).norm(), truth.fixed_rows::<3>(0).norm())
+    }
+
+    #[test]
+    fn predicts_nonlinear_two_body_with_second_order_error() {
+        let (m100, s100) = nonlinear_miss(100.0);
+        let (m50, _) = nonlinear_miss(50.0);
+        assert!(m100 / s100 < 1e-2, "{m100} m of {s100} m");
+        let ratio = m100 / m50;
+        assert!((ratio - 4.0).abs() < 0.05, "ratio {ratio}");
+    }
+
     #[test]
     fn composes_and_rejects_bad_input() {
         let (e, a, nu0): (f64, f64, f64) = (0.15, 7.2e6, 2.0);
