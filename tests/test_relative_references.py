@@ -1,5 +1,8 @@
 """Reference trajectories (eqs. 9-14) and the chief's true anomaly and orbital rate
-(eqs. 15-17, section 4.3)."""
+(eqs. 15-17, section 4.3), including the Fig. 7 example (examples/orbital_rate_fig7.py)."""
+
+import importlib.util
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -156,3 +159,23 @@ def test_state_driven_elliptical_reference_is_a_natural_trajectory():
     # backward difference adds its lag, |d pos / d nu| * 3.6e-7 rad/s ~ 8e-5 m/s.
     assert err["eq17"][1] < 5e-6
     assert err["bd"][1] < 1e-4
+
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_orbital_rate_fig7_example(tmp_path):
+    out = tmp_path / "fig7.png"
+    figures = _load("orbital_rate_fig7").main(out)  # the example asserts its claims itself
+    assert out.stat().st_size > 10_000
+    # Figures stated in docs/validation.md.
+    assert figures["j2j6_eq17_error_rad_s"] == pytest.approx(1.300e-4, rel=0.01)
+    assert figures["j2j6_bd_error_rad_s"] == pytest.approx(2.75e-6, rel=0.02)
+    assert figures["point_mass_bd_minus_eq17_rad_s"] == pytest.approx(3.58e-7, rel=0.02)
