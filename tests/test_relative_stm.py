@@ -73,14 +73,18 @@ def test_reduces_to_hcw_at_zero_eccentricity():
     assert rel_err.max() < 1e-9
 
 
-def _nonlinear_vs_ya(d_m):
-    # Chief: a = 7500 km, e = 0.1, inclined; deputy on the elliptical PCO of radius d,
-    # both propagated one orbit with DOP853 (rtol 1e-13) in point-mass gravity.
+def _nonlinear_vs_ya(d_m, drifting=False):
+    # Chief: a = 7500 km, e = 0.1, inclined; deputy on the elliptical PCO of radius d (or,
+    # drifting, d times a fixed state), both propagated one orbit with DOP853 (rtol 1e-13)
+    # in point-mass gravity. Returns (error / separation, error [m]) in position.
     a, e, nu0 = 7.5e6, 0.1, 0.4
     chief0 = elements_to_state(a, e, 0.9, 0.3, 0.5, nu0, gravity=POINT_MASS)
     period = 2 * np.pi * np.sqrt(a**3 / MU)
     k2 = np.sqrt(MU / (a * (1 - e**2)) ** 3)
-    rel0 = rel.elliptical_reference("pco", d_m, e, nu0, k2 * (1 + e * np.cos(nu0)) ** 2)
+    if drifting:
+        rel0 = d_m * np.array([0.3, 0.9, 0.3, 2e-4, -1e-3, 5e-4])
+    else:
+        rel0 = rel.elliptical_reference("pco", d_m, e, nu0, k2 * (1 + e * np.cos(nu0)) ** 2)
     dep0 = frames.eci_from_rel_hill(chief0, rel0)
     fin = ff.propagate_batch(np.array([chief0, dep0]), period, integrator="dop853", rtol=1e-13,
                              atol=1e-9, gravity=POINT_MASS)
@@ -101,6 +105,10 @@ def test_predicts_nonlinear_two_body_within_1e_2_and_shrinks_quadratically():
     # Linearization error is second order: halving the separation quarters the miss.
     assert miss100 / miss50 == pytest.approx(4.0, rel=0.01)
     assert miss50 / miss25 == pytest.approx(4.0, rel=0.01)
+    # A drifting start (about 920 m apart after one orbit): 7.68 cm, 8.3e-5 of it.
+    frac_drift, miss_drift = _nonlinear_vs_ya(100.0, drifting=True)
+    assert miss_drift == pytest.approx(7.68e-2, rel=0.01)
+    assert frac_drift < 1e-4
 
 
 def test_targeting_with_ya_reaches_target_in_linear_model():

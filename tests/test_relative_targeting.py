@@ -103,6 +103,9 @@ def test_nonlinear_j2_j6_miss_of_a_1_km_half_orbit_transfer():
     # And it is the same second-order term as in point-mass gravity.
     pm = np.linalg.norm(_half_orbit_miss(1000.0, ff.Gravity.point_mass())[:3])
     assert rest[1000.0] == pytest.approx(pm, rel=0.01)
+    # A 1 km radial transfer misses by more: 4.21 m.
+    radial = np.linalg.norm(_half_orbit_miss(1000.0, g, direction=(1.0, 0.0, 0.0))[:3])
+    assert radial == pytest.approx(4.214, rel=0.01)
 
 
 def test_nonlinear_point_mass_miss_shrinks_quadratically():
