@@ -1,6 +1,6 @@
 //! Propagation of single spacecraft and of batches, with validated inputs.
 
-use crate::dynamics::ForceModel;
+use crate::dynamics::{ForceModel, ForceRhs};
 use crate::error::{require_finite, require_positive, FfError, FfResult};
 use crate::integrators::{dop853_integrate, rk4_step};
 use crate::{State6, Vec3};
@@ -38,9 +38,15 @@ pub fn validate_state(field: &str, x: &State6, body_radius_m: f64) -> FfResult<(
     Ok(())
 }
 
+/// Number of intervals of at most `dt` covering `duration_s`; a remainder below 1e-9 dt
+/// is absorbed by the last interval instead of making a vanishing extra step.
+pub fn rk4_step_count(duration_s: f64, dt: f64) -> usize {
+    (duration_s / dt - 1e-9).ceil().max(1.0) as usize
+}
+
 /// Output grid t = 0, dt, 2 dt, ..., with the last point exactly at `duration_s`.
 pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
-    let n = (duration_s / dt - 1e-9).ceil().max(1.0) as usize;
+    let n = rk4_step_count(duration_s, dt);
     let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     t.push(duration_s);
     t
@@ -50,8 +56,7 @@ pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
 pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<Trajectory> {
     validate_state("state0", x0, body_floor(fm))?;
     require_positive("duration", duration_s)?;
-    let zero = Vec3::zeros();
-    let f = |_t: f64, x: &State6| fm.derivative(x, &zero);
+    let rhs = ForceRhs::coast(fm);
     match integ {
         Integrator::Rk4 { step_s } => {
             require_positive("step", step_s)?;
@@ -60,7 +65,7 @@ pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceMode
             let mut x = *x0;
             states.push(x);
             for w in times.windows(2) {
-                x = rk4_step(&f, w[0], &x, w[1] - w[0]);
+                x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
                 if !x.iter().all(|v| v.is_finite()) {
                     return Err(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
                 }
@@ -72,7 +77,7 @@ pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceMode
         Integrator::Dop853 { rtol, atol, output_step_s } => {
             require_positive("step", output_step_s)?;
             let times = output_times(duration_s, output_step_s);
-            let (mut states, stats) = dop853_integrate(&f, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
+            let (mut states, stats) = dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
             states.insert(0, *x0);
             Ok(Trajectory { t_s: times, states, evaluations: stats.evaluations })
         }
@@ -105,16 +110,18 @@ pub fn propagate_batch_final(
 pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<State6> {
     validate_state("state0", x0, body_floor(fm))?;
     require_positive("duration", duration_s)?;
-    let zero = Vec3::zeros();
-    let f = |_t: f64, x: &State6| fm.derivative(x, &zero);
+    let rhs = ForceRhs::coast(fm);
     match integ {
         Integrator::Rk4 { step_s } => {
             require_positive("step", step_s)?;
-            let n = (duration_s / step_s - 1e-9).ceil().max(1.0) as usize;
-            let h = duration_s / n as f64;
+            // The same step sequence as `propagate` (steps of `step_s`, a shorter last one),
+            // computed with the same arithmetic, so both give bit-identical final states.
+            let n = rk4_step_count(duration_s, step_s);
             let mut x = *x0;
             for k in 0..n {
-                x = rk4_step(&f, k as f64 * h, &x, h);
+                let t0 = k as f64 * step_s;
+                let t1 = if k + 1 == n { duration_s } else { (k + 1) as f64 * step_s };
+                x = rk4_step(&rhs, t0, &x, t1 - t0);
             }
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(FfError::NumericalBlowup { t_s: duration_s, state: format!("{:?}", x.as_slice()) });
@@ -122,7 +129,7 @@ pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &For
             Ok(x)
         }
         Integrator::Dop853 { rtol, atol, .. } => {
-            let (xs, _) = dop853_integrate(&f, 0.0, x0, &[duration_s], rtol, atol, 0.0)?;
+            let (xs, _) = dop853_integrate(&rhs, 0.0, x0, &[duration_s], rtol, atol, 0.0)?;
             Ok(xs[0])
         }
     }

@@ -140,7 +140,8 @@ impl KeplerElements {
         let a = -mu / (2.0 * energy);
         let e_vec = v.cross(&h) / mu - r / rn;
         let e = e_vec.norm();
-        let inc = (h.z / hn).clamp(-1.0, 1.0).acos();
+        // atan2 keeps full precision near i = 0 and i = pi, where acos(h_z/|h|) loses it.
+        let inc = h.x.hypot(h.y).atan2(h.z);
         let node = Vec3::new(-h.y, h.x, 0.0);
         let node_n = node.norm();
         let equatorial = node_n <= hn * EQUATORIAL_I_RAD.sin();

@@ -59,40 +59,17 @@ impl Gravity {
     }
 
     /// Gravitational acceleration at ECI position r [m/s^2].
-    #[inline]
+    #[inline(always)]
     pub fn accel(&self, r: &Vec3) -> Vec3 {
         let r2 = r.norm_squared();
-        let rn = r2.sqrt();
-        let inv_r = 1.0 / rn;
-        let mut a = -self.mu * inv_r * inv_r * inv_r * r;
-        if self.zonal.is_empty() {
-            return a;
-        }
-        let u = r.z * inv_r;
-        let rhat = r * inv_r;
-        // Legendre recursion state.
-        let (mut p_nm2, mut p_nm1) = (1.0, u);
-        let (mut dp_nm2, mut dp_nm1) = (0.0, 1.0);
-        let q = self.radius_m * inv_r;
-        let mut qn = q; // (R/r)^1
-        let mut radial = 0.0;
-        let mut polar = 0.0;
-        for (k, jn) in self.zonal.iter().enumerate() {
-            let n = (k + 2) as f64;
-            let p_n = ((2.0 * n - 1.0) * u * p_nm1 - (n - 1.0) * p_nm2) / n;
-            let dp_n = u * dp_nm1 + n * p_nm1;
-            qn *= q;
-            radial += jn * qn * ((n + 1.0) * p_n + u * dp_n);
-            polar += jn * qn * dp_n;
-            p_nm2 = p_nm1;
-            p_nm1 = p_n;
-            dp_nm2 = dp_nm1;
-            dp_nm1 = dp_n;
-        }
-        let _ = dp_nm2;
+        let inv_r = 1.0 / r2.sqrt();
         let k = self.mu * inv_r * inv_r;
-        a += k * (radial * rhat - polar * Vec3::z());
-        a
+        let u = r.z * inv_r;
+        let q = self.radius_m * inv_r;
+        let (radial, polar) = if self.zonal.is_empty() { (0.0, 0.0) } else { zonal_sums(&self.zonal, u, q) };
+        // a = -mu r / |r|^3 + (mu/r^2) (radial r_hat - polar z_hat)
+        let c = k * inv_r * (radial - 1.0);
+        Vec3::new(c * r.x, c * r.y, c * r.z - k * polar)
     }
 
     /// Jacobian d(accel)/d(r) by central differences of the analytic acceleration.
@@ -131,6 +108,76 @@ impl Gravity {
         }
         -self.mu / rn * (1.0 - sum)
     }
+}
+
+/// Bonnet recursion coefficients (2n-1)/n and (n-1)/n for n = 2..=MAX_ZONAL_DEGREE,
+/// tabulated so the loop has no division.
+const BONNET: [(f64, f64); MAX_ZONAL_DEGREE - 1] = {
+    let mut t = [(0.0, 0.0); MAX_ZONAL_DEGREE - 1];
+    let mut k = 0;
+    while k < MAX_ZONAL_DEGREE - 1 {
+        let n = (k + 2) as f64;
+        t[k] = ((2.0 * n - 1.0) / n, (n - 1.0) / n);
+        k += 1;
+    }
+    t
+};
+
+/// The zonal sums of the acceleration for the coefficients (J2, ..., Jn):
+/// radial = sum J_n (R/r)^n ((n+1) P_n + u P_n') and polar = sum J_n (R/r)^n P_n'.
+///
+/// Degrees 2..6 use the Legendre polynomials written out in u^2: their terms are
+/// independent of each other, so the evaluation is not one long chain of dependent
+/// multiplications (the recursion's), which made the force model twice as slow.
+/// Higher degrees continue with Bonnet's recursion from P_5, P_6.
+#[inline(always)]
+fn zonal_sums(zonal: &[f64], u: f64, q: f64) -> (f64, f64) {
+    let j: [f64; 5] = if zonal.len() >= 5 {
+        [zonal[0], zonal[1], zonal[2], zonal[3], zonal[4]]
+    } else {
+        let jn = |k: usize| zonal.get(k).copied().unwrap_or(0.0);
+        [jn(0), jn(1), jn(2), jn(3), jn(4)]
+    };
+    let u2 = u * u;
+    let q2 = q * q;
+    let q3 = q2 * q;
+    let q4 = q2 * q2;
+    let q5 = q4 * q;
+    let q6 = q3 * q3;
+    let p2 = 1.5 * u2 - 0.5;
+    let p3 = u * (2.5 * u2 - 1.5);
+    let p4 = (4.375 * u2 - 3.75) * u2 + 0.375;
+    let p5 = u * ((7.875 * u2 - 8.75) * u2 + 1.875);
+    let p6 = ((14.4375 * u2 - 19.6875) * u2 + 6.5625) * u2 - 0.3125;
+    let d2 = 3.0 * u;
+    let d3 = 7.5 * u2 - 1.5;
+    let d4 = u * (17.5 * u2 - 7.5);
+    let d5 = (39.375 * u2 - 26.25) * u2 + 1.875;
+    let d6 = u * ((86.625 * u2 - 78.75) * u2 + 13.125);
+    let (t2, t3, t4, t5, t6) = (j[0] * q2, j[1] * q3, j[2] * q4, j[3] * q5, j[4] * q6);
+    let mut radial = t2 * (3.0 * p2 + u * d2)
+        + t3 * (4.0 * p3 + u * d3)
+        + t4 * (5.0 * p4 + u * d4)
+        + t5 * (6.0 * p5 + u * d5)
+        + t6 * (7.0 * p6 + u * d6);
+    let mut polar = t2 * d2 + t3 * d3 + t4 * d4 + t5 * d5 + t6 * d6;
+    if zonal.len() > 5 {
+        let (mut p_nm2, mut p_nm1, mut dp_nm1, mut qn) = (p5, p6, d6, q6);
+        for (k, jn) in zonal.iter().enumerate().skip(5) {
+            let n = (k + 2) as f64;
+            let (a, b) = BONNET[k];
+            let p_n = a * u * p_nm1 - b * p_nm2;
+            let dp_n = u * dp_nm1 + n * p_nm1;
+            qn *= q;
+            let t = jn * qn;
+            radial += t * ((n + 1.0) * p_n + u * dp_n);
+            polar += t * dp_n;
+            p_nm2 = p_nm1;
+            p_nm1 = p_n;
+            dp_nm1 = dp_n;
+        }
+    }
+    (radial, polar)
 }
 
 #[cfg(test)]

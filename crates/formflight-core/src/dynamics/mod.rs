@@ -5,5 +5,5 @@ pub mod force_model;
 pub mod gravity;
 
 pub use drag::{Atmosphere, Drag};
-pub use force_model::ForceModel;
+pub use force_model::{ForceModel, ForceRhs};
 pub use gravity::Gravity;

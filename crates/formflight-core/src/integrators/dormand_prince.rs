@@ -5,6 +5,7 @@
 //! atol + rtol * max(|x_n|, |x_n+1|). Steps land exactly on every requested output time.
 
 use super::dop853_tableau::{A, B, C, E3, E5, STAGES};
+use super::rk4::Rhs;
 use crate::error::{FfError, FfResult};
 use nalgebra::SVector;
 
@@ -31,7 +32,7 @@ pub fn dop853_integrate<const N: usize, F>(
     h0: f64,
 ) -> FfResult<(Vec<SVector<f64, N>>, Dop853Stats)>
 where
-    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    F: Rhs<N> + ?Sized,
 {
     if !(rtol > 0.0 && rtol.is_finite()) {
         return Err(FfError::invalid("rtol", rtol, "must be a finite number > 0"));
@@ -43,7 +44,7 @@ where
     let mut out = Vec::with_capacity(t_out.len());
     let mut t = t0;
     let mut x = *x0;
-    let mut k0 = f(t, &x);
+    let mut k0 = f.eval(t, &x);
     stats.evaluations += 1;
     let mut h = if h0 > 0.0 { h0 } else { initial_step(&x, &k0, rtol, atol) };
     let mut k: [SVector<f64, N>; 13] = [SVector::<f64, N>::zeros(); 13];
@@ -64,7 +65,7 @@ where
                         xs += (h_try * a) * kj;
                     }
                 }
-                k[s] = f(t + C[s] * h_try, &xs);
+                k[s] = f.eval(t + C[s] * h_try, &xs);
             }
             let mut x_new = x;
             for (s, ks) in k.iter().enumerate().take(STAGES) {
@@ -72,7 +73,7 @@ where
                     x_new += (h_try * B[s]) * ks;
                 }
             }
-            let k_new = f(t + h_try, &x_new);
+            let k_new = f.eval(t + h_try, &x_new);
             k[12] = k_new;
             stats.evaluations += STAGES;
             // Error estimate.
@@ -99,9 +100,15 @@ where
                 x = x_new;
                 k0 = k_new;
                 stats.accepted += 1;
-                let factor = if err == 0.0 { MAX_FACTOR } else { (SAFETY * err.powf(-1.0 / 8.0)).min(MAX_FACTOR) };
+                // The step may shrink after an accepted step too (err close to 1), which
+                // avoids a rejection on the next one.
+                let factor = if err == 0.0 {
+                    MAX_FACTOR
+                } else {
+                    (SAFETY * err.powf(-1.0 / 8.0)).clamp(MIN_FACTOR, MAX_FACTOR)
+                };
                 if !last {
-                    h = h_try * factor.max(1.0);
+                    h = h_try * factor;
                 }
             } else {
                 stats.rejected += 1;

@@ -5,4 +5,4 @@ pub mod dormand_prince;
 pub mod rk4;
 
 pub use dormand_prince::{dop853_integrate, Dop853Stats};
-pub use rk4::{rk4_advance, rk4_step};
+pub use rk4::{rk4_advance, rk4_step, Rhs};

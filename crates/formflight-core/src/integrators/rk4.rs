@@ -2,17 +2,37 @@
 
 use nalgebra::SVector;
 
+/// A right-hand side x' = f(t, x) of dimension N.
+///
+/// Every closure `Fn(f64, &SVector) -> SVector` is one. A type can implement it with an
+/// `#[inline(always)]` `eval` (as `ForceModel` does): on stable Rust a closure cannot be
+/// marked so, and LLVM calls a large closure out of line at each of the four RK4 stages,
+/// which spills every float register and cost a factor 1.8 in propagation speed.
+pub trait Rhs<const N: usize> {
+    fn eval(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+impl<const N: usize, F> Rhs<N> for F
+where
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+{
+    #[inline(always)]
+    fn eval(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        self(t, x)
+    }
+}
+
 /// One RK4 step of size h from (t, x).
 #[inline(always)]
 pub fn rk4_step<const N: usize, F>(f: &F, t: f64, x: &SVector<f64, N>, h: f64) -> SVector<f64, N>
 where
-    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    F: Rhs<N> + ?Sized,
 {
     let half = 0.5 * h;
-    let k1 = f(t, x);
-    let k2 = f(t + half, &(x + half * k1));
-    let k3 = f(t + half, &(x + half * k2));
-    let k4 = f(t + h, &(x + h * k3));
+    let k1 = f.eval(t, x);
+    let k2 = f.eval(t + half, &(x + half * k1));
+    let k3 = f.eval(t + half, &(x + half * k2));
+    let k4 = f.eval(t + h, &(x + h * k3));
     x + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
 }
 
