@@ -1,7 +1,7 @@
 //! Conversions between numpy arrays and core types, with shape checks that name the argument.
 
 use formflight_core::{FfError, State6};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyFloatingPointError, PyValueError};
 use pyo3::prelude::*;
 
@@ -39,11 +39,14 @@ pub fn states6(name: &str, a: &PyReadonlyArray2<f64>) -> PyResult<Vec<State6>> {
 }
 
 pub fn states_to_py<'py>(py: Python<'py>, states: &[State6]) -> Bound<'py, PyArray2<f64>> {
-    let rows: Vec<Vec<f64>> = states.iter().map(|s| s.as_slice().to_vec()).collect();
-    if rows.is_empty() {
-        return PyArray2::zeros_bound(py, [0, 6], false);
+    // One flat buffer handed to numpy and viewed as (N, 6): no per-row allocation.
+    let mut flat = Vec::with_capacity(6 * states.len());
+    for s in states {
+        flat.extend_from_slice(s.as_slice());
     }
-    PyArray2::from_vec2_bound(py, &rows).expect("rows of equal length")
+    PyArray1::from_vec_bound(py, flat)
+        .reshape([states.len(), 6])
+        .expect("6 values per state")
 }
 
 pub fn state_to_py<'py>(py: Python<'py>, s: &State6) -> Bound<'py, PyArray1<f64>> {

@@ -8,8 +8,43 @@ import typer
 
 from formflight.cli.propagate_cmd import propagate_cmd
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="formflight: formation-flying GNC simulator.")
+
+
+class _OneLineErrorsApp(typer.Typer):
+    """A Typer app whose every failure is one line on stderr and a non-zero exit code.
+
+    Click's usage errors (unknown option, unparsable value) would print a usage block
+    and a framed box; errors raised by a command would print a traceback.
+    """
+
+    def __call__(self, *args, **kwargs):
+        try:  # typer >= 0.20 carries its own copy of click
+            from typer._click import exceptions as click_exc
+        except ImportError:  # pragma: no cover - older typer on the click package
+            from click import exceptions as click_exc
+
+        kwargs.setdefault("standalone_mode", False)
+        try:
+            rc = super().__call__(*args, **kwargs)
+        except click_exc.NoArgsIsHelpError as exc:
+            typer.echo(exc.format_message())
+            sys.exit(0)
+        except click_exc.ClickException as exc:
+            msg = " ".join(exc.format_message().split())
+            typer.echo(f"error: {msg}", err=True)
+            sys.exit(exc.exit_code or 2)
+        except click_exc.Abort:
+            typer.echo("error: aborted", err=True)
+            sys.exit(130)
+        except (ValueError, FloatingPointError, OSError) as exc:
+            msg = " ".join(str(exc).split())
+            typer.echo(f"error: {msg}", err=True)
+            sys.exit(1)
+        sys.exit(rc if isinstance(rc, int) else 0)
+
+
+app = _OneLineErrorsApp(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                        help="formflight: formation-flying GNC simulator.")
 
 
 def _version(value: bool) -> None:

@@ -1,0 +1,5 @@
+"""`python -m formflight` runs the command line."""
+
+from formflight.cli.main import app
+
+app()
