@@ -1,0 +1,130 @@
+"""Bad input raises a ValueError that names the argument; the CLI answers bad arguments with
+one line and a non-zero exit code, and writes unit-suffixed columns."""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import formflight as ff
+from formflight.elements import elements_to_state, state_to_elements, true_anomaly
+from formflight.frames import eci_from_rel_hill, hill_from_eci, rel_state_hill
+from formflight.io.tables import read_table
+
+RE = ff.Gravity.egm2008(6).radius
+GOOD = elements_to_state(RE + 650e3, 0.001, 1.7, 0.3, 0.5, 0.1)
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: ff.propagate([np.nan, 0, 0, 0, 7500, 0], 100.0), "state0"),
+    (lambda: ff.propagate([7e6, 0, 0, 0, np.inf, 0], 100.0), "state0"),
+    (lambda: ff.propagate([6000e3, 0, 0, 0, 7500, 0], 100.0), "state0"),  # below the surface
+    (lambda: ff.propagate(GOOD[:5], 100.0), "state0"),
+    (lambda: ff.propagate(GOOD.reshape(2, 3), 100.0), "state0"),
+    (lambda: ff.propagate("abc", 100.0), "state0"),
+    (lambda: ff.propagate(GOOD, 0.0), "duration"),
+    (lambda: ff.propagate(GOOD, -10.0), "duration"),
+    (lambda: ff.propagate(GOOD, np.nan), "duration"),
+    (lambda: ff.propagate(GOOD, 100.0, step=0.0), "step"),
+    (lambda: ff.propagate(GOOD, 100.0, step=-1.0), "step"),
+    (lambda: ff.propagate(GOOD, 100.0, integrator="dop853", step=0.0), "step"),
+    (lambda: ff.propagate(GOOD, 100.0, integrator="dop853", rtol=-1e-9), "rtol"),
+    (lambda: ff.propagate(GOOD, 100.0, integrator="dop853", atol=0.0), "atol"),
+    (lambda: ff.propagate(GOOD, 100.0, integrator="euler"), "integrator"),
+    (lambda: ff.propagate(GOOD, 100.0, gravity="egm2008"), "gravity"),
+    (lambda: ff.propagate_batch(GOOD, 100.0), "states0"),
+    (lambda: ff.propagate_batch(np.zeros((3, 5)), 100.0), "states0"),
+    (lambda: ff.propagate_batch(np.array([GOOD, [np.nan] * 6]), 100.0), "states0"),
+    (lambda: ff.propagate_batch(np.array([GOOD, [6e6, 0, 0, 0, 7e3, 0]]), 100.0), "states0[1]"),
+    (lambda: ff.propagate_batch(np.array([GOOD]), 100.0, threads=0), "threads"),
+    (lambda: elements_to_state(RE + 500e3, 1.0, 0.1, 0, 0, 0), "e"),
+    (lambda: elements_to_state(RE + 500e3, 1.4, 0.1, 0, 0, 0), "e"),
+    (lambda: elements_to_state(RE + 500e3, -0.1, 0.1, 0, 0, 0), "e"),
+    (lambda: elements_to_state(RE - 500e3, 0.0, 0.1, 0, 0, 0), "a_m"),
+    (lambda: elements_to_state(RE + 500e3, 0.3, 0.1, 0, 0, 0), "a_m"),  # periapsis sub-surface
+    (lambda: elements_to_state(RE + 500e3, 0.0, np.nan, 0, 0, 0), "inc"),
+    (lambda: elements_to_state(RE + 500e3, 0.0, 4.0, 0, 0, 0), "inc"),
+    (lambda: state_to_elements([7e6, 0, 0, 0, 12e3, 0]), "state"),  # hyperbolic
+    (lambda: state_to_elements([7e6, 0, 0, 7e3, 0, 0]), "state"),  # rectilinear
+    (lambda: state_to_elements(GOOD[:4]), "state"),
+    (lambda: true_anomaly(np.zeros((2, 7))), "states"),
+    (lambda: hill_from_eci(np.zeros(5)), "chief"),
+    (lambda: rel_state_hill(GOOD, GOOD[:3]), "deputy"),
+    (lambda: rel_state_hill(np.array([GOOD, GOOD]), np.array([GOOD])), "deputy"),
+    (lambda: eci_from_rel_hill(GOOD, [np.nan] * 6), "rel"),
+    (lambda: ff.Gravity(-1.0, RE), "mu"),
+    (lambda: ff.Gravity(3.9e14, 0.0), "radius"),
+    (lambda: ff.Gravity(3.9e14, RE, (1e-3, np.nan)), "zonal[1]"),
+    (lambda: ff.Gravity.egm2008(7), "degree"),
+    (lambda: ff.Drag(-2.0), "ballistic_coeff_kg_m2"),
+    (lambda: ff.Drag(50.0, (1e-12, 0.0, -5.0)), "scale_height_m"),
+])
+def test_bad_input_raises_value_error_naming_the_argument(call, name):
+    with pytest.raises(ValueError) as exc:
+        call()
+    assert str(exc.value).startswith(name), str(exc.value)
+
+
+def test_curtis_example_4_7_hyperbolic_elements_are_rejected():
+    # Curtis (2014), Example 4.7: h = 80000 km^2/s, e = 1.4 (a hyperbola). Elliptic-only
+    # routines must refuse it, naming e and what is allowed.
+    mu = 398600e9
+    e = 1.4
+    p = (80000e6) ** 2 / mu
+    with pytest.raises(ValueError, match=r"^e = 1.4: must satisfy 0 <= e < 1"):
+        elements_to_state(p / (1 - e**2), e, math.radians(30), math.radians(40), math.radians(60),
+                          math.radians(30), gravity=ff.Gravity(mu, 6378e3))
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "formflight", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=120)
+
+
+@pytest.mark.parametrize("args, word", [
+    (["propagate", "--e", "1.5"], "e = 1.5"),
+    (["propagate", "--e", "abc"], "--e"),
+    (["propagate", "--altitude-m", "-7000000"], "a_m"),
+    (["propagate", "--step-s", "0"], "step"),
+    (["propagate", "--orbits", "-1"], "duration"),
+    (["propagate", "--degree", "9"], "degree"),
+    (["propagate", "--integrator", "euler"], "integrator"),
+    (["propagate", "--out", "trajectory.txt"], "--out"),
+    (["propagate", "--no-such-flag"], "--no-such-flag"),
+    (["no-such-command"], "no-such-command"),
+])
+def test_cli_bad_arguments_give_one_line_and_nonzero_exit(args, word, tmp_path):
+    r = run_cli(*args, cwd=tmp_path)
+    assert r.returncode != 0
+    assert "Traceback" not in r.stderr + r.stdout
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, r.stderr
+    assert lines[0].startswith("error: ") and word in lines[0], lines[0]
+    assert not list(tmp_path.iterdir())  # nothing half-written
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_cli_propagate_writes_unit_suffixed_columns(suffix, tmp_path):
+    out = tmp_path / f"x{suffix}"
+    r = run_cli("propagate", "--orbits", "0.5", "--step-s", "10", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    cols = read_table(out)
+    assert list(cols) == ["t_s", "pos_eci_x_m", "pos_eci_y_m", "pos_eci_z_m",
+                          "vel_eci_x_m_s", "vel_eci_y_m_s", "vel_eci_z_m_s"]
+    # The file holds the same trajectory as the API: same first and last state.
+    g = ff.Gravity.egm2008(6)
+    a = g.radius + 650e3
+    x0 = elements_to_state(a, 0.001, math.radians(98.0), 0.0, 0.0, 0.0, gravity=g)
+    ref = ff.propagate(x0, 0.5 * 2 * math.pi * math.sqrt(a**3 / g.mu), step=10.0)
+    assert len(cols["t_s"]) == len(ref.t)
+    names = list(cols)[1:]
+    np.testing.assert_array_equal([cols[n][0] for n in names], x0)
+    np.testing.assert_array_equal([cols[n][-1] for n in names], ref.states[-1])
+    np.testing.assert_array_equal(cols["t_s"], ref.t)
+
+
+def test_cli_version():
+    r = run_cli("--version")
+    assert r.returncode == 0 and r.stdout.strip() == f"formflight {ff.__version__}"
