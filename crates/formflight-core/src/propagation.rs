@@ -140,3 +140,91 @@ pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &For
 fn body_floor(fm: &ForceModel) -> f64 {
     fm.gravity.radius_m - 30_000.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::astro::kepler::KeplerElements;
+    use crate::dynamics::Gravity;
+
+    fn leo(g: &Gravity) -> (State6, f64) {
+        let el = KeplerElements {
+            a_m: g.radius_m + 650e3,
+            e: 0.001,
+            inc: 98f64.to_radians(),
+            raan: 0.3,
+            argp: 0.5,
+            nu: 0.1,
+        };
+        (el.to_cartesian(g.mu), el.period_s(g.mu))
+    }
+
+    #[test]
+    fn two_body_invariants_conserved_by_dop853_over_10_orbits() {
+        let g = Gravity::point_mass();
+        let el = KeplerElements { a_m: g.radius_m + 2000e3, e: 0.1, inc: 1.1, raan: 1.0, argp: 2.0, nu: 0.5 };
+        let x0 = el.to_cartesian(g.mu);
+        let fm = ForceModel::new(g.clone(), None);
+        let integ = Integrator::Dop853 { rtol: 1e-12, atol: 1e-6, output_step_s: 60.0 };
+        let traj = propagate(&x0, 10.0 * el.period_s(g.mu), integ, &fm).unwrap();
+        let inv = |x: &State6| {
+            let r = Vec3::new(x[0], x[1], x[2]);
+            let v = Vec3::new(x[3], x[4], x[5]);
+            (0.5 * v.norm_squared() - g.mu / r.norm(), r.cross(&v))
+        };
+        let (e0, h0) = inv(&x0);
+        for x in &traj.states {
+            let (e, h) = inv(x);
+            assert!((e / e0 - 1.0).abs() < 1e-10);
+            assert!((h - h0).norm() / h0.norm() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn rk4_1s_within_1mm_of_tight_dop853_after_10_orbits() {
+        let g = Gravity::egm2008(6).unwrap();
+        let (x0, period) = leo(&g);
+        let fm = ForceModel::new(g, None);
+        let t = 10.0 * period;
+        let rk = propagate_final(&x0, t, Integrator::Rk4 { step_s: 1.0 }, &fm).unwrap();
+        let dp = Integrator::Dop853 { rtol: 1e-13, atol: 1e-9, output_step_s: t };
+        let reference = propagate_final(&x0, t, dp, &fm).unwrap();
+        let err = (rk.fixed_rows::<3>(0) - reference.fixed_rows::<3>(0)).norm();
+        assert!(err < 1e-3, "{err}");
+    }
+
+    #[test]
+    fn final_only_equals_last_state_of_history() {
+        let g = Gravity::egm2008(6).unwrap();
+        let (x0, _) = leo(&g);
+        let fm = ForceModel::new(g, None);
+        let integ = Integrator::Rk4 { step_s: 3.0 };
+        let hist = propagate(&x0, 1000.5, integ, &fm).unwrap();
+        let last = propagate_final(&x0, 1000.5, integ, &fm).unwrap();
+        assert_eq!(hist.states.last().copied().unwrap(), last);
+        assert_eq!(*hist.t_s.last().unwrap(), 1000.5);
+        assert_eq!(hist.t_s.len(), 335);
+        let batch = propagate_batch_final(&[x0, x0], 1000.5, integ, &fm).unwrap();
+        assert_eq!(batch[1], last);
+    }
+
+    #[test]
+    fn bad_inputs_name_the_field() {
+        let fm = ForceModel::new(Gravity::point_mass(), None);
+        let x0 = State6::new(7e6, 0.0, 0.0, 0.0, 7.5e3, 0.0);
+        let field = |e: FfError| match e {
+            FfError::InvalidInput { field, .. } => field,
+            other => panic!("{other}"),
+        };
+        let rk = Integrator::Rk4 { step_s: 1.0 };
+        assert_eq!(field(propagate(&x0, 0.0, rk, &fm).unwrap_err()), "duration");
+        assert_eq!(field(propagate(&x0, 10.0, Integrator::Rk4 { step_s: -1.0 }, &fm).unwrap_err()), "step");
+        let mut bad = x0;
+        bad[4] = f64::NAN;
+        assert_eq!(field(propagate(&bad, 10.0, rk, &fm).unwrap_err()), "state0[4]");
+        let inside = State6::new(6.0e6, 0.0, 0.0, 0.0, 7.5e3, 0.0);
+        assert_eq!(field(propagate(&inside, 10.0, rk, &fm).unwrap_err()), "state0");
+        let e = propagate_batch_final(&[x0, inside], 10.0, rk, &fm).unwrap_err();
+        assert_eq!(field(e), "states0[1].state0");
+    }
+}

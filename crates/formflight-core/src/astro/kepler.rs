@@ -254,3 +254,54 @@ pub fn true_anomaly_rate_kepler(a_m: f64, e: f64, nu: f64, mu: f64) -> f64 {
     let n = (mu / a_m.powi(3)).sqrt();
     n * (1.0 + e * nu.cos()).powi(2) / (1.0 - e * e).powf(1.5)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MU: f64 = 3.986004415e14;
+
+    #[test]
+    fn round_trip_through_cartesian() {
+        for &e in &[0.0, 1e-9, 1e-4, 0.3, 0.8] {
+            for &inc in &[0.0, 1e-9, 0.7, PI / 2.0, 2.8, PI] {
+                let el = KeplerElements { a_m: 3.0e7, e, inc, raan: 1.2, argp: 4.0, nu: 2.2 };
+                let x = el.to_cartesian(MU);
+                let back = KeplerElements::from_cartesian(&x, MU).unwrap();
+                assert!((back.a_m / el.a_m - 1.0).abs() < 1e-9);
+                assert!((back.inc - inc).abs() < 1e-9, "inc {inc} -> {}", back.inc);
+                let y = back.to_cartesian(MU);
+                let dr = (y - x).fixed_rows::<3>(0).norm() / x.fixed_rows::<3>(0).norm();
+                let dv = (y - x).fixed_rows::<3>(3).norm() / x.fixed_rows::<3>(3).norm();
+                assert!(dr < 1e-9 && dv < 1e-9, "e {e} inc {inc}: {dr} {dv}");
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_non_elliptic() {
+        let x = State6::new(7e6, 0.0, 0.0, 0.0, 12e3, 0.0);
+        assert!(KeplerElements::from_cartesian(&x, MU).is_err());
+        let el = KeplerElements { a_m: 7e6, e: 1.0, inc: 0.1, raan: 0.0, argp: 0.0, nu: 0.0 };
+        assert!(matches!(el.validate(6.4e6), Err(FfError::InvalidInput { field, .. }) if field == "e"));
+        assert!(eccentric_from_mean(0.3, 1.2).is_err());
+    }
+
+    #[test]
+    fn true_anomaly_of_state_and_circular_convention() {
+        let el = KeplerElements { a_m: 8e6, e: 0.2, inc: 0.5, raan: 0.1, argp: 1.0, nu: 3.5 };
+        let nu = true_anomaly_of_state(&el.to_cartesian(MU), MU).unwrap();
+        assert!(wrap_pi(nu - 3.5).abs() < 1e-12);
+        let circ = KeplerElements { e: 0.0, argp: 0.0, ..el };
+        let nu = true_anomaly_of_state(&circ.to_cartesian(MU), MU).unwrap();
+        assert!(wrap_pi(nu - 3.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_pi_range_and_signs() {
+        assert_eq!(wrap_pi(PI), PI);
+        assert_eq!(wrap_pi(-PI), PI);
+        assert!((wrap_pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+        assert!((wrap_pi(-3.0 * PI / 2.0) - PI / 2.0).abs() < 1e-15);
+    }
+}

@@ -236,6 +236,41 @@ mod tests {
         assert!((g.zonal[1] + 2.532_410_518_6e-6).abs() < 1e-15);
     }
 
+    /// The zonal sums by Bonnet's recursion alone, every degree (the second method for the
+    /// written-out polynomials of degrees 2..6).
+    fn sums_by_recursion(zonal: &[f64], u: f64, q: f64) -> (f64, f64) {
+        let (mut p2, mut p1, mut dp1, mut qn) = (1.0, u, 1.0, q);
+        let (mut radial, mut polar) = (0.0, 0.0);
+        for (k, jn) in zonal.iter().enumerate() {
+            let n = (k + 2) as f64;
+            let p = ((2.0 * n - 1.0) * u * p1 - (n - 1.0) * p2) / n;
+            let dp = u * dp1 + n * p1;
+            qn *= q;
+            radial += jn * qn * ((n + 1.0) * p + u * dp);
+            polar += jn * qn * dp;
+            p2 = p1;
+            p1 = p;
+            dp1 = dp;
+        }
+        (radial, polar)
+    }
+
+    #[test]
+    fn written_out_degrees_and_recursion_tail_match_plain_recursion() {
+        // Degrees 2..12 with made-up coefficients: the head (2..6) and the tail (7..12).
+        let zonal: Vec<f64> =
+            (2..=12).map(|n| if n % 2 == 0 { 1e-3 } else { -1e-3 } / (n * n * n) as f64).collect();
+        for len in [1, 3, 5, 6, 11] {
+            for u in [-1.0, -0.71, -0.2, 0.0, 0.33, 0.9, 1.0] {
+                let (r1, p1) = zonal_sums(&zonal[..len], u, 0.93);
+                let (r2, p2) = sums_by_recursion(&zonal[..len], u, 0.93);
+                let scale = r2.abs().max(p2.abs());
+                assert!((r1 - r2).abs() <= 1e-13 * scale && (p1 - p2).abs() <= 1e-13 * scale,
+                        "len {len}, u {u}: ({r1}, {p1}) vs ({r2}, {p2})");
+            }
+        }
+    }
+
     #[test]
     fn rejects_bad_degree() {
         assert!(Gravity::egm2008(0).is_err());

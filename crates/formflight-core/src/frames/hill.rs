@@ -64,3 +64,29 @@ pub fn eci_state_from_rel_hill(chief: &State6, rel: &RelState) -> State6 {
         chief[5] + dv.z,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::astro::kepler::KeplerElements;
+
+    const MU: f64 = 3.986004415e14;
+
+    #[test]
+    fn round_trip_and_deputy_behind() {
+        let a = 6378136.3 + 650e3;
+        let el = KeplerElements { a_m: a, e: 0.0, inc: 1.7, raan: 0.4, argp: 0.0, nu: 1.3 };
+        let chief = el.to_cartesian(MU);
+        let theta = 1000.0 / a;
+        let deputy = KeplerElements { nu: 1.3 - theta, ..el }.to_cartesian(MU);
+        let rel = rel_state_hill(&chief, &deputy);
+        assert!((rel[0] - a * (theta.cos() - 1.0)).abs() < 1e-6, "{rel}");
+        assert!((rel[1] + a * theta.sin()).abs() < 1e-6, "{rel}");
+        assert!(rel[2].abs() < 1e-6 && rel.fixed_rows::<3>(3).norm() < 1e-9, "{rel}");
+        let rel2 = RelState::new(120.0, -3000.0, 45.0, 0.2, -0.1, 0.05);
+        let dep = eci_state_from_rel_hill(&chief, &rel2);
+        let back = rel_state_hill(&chief, &dep);
+        assert!((back - rel2).fixed_rows::<3>(0).norm() < 1e-9);
+        assert!((back - rel2).fixed_rows::<3>(3).norm() < 1e-12);
+    }
+}
