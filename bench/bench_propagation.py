@@ -1,0 +1,270 @@
+"""Propagation benchmarks: formflight against established tools, batch scaling, start-up time.
+
+    python bench/bench_propagation.py
+
+1. RK4 at 1 s, EGM2008 J2..J6, one spacecraft, 10 orbits (650 km, 98 deg): formflight's
+   Python API next to the Rust yardstick loop (bench/rust, run here if cargo is present)
+   and whichever of Orekit (orekit-jpype), brahe, Basilisk (bsk) and nyx-space import;
+   each time is the best of several runs, each ratio is tool / formflight.
+2. Batch: 1,000 spacecraft for one orbit on 2 threads against 1.
+3. A whole process that imports formflight and runs the first propagation of case 1.
+
+Prints figures; asserts nothing about speed (docs/performance.md records them).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import formflight as ff
+from formflight.elements import elements_to_state
+
+ROOT = Path(__file__).resolve().parents[1]
+G6 = ff.Gravity.egm2008(6)
+MU, RE = G6.mu, G6.radius
+CBAR = (-4.84165143790815e-4, 9.57161207093473e-7, 5.39965866638991e-7,
+        6.86702913736681e-8, -1.49953927978527e-7)
+A_M = RE + 650e3
+ELEMENTS = (A_M, 0.001, math.radians(98.0), 0.3, 0.5, 0.1)
+X0 = elements_to_state(*ELEMENTS)
+PERIOD = 2 * math.pi * math.sqrt(A_M**3 / MU)
+N_STEPS = round(10 * PERIOD)  # whole 1 s steps, ~10 orbits
+DURATION = float(N_STEPS)
+EVALS = 4 * N_STEPS
+
+
+def best(fn, repeats=5):
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return min(times), out
+
+
+# ---------------------------------------------------------------- tools
+def run_formflight():
+    t, res = best(lambda: ff.propagate(X0, DURATION, step=1.0), repeats=7)
+    return t, res.states[-1]
+
+
+def run_yardstick():
+    """The Rust yardstick loop's time, from bench/rust (same case, same machine, now)."""
+    cargo = shutil.which("cargo")
+    if cargo is None:
+        raise RuntimeError("cargo not found")
+    out = subprocess.run([cargo, "run", "--release", "-q", "-p", "formflight-bench", "--bin",
+                          "bench_propagation"], cwd=ROOT, capture_output=True, text=True, timeout=900)
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr.strip().splitlines()[-1] if out.stderr else "failed")
+    print("  " + "\n  ".join(out.stdout.strip().splitlines()))
+    m = re.search(r"^yardstick.*?\s([\d.]+)\s+([\d.e+]+)\s+1\.000$", out.stdout, re.M)
+    return float(m.group(1)) / 1e3
+
+
+def run_orekit():
+    import orekit_jpype
+
+    orekit_jpype.initVM()
+    from java.io import File
+    from org.hipparchus.ode.nonstiff import ClassicalRungeKuttaIntegrator
+    from org.orekit.data import DataContext, DirectoryCrawler
+    from org.orekit.forces.gravity import HolmesFeatherstoneAttractionModel
+    from org.orekit.forces.gravity.potential import GravityFieldFactory, ICGEMFormatReader
+    from org.orekit.frames import FramesFactory
+    from org.orekit.orbits import CartesianOrbit, OrbitType
+    from org.orekit.propagation import SpacecraftState
+    from org.orekit.propagation.numerical import NumericalPropagator
+    from org.orekit.time import AbsoluteDate, TimeScalesFactory
+    from org.orekit.utils import PVCoordinates
+    from org.hipparchus.geometry.euclidean.threed import Vector3D
+
+    sys.path.insert(0, str(ROOT / "validation" / "orekit"))
+    from make_reference import write_icgem  # the same ICGEM file as the reference data
+
+    tmp = Path(tempfile.mkdtemp(prefix="orekit_bench_"))
+    write_icgem(tmp / "egm2008_zonal6.gfc")
+    DataContext.getDefault().getDataProvidersManager().addProvider(DirectoryCrawler(File(str(tmp))))
+    GravityFieldFactory.clearPotentialCoefficientsReaders()
+    GravityFieldFactory.addPotentialCoefficientsReader(
+        ICGEMFormatReader("^.*\\.gfc$", False, TimeScalesFactory.getTT()))
+    provider = GravityFieldFactory.getNormalizedProvider(6, 0)
+    frame = FramesFactory.getEME2000()
+    epoch = AbsoluteDate.J2000_EPOCH
+    pv = PVCoordinates(Vector3D(*map(float, X0[:3])), Vector3D(*map(float, X0[3:])))
+    orbit = CartesianOrbit(pv, frame, epoch, MU)
+    force = HolmesFeatherstoneAttractionModel(frame, provider)
+
+    def once():
+        prop = NumericalPropagator(ClassicalRungeKuttaIntegrator(1.0))
+        prop.setOrbitType(OrbitType.CARTESIAN)
+        prop.setMu(MU)
+        prop.addForceModel(force)
+        prop.setInitialState(SpacecraftState(orbit))
+        p = prop.propagate(epoch.shiftedBy(DURATION)).getPVCoordinates(frame)
+        return np.array([p.getPosition().getX(), p.getPosition().getY(), p.getPosition().getZ(),
+                         p.getVelocity().getX(), p.getVelocity().getY(), p.getVelocity().getZ()])
+
+    once()  # let the JIT compile before timing
+    return best(once, repeats=5)
+
+
+def run_brahe():
+    import brahe as bh
+
+    bh.initialize_eop()
+    epoch = bh.Epoch.from_datetime(2024, 1, 1, 0, 0, 0.0, 0.0, bh.TimeSystem.UTC)
+    cfg = (bh.NumericalPropagationConfig.with_method(bh.IntegrationMethod.RK4)
+           .with_initial_step(1.0).with_max_step(1.0))
+    # EGM2008 degree 6, order 0 = J2..J6; a zonal field does not depend on Earth rotation,
+    # so the cheapest rotation model brahe offers is chosen.
+    force = bh.ForceModelConfig(gravity=bh.GravityConfiguration(degree=6, order=0),
+                                frame_transform=bh.FrameTransformationModel.EARTH_ROTATION_ONLY)
+
+    def once():
+        prop = bh.NumericalOrbitPropagator(epoch, X0, cfg, force, None)
+        prop.propagate_to(epoch + DURATION)
+        return np.array(prop.current_state())
+
+    return best(once, repeats=3)
+
+
+def run_basilisk():
+    from Basilisk.simulation import spacecraft, svIntegrators
+    from Basilisk.utilities import SimulationBaseClass, macros, simIncludeGravBody
+
+    tmp = Path(tempfile.mkdtemp(prefix="bsk_bench_"))
+    grav_file = tmp / "egm2008_zonal6.txt"
+    # Basilisk's spherical-harmonics file: radius, mu, ..., degree, order, normalized, ...
+    # then n, m, Cbar, Sbar rows.
+    lines = [f"{RE:.10e},{MU:.10e},0.0,6,6,1,0.0,0.0"]
+    for n in range(0, 7):
+        for m in range(0, n + 1):
+            c = 1.0 if (n, m) == (0, 0) else (CBAR[n - 2] if m == 0 and n >= 2 else 0.0)
+            lines.append(f"{n},{m},{c:.15e},0.0,0.0,0.0")
+    grav_file.write_text("\n".join(lines) + "\n")
+
+    def once():
+        sim = SimulationBaseClass.SimBaseClass()
+        proc = sim.CreateNewProcess("proc")
+        proc.addTask(sim.CreateNewTask("task", macros.sec2nano(1.0)))
+        sc = spacecraft.Spacecraft()
+        sc.setIntegrator(svIntegrators.svIntegratorRK4(sc))
+        sim.AddModelToTask("task", sc)
+        grav = simIncludeGravBody.gravBodyFactory()
+        earth = grav.createEarth()
+        earth.isCentralBody = True
+        earth.mu = MU
+        earth.radEquator = RE
+        earth.useSphericalHarmonicsGravityModel(str(grav_file), 6)
+        grav.addBodiesTo(sc)
+        sc.hub.r_CN_NInit = [[float(v)] for v in X0[:3]]
+        sc.hub.v_CN_NInit = [[float(v)] for v in X0[3:]]
+        rec = sc.scStateOutMsg.recorder(macros.sec2nano(DURATION))
+        sim.AddModelToTask("task", rec)
+        sim.InitializeSimulation()
+        sim.ConfigureStopTime(macros.sec2nano(DURATION))
+        t0 = time.perf_counter()
+        sim.ExecuteSimulation()
+        elapsed = time.perf_counter() - t0
+        x = np.concatenate([np.array(rec.r_BN_N[-1]), np.array(rec.v_BN_N[-1])])
+        return elapsed, x
+
+    runs = [once() for _ in range(3)]
+    t = min(r[0] for r in runs)
+    return t, runs[-1][1]
+
+
+def run_nyx():
+    from nyx_space.anise import Almanac
+
+    # nyx's Propagator needs an Almanac built from ANISE/SPICE kernels (planetary constants,
+    # ephemerides, Earth orientation); the wheel ships none and this machine reaches only
+    # package registries, so this is as far as it goes here.
+    try:
+        Almanac("")
+    except Exception as exc:  # noqa: BLE001
+        raise RuntimeError(f"no ANISE kernels to build an Almanac from ({exc})") from None
+    raise RuntimeError("an empty Almanac cannot define the Earth frame")
+
+
+# ---------------------------------------------------------------- sections
+def single_spacecraft():
+    print(f"== RK4 1 s, EGM2008 J2..J6, one spacecraft, {N_STEPS} steps = 10 orbits, "
+          f"{EVALS} force evaluations")
+    t_ff, x_ff = run_formflight()
+    rows = [("formflight (Python API)", t_ff, None)]
+    try:
+        t_y = run_yardstick()
+        rows.insert(0, ("Rust yardstick loop (bench/rust)", t_y, None))
+    except Exception as exc:  # noqa: BLE001 - report and go on
+        t_y = None
+        print(f"  yardstick: not run ({exc})")
+    for name, fn in [("Orekit (orekit-jpype)", run_orekit), ("brahe", run_brahe),
+                     ("Basilisk (bsk)", run_basilisk), ("nyx-space", run_nyx)]:
+        try:
+            t, x = fn()
+            rows.append((name, t, float(np.linalg.norm(np.asarray(x[:3]) - x_ff[:3]))))
+        except Exception as exc:  # noqa: BLE001 - report and go on
+            msg = " ".join(str(exc).split())[:160]
+            print(f"  {name}: not run ({type(exc).__name__}: {msg})")
+    print(f"  {'path':<34} {'time_ms':>10} {'evals_per_s':>12} {'vs_formflight':>14} "
+          f"{'vs_yardstick':>13} {'final_pos_diff_m':>17}")
+    for name, t, d in rows:
+        vy = f"{t / t_y:13.2f}" if t_y else f"{'-':>13}"
+        dd = f"{d:17.3e}" if d is not None else f"{'-':>17}"
+        print(f"  {name:<34} {1e3 * t:10.2f} {EVALS / t:12.3e} {t / t_ff:14.2f} {vy} {dd}")
+
+
+def batch_scaling():
+    rng = np.random.default_rng(1)
+    states = np.array([elements_to_state(RE + rng.uniform(500e3, 800e3), rng.uniform(0, 0.01),
+                                         rng.uniform(0, math.pi), *rng.uniform(0, 2 * math.pi, 3))
+                       for _ in range(1000)])
+    dur = PERIOD
+    print(f"== batch: 1000 spacecraft, one orbit ({dur:.0f} s), RK4 1 s, J2..J6 "
+          f"({os.cpu_count()} cores)")
+    t1, out1 = best(lambda: ff.propagate_batch(states, dur, step=1.0, threads=1), repeats=3)
+    t2, out2 = best(lambda: ff.propagate_batch(states, dur, step=1.0, threads=2), repeats=3)
+    assert np.array_equal(out1, out2)
+    print(f"  1 thread  {t1:.3f} s")
+    print(f"  2 threads {t2:.3f} s   speed-up {t1 / t2:.2f}x   "
+          f"({1000 * 4 * math.ceil(dur) / t2:.3e} evaluations/s)")
+
+
+def startup():
+    code = ("import math, formflight as ff\n"
+            "from formflight.elements import elements_to_state\n"
+            f"x0 = elements_to_state(*{ELEMENTS!r})\n"
+            f"r = ff.propagate(x0, {DURATION!r}, step=1.0)\n")
+    times = []
+    for _ in range(7):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], check=True)
+        times.append(time.perf_counter() - t0)
+    bare = min(best(lambda: subprocess.run([sys.executable, "-c", "pass"], check=True))[0]
+               for _ in range(1))
+    imp = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "import formflight"], check=True)
+        imp.append(time.perf_counter() - t0)
+    print("== whole process: python -c 'import formflight; first propagation (case 1)'")
+    print(f"  import + first propagation {min(times):.3f} s (best of 7; median {np.median(times):.3f} s)")
+    print(f"  import formflight only     {min(imp):.3f} s;  bare interpreter {bare:.3f} s")
+
+
+if __name__ == "__main__":
+    single_spacecraft()
+    batch_scaling()
+    startup()
