@@ -233,13 +233,22 @@ def batch_scaling():
                        for _ in range(1000)])
     dur = PERIOD
     print(f"== batch: 1000 spacecraft, one orbit ({dur:.0f} s), RK4 1 s, J2..J6 "
-          f"({os.cpu_count()} cores)")
-    t1, out1 = best(lambda: ff.propagate_batch(states, dur, step=1.0, threads=1), repeats=3)
-    t2, out2 = best(lambda: ff.propagate_batch(states, dur, step=1.0, threads=2), repeats=3)
-    assert np.array_equal(out1, out2)
-    print(f"  1 thread  {t1:.3f} s")
-    print(f"  2 threads {t2:.3f} s   speed-up {t1 / t2:.2f}x   "
-          f"({1000 * 4 * math.ceil(dur) / t2:.3e} evaluations/s)")
+          f"({os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} before)")
+    # Interleaved runs, best wall time of each; the process CPU time shows whether both
+    # threads really ran (cpu/wall ~ 2) or the cores were busy with other work.
+    res = {1: [], 2: []}
+    out = {}
+    for _ in range(4):
+        for th in (1, 2):
+            w0, c0 = time.perf_counter(), time.process_time()
+            out[th] = ff.propagate_batch(states, dur, step=1.0, threads=th)
+            res[th].append((time.perf_counter() - w0, time.process_time() - c0))
+    assert np.array_equal(out[1], out[2])
+    (t1, c1), (t2, c2) = min(res[1]), min(res[2])
+    print(f"  1 thread  {t1:.3f} s wall, {c1:.3f} s cpu (cpu/wall {c1 / t1:.2f})")
+    print(f"  2 threads {t2:.3f} s wall, {c2:.3f} s cpu (cpu/wall {c2 / t2:.2f})   "
+          f"speed-up {t1 / t2:.2f}x   ({1000 * 4 * math.ceil(dur) / t2:.3e} evaluations/s)")
+    print(f"  load average after: {os.getloadavg()[0]:.2f}")
 
 
 def startup():
