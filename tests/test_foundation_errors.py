@@ -128,3 +128,19 @@ def test_cli_propagate_writes_unit_suffixed_columns(suffix, tmp_path):
 def test_cli_version():
     r = run_cli("--version")
     assert r.returncode == 0 and r.stdout.strip() == f"formflight {ff.__version__}"
+
+
+def test_cli_long_run_in_chunks_with_progress_gives_the_same_trajectory(tmp_path):
+    # 35 orbits at 1 s is > 200,000 rows: the command propagates in chunks of whole steps
+    # (advancing a progress bar) and must give the trajectory of one API call.
+    out = tmp_path / "long.parquet"
+    r = run_cli("propagate", "--orbits", "35", "--step-s", "1", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    cols = read_table(out)
+    g = ff.Gravity.egm2008(6)
+    a = g.radius + 650e3
+    x0 = elements_to_state(a, 0.001, math.radians(98.0), 0.0, 0.0, 0.0, gravity=g)
+    ref = ff.propagate(x0, 35 * 2 * math.pi * math.sqrt(a**3 / g.mu), step=1.0)
+    assert len(cols["t_s"]) == len(ref.t) > 200_000
+    np.testing.assert_array_equal(cols["t_s"], ref.t)
+    np.testing.assert_array_equal(cols["pos_eci_z_m"], ref.states[:, 2])

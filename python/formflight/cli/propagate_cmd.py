@@ -39,12 +39,7 @@ def propagate_cmd(
         duration = orbits * period
         if out is not None and out.suffix not in (".csv", ".parquet"):
             fail(f"--out = {str(out)!r}: the file must end in .csv or .parquet")
-        from rich.progress import Progress
-
-        with Progress(transient=True) as prog:
-            task = prog.add_task("propagating", total=1)
-            res = propagate(x0, duration, integrator=integrator, step=step_s, gravity=grav)
-            prog.update(task, completed=1)
+        res = _propagate_with_progress(x0, duration, integrator, step_s, grav)
     except ValueError as exc:
         fail(str(exc))
         return
@@ -65,3 +60,34 @@ def propagate_cmd(
             cols[name] = res.states[:, k]
         write_table(out, cols)
         typer.echo(f"wrote {out} ({len(res.t)} rows)")
+
+
+# Above this many output rows the run is split into chunks (whole numbers of steps, so
+# RK4 takes the same steps) and a progress bar advances after each chunk.
+_LONG_RUN_ROWS = 200_000
+_CHUNKS = 50
+
+
+def _propagate_with_progress(x0, duration, integrator, step_s, gravity):
+    from formflight import Propagation, propagate
+
+    rows = duration / step_s if step_s > 0 else 0
+    if not rows > _LONG_RUN_ROWS:
+        return propagate(x0, duration, integrator=integrator, step=step_s, gravity=gravity)
+    from rich.progress import Progress
+
+    chunk = math.ceil(rows / _CHUNKS) * step_s
+    ts, xs, evals = [np.zeros(1)], [np.asarray(x0, dtype=float)[None, :]], 0
+    t0, x = 0.0, x0
+    with Progress(transient=True) as prog:
+        task = prog.add_task("propagating", total=duration)
+        while t0 < duration:
+            span = min(chunk, duration - t0)
+            part = propagate(x, span, integrator=integrator, step=step_s, gravity=gravity)
+            ts.append(t0 + part.t[1:])
+            xs.append(part.states[1:])
+            evals += part.evaluations
+            t0 = t0 + span if span < chunk else t0 + chunk
+            x = part.states[-1]
+            prog.update(task, completed=min(t0, duration))
+    return Propagation(t=np.concatenate(ts), states=np.concatenate(xs), evaluations=evals)
