@@ -54,6 +54,10 @@ GOOD = elements_to_state(RE + 650e3, 0.001, 1.7, 0.3, 0.5, 0.1)
     (lambda: rel_state_hill(GOOD, GOOD[:3]), "deputy"),
     (lambda: rel_state_hill(np.array([GOOD, GOOD]), np.array([GOOD])), "deputy"),
     (lambda: eci_from_rel_hill(GOOD, [np.nan] * 6), "rel"),
+    (lambda: hill_from_eci([7e6, 0, 0, 10.0, 0, 0]), "chief"),  # r parallel to v
+    (lambda: rel_state_hill(np.array([GOOD, np.zeros(6)]), np.array([GOOD, GOOD])), "chief[1]"),
+    (lambda: rel_state_hill(GOOD, "abc"), "deputy"),
+    (lambda: true_anomaly("abc"), "states"),
     (lambda: ff.Gravity(-1.0, RE), "mu"),
     (lambda: ff.Gravity(3.9e14, 0.0), "radius"),
     (lambda: ff.Gravity(3.9e14, RE, (1e-3, np.nan)), "zonal[1]"),
@@ -94,6 +98,7 @@ def run_cli(*args, cwd=None):
     (["propagate", "--out", "trajectory.txt"], "--out"),
     (["propagate", "--no-such-flag"], "--no-such-flag"),
     (["no-such-command"], "no-such-command"),
+    (["propagate", "--orbits", "1e9"], "--orbits"),
 ])
 def test_cli_bad_arguments_give_one_line_and_nonzero_exit(args, word, tmp_path):
     r = run_cli(*args, cwd=tmp_path)

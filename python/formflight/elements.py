@@ -50,7 +50,10 @@ def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray:
     """True anomaly [rad] of ECI states (N, 6) or (6,) from the osculating geometry
     (eqs. 15-16 of Eyer et al. 2010, in the atan2 form that stays defined as e -> 0)."""
     mu, _ = _mu(gravity)
-    arr = np.asarray(states, dtype=float)
+    try:
+        arr = np.asarray(states, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("states: cannot be read as an array of numbers") from None
     single = arr.ndim == 1
     arr2 = float_array("states", arr.reshape(1, -1) if single else arr, (None, 6))
     nu = _core.true_anomaly_of_states(arr2, mu)

@@ -9,8 +9,14 @@ from formflight._checks import float_array
 
 
 def _rows(name, x):
-    arr = np.asarray(x, dtype=float)
+    """(N, 6) float array of `x` given as (6,) or (N, 6), and whether it was one state."""
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: cannot be read as an array of numbers") from None
     single = arr.ndim == 1
+    if single and arr.shape != (6,):
+        raise ValueError(f"{name}: shape {arr.shape} is not allowed; expected (6,) or (N, 6)")
     return float_array(name, arr.reshape(1, -1) if single else arr, (None, 6)), single
 
 

@@ -66,6 +66,7 @@ fn mean_from_true(nu: f64, e: f64) -> f64 {
 #[pyfunction]
 fn hill_from_eci<'py>(py: Python<'py>, chief: PyReadonlyArray1<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let c = state6("chief", &chief)?;
+    frames::validate_chief("chief", &c).map_err(to_py_err)?;
     let m = frames::hill_from_eci(&c);
     let rows: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| m[(i, j)]).collect()).collect();
     Ok(PyArray2::from_vec2_bound(py, &rows).expect("3x3"))
@@ -79,6 +80,7 @@ fn rel_states_hill<'py>(
     deputy: PyReadonlyArray2<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let c = states6("chief", &chief)?;
+    validate_chiefs(&c)?;
     let d = states6("deputy", &deputy)?;
     if c.len() != d.len() {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(
@@ -99,6 +101,7 @@ fn eci_states_from_rel_hill<'py>(
     rel: PyReadonlyArray2<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let c = states6("chief", &chief)?;
+    validate_chiefs(&c)?;
     let r = states6("rel", &rel)?;
     if c.len() != r.len() {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(
@@ -109,6 +112,14 @@ fn eci_states_from_rel_hill<'py>(
     }
     let out: Vec<_> = c.iter().zip(&r).map(|(c, r)| frames::eci_state_from_rel_hill(c, r)).collect();
     Ok(states_to_py(py, &out))
+}
+
+fn validate_chiefs(chiefs: &[formflight_core::State6]) -> PyResult<()> {
+    for (k, c) in chiefs.iter().enumerate() {
+        let field = if chiefs.len() == 1 { "chief".to_string() } else { format!("chief[{k}]") };
+        frames::validate_chief(&field, c).map_err(to_py_err)?;
+    }
+    Ok(())
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -37,6 +37,10 @@ def propagate_cmd(
                                math.radians(argp_deg), math.radians(nu_deg), gravity=grav)
         period = 2 * math.pi * math.sqrt(a**3 / grav.mu)
         duration = orbits * period
+        rows = duration / step_s if step_s > 0 else 0.0
+        if rows > _MAX_ROWS:
+            fail(f"--orbits = {orbits}: {rows:.3g} output rows at --step-s = {step_s}; "
+                 f"at most {_MAX_ROWS:,} rows (fewer orbits or a larger step)")
         if out is not None and out.suffix not in (".csv", ".parquet"):
             fail(f"--out = {str(out)!r}: the file must end in .csv or .parquet")
         res = _propagate_with_progress(x0, duration, integrator, step_s, grav)
@@ -65,6 +69,8 @@ def propagate_cmd(
 # Above this many output rows the run is split into chunks (whole numbers of steps, so
 # RK4 takes the same steps) and a progress bar advances after each chunk.
 _LONG_RUN_ROWS = 200_000
+# A trajectory is held in memory (48 bytes a row): refuse runs that would not fit.
+_MAX_ROWS = 50_000_000
 _CHUNKS = 50
 
 

@@ -8,11 +8,29 @@
 //! the small rotation about x caused by out-of-plane perturbations is neglected, as in
 //! the paper's eq. 5 and every HCW-based design.
 
+use crate::error::{require_finite, FfError, FfResult};
 use crate::{Mat3, State6, Vec3};
 
 /// Deputy relative to chief in the chief's Hill frame [m, m/s].
 /// The velocity is the one seen in the rotating frame (includes -omega x r).
 pub type RelState = State6;
+
+/// Check that a chief state defines a Hill frame: finite, |r| > 0 and r x v != 0
+/// (the frame functions below assume it and would return NaN otherwise).
+pub fn validate_chief(field: &str, chief: &State6) -> FfResult<()> {
+    require_finite(field, chief.as_slice())?;
+    let r = Vec3::new(chief[0], chief[1], chief[2]);
+    let v = Vec3::new(chief[3], chief[4], chief[5]);
+    let h = r.cross(&v).norm();
+    if r.norm() == 0.0 || !(h > 1e-12 * r.norm() * v.norm()) {
+        return Err(FfError::invalid(
+            field,
+            format!("{:?}", chief.as_slice()),
+            "needs |r| > 0 and a velocity not parallel to r (the Hill frame is undefined)",
+        ));
+    }
+    Ok(())
+}
 
 /// Rotation `hill_from_eci` (rows are the Hill axes in ECI), so v_hill = M v_eci.
 pub fn hill_from_eci(chief: &State6) -> Mat3 {
@@ -88,5 +106,9 @@ mod tests {
         let back = rel_state_hill(&chief, &dep);
         assert!((back - rel2).fixed_rows::<3>(0).norm() < 1e-9);
         assert!((back - rel2).fixed_rows::<3>(3).norm() < 1e-12);
+        assert!(validate_chief("chief", &chief).is_ok());
+        let radial = State6::new(7e6, 0.0, 0.0, 10.0, 0.0, 0.0);
+        assert!(validate_chief("chief", &radial).is_err());
+        assert!(validate_chief("chief", &State6::zeros()).is_err());
     }
 }

@@ -4,5 +4,5 @@ pub mod hill;
 
 pub use hill::{
     eci_from_hill, eci_state_from_rel_hill, hill_angular_velocity, hill_from_eci,
-    rel_state_hill, RelState,
+    rel_state_hill, validate_chief, RelState,
 };
