@@ -74,10 +74,10 @@ impl Gravity {
 
     /// Jacobian d(accel)/d(r) by central differences of the analytic acceleration.
     ///
-    /// The step is scaled to |r| so the truncation and round-off errors balance
-    /// (relative accuracy ~1e-10, far below what a filter's process noise absorbs).
+    /// The step, 5e-6 |r| (about 35 m in LEO), balances the truncation error, of relative
+    /// size (h/r)^2, against round-off, eps |a| / h: both near 1e-11 relative.
     pub fn accel_jacobian(&self, r: &Vec3) -> crate::Mat3 {
-        let h = 1e-3 * (r.norm() / 7.0e6).max(1e-6);
+        let h = 5e-6 * r.norm();
         let mut j = crate::Mat3::zeros();
         for c in 0..3 {
             let mut dp = *r;
@@ -269,6 +269,23 @@ mod tests {
                         "len {len}, u {u}: ({r1}, {p1}) vs ({r2}, {p2})");
             }
         }
+    }
+
+    #[test]
+    fn jacobian_matches_point_mass_closed_form() {
+        // Point mass: d a / d r = -mu / r^3 (I - 3 r_hat r_hat^T).
+        let g = Gravity::point_mass();
+        for r in [Vec3::new(7.0e6, 1.0e5, 2.0e6), Vec3::new(-3.0e6, 5.5e6, -4.0e6), Vec3::new(4.2e7, 0.0, 1.0)] {
+            let rn = r.norm();
+            let rh = r / rn;
+            let exact = -g.mu / rn.powi(3) * (crate::Mat3::identity() - 3.0 * rh * rh.transpose());
+            let num = g.accel_jacobian(&r);
+            assert!((num - exact).norm() < 1e-9 * exact.norm(), "{num} vs {exact}");
+        }
+        // With J2..J6 it stays symmetric (a gradient field) to the same accuracy.
+        let g6 = Gravity::egm2008(6).unwrap();
+        let j = g6.accel_jacobian(&Vec3::new(4.1e6, -3.3e6, 4.4e6));
+        assert!((j - j.transpose()).norm() < 1e-9 * j.norm());
     }
 
     #[test]
