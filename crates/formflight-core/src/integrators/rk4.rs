@@ -42,6 +42,7 @@ where
 /// `f(t, x, t_mid)` also receives the midpoint of the current sub-interval, so a caller
 /// with a discontinuous right-hand side picks its branch from the sub-interval, not from
 /// the stage time (the last stage of a sub-interval sits exactly on the event).
+/// `h_max` [s] must be > 0 (validate it with `require_positive`).
 pub fn rk4_advance<const N: usize, F>(
     f: &F,
     t0: f64,
@@ -63,7 +64,9 @@ where
         if span <= 0.0 {
             continue;
         }
-        let n = (span / h_max).ceil().max(1.0) as usize;
+        // Callers validate h_max (`require_positive`); a non-positive or NaN value here
+        // takes one step per interval rather than looping without end.
+        let n = if h_max > 0.0 { (span / h_max).ceil().max(1.0) as usize } else { 1 };
         let h = span / n as f64;
         let mid = t + 0.5 * span;
         let g = |tt: f64, xx: &SVector<f64, N>| f(tt, xx, mid);
