@@ -14,7 +14,7 @@ pub trait Rhs<const N: usize> {
 
 impl<const N: usize, F> Rhs<N> for F
 where
-    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N> + ?Sized,
 {
     #[inline(always)]
     fn eval(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
@@ -98,6 +98,14 @@ mod tests {
         };
         let ratio = err(0.02) / err(0.01);
         assert!((ratio - 16.0).abs() < 0.5, "ratio {ratio}");
+    }
+
+    #[test]
+    fn closures_and_trait_objects_are_right_hand_sides() {
+        let f = |_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -x[0]);
+        let d: &dyn Fn(f64, &Vector2<f64>) -> Vector2<f64> = &f;
+        let x0 = Vector2::new(1.0, 0.0);
+        assert_eq!(rk4_step(&f, 0.0, &x0, 0.1), rk4_step(d, 0.0, &x0, 0.1));
     }
 
     #[test]
