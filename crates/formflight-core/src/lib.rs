@@ -5,6 +5,7 @@
 //! x radial outward, z along the chief's orbital angular momentum and y = z × x.
 
 pub mod astro;
+pub mod cluster;
 pub mod dynamics;
 pub mod error;
 pub mod frames;

@@ -1,0 +1,232 @@
+//! One chaser's guidance and targeting (Kimmich 2009, sections II.C): field from the
+//! sensed positions, intermediate target along its gradient, CW two-impulse targeting.
+//!
+//! Per planning cycle, with only its GPS state and the tagged relative positions:
+//! 1. Guard (optional): a non-lead satellite that came within `guard_bound_m` of the lead
+//!    and later left that bound is ignored from then on.
+//! 2. Working spacing s = max(d, r_far / continuation_ratio), r_far the distance of the
+//!    farthest trusted satellite. The field is the designed field scaled to s, so every
+//!    sensed satellite lies within the ridge's reach; as the cluster closes, s shrinks to
+//!    d and the field is exactly the designed one.
+//! 3. Final target: the peak the field's gradient leads to from the chaser's position.
+//!    Intermediate target: along the gradient at the chaser, at the distance of that
+//!    peak, capped at `max_step_m` (long steps from afar, short ones near the peak).
+//! 4. The chaser's state relative to the intermediate target, in the target's Hill
+//!    frame, is given to the CW two-impulse solution over t_f; the first impulse is applied.
+
+use super::cluster_config::TargetVelocity;
+use super::potential_field::{FieldConstants, NetField};
+use crate::error::FfResult;
+use crate::frames::{eci_from_hill, hill_from_eci, rel_state_hill};
+use crate::relative::two_impulse::hcw_two_impulse;
+use crate::{State6, Vec3};
+
+/// Settings shared by all chasers.
+#[derive(Debug, Clone)]
+pub struct GuidanceParams {
+    pub lead: usize,
+    pub planar: bool,
+    pub constants: FieldConstants,
+    pub continuation_ratio: f64,
+    pub max_step_m: f64,
+    pub transfer_time_s: f64,
+    pub target_velocity: TargetVelocity,
+    pub guard_bound_m: Option<f64>,
+    pub mu: f64,
+}
+
+/// The outcome of one planning cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Impulse to apply now [m/s, ECI].
+    pub dv_eci: Vec3,
+    /// Intermediate target relative to the chaser [m, ECI].
+    pub step_eci: Vec3,
+    /// Final target (field peak) relative to the chaser [m, ECI].
+    pub peak_eci: Vec3,
+    /// Working spacing s [m].
+    pub working_spacing_m: f64,
+    /// Satellites used in the field.
+    pub used: usize,
+}
+
+/// Per-chaser memory: last sensed positions (for relative velocities) and the guard.
+#[derive(Debug, Clone)]
+pub struct ChaserGuidance {
+    pub index: usize,
+    prev: Vec<Option<(f64, Vec3)>>,
+    joined: Vec<bool>,
+    pub ignored: Vec<bool>,
+}
+
+impl ChaserGuidance {
+    pub fn new(index: usize, n_satellites: usize) -> Self {
+        ChaserGuidance {
+            index,
+            prev: vec![None; n_satellites],
+            joined: vec![false; n_satellites],
+            ignored: vec![false; n_satellites],
+        }
+    }
+
+    /// Plan at time `t_s` from the GPS state and the sensed (index, ECI relative position).
+    pub fn plan(&mut self, t_s: f64, gps: &State6, sensed: &[(usize, Vec3)], p: &GuidanceParams) -> FfResult<Plan> {
+        self.update_guard(sensed, p);
+        let used: Vec<(usize, Vec3)> = sensed.iter().copied().filter(|(j, _)| !self.ignored[*j]).collect();
+        let plan = self.plan_with(t_s, gps, &used, p);
+        for (j, r) in sensed {
+            self.prev[*j] = Some((t_s, *r));
+        }
+        plan
+    }
+
+    fn update_guard(&mut self, sensed: &[(usize, Vec3)], p: &GuidanceParams) {
+        let Some(bound) = p.guard_bound_m else { return };
+        let Some(lead_rel) = sensed.iter().find(|(j, _)| *j == p.lead).map(|(_, r)| *r) else { return };
+        for (j, r) in sensed {
+            if *j == p.lead {
+                continue;
+            }
+            let d = (r - lead_rel).norm();
+            if d <= bound {
+                self.joined[*j] = true;
+            } else if self.joined[*j] {
+                self.ignored[*j] = true;
+            }
+        }
+    }
+
+    fn plan_with(&self, t_s: f64, gps: &State6, used: &[(usize, Vec3)], p: &GuidanceParams) -> FfResult<Plan> {
+        let d = p.constants.spacing_m;
+        if used.is_empty() {
+            // Nobody to fly with: hold the orbit.
+            return Ok(Plan { dv_eci: Vec3::zeros(), step_eci: Vec3::zeros(), peak_eci: Vec3::zeros(), working_spacing_m: d, used: 0 });
+        }
+        let r_far = used.iter().map(|(_, r)| r.norm()).fold(0.0, f64::max);
+        let s = if p.continuation_ratio > 0.0 { d.max(r_far / p.continuation_ratio) } else { d };
+
+        // Field in the chaser's Hill axes (z = orbit normal), in working spacings.
+        let hill_c = hill_from_eci(gps);
+        let eci_c = hill_c.transpose();
+        let sources: Vec<Vec3> = used
+            .iter()
+            .map(|(_, r)| {
+                let mut u = hill_c * r / s;
+                if p.planar {
+                    u.z = 0.0;
+                }
+                u
+            })
+            .collect();
+        let field = NetField { constants: &p.constants, sources: &sources, planar: p.planar };
+        let g0 = field.gradient(&Vec3::zeros());
+        let peak_u = field.ascend(&Vec3::zeros());
+        let peak_m = peak_u.norm() * s;
+        let step_hill = if g0.norm() > 0.0 { g0.normalize() * peak_m.min(p.max_step_m) } else { Vec3::zeros() };
+        let step_eci = eci_c * step_hill;
+        let peak_eci = eci_c * (peak_u * s);
+
+        // Intermediate target's ECI state.
+        let rc = Vec3::new(gps[0], gps[1], gps[2]);
+        let vc = Vec3::new(gps[3], gps[4], gps[5]);
+        let h = rc.cross(&vc);
+        let pt = rc + step_eci;
+        let vt = match p.target_velocity {
+            TargetVelocity::Circular => (p.mu / pt.norm()).sqrt() * h.cross(&pt).normalize(),
+            TargetVelocity::Comoving => {
+                let omega = h / rc.norm_squared();
+                let mut mean = Vec3::zeros();
+                let mut cnt = 0usize;
+                for (j, r) in used {
+                    if let Some((t_prev, r_prev)) = self.prev[*j] {
+                        let dt = t_s - t_prev;
+                        if dt > 0.0 {
+                            // Rotating-frame velocity of j relative to the chaser.
+                            mean += (r - r_prev) / dt - omega.cross(&(0.5 * (r + r_prev)));
+                            cnt += 1;
+                        }
+                    }
+                }
+                if cnt > 0 {
+                    mean /= cnt as f64;
+                }
+                vc + omega.cross(&step_eci) + mean
+            }
+        };
+        let target = State6::new(pt.x, pt.y, pt.z, vt.x, vt.y, vt.z);
+        let rel = rel_state_hill(&target, gps);
+        let n = (p.mu / pt.norm().powi(3)).sqrt();
+        let (mut dv1, _dv2) = hcw_two_impulse(&rel, &State6::zeros(), n, p.transfer_time_s)?;
+        if p.planar {
+            dv1.z = 0.0;
+        }
+        let dv_eci = eci_from_hill(&target) * dv1;
+        Ok(Plan { dv_eci, step_eci, peak_eci, working_spacing_m: s, used: used.len() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cluster::cluster_config::circular_state;
+    use crate::relative::clohessy_wiltshire::hcw_stm;
+
+    fn params() -> GuidanceParams {
+        GuidanceParams {
+            lead: 0,
+            planar: true,
+            constants: FieldConstants::from_spacing(1000.0, 200.0).unwrap(),
+            continuation_ratio: 3.0,
+            max_step_m: 20e3,
+            transfer_time_s: 200.0,
+            target_velocity: TargetVelocity::Comoving,
+            guard_bound_m: None,
+            mu: 3.986004415e14,
+        }
+    }
+
+    #[test]
+    fn impulse_reaches_the_intermediate_target_under_hcw() {
+        // The first impulse must make the HCW coast from the chaser's relative state end
+        // at the intermediate target after t_f (second method: propagate with the STM).
+        let p = params();
+        let mu = p.mu;
+        let chaser = circular_state(&Vec3::new(6.878e6, 0.0, 0.0), &Vec3::z(), mu).unwrap();
+        let sensed = vec![(0usize, Vec3::new(3000.0, 4000.0, 0.0))];
+        let mut g = ChaserGuidance::new(1, 2);
+        let plan = g.plan(0.0, &chaser, &sensed, &p).unwrap();
+        let pt = Vec3::new(chaser[0], chaser[1], chaser[2]) + plan.step_eci;
+        let h = Vec3::new(chaser[0], chaser[1], chaser[2]).cross(&Vec3::new(chaser[3], chaser[4], chaser[5]));
+        let omega = h / Vec3::new(chaser[0], chaser[1], chaser[2]).norm_squared();
+        let vt = Vec3::new(chaser[3], chaser[4], chaser[5]) + omega.cross(&plan.step_eci);
+        let target = State6::new(pt.x, pt.y, pt.z, vt.x, vt.y, vt.z);
+        let mut after = chaser;
+        for k in 0..3 {
+            after[3 + k] += plan.dv_eci[k];
+        }
+        let rel = rel_state_hill(&target, &after);
+        let n = (mu / pt.norm().powi(3)).sqrt();
+        let end = hcw_stm(n, 200.0) * rel;
+        assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(), "{end}");
+        // The step points toward the far satellite (5 km away, spacing 1 km) and is as
+        // long as the distance to the peak, which lies one working spacing from it.
+        let s = plan.working_spacing_m;
+        assert!((s - 5000.0 / 3.0).abs() < 1e-9);
+        assert!((plan.peak_eci.norm() - (5000.0 - s)).abs() < 1e-6 * s, "{}", plan.peak_eci.norm());
+        assert!((plan.step_eci.norm() - plan.peak_eci.norm()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn guard_ignores_a_satellite_that_left_the_bound() {
+        let mut p = params();
+        p.guard_bound_m = Some(2000.0);
+        let chaser = circular_state(&Vec3::new(6.878e6, 0.0, 0.0), &Vec3::z(), p.mu).unwrap();
+        let mut g = ChaserGuidance::new(1, 3);
+        let lead = Vec3::new(0.0, 1000.0, 0.0);
+        g.plan(0.0, &chaser, &[(0, lead), (2, Vec3::new(866.0, 500.0, 0.0))], &p).unwrap();
+        assert!(!g.ignored[2]);
+        let plan = g.plan(30.0, &chaser, &[(0, lead), (2, Vec3::new(3000.0, 3000.0, 0.0))], &p).unwrap();
+        assert!(g.ignored[2]);
+        assert_eq!(plan.used, 1);
+    }
+}
