@@ -10,12 +10,24 @@ use rand::Rng;
 /// How the chaser models the intermediate target's velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TargetVelocity {
-    /// The target moves with the sensed cluster: the chaser's own velocity, plus the
-    /// rotation of its Hill frame carried to the target point, plus the mean motion of
-    /// the sensed satellites relative to the chaser (differenced sensed positions).
+    /// The target moves with the cluster: the chaser's own velocity, plus the rotation
+    /// of its Hill frame carried to the target point, plus the motion relative to the
+    /// chaser (differenced sensed positions) of the lead, or, when the lead is not
+    /// sensed, the mean of the sensed satellites.
     Comoving,
     /// The paper's eq. 4: a circular orbit through the target point, v = sqrt(mu / r).
     Circular,
+}
+
+/// Which distance sets the working spacing s = max(d, distance / continuation_ratio).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContinuationAnchor {
+    /// The distance to the lead (falls back to the farthest when the lead is not sensed):
+    /// chasers close in on the lead, and no other satellite can stretch the field.
+    Lead,
+    /// The distance to the farthest trusted satellite: every satellite weighs alike
+    /// (the paper's egalitarian cluster), so one that leaves stretches everyone's field.
+    Farthest,
 }
 
 /// A chaser that stops maneuvering (the paper's conclusion).
@@ -46,6 +58,7 @@ pub struct ClusterConfig {
     pub ridge_length_m: Option<f64>,
     /// Working spacing s = max(d, farthest sensed distance / ratio); 0 = s = d always.
     pub continuation_ratio: f64,
+    pub continuation_anchor: ContinuationAnchor,
     /// Cap on the intermediate-target distance [m].
     pub max_step_m: f64,
     /// CW transfer time t_f [s].

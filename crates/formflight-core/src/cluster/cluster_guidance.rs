@@ -4,8 +4,11 @@
 //! Per planning cycle, with only its GPS state and the tagged relative positions:
 //! 1. Guard (optional): a non-lead satellite that came within `guard_bound_m` of the lead
 //!    and later left that bound is ignored from then on.
-//! 2. Working spacing s = max(d, r_far / continuation_ratio), r_far the distance of the
-//!    farthest trusted satellite. The field is the designed field scaled to s, so every
+//! 2. Working spacing s = max(d, r_a / continuation_ratio). Anchor "lead": r_a is the
+//!    distance to the lead and only the lead's field is stretched to s (the others keep
+//!    the designed field, so their valleys stay one spacing wide and never block the
+//!    approach). Anchor "farthest" (or the lead not sensed): r_a is the distance to the
+//!    farthest trusted satellite and every field is stretched to s. The field is the designed field scaled to s, so every
 //!    sensed satellite lies within the ridge's reach; as the cluster closes, s shrinks to
 //!    d and the field is exactly the designed one.
 //! 3. Final target: the peak the field's gradient leads to from the chaser's position.
@@ -14,7 +17,7 @@
 //! 4. The chaser's state relative to the intermediate target, in the target's Hill
 //!    frame, is given to the CW two-impulse solution over t_f; the first impulse is applied.
 
-use super::cluster_config::TargetVelocity;
+use super::cluster_config::{ContinuationAnchor, TargetVelocity};
 use super::potential_field::{FieldConstants, NetField};
 use crate::error::FfResult;
 use crate::frames::{eci_from_hill, hill_from_eci, rel_state_hill};
@@ -28,8 +31,10 @@ pub struct GuidanceParams {
     pub planar: bool,
     pub constants: FieldConstants,
     pub continuation_ratio: f64,
+    pub continuation_anchor: ContinuationAnchor,
     pub max_step_m: f64,
     pub transfer_time_s: f64,
+    pub guidance_period_s: f64,
     pub target_velocity: TargetVelocity,
     pub guard_bound_m: Option<f64>,
     pub mu: f64,
@@ -103,7 +108,24 @@ impl ChaserGuidance {
             return Ok(Plan { dv_eci: Vec3::zeros(), step_eci: Vec3::zeros(), peak_eci: Vec3::zeros(), working_spacing_m: d, used: 0 });
         }
         let r_far = used.iter().map(|(_, r)| r.norm()).fold(0.0, f64::max);
-        let s = if p.continuation_ratio > 0.0 { d.max(r_far / p.continuation_ratio) } else { d };
+        let lead_rel = used.iter().find(|(j, _)| *j == p.lead).map(|(_, r)| r.norm());
+        let scaled = |j: usize| match (p.continuation_anchor, lead_rel) {
+            (ContinuationAnchor::Lead, Some(_)) => j == p.lead,
+            _ => true,
+        };
+        let r_anchor = match (p.continuation_anchor, lead_rel) {
+            (ContinuationAnchor::Lead, Some(r)) => r,
+            _ => r_far,
+        };
+        let s = if p.continuation_ratio > 0.0 { d.max(r_anchor / p.continuation_ratio) } else { d };
+        let sigmas: Vec<f64> = used.iter().map(|(j, _)| if scaled(*j) { 1.0 } else { d / s }).collect();
+        // A stretched field alone among unstretched ones is weighted by s / d, so its
+        // gradient keeps the size of a designed field's: a chaser paired with another far
+        // from the lead is still drawn to it (weight 1 once s = d).
+        let weights: Vec<f64> = used
+            .iter()
+            .map(|(j, _)| if scaled(*j) && sigmas.iter().any(|&x| x < 1.0) { s / d } else { 1.0 })
+            .collect();
 
         // Field in the chaser's Hill axes (z = orbit normal), in working spacings.
         let hill_c = hill_from_eci(gps);
@@ -118,11 +140,17 @@ impl ChaserGuidance {
                 u
             })
             .collect();
-        let field = NetField { constants: &p.constants, sources: &sources, planar: p.planar };
+        let field = NetField { constants: &p.constants, sources: &sources, scales: Some(&sigmas), weights: Some(&weights), planar: p.planar };
         let g0 = field.gradient(&Vec3::zeros());
         let peak_u = field.ascend(&Vec3::zeros());
         let peak_m = peak_u.norm() * s;
-        let step_hill = if g0.norm() > 0.0 { g0.normalize() * peak_m.min(p.max_step_m) } else { Vec3::zeros() };
+        // Safety cap: the chaser covers about step * period / t_f per cycle; keep that
+        // under a quarter of its clearance to the nearest satellite's keep-out sphere, so
+        // it cannot cross a neighbour's valley between two plans.
+        let r_nn = used.iter().map(|(_, r)| r.norm()).fold(f64::INFINITY, f64::min);
+        let safe = (r_nn - p.constants.keep_out_m).max(0.0) * p.transfer_time_s / (4.0 * p.guidance_period_s);
+        let len = peak_m.min(p.max_step_m).min(safe);
+        let step_hill = if g0.norm() > 0.0 { g0.normalize() * len } else { Vec3::zeros() };
         let step_eci = eci_c * step_hill;
         let peak_eci = eci_c * (peak_u * s);
 
@@ -135,9 +163,12 @@ impl ChaserGuidance {
             TargetVelocity::Circular => (p.mu / pt.norm()).sqrt() * h.cross(&pt).normalize(),
             TargetVelocity::Comoving => {
                 let omega = h / rc.norm_squared();
+                // The lead's motion when it is sensed (the cluster then cannot drift off
+                // the lead's orbit as a group), else the mean of the sensed satellites.
+                let lead_only = used.iter().any(|(j, _)| *j == p.lead && self.prev[*j].is_some());
                 let mut mean = Vec3::zeros();
                 let mut cnt = 0usize;
-                for (j, r) in used {
+                for (j, r) in used.iter().filter(|(j, _)| !lead_only || *j == p.lead) {
                     if let Some((t_prev, r_prev)) = self.prev[*j] {
                         let dt = t_s - t_prev;
                         if dt > 0.0 {
@@ -177,8 +208,10 @@ mod tests {
             planar: true,
             constants: FieldConstants::from_spacing(1000.0, 200.0).unwrap(),
             continuation_ratio: 3.0,
+            continuation_anchor: ContinuationAnchor::Lead,
             max_step_m: 20e3,
             transfer_time_s: 200.0,
+            guidance_period_s: 30.0,
             target_velocity: TargetVelocity::Comoving,
             guard_bound_m: None,
             mu: 3.986004415e14,

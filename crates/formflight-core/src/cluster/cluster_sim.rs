@@ -68,8 +68,10 @@ pub fn run_cluster(cfg: &ClusterConfig) -> FfResult<ClusterResults> {
         planar: cfg.planar,
         constants,
         continuation_ratio: cfg.continuation_ratio,
+        continuation_anchor: cfg.continuation_anchor,
         max_step_m: cfg.max_step_m,
         transfer_time_s: cfg.transfer_time_s,
+        guidance_period_s: cfg.guidance_period_s,
         target_velocity: cfg.target_velocity,
         guard_bound_m: cfg.guard_bound_m,
         mu: cfg.gravity.mu,
@@ -191,7 +193,7 @@ pub fn run_cluster(cfg: &ClusterConfig) -> FfResult<ClusterResults> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cluster::cluster_config::{circular_state, TargetVelocity};
+    use crate::cluster::cluster_config::{circular_state, ContinuationAnchor, TargetVelocity};
     use crate::dynamics::Gravity;
 
     fn table1(planar: bool) -> ClusterConfig {
@@ -204,8 +206,9 @@ mod tests {
             spacing_m: 1000.0,
             keep_out_m: 200.0,
             ridge_length_m: None,
-            continuation_ratio: 3.0,
-            max_step_m: 20e3,
+            continuation_ratio: 1.3,
+            continuation_anchor: ContinuationAnchor::Lead,
+            max_step_m: 100e3,
             transfer_time_s: 200.0,
             guidance_period_s: 30.0,
             duration_s: 10000.0,

@@ -12,18 +12,20 @@
 //! placed at rho = 1 (r = s) by q'(1) = 0:
 //!   6 c = (1 / lambda) exp(-1 / lambda)        (a = k d^7 exp(-d/L) / (6 L) in metres),
 //! and it is a maximum when q''(1) = exp(-1/lambda) (1/lambda)(1/lambda - 7) < 0, that is
-//! lambda > 1/7. The ridge length follows from the keep-out radius r_ko: the ridge rises
-//! over the gap between the keep-out sphere and the peak in two decay lengths,
-//!   L = (d - r_ko) / 2,
-//! short enough that second neighbours (>= 1.6 d away in a packed cluster) pull with
-//! under a quarter of the nearest neighbour's ridge, so packed clusters keep their
-//! nearest-neighbour distance near d. Beyond the peak the ridge attracts out to the
-//! second root of 7 ln(rho) = (rho - 1) / lambda (about 6 spacings for lambda = 0.4);
+//! lambda > 1/7. The ridge length is
+//!   L = min(0.6 d / ln 10, (d - r_ko) / 2):
+//! second neighbours in a packed cluster (1.6 d and more away, as the icosahedron's second
+//! shell at 1.618 d) then pull with at most a tenth of the nearest neighbour's ridge,
+//! exp(-0.6 / lambda) <= 0.1, and the ridge rises over at least two decay lengths between
+//! the keep-out sphere and the peak. This keeps the nearest-neighbour distance of packed
+//! clusters near d (the pull of all the others compresses it by a few per cent).
+//! Beyond the peak the ridge attracts out to the
+//! second root of 7 ln(rho) = (rho - 1) / lambda (about 2.7 spacings for lambda = 0.26);
 //! farther out the r^-6 valley wins and the field repels, which is why the paper's
 //! constants (L = 2 km, peak at a fraction of a km) give no usable gradient from its
 //! starting distances of 200-500 km. The guidance therefore scales the field with a
-//! working spacing s tied to the distance of the farthest sensed satellite
-//! (see `cluster_guidance`), so the others always lie inside the ridge's reach.
+//! working spacing s tied to the distance of the lead (or of the farthest sensed
+//! satellite; see `cluster_guidance`), so the far field always lies inside the reach.
 
 use crate::error::{require_positive, FfError, FfResult};
 use crate::{Mat3, Vec3};
@@ -44,7 +46,8 @@ pub struct FieldConstants {
 }
 
 impl FieldConstants {
-    /// Constants from the designed spacing and the keep-out radius, L = (d - r_ko) / 2.
+    /// Constants from the designed spacing and the keep-out radius:
+    /// L = min(0.6 d / ln 10, (d - r_ko) / 2).
     pub fn from_spacing(spacing_m: f64, keep_out_m: f64) -> FfResult<Self> {
         require_positive("spacing_m", spacing_m)?;
         require_positive("keep_out_m", keep_out_m)?;
@@ -55,7 +58,8 @@ impl FieldConstants {
                 &format!("must be less than half the spacing ({} m) so the peak lies well outside the keep-out sphere", 0.5 * spacing_m),
             ));
         }
-        Self::with_ridge_length(spacing_m, keep_out_m, 0.5 * (spacing_m - keep_out_m))
+        let packing = 0.6 * spacing_m / std::f64::consts::LN_10;
+        Self::with_ridge_length(spacing_m, keep_out_m, packing.min(0.5 * (spacing_m - keep_out_m)))
     }
 
     /// Constants with an explicit ridge length L (must exceed d / 7 for a peak at d).
@@ -131,6 +135,10 @@ impl FieldConstants {
 pub struct NetField<'a> {
     pub constants: &'a FieldConstants,
     pub sources: &'a [Vec3],
+    /// Per-source scale sigma_j (its field is q(|u - u_j| / sigma_j)); None = all 1.
+    pub scales: Option<&'a [f64]>,
+    /// Per-source weight w_j multiplying its field; None = all 1.
+    pub weights: Option<&'a [f64]>,
     /// Only x and y vary when true (co-planar cluster, coordinates in the orbit plane).
     pub planar: bool,
 }
@@ -140,16 +148,34 @@ pub struct NetField<'a> {
 const RHO_MIN: f64 = 1e-3;
 
 impl<'a> NetField<'a> {
+    #[inline]
+    fn sigma(&self, j: usize) -> f64 {
+        self.scales.map_or(1.0, |s| s[j])
+    }
+
+    #[inline]
+    fn weight(&self, j: usize) -> f64 {
+        self.weights.map_or(1.0, |w| w[j])
+    }
+
     pub fn value(&self, u: &Vec3) -> f64 {
-        self.sources.iter().map(|p| self.constants.q((u - p).norm().max(RHO_MIN))).sum()
+        self.sources
+            .iter()
+            .enumerate()
+            .map(|(j, p)| {
+                let sg = self.sigma(j);
+                self.weight(j) * self.constants.q(((u - p).norm() / sg).max(RHO_MIN))
+            })
+            .sum()
     }
 
     pub fn gradient(&self, u: &Vec3) -> Vec3 {
         let mut g = Vec3::zeros();
-        for p in self.sources {
+        for (j, p) in self.sources.iter().enumerate() {
+            let sg = self.sigma(j);
             let d = u - p;
-            let rho = d.norm().max(RHO_MIN);
-            g += self.constants.dq(rho) / rho * d;
+            let r = d.norm().max(RHO_MIN * sg);
+            g += self.weight(j) * self.constants.dq(r / sg) / (sg * r) * d;
         }
         if self.planar {
             g.z = 0.0;
@@ -157,16 +183,17 @@ impl<'a> NetField<'a> {
         g
     }
 
-    /// Hessian: q'' r_hat r_hat^T + (q'/rho)(I - r_hat r_hat^T) summed over sources.
+    /// Hessian: q''/sigma^2 r_hat r_hat^T + (q'/(sigma r))(I - r_hat r_hat^T) per source.
     pub fn hessian(&self, u: &Vec3) -> Mat3 {
         let mut h = Mat3::zeros();
-        for p in self.sources {
+        for (j, p) in self.sources.iter().enumerate() {
+            let sg = self.sigma(j);
             let d = u - p;
-            let rho = d.norm().max(RHO_MIN);
-            let e = d / rho;
+            let r = d.norm().max(RHO_MIN * sg);
+            let e = d / r;
             let ee = e * e.transpose();
-            let t = self.constants.dq(rho) / rho;
-            h += self.constants.d2q(rho) * ee + t * (Mat3::identity() - ee);
+            let t = self.constants.dq(r / sg) / (sg * r);
+            h += self.weight(j) * (self.constants.d2q(r / sg) / (sg * sg) * ee + t * (Mat3::identity() - ee));
         }
         if self.planar {
             for k in 0..3 {
@@ -254,7 +281,7 @@ mod tests {
         }
         assert!((arg - 1.0).abs() < 2e-5, "grid peak at {arg}");
         let src = [Vec3::zeros()];
-        let f = NetField { constants: &k, sources: &src, planar: false };
+        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
         for start in [Vec3::new(0.6, 0.1, 0.0), Vec3::new(1.8, -0.4, 0.3)] {
             let p = f.ascend(&start);
             assert!((p.norm() - 1.0).abs() < 1e-8, "ascent peak at {}", p.norm());
@@ -268,7 +295,7 @@ mod tests {
     fn gradient_and_hessian_match_finite_differences() {
         let k = consts();
         let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5), Vec3::new(0.3, -1.1, 0.2)];
-        let f = NetField { constants: &k, sources: &src, planar: false };
+        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
         let u = Vec3::new(0.1, 0.05, 0.3);
         let h = 1e-6;
         let g = f.gradient(&u);
@@ -288,11 +315,39 @@ mod tests {
     }
 
     #[test]
+    fn scaled_sources_match_finite_differences() {
+        let k = consts();
+        let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5)];
+        let sc = [3.0, 0.4];
+        let f = NetField { constants: &k, sources: &src, scales: Some(&sc), weights: Some(&[2.0, 0.5]), planar: false };
+        let u = Vec3::new(0.1, 0.05, 0.3);
+        let h = 1e-6;
+        let g = f.gradient(&u);
+        let hs = f.hessian(&u);
+        for c in 0..3 {
+            let mut up = u;
+            let mut um = u;
+            up[c] += h;
+            um[c] -= h;
+            let fd = (f.value(&up) - f.value(&um)) / (2.0 * h);
+            assert!((fd - g[c]).abs() < 1e-6 * g.norm().max(1.0), "grad {c}: {fd} vs {}", g[c]);
+            let gd = (f.gradient(&up) - f.gradient(&um)) / (2.0 * h);
+            for r in 0..3 {
+                assert!((gd[r] - hs[(r, c)]).abs() < 1e-5 * hs.norm().max(1.0), "H {r}{c}");
+            }
+        }
+        // One source of scale 3: its peak lies 3 units away.
+        let one = [Vec3::zeros()];
+        let f1 = NetField { constants: &k, sources: &one, scales: Some(&sc[..1]), weights: None, planar: false };
+        assert!((f1.ascend(&Vec3::new(1.0, 1.0, 0.0)).norm() - 3.0).abs() < 1e-8);
+    }
+
+    #[test]
     fn reach_is_the_far_root() {
         let k = consts();
         let r2 = k.reach();
         assert!(k.dq(r2 * 0.999) < 0.0 && k.dq(r2 * 1.001) > 0.0, "reach {r2}");
-        assert!(r2 > 4.0, "reach {r2}");
+        assert!(r2 > 2.0, "reach {r2}");
     }
 
     #[test]
@@ -301,7 +356,7 @@ mod tests {
         // spacing from both (apex of the equilateral triangle).
         let k = consts();
         let src = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)];
-        let f = NetField { constants: &k, sources: &src, planar: true };
+        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: true };
         let p = f.ascend(&Vec3::new(0.3, 0.6, 0.0));
         assert!((p - Vec3::new(0.5, 0.75f64.sqrt(), 0.0)).norm() < 1e-8, "{p}");
     }

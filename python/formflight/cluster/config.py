@@ -1,0 +1,228 @@
+"""Cluster-navigation configuration (SI units) and its validation.
+
+`ClusterConfig` is what the Rust core runs. Scenario files use km where the paper does
+(`position_eci_km`); `ClusterScenarioFile` reads them and converts to metres here, at the
+boundary, so nothing past this module sees km.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from formflight.gravity import Gravity
+
+_MU_EGM2008 = Gravity.point_mass().mu
+
+
+class FailureSpec(BaseModel):
+    """A chaser that stops maneuvering at `t_s`, after one last impulse `dv_hill_m_s`
+    (its own Hill frame: radial, along-track, normal) [m/s]."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    satellite: int = Field(ge=0)
+    t_s: float = Field(ge=0.0, allow_inf_nan=False)
+    dv_hill_m_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+class ClusterConfig(BaseModel):
+    """Everything a cluster run needs, in SI units.
+
+    initial_states_eci: (N, 6) ECI states [m, m/s]; lead: index of the lead (never
+    maneuvers); dimensions: 2 (co-planar guidance) or 3. The field: spacing_m (designed
+    spacing d), keep_out_m (r_ko < d/2), ridge_length_m (default (d - r_ko)/2);
+    continuation_ratio (working spacing max(d, anchor distance / ratio); 0 = off),
+    continuation_anchor ("lead": distance to the lead; "farthest": to the farthest
+    trusted satellite);
+    max_step_m (cap on the intermediate target). Targeting: transfer_time_s (t_f),
+    guidance_period_s (re-planning), target_velocity ("comoving" or the paper's eq. 4
+    "circular"). Truth: duration_s, truth_step_s (RK4; divides the guidance period),
+    gravity_degree (1 two-body ... 6 J2..J6). Sensors: gps_pos_sigma_m,
+    gps_vel_sigma_m_s, rel_pos_sigma_m, sensing_range_m (None = unlimited). seed;
+    failure (FailureSpec or None); guard_bound_m (ignore a satellite that left this
+    distance from the lead after reaching it; None = no guard).
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+
+    initial_states_eci: np.ndarray
+    names: tuple[str, ...] | None = None
+    lead: int = Field(0, ge=0)
+    dimensions: Literal[2, 3] = 2
+    spacing_m: float = Field(1000.0, gt=0.0, allow_inf_nan=False)
+    keep_out_m: float = Field(200.0, gt=0.0, allow_inf_nan=False)
+    ridge_length_m: float | None = Field(None, gt=0.0, allow_inf_nan=False)
+    continuation_ratio: float = Field(1.3, ge=0.0, allow_inf_nan=False)
+    continuation_anchor: Literal["lead", "farthest"] = "lead"
+    max_step_m: float = Field(100_000.0, gt=0.0, allow_inf_nan=False)
+    transfer_time_s: float = Field(200.0, gt=0.0, allow_inf_nan=False)
+    guidance_period_s: float = Field(30.0, gt=0.0, allow_inf_nan=False)
+    duration_s: float = Field(10_000.0, gt=0.0, allow_inf_nan=False)
+    truth_step_s: float = Field(1.0, gt=0.0, allow_inf_nan=False)
+    target_velocity: Literal["comoving", "circular"] = "comoving"
+    gravity_degree: int = Field(1, ge=1, le=6)
+    gps_pos_sigma_m: float = Field(5.0, ge=0.0, allow_inf_nan=False)
+    gps_vel_sigma_m_s: float = Field(0.05, ge=0.0, allow_inf_nan=False)
+    rel_pos_sigma_m: float = Field(1.0, ge=0.0, allow_inf_nan=False)
+    sensing_range_m: float | None = Field(None, gt=0.0, allow_inf_nan=False)
+    seed: int = Field(0, ge=0, lt=2**64)
+    failure: FailureSpec | None = None
+    guard_bound_m: float | None = Field(None, gt=0.0, allow_inf_nan=False)
+
+    @field_validator("initial_states_eci", mode="before")
+    @classmethod
+    def _states(cls, v):
+        from formflight._checks import float_array
+
+        arr = float_array("initial_states_eci", v, (None, 6))
+        if arr.shape[0] < 2:
+            raise ValueError(f"initial_states_eci: {arr.shape[0]} satellites is not allowed; need at least 2")
+        return arr
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        n = self.initial_states_eci.shape[0]
+        if self.lead >= n:
+            raise ValueError(f"lead = {self.lead}: must be a satellite index 0..{n - 1}")
+        if self.names is not None and len(self.names) != n:
+            raise ValueError(f"names: {len(self.names)} names for {n} satellites")
+        if self.keep_out_m >= 0.5 * self.spacing_m:
+            raise ValueError(f"keep_out_m = {self.keep_out_m}: must be less than half of spacing_m = {self.spacing_m}")
+        if 0.0 < self.continuation_ratio < 1.0:
+            raise ValueError(f"continuation_ratio = {self.continuation_ratio}: must be 0 (off) or >= 1")
+        ratio = self.guidance_period_s / self.truth_step_s
+        if abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1.0) or round(ratio) < 1:
+            raise ValueError(f"truth_step_s = {self.truth_step_s}: must divide guidance_period_s = "
+                             f"{self.guidance_period_s} a whole number of times")
+        if self.failure is not None and (self.failure.satellite >= n or self.failure.satellite == self.lead):
+            raise ValueError(f"failure.satellite = {self.failure.satellite}: must be a chaser index 0..{n - 1} "
+                             f"other than the lead {self.lead}")
+        r = np.linalg.norm(self.initial_states_eci[:, :3], axis=1)
+        low = np.flatnonzero(r <= Gravity.point_mass().radius)
+        if low.size:
+            raise ValueError(f"initial_states_eci[{low[0]}]: |r| = {r[low[0]]} m is below the Earth's radius")
+        return self
+
+    @property
+    def n_satellites(self) -> int:
+        return int(self.initial_states_eci.shape[0])
+
+    @property
+    def gravity(self) -> Gravity:
+        return Gravity.egm2008(self.gravity_degree)
+
+    def satellite_names(self) -> tuple[str, ...]:
+        if self.names is not None:
+            return self.names
+        return tuple("lead" if i == self.lead else f"chaser{i}" for i in range(self.n_satellites))
+
+
+def circular_state(position_m, normal=(0.0, 0.0, 1.0), mu: float = _MU_EGM2008) -> np.ndarray:
+    """ECI state of a circular orbit through `position_m` [m], velocity along normal x r."""
+    r = np.asarray(position_m, dtype=float)
+    d = np.cross(np.asarray(normal, dtype=float), r)
+    if np.linalg.norm(d) < 1e-12 * np.linalg.norm(r):
+        raise ValueError(f"position_m = {r.tolist()}: must not be parallel to the orbit normal {list(normal)}")
+    v = math.sqrt(mu / np.linalg.norm(r)) * d / np.linalg.norm(d)
+    return np.concatenate([r, v])
+
+
+class SatelliteSpec(BaseModel):
+    """One satellite of a scenario file. Position in km (as the paper's Table 1);
+    velocity in km/s, or omitted for a circular orbit about the scenario's orbit normal."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: str
+    position_eci_km: tuple[float, float, float]
+    velocity_eci_km_s: tuple[float, float, float] | None = None
+
+    @field_validator("position_eci_km", "velocity_eci_km_s")
+    @classmethod
+    def _finite(cls, v, info):
+        if v is not None and not all(math.isfinite(x) for x in v):
+            raise ValueError(f"{info.field_name} = {v}: must be finite")
+        return v
+
+
+class ClusterScenarioFile(BaseModel):
+    """The `[cluster]`, `[sensors]`, `[[satellites]]`, `[failure]` and `[guard]` tables of
+    a cluster scenario file (unit-suffixed keys; km only in `*_km` keys)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    class Cluster(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        lead: str
+        dimensions: Literal[2, 3] = 2
+        orbit_normal_eci: tuple[float, float, float] = (0.0, 0.0, 1.0)
+        spacing_m: float = 1000.0
+        keep_out_m: float = 200.0
+        ridge_length_m: float | None = None
+        continuation_ratio: float = 1.3
+        continuation_anchor: Literal["lead", "farthest"] = "lead"
+        max_step_m: float = 100_000.0
+        transfer_time_s: float = 200.0
+        guidance_period_s: float = 30.0
+        duration_s: float = 10_000.0
+        truth_step_s: float = 1.0
+        target_velocity: Literal["comoving", "circular"] = "comoving"
+        gravity_degree: int = 1
+        seed: int = 0
+
+    class Sensors(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        gps_pos_sigma_m: float = 5.0
+        gps_vel_sigma_m_s: float = 0.05
+        rel_pos_sigma_m: float = 1.0
+        sensing_range_m: float | None = None
+
+    class Failure(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        satellite: str
+        t_s: float
+        dv_hill_m_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    class Guard(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        bound_m: float
+
+    scenario: dict = Field(default_factory=dict)
+    cluster: Cluster
+    sensors: Sensors = Sensors()
+    satellites: list[SatelliteSpec]
+    failure: Failure | None = None
+    guard: Guard | None = None
+
+    def to_config(self, seed: int | None = None) -> ClusterConfig:
+        names = [s.name for s in self.satellites]
+        if len(set(names)) != len(names):
+            raise ValueError(f"satellites: names {names} must be unique")
+
+        def index(field: str, name: str) -> int:
+            if name not in names:
+                raise ValueError(f"{field} = {name!r}: must name one of the satellites {names}")
+            return names.index(name)
+
+        c = self.cluster
+        mu = Gravity.egm2008(c.gravity_degree).mu if 1 <= c.gravity_degree <= 6 else _MU_EGM2008
+        states = []
+        for s in self.satellites:
+            r_m = np.asarray(s.position_eci_km, dtype=float) * 1e3
+            if s.velocity_eci_km_s is None:
+                states.append(circular_state(r_m, c.orbit_normal_eci, mu))
+            else:
+                states.append(np.concatenate([r_m, np.asarray(s.velocity_eci_km_s, dtype=float) * 1e3]))
+        failure = None
+        if self.failure is not None:
+            failure = FailureSpec(satellite=index("failure.satellite", self.failure.satellite),
+                                  t_s=self.failure.t_s, dv_hill_m_s=self.failure.dv_hill_m_s)
+        fields = c.model_dump(exclude={"lead", "orbit_normal_eci", "seed"})
+        return ClusterConfig(
+            initial_states_eci=np.array(states), names=tuple(names), lead=index("cluster.lead", c.lead),
+            seed=c.seed if seed is None else seed, failure=failure,
+            guard_bound_m=None if self.guard is None else self.guard.bound_m,
+            **fields, **self.sensors.model_dump(),
+        )

@@ -1,0 +1,144 @@
+"""Run a cluster simulation in the Rust core and derive the formation metrics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from formflight import _core
+from formflight.cluster.config import ClusterConfig
+
+
+@dataclass(frozen=True)
+class ClusterResults:
+    """Histories of a cluster run, one row per planning instant (and the final time).
+
+    t_s (K,) [s]; states (K, N, 6) ECI [m, m/s], before that row's impulses;
+    dv_eci_m_s (K, N, 3) impulses [m/s]; dv_cum_m_s (K, N) cumulative |dv| [m/s];
+    step_eci_m / peak_eci_m (K, N, 3) intermediate and final target relative to each
+    chaser [m]; working_spacing_m (K, N) [m]; ignored_count (K, N) satellites ignored by
+    the guard; min_distance_m (smallest distance between any two satellites, checked at
+    every truth step) with its time and pair; error (why the run stopped early, or None).
+    """
+
+    config: ClusterConfig
+    t_s: np.ndarray
+    states: np.ndarray
+    dv_eci_m_s: np.ndarray
+    dv_cum_m_s: np.ndarray
+    step_eci_m: np.ndarray
+    peak_eci_m: np.ndarray
+    working_spacing_m: np.ndarray
+    ignored_count: np.ndarray
+    min_distance_m: float
+    min_distance_t_s: float
+    min_distance_pair: tuple[int, int]
+    error: str | None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self.config.satellite_names()
+
+    @property
+    def dv_total_m_s(self) -> np.ndarray:
+        """Total |dv| per satellite [m/s], (N,)."""
+        return self.dv_cum_m_s[-1].copy()
+
+    def pairwise_distances(self) -> np.ndarray:
+        """(K, N, N) distances between satellites [m]."""
+        p = self.states[:, :, :3]
+        return np.linalg.norm(p[:, :, None, :] - p[:, None, :, :], axis=-1)
+
+    def nearest_neighbour_distances(self, satellites=None) -> np.ndarray:
+        """(K, M) distance from each of `satellites` (default all) to its nearest other
+        satellite among `satellites` [m]."""
+        idx = np.arange(self.states.shape[1]) if satellites is None else np.asarray(satellites)
+        d = self.pairwise_distances()[:, idx][:, :, idx]
+        k = np.arange(len(idx))
+        d[:, k, k] = np.inf
+        return d.min(axis=2)
+
+    def formation_error(self, satellites=None) -> np.ndarray:
+        """(K,) largest |nearest-neighbour distance / spacing - 1| over `satellites`."""
+        nn = self.nearest_neighbour_distances(satellites)
+        return np.max(np.abs(nn / self.config.spacing_m - 1.0), axis=1)
+
+    def time_to_converge(self, tol: float = 0.05, satellites=None) -> float | None:
+        """First time after which the formation error stays within `tol` [s]; None if
+        the run ends outside it."""
+        err = self.formation_error(satellites)
+        bad = np.flatnonzero(err > tol)
+        if bad.size == 0:
+            return float(self.t_s[0])
+        if bad[-1] == len(err) - 1:
+            return None
+        return float(self.t_s[bad[-1] + 1])
+
+
+def run_cluster(config: ClusterConfig) -> ClusterResults:
+    """Run `config` in the Rust core (GIL released) and return its histories."""
+    if not isinstance(config, ClusterConfig):
+        raise ValueError(f"config = {config!r}: must be a formflight.cluster.ClusterConfig")
+    g = config.gravity
+    f = config.failure
+    out = _core.cluster_run(
+        config.initial_states_eci, config.lead, config.dimensions == 2, config.spacing_m, config.keep_out_m,
+        config.ridge_length_m, config.continuation_ratio, config.continuation_anchor, config.max_step_m, config.transfer_time_s,
+        config.guidance_period_s, config.duration_s, config.truth_step_s, config.target_velocity,
+        g.mu, g.radius, list(g.zonal), config.gps_pos_sigma_m, config.gps_vel_sigma_m_s, config.rel_pos_sigma_m,
+        config.sensing_range_m, int(config.seed),
+        None if f is None else (f.satellite, f.t_s, list(f.dv_hill_m_s)), config.guard_bound_m,
+    )
+    return ClusterResults(
+        config=config, t_s=out["t_s"], states=out["states"], dv_eci_m_s=out["dv_eci_m_s"],
+        dv_cum_m_s=out["dv_cum_m_s"], step_eci_m=out["step_eci_m"], peak_eci_m=out["peak_eci_m"],
+        working_spacing_m=out["working_spacing_m"], ignored_count=out["ignored_count"],
+        min_distance_m=float(out["min_distance_m"]), min_distance_t_s=float(out["min_distance_t_s"]),
+        min_distance_pair=tuple(int(i) for i in out["min_distance_pair"]), error=out["error"],
+    )
+
+
+def field_constants(spacing_m: float, keep_out_m: float, ridge_length_m: float | None = None) -> dict:
+    """Field constants derived from the spacing and keep-out radius: lambda = L/d,
+    c (dimensionless valley constant), a_m6 (eq. 2's a for k = 1), ridge_length_m,
+    reach (distance, in spacings, out to which the ridge attracts)."""
+    return dict(_core.cluster_field_constants(float(spacing_m), float(keep_out_m), ridge_length_m))
+
+
+def field(points_m, sources_m, spacing_m: float, keep_out_m: float, ridge_length_m: float | None = None,
+          working_spacing_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Net field value (M,) and gradient (M, 3) [1/m] at points (M, 3) [m] of the
+    satellites at sources (S, 3) [m]."""
+    from formflight._checks import float_array
+
+    pts = float_array("points_m", points_m, (None, 3))
+    src = float_array("sources_m", sources_m, (None, 3))
+    return _core.cluster_field(pts, src, float(spacing_m), float(keep_out_m), ridge_length_m, working_spacing_m)
+
+
+def field_peak(start_m, sources_m, spacing_m: float, keep_out_m: float, ridge_length_m: float | None = None,
+               working_spacing_m: float | None = None, planar: bool = False) -> np.ndarray:
+    """The peak reached by climbing the field from `start_m` (3,) [m]."""
+    from formflight._checks import float_array
+
+    st = float_array("start_m", start_m, (3,))
+    src = float_array("sources_m", sources_m, (None, 3))
+    return _core.cluster_field_peak(st, src, float(spacing_m), float(keep_out_m), ridge_length_m,
+                                    working_spacing_m, bool(planar))
+
+
+def random_starts(lead_state, count: int, radius_m: float, min_separation_m: float, *, planar: bool = False,
+                  mu: float | None = None, seed: int = 0) -> np.ndarray:
+    """(count + 1, 6) ECI states: the lead, then `count` satellites uniform in a ball
+    (disk if planar) of `radius_m` around it, pairwise at least `min_separation_m` apart,
+    each on a circular orbit through its position."""
+    from formflight._checks import finite_non_negative, finite_positive, float_array
+    from formflight.gravity import Gravity
+
+    lead = float_array("lead_state", lead_state, (6,))
+    if not isinstance(count, int) or count < 1:
+        raise ValueError(f"count = {count!r}: must be a whole number >= 1")
+    return _core.cluster_random_starts(lead, count, finite_positive("radius_m", radius_m),
+                                       finite_non_negative("min_separation_m", min_separation_m), bool(planar),
+                                       Gravity.point_mass().mu if mu is None else finite_positive("mu", mu), int(seed))
