@@ -1,0 +1,42 @@
+"""3D clusters of 6 and 12 satellites from random starts within 50 km (issue 8, "Must
+show"): every nearest-neighbour distance within 10 % of the designed spacing at the end
+and no two satellites ever closer than the keep-out radius, over 20 seeds each."""
+
+import numpy as np
+import pytest
+
+from formflight.cluster import ClusterConfig, circular_state, random_starts, run_cluster
+
+SPACING_M, KEEP_OUT_M = 1000.0, 200.0
+LEAD = circular_state([6878e3, 0.0, 0.0])
+
+
+def _run(n_satellites, seed):
+    states = random_starts(LEAD, n_satellites - 1, 50e3, SPACING_M, planar=False, seed=seed)
+    cfg = ClusterConfig(initial_states_eci=states, dimensions=3, spacing_m=SPACING_M, keep_out_m=KEEP_OUT_M,
+                        max_step_m=20e3, duration_s=15000.0, seed=seed)
+    return run_cluster(cfg)
+
+
+def test_random_starts_lie_within_50_km_and_one_spacing_apart():
+    s = random_starts(LEAD, 11, 50e3, SPACING_M, seed=4)
+    rel = s[:, :3] - LEAD[:3]
+    assert np.all(np.linalg.norm(rel, axis=1) <= 50e3)
+    d = np.linalg.norm(rel[:, None] - rel[None], axis=-1) + np.eye(12) * 1e9
+    assert d.min() >= SPACING_M
+    assert np.abs(rel[:, 2]).max() > 10e3  # truly 3D
+
+
+@pytest.mark.parametrize("n_satellites", [6, 12])
+def test_cluster_settles_over_20_seeds(n_satellites):
+    worst_nn, worst_min = 0.0, np.inf
+    for seed in range(20):
+        res = _run(n_satellites, seed)
+        assert res.error is None, (seed, res.error)
+        nn = res.nearest_neighbour_distances()[-1]
+        err = np.abs(nn / SPACING_M - 1.0).max()
+        worst_nn = max(worst_nn, err)
+        worst_min = min(worst_min, res.min_distance_m)
+        assert err < 0.10, (seed, nn)
+        assert res.min_distance_m > KEEP_OUT_M, (seed, res.min_distance_m, res.min_distance_pair)
+    print(f"{n_satellites} satellites: worst nn error {worst_nn:.3f}, closest approach {worst_min:.0f} m")

@@ -1,0 +1,112 @@
+"""Kimmich (2009) Table 1: the lead and two chasers settle into an equilateral triangle."""
+
+import json
+
+import numpy as np
+import pytest
+
+import formflight as ff
+from formflight.cluster import ClusterConfig, load_scenario, run_cluster, run_scenario
+from formflight.io.tables import read_table
+
+
+@pytest.fixture(scope="module")
+def scenario_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("kimmich2009")
+    return out, run_scenario("kimmich2009", out)
+
+
+def test_table1_initial_positions_are_the_papers():
+    _, cfg = load_scenario("kimmich2009")
+    np.testing.assert_allclose(cfg.initial_states_eci[:, :3] / 1e3,
+                               [[6678, 0, 0], [6970, 20, 0], [6480, 50, 0]], rtol=0, atol=1e-9)
+    # Circular orbits: v^2 r = mu, v perpendicular to r, co-planar (z = 0).
+    r = np.linalg.norm(cfg.initial_states_eci[:, :3], axis=1)
+    v = np.linalg.norm(cfg.initial_states_eci[:, 3:], axis=1)
+    np.testing.assert_allclose(v**2 * r / ff.Gravity.point_mass().mu, 1.0, rtol=1e-13)
+    assert np.all(cfg.initial_states_eci[:, [2, 5]] == 0.0)
+
+
+def test_equilateral_triangle_within_tolerances(scenario_run):
+    out, s = scenario_run
+    sides = np.array(list(s["final_pairwise_distance_m"].values()))
+    assert sides.max() / sides.min() - 1.0 < 0.05, sides           # within 5 % of each other
+    assert np.all(np.abs(sides / s["spacing_m"] - 1.0) < 0.10), sides  # within 10 % of spacing
+    assert s["min_distance_m"] > s["keep_out_m"]
+    assert not s["keep_out_violated"]
+    assert s["time_to_converge_s"] is not None and s["time_to_converge_s"] < 8000.0
+    assert s["dv_m_s"]["lead"] == 0.0
+    assert s["dv_m_s"]["chaser1"] > 0.0 and s["dv_m_s"]["chaser2"] > 0.0
+    assert s["error"] is None
+
+
+def test_scenario_writes_every_product(scenario_run):
+    out, s = scenario_run
+    for name in ("summary.json", "states.parquet", "distances.parquet", "guidance.parquet", "field_single.png",
+                 "field_cluster.png", "distances.png", "eci_animation.gif"):
+        assert (out / name).stat().st_size > 0, name
+    assert json.loads((out / "summary.json").read_text())["dv_m_s"] == s["dv_m_s"]
+    dist = read_table(out / "distances.parquet")
+    st = read_table(out / "states.parquet")
+    assert set(dist) == {"t_s", "dist_lead_chaser1_m", "dist_lead_chaser2_m", "dist_chaser1_chaser2_m"}
+    # The distance table agrees with the states table.
+    d = np.sqrt(sum((st[f"lead_pos_eci_{a}_m"] - st[f"chaser1_pos_eci_{a}_m"]) ** 2 for a in "xyz"))
+    np.testing.assert_allclose(dist["dist_lead_chaser1_m"], d, rtol=1e-12)
+    assert all(c == "t_s" or c.endswith(("_m", "_m_s", "_count")) for c in read_table(out / "guidance.parquet"))
+
+
+def test_lead_flies_its_orbit_as_an_independent_propagation():
+    # The lead never maneuvers: its truth matches the foundation's propagator (RK4, 1 s),
+    # here with J2..J6 truth (gravity_degree = 6).
+    _, cfg = load_scenario("kimmich2009")
+    cfg = cfg.model_copy(update={"gravity_degree": 6, "duration_s": 3000.0})
+    res = run_cluster(cfg)
+    ref = ff.propagate(cfg.initial_states_eci[0], 3000.0, step=1.0, gravity=ff.Gravity.egm2008(6))
+    np.testing.assert_allclose(res.states[-1, 0], ref.states[-1], rtol=0, atol=1e-6)
+    assert np.all(res.dv_cum_m_s[:, 0] == 0.0)
+
+
+def test_j2_to_j6_truth_also_forms_the_triangle():
+    _, cfg = load_scenario("kimmich2009")
+    res = run_cluster(cfg.model_copy(update={"gravity_degree": 6}))
+    d = res.pairwise_distances()[-1][np.triu_indices(3, 1)]
+    assert d.max() / d.min() - 1.0 < 0.05 and np.all(np.abs(d / 1000.0 - 1.0) < 0.10), d
+    assert res.min_distance_m > 200.0
+
+
+def test_same_seed_same_run_other_seed_other_noise():
+    _, cfg = load_scenario("kimmich2009")
+    cfg = cfg.model_copy(update={"duration_s": 600.0})
+    a, b = run_cluster(cfg), run_cluster(cfg)
+    c = run_cluster(cfg.model_copy(update={"seed": 2}))
+    assert np.array_equal(a.states, b.states)
+    assert not np.array_equal(a.states[-1], c.states[-1])
+    # Noise-free sensors: the GPS and relative-sensor noise is the only difference.
+    quiet = cfg.model_copy(update={"gps_pos_sigma_m": 0.0, "gps_vel_sigma_m_s": 0.0, "rel_pos_sigma_m": 0.0})
+    q1, q2 = run_cluster(quiet), run_cluster(quiet.model_copy(update={"seed": 9}))
+    assert np.array_equal(q1.states, q2.states)
+
+
+@pytest.mark.parametrize("update,msg", [
+    ({"lead": 7}, "lead"),
+    ({"keep_out_m": 600.0}, "keep_out_m"),
+    ({"truth_step_s": 7.0}, "truth_step_s"),
+    ({"continuation_ratio": 0.5}, "continuation_ratio"),
+    ({"target_velocity": "warp"}, "target_velocity"),
+])
+def test_bad_config_names_the_field(update, msg):
+    _, cfg = load_scenario("kimmich2009")
+    with pytest.raises(ValueError, match=msg):
+        ClusterConfig(**{**cfg.model_dump(), **update})
+
+
+def test_unknown_scenario_key_is_rejected(tmp_path):
+    from formflight.cluster.scenario import SCENARIO_DIR
+
+    text = (SCENARIO_DIR / "kimmich2009.toml").read_text().replace("spacing_m = 1000.0", "spacing_km = 1.0")
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    with pytest.raises(ValueError, match="spacing_km"):
+        load_scenario(p)
+    with pytest.raises(ValueError, match="not a .toml file nor a built-in"):
+        load_scenario("no_such_scenario")
