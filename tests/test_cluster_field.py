@@ -12,14 +12,15 @@ D, KO = 1000.0, 200.0
 
 def test_constants_follow_from_spacing_and_keep_out():
     k = field_constants(D, KO)
-    # L = min(0.6 d / ln 10, (d - r_ko) / 2): second neighbours at 1.6 d pull with 1/10.
-    assert k["ridge_length_m"] == pytest.approx(0.6 * D / math.log(10.0), rel=1e-14)
-    assert math.exp(-0.6 / k["lambda"]) == pytest.approx(0.1, rel=1e-12)
+    # L = d / 4: second neighbours at 1.6 d pull with exp(-2.4) = 9 % of the nearest's ridge.
+    assert k["ridge_length_m"] == pytest.approx(D / 4, rel=1e-14)
+    assert math.exp(-0.6 / k["lambda"]) == pytest.approx(math.exp(-2.4), rel=1e-12)
     # Peak at d: 6 c = exp(-1/lambda) / lambda; a = c d^6 for k = 1.
     assert 6 * k["c"] == pytest.approx(math.exp(-1 / k["lambda"]) / k["lambda"], rel=1e-14)
     assert k["a_m6"] == pytest.approx(k["c"] * D**6, rel=1e-14)
-    # A wide keep-out shortens the ridge to (d - r_ko) / 2.
-    assert field_constants(D, 490.0)["ridge_length_m"] == pytest.approx(255.0, rel=1e-14)
+    # The field has no peak unless lambda > 1/7: q''(1) = exp(-1/l)(1/l)(1/l - 7) < 0.
+    lam = k["lambda"]
+    assert math.exp(-1 / lam) / lam * (1 / lam - 7) < 0
 
 
 def test_reach_is_the_second_root_of_the_closed_form():
@@ -28,6 +29,8 @@ def test_reach_is_the_second_root_of_the_closed_form():
     k = field_constants(D, KO)
     rho, lam = k["reach"], k["lambda"]
     assert 7 * math.log(rho) == pytest.approx((rho - 1) / lam, rel=1e-9)
+    # ... and it exceeds two spacings (satellites on opposite sides of a third attract).
+    assert rho > 2.0
 
 
 def test_gradient_matches_finite_differences():

@@ -111,6 +111,13 @@ impl ClusterConfig {
             Some(l) => FieldConstants::with_ridge_length(self.spacing_m, self.keep_out_m, l)?,
         };
         require_non_negative("continuation_ratio", self.continuation_ratio)?;
+        if self.continuation_ratio >= consts.reach() {
+            return Err(FfError::invalid(
+                "continuation_ratio",
+                self.continuation_ratio,
+                &format!("must be below the field's reach, {:.3} spacings, or the anchor would repel", consts.reach()),
+            ));
+        }
         if self.continuation_ratio > 0.0 && self.continuation_ratio < 1.0 {
             return Err(FfError::invalid("continuation_ratio", self.continuation_ratio, "must be 0 (off) or >= 1"));
         }

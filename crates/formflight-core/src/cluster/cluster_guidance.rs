@@ -207,7 +207,7 @@ mod tests {
             lead: 0,
             planar: true,
             constants: FieldConstants::from_spacing(1000.0, 200.0).unwrap(),
-            continuation_ratio: 3.0,
+            continuation_ratio: 2.0,
             continuation_anchor: ContinuationAnchor::Lead,
             max_step_m: 20e3,
             transfer_time_s: 200.0,
@@ -244,7 +244,7 @@ mod tests {
         // The step points toward the far satellite (5 km away, spacing 1 km) and is as
         // long as the distance to the peak, which lies one working spacing from it.
         let s = plan.working_spacing_m;
-        assert!((s - 5000.0 / 3.0).abs() < 1e-9);
+        assert!((s - 5000.0 / 2.0).abs() < 1e-9);
         assert!((plan.peak_eci.norm() - (5000.0 - s)).abs() < 1e-6 * s, "{}", plan.peak_eci.norm());
         assert!((plan.step_eci.norm() - plan.peak_eci.norm()).abs() < 1e-6);
     }

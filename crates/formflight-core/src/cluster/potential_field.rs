@@ -12,15 +12,19 @@
 //! placed at rho = 1 (r = s) by q'(1) = 0:
 //!   6 c = (1 / lambda) exp(-1 / lambda)        (a = k d^7 exp(-d/L) / (6 L) in metres),
 //! and it is a maximum when q''(1) = exp(-1/lambda) (1/lambda)(1/lambda - 7) < 0, that is
-//! lambda > 1/7. The ridge length is
-//!   L = min(0.6 d / ln 10, (d - r_ko) / 2):
-//! second neighbours in a packed cluster (1.6 d and more away, as the icosahedron's second
-//! shell at 1.618 d) then pull with at most a tenth of the nearest neighbour's ridge,
-//! exp(-0.6 / lambda) <= 0.1, and the ridge rises over at least two decay lengths between
-//! the keep-out sphere and the peak. This keeps the nearest-neighbour distance of packed
-//! clusters near d (the pull of all the others compresses it by a few per cent).
-//! Beyond the peak the ridge attracts out to the
-//! second root of 7 ln(rho) = (rho - 1) / lambda (about 2.7 spacings for lambda = 0.26);
+//! lambda > 1/7. The ridge length is L = d / 4 (lambda = 1/4), the balance of two needs:
+//! - second neighbours in a packed cluster (1.6 d and more away, as the icosahedron's
+//!   second shell at 1.618 d) pull with at most exp(-0.6 / lambda) = 9 % of the nearest
+//!   neighbour's ridge, which keeps the nearest-neighbour distance of packed clusters
+//!   near d (the pull of all the others still compresses it by a few per cent);
+//! - the ridge attracts out to the second root rho_2 of q', 7 ln(rho) = (rho - 1) / lambda,
+//!   which is 2.81 spacings for lambda = 1/4 and must exceed 2, so that two satellites
+//!   one spacing from a third on opposite sides still draw together (Table 1 starts the
+//!   chasers on opposite sides of the lead); lambda = 0.2 would give rho_2 = 1.9.
+//! The keep-out radius r_ko must satisfy d > 2 r_ko (the peak lies at least twice the
+//! keep-out radius from each satellite, the paper's condition on its peak); the field is
+//! negative (the avoided area) out to 0.8 d, well beyond r_ko, and the guidance caps its
+//! steps with the clearance to the keep-out spheres.
 //! farther out the r^-6 valley wins and the field repels, which is why the paper's
 //! constants (L = 2 km, peak at a fraction of a km) give no usable gradient from its
 //! starting distances of 200-500 km. The guidance therefore scales the field with a
@@ -46,8 +50,8 @@ pub struct FieldConstants {
 }
 
 impl FieldConstants {
-    /// Constants from the designed spacing and the keep-out radius:
-    /// L = min(0.6 d / ln 10, (d - r_ko) / 2).
+    /// Constants from the designed spacing and the keep-out radius: L = d / 4, a from
+    /// the peak at d; r_ko must be below d / 2.
     pub fn from_spacing(spacing_m: f64, keep_out_m: f64) -> FfResult<Self> {
         require_positive("spacing_m", spacing_m)?;
         require_positive("keep_out_m", keep_out_m)?;
@@ -58,8 +62,7 @@ impl FieldConstants {
                 &format!("must be less than half the spacing ({} m) so the peak lies well outside the keep-out sphere", 0.5 * spacing_m),
             ));
         }
-        let packing = 0.6 * spacing_m / std::f64::consts::LN_10;
-        Self::with_ridge_length(spacing_m, keep_out_m, packing.min(0.5 * (spacing_m - keep_out_m)))
+        Self::with_ridge_length(spacing_m, keep_out_m, 0.25 * spacing_m)
     }
 
     /// Constants with an explicit ridge length L (must exceed d / 7 for a peak at d).
@@ -348,6 +351,7 @@ mod tests {
         let r2 = k.reach();
         assert!(k.dq(r2 * 0.999) < 0.0 && k.dq(r2 * 1.001) > 0.0, "reach {r2}");
         assert!(r2 > 2.0, "reach {r2}");
+        assert!((r2 - 2.81).abs() < 0.01, "reach {r2}");
     }
 
     #[test]
