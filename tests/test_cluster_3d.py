@@ -11,6 +11,17 @@ SPACING_M, KEEP_OUT_M = 1000.0, 200.0
 LEAD = circular_state([6878e3, 0.0, 0.0])
 
 
+def _connected(adj):
+    seen, todo = {0}, [0]
+    while todo:
+        i = todo.pop()
+        for j in np.flatnonzero(adj[i]):
+            if int(j) not in seen:
+                seen.add(int(j))
+                todo.append(int(j))
+    return len(seen) == adj.shape[0]
+
+
 def _run(n_satellites, seed):
     states = random_starts(LEAD, n_satellites - 1, 50e3, SPACING_M, planar=False, seed=seed)
     cfg = ClusterConfig(initial_states_eci=states, dimensions=3, spacing_m=SPACING_M, keep_out_m=KEEP_OUT_M,
@@ -39,4 +50,6 @@ def test_cluster_settles_over_20_seeds(n_satellites):
         worst_min = min(worst_min, res.min_distance_m)
         assert err < 0.10, (seed, nn)
         assert res.min_distance_m > KEEP_OUT_M, (seed, res.min_distance_m, res.min_distance_pair)
+        # One cluster, not fragments: linking satellites closer than 1.2 spacings joins all.
+        assert _connected(res.pairwise_distances()[-1] < 1.2 * SPACING_M), seed
     print(f"{n_satellites} satellites: worst nn error {worst_nn:.3f}, closest approach {worst_min:.0f} m")

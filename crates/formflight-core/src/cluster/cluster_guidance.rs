@@ -119,12 +119,13 @@ impl ChaserGuidance {
         };
         let s = if p.continuation_ratio > 0.0 { d.max(r_anchor / p.continuation_ratio) } else { d };
         let sigmas: Vec<f64> = used.iter().map(|(j, _)| if scaled(*j) { 1.0 } else { d / s }).collect();
-        // A stretched field alone among unstretched ones is weighted by s / d, so its
-        // gradient keeps the size of a designed field's: a chaser paired with another far
-        // from the lead is still drawn to it (weight 1 once s = d).
+        // A stretched field alone among unstretched ones is weighted by (s / d)^2: its
+        // gradient (which falls as 1/s) then outweighs a neighbour's designed field, so a
+        // chaser paired with another far from the lead is still drawn to the lead rather
+        // than held by its partner (weight 1 once s = d).
         let weights: Vec<f64> = used
             .iter()
-            .map(|(j, _)| if scaled(*j) && sigmas.iter().any(|&x| x < 1.0) { s / d } else { 1.0 })
+            .map(|(j, _)| if scaled(*j) && sigmas.iter().any(|&x| x < 1.0) { (s / d).powi(2) } else { 1.0 })
             .collect();
 
         // Field in the chaser's Hill axes (z = orbit normal), in working spacings.

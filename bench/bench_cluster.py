@@ -1,0 +1,89 @@
+"""Cluster navigation speed (docs/performance.md, "Cluster navigation") and the 3D
+campaign figures quoted in docs/validation.md.
+
+    python bench/bench_cluster.py            # Table 1 timing and the 3D campaigns
+    python bench/bench_cluster.py --quick    # Table 1 timing only
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import tempfile
+import time
+
+import numpy as np
+
+from formflight.cluster import (ClusterConfig, circular_state, load_scenario, random_starts, run_cluster,
+                                run_scenario)
+
+
+def _best(f, repeat):
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()
+        ts.append(time.perf_counter() - t0)
+    return min(ts), statistics.median(ts)
+
+
+def table1(repeat: int) -> None:
+    _, cfg = load_scenario("kimmich2009")
+    res = run_cluster(cfg)
+    n_steps = int(cfg.duration_s / cfg.truth_step_s)
+    best, med = _best(lambda: run_cluster(cfg), repeat)
+    print(f"Table 1 scenario (3 satellites, {cfg.duration_s:.0f} s, RK4 {cfg.truth_step_s:g} s = {n_steps} steps, "
+          f"{len(res.t_s) - 1} plans per chaser):")
+    print(f"  simulation (Rust core, two-body)      best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms")
+    cfg6 = cfg.model_copy(update={"gravity_degree": 6})
+    best, med = _best(lambda: run_cluster(cfg6), repeat)
+    print(f"  simulation (Rust core, J2..J6)        best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms")
+    with tempfile.TemporaryDirectory() as tmp:
+        best, med = _best(lambda: run_scenario("kimmich2009", tmp, animation=False), max(1, repeat // 5))
+        print(f"  run_scenario without the GIF          best {best:8.3f} s    median {med:8.3f} s")
+        best, med = _best(lambda: run_scenario("kimmich2009", tmp), 1)
+        print(f"  run_scenario with the GIF             {best:8.3f} s")
+
+
+def campaign(n_satellites: int, seeds: int) -> None:
+    lead = circular_state([6878e3, 0.0, 0.0])
+    walls, conv, dv, nn_err, dmin, lead_far = [], [], [], [], [], []
+    for seed in range(seeds):
+        st = random_starts(lead, n_satellites - 1, 50e3, 1000.0, seed=seed)
+        cfg = ClusterConfig(initial_states_eci=st, dimensions=3, spacing_m=1000.0, keep_out_m=200.0,
+                            max_step_m=20e3, duration_s=15000.0, seed=seed)
+        t0 = time.perf_counter()
+        r = run_cluster(cfg)
+        walls.append(time.perf_counter() - t0)
+        c = r.time_to_converge(0.10)
+        conv.append(np.nan if c is None else c)
+        dv.append(r.dv_total_m_s[1:])
+        nn_err.append(np.abs(r.nearest_neighbour_distances()[-1] / 1000.0 - 1).max())
+        dmin.append(r.min_distance_m)
+        lead_far.append(np.linalg.norm(r.states[-1, :, :3] - r.states[-1, 0, :3], axis=1).max())
+    dv = np.concatenate(dv)
+    print(f"3D, {n_satellites} satellites, {seeds} seeds, random starts within 50 km, 15000 s:")
+    print(f"  wall per run            median {statistics.median(walls) * 1e3:7.1f} ms   max {max(walls) * 1e3:7.1f} ms")
+    print(f"  worst final |nn/d - 1|  {max(nn_err):.3f}    closest approach {min(dmin):.0f} m")
+    print(f"  time to converge (10 %) median {np.nanmedian(conv):.0f} s   max {np.nanmax(conv):.0f} s   "
+          f"never {int(np.isnan(conv).sum())}")
+    print(f"  dV per chaser           median {np.median(dv):.0f} m/s   max {dv.max():.0f} m/s")
+    print(f"  farthest from the lead  median {np.median(lead_far):.0f} m   max {max(lead_far):.0f} m")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--repeat", type=int, default=20)
+    a = ap.parse_args()
+    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cpus, Python {platform.python_version()}")
+    table1(a.repeat)
+    if not a.quick:
+        campaign(6, 20)
+        campaign(12, 20)
+
+
+if __name__ == "__main__":
+    main()
