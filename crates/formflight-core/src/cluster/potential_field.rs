@@ -23,7 +23,7 @@
 //!   chasers on opposite sides of the lead); lambda = 0.2 would give rho_2 = 1.9.
 //! The keep-out radius r_ko must satisfy d > 2 r_ko (the peak lies at least twice the
 //! keep-out radius from each satellite, the paper's condition on its peak); the field is
-//! negative (the avoided area) out to 0.8 d, well beyond r_ko, and the guidance caps its
+//! negative (the avoided area) out to 0.84 d, well beyond r_ko, and the guidance caps its
 //! steps with the clearance to the keep-out spheres.
 //! farther out the r^-6 valley wins and the field repels, which is why the paper's
 //! constants (L = 2 km, peak at a fraction of a km) give no usable gradient from its
