@@ -87,6 +87,20 @@ def test_same_seed_same_run_other_seed_other_noise():
     assert np.array_equal(q1.states, q2.states)
 
 
+def test_sensing_range_hides_far_satellites():
+    # With a 250 km range, chaser1 (293 km from the lead, 491 km from chaser2, and drifting
+    # away from both) never senses anyone: it never maneuvers and coasts on its circular
+    # orbit, while chaser2 (204 km from the lead) closes in on the lead.
+    _, cfg = load_scenario("kimmich2009")
+    res = run_cluster(cfg.model_copy(update={"sensing_range_m": 250e3, "duration_s": 3000.0}))
+    d = res.pairwise_distances()
+    assert np.minimum(d[:, 1, 0], d[:, 1, 2]).min() > 250e3
+    assert res.dv_total_m_s[1] == 0.0
+    r = np.linalg.norm(res.states[:, 1, :3], axis=1)
+    np.testing.assert_allclose(r, r[0], rtol=1e-9)
+    assert res.dv_total_m_s[2] > 0.0 and d[-1, 0, 2] < 0.5 * d[0, 0, 2]
+
+
 @pytest.mark.parametrize("update,msg", [
     ({"lead": 7}, "lead"),
     ({"keep_out_m": 600.0}, "keep_out_m"),

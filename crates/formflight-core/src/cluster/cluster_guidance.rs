@@ -251,6 +251,30 @@ mod tests {
     }
 
     #[test]
+    fn circular_target_impulse_reaches_the_target_under_hcw() {
+        // Eq. 4: the target flies a circular orbit through its position; the first
+        // impulse must make the HCW coast end on it after t_f.
+        let mut p = params();
+        p.target_velocity = TargetVelocity::Circular;
+        let chaser = circular_state(&Vec3::new(6.978e6, 0.0, 0.0), &Vec3::z(), p.mu).unwrap();
+        let sensed = vec![(0usize, Vec3::new(-4000.0, 1500.0, 0.0))];
+        let plan = ChaserGuidance::new(1, 2).plan(0.0, &chaser, &sensed, &p).unwrap();
+        let rc = Vec3::new(chaser[0], chaser[1], chaser[2]);
+        let h = rc.cross(&Vec3::new(chaser[3], chaser[4], chaser[5]));
+        let pt = rc + plan.step_eci;
+        let vt = (p.mu / pt.norm()).sqrt() * h.cross(&pt).normalize();
+        let target = State6::new(pt.x, pt.y, pt.z, vt.x, vt.y, vt.z);
+        let mut after = chaser;
+        for k in 0..3 {
+            after[3 + k] += plan.dv_eci[k];
+        }
+        let n = (p.mu / pt.norm().powi(3)).sqrt();
+        let end = hcw_stm(n, 200.0) * rel_state_hill(&target, &after);
+        assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(), "{end}");
+        assert!(plan.step_eci.norm() > 0.0);
+    }
+
+    #[test]
     fn guard_ignores_a_satellite_that_left_the_bound() {
         let mut p = params();
         p.guard_bound_m = Some(2000.0);

@@ -7,7 +7,7 @@
 //! axes (the chaser knows its attitude), tagged with the satellite's index; it sees
 //! nothing beyond its sensing range.
 
-use crate::error::{require_finite, require_non_negative, require_positive, FfResult};
+use crate::error::{require_non_negative, require_positive, FfResult};
 use crate::{State6, Vec3};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -106,11 +106,6 @@ impl RelativePositionSensor {
             _ => Some(truth + noise),
         }
     }
-}
-
-/// Check that a state is finite (used on GPS and initial states).
-pub fn require_state_finite(field: &str, s: &State6) -> FfResult<()> {
-    require_finite(field, s.as_slice())
 }
 
 #[cfg(test)]
