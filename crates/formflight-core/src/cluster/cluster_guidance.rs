@@ -5,15 +5,15 @@
 //! 1. Guard (optional): a non-lead satellite that came within `guard_bound_m` of the lead
 //!    and later left that bound is ignored from then on.
 //! 2. Working spacing s = max(d, r_a / continuation_ratio). Anchor "lead": r_a is the
-//!    distance to the lead and only the lead's field is stretched to s (the others keep
-//!    the designed field, so their valleys stay one spacing wide and never block the
-//!    approach). Anchor "farthest" (or the lead not sensed): r_a is the distance to the
-//!    farthest trusted satellite and every field is stretched to s. The field is the designed field scaled to s, so every
-//!    sensed satellite lies within the ridge's reach; as the cluster closes, s shrinks to
-//!    d and the field is exactly the designed one.
+//!    distance to the lead and only the lead's field is stretched to s, weighted by
+//!    (s/d)^2; the others keep the designed field, so their valleys stay one spacing wide
+//!    and never block the approach. Anchor "farthest" (or the lead not sensed): r_a is the
+//!    distance to the farthest trusted satellite and every field is stretched to s. As
+//!    the cluster closes, s shrinks to d and the field is exactly the designed one.
 //! 3. Final target: the peak the field's gradient leads to from the chaser's position.
 //!    Intermediate target: along the gradient at the chaser, at the distance of that
-//!    peak, capped at `max_step_m` (long steps from afar, short ones near the peak).
+//!    peak, capped at `max_step_m` (long steps from afar, short ones near the peak) and
+//!    by the clearance to the nearest keep-out sphere.
 //! 4. The chaser's state relative to the intermediate target, in the target's Hill
 //!    frame, is given to the CW two-impulse solution over t_f; the first impulse is applied.
 
