@@ -40,6 +40,15 @@ def test_equilateral_triangle_within_tolerances(scenario_run):
     assert s["error"] is None
 
 
+def test_triangle_forms_for_other_noise_seeds():
+    _, cfg = load_scenario("kimmich2009")
+    for seed in range(10):
+        res = run_cluster(cfg.model_copy(update={"seed": seed}))
+        d = res.pairwise_distances()[-1][np.triu_indices(3, 1)]
+        assert d.max() / d.min() - 1.0 < 0.05 and np.all(np.abs(d / 1000.0 - 1.0) < 0.10), (seed, d)
+        assert res.min_distance_m > 200.0, (seed, res.min_distance_m)
+
+
 def test_scenario_writes_every_product(scenario_run):
     out, s = scenario_run
     for name in ("summary.json", "states.parquet", "distances.parquet", "guidance.parquet", "field_single.png",
