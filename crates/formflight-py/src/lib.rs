@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod py_astro;
+mod py_cluster;
 mod py_propagation;
 mod py_relative;
 
@@ -16,5 +17,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_astro::register(m)?;
     py_propagation::register(m)?;
     py_relative::register(m)?;
+    py_cluster::register(m)?;
     Ok(())
 }
