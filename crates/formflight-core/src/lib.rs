@@ -4,13 +4,18 @@
 //! `docs/frames.md`: `eci` is Earth-centred inertial; `hill` is centred on the chief with
 //! x radial outward, z along the chief's orbital angular momentum and y = z × x.
 
+pub mod actuators;
 pub mod astro;
+pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod frames;
+pub mod guidance;
 pub mod integrators;
+pub mod nav;
 pub mod propagation;
 pub mod relative;
+pub mod sim;
 
 pub use error::{FfError, FfResult};
 

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod py_astro;
+mod py_formation;
 mod py_propagation;
 
 #[pymodule]
@@ -14,5 +15,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     py_astro::register(m)?;
     py_propagation::register(m)?;
+    py_formation::register(m)?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! Reference frames: ECI and the chief-centred Hill frame.
 
 pub mod hill;
+pub mod hill_perturbed;
 
 pub use hill::{
     eci_from_hill, eci_state_from_rel_hill, hill_angular_velocity, hill_from_eci,

@@ -1,0 +1,5 @@
+//! Controllers: LQR state feedback.
+
+pub mod lqr;
+
+pub use lqr::Lqr;

@@ -1,0 +1,210 @@
+//! Extended Kalman filter on the inertial states of both spacecraft (eqs. 25-26).
+//!
+//! State X = [R_c, V_c, R_d, V_d] (ECI, 12). Time update: each spacecraft is propagated by
+//! the onboard force model with RK4, known thrust included; the covariance with the
+//! transition matrix of the linearized dynamics, F = I + A dt + A^2 dt^2 / 2 with
+//! A = [[0, I], [G, 0]] and G the gravity gradient, plus white-acceleration process noise
+//! and the noise of the known burns' execution errors. Measurement update: absolute and
+//! relative GPS data are linear in X, processed one channel at a time (the channels'
+//! noises are independent), each with the Joseph form
+//! P+ = (I - k h) P (I - k h)^T + k r k^T, expanded to O(n^2) for a scalar channel.
+
+use crate::dynamics::ForceModel;
+use crate::integrators::rk4_advance;
+use crate::{State6, Vec3};
+use nalgebra::{SMatrix, SVector};
+
+pub type Vec12 = SVector<f64, 12>;
+pub type Mat12 = SMatrix<f64, 12, 12>;
+type Mat6 = SMatrix<f64, 6, 6>;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EkfTuning {
+    /// White process acceleration 1-sigma density of the chief [m/s^2/sqrt(Hz)].
+    pub chief_accel_psd: f64,
+    /// Same for the deputy.
+    pub deputy_accel_psd: f64,
+    /// Relative 1-sigma thrust execution error (magnitude and per-axis direction) that
+    /// the filter assumes for known burns [-].
+    pub burn_error_sigma: f64,
+    /// Measurement noise the filter assumes, as a multiple of the true sigmas (> 1
+    /// trusts the propagator more, as FIONA does).
+    pub r_scale: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct FormationEkf {
+    pub x: Vec12,
+    pub p: Mat12,
+    pub tuning: EkfTuning,
+    model: ForceModel,
+    step_s: f64,
+}
+
+fn split(x: &Vec12) -> (State6, State6) {
+    (State6::from_iterator(x.iter().take(6).copied()), State6::from_iterator(x.iter().skip(6).copied()))
+}
+
+impl FormationEkf {
+    pub fn new(x0: Vec12, p0: Mat12, tuning: EkfTuning, model: ForceModel, step_s: f64) -> Self {
+        FormationEkf { x: x0, p: p0, tuning, model, step_s }
+    }
+
+    pub fn model(&self) -> &ForceModel {
+        &self.model
+    }
+
+    pub fn chief(&self) -> State6 {
+        split(&self.x).0
+    }
+
+    pub fn deputy(&self) -> State6 {
+        split(&self.x).1
+    }
+
+    fn transition(&self, s: &State6, dt: f64) -> Mat6 {
+        let g = self.model.gravity.accel_jacobian(&Vec3::new(s[0], s[1], s[2]));
+        let mut a = Mat6::zeros();
+        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&nalgebra::Matrix3::identity());
+        a.fixed_view_mut::<3, 3>(3, 0).copy_from(&g);
+        Mat6::identity() + a * dt + a * a * (0.5 * dt * dt)
+    }
+
+    fn white_accel_q(psd: f64, dt: f64) -> Mat6 {
+        let q = psd * psd;
+        let mut m = Mat6::zeros();
+        for k in 0..3 {
+            m[(k, k)] = q * dt.powi(3) / 3.0;
+            m[(k, k + 3)] = q * dt * dt / 2.0;
+            m[(k + 3, k)] = q * dt * dt / 2.0;
+            m[(k + 3, k + 3)] = q * dt;
+        }
+        m
+    }
+
+    /// Propagate by dt with the known deputy burns (start offset [s], duration [s], ECI
+    /// acceleration [m/s^2]).
+    pub fn time_update(&mut self, dt: f64, burns: &[(f64, f64, Vec3)]) {
+        if dt <= 0.0 {
+            return;
+        }
+        let (c, d) = split(&self.x);
+        let fc = self.transition(&c, dt);
+        let fd = self.transition(&d, dt);
+        let zero = Vec3::zeros();
+        let m = &self.model;
+        let gc = |_t: f64, x: &State6, _mid: f64| m.derivative(x, &zero);
+        let mut events = Vec::with_capacity(2 * burns.len());
+        for &(s, du, _) in burns {
+            events.push(s);
+            events.push(s + du);
+        }
+        let gd = |_t: f64, x: &State6, mid: f64| {
+            let mut u = zero;
+            for &(s, du, a) in burns {
+                if mid > s && mid < s + du {
+                    u += a;
+                }
+            }
+            m.derivative(x, &u)
+        };
+        let c1 = rk4_advance(&gc, 0.0, &c, dt, self.step_s, &[]);
+        let d1 = rk4_advance(&gd, 0.0, &d, dt, self.step_s, &events);
+        self.x.fixed_rows_mut::<6>(0).copy_from(&c1);
+        self.x.fixed_rows_mut::<6>(6).copy_from(&d1);
+        // Covariance: F block-diagonal, so transform each 6x6 block.
+        let pcc = self.p.fixed_view::<6, 6>(0, 0).into_owned();
+        let pcd = self.p.fixed_view::<6, 6>(0, 6).into_owned();
+        let pdd = self.p.fixed_view::<6, 6>(6, 6).into_owned();
+        let mut qd = Self::white_accel_q(self.tuning.deputy_accel_psd, dt);
+        for &(_, du, a) in burns {
+            // Execution error of a burn: a velocity error of sigma |a| du per axis, and
+            // about half of it times the remaining time in position (neglected: < dt).
+            let s2 = (self.tuning.burn_error_sigma * a.norm() * du).powi(2);
+            for k in 0..3 {
+                qd[(k + 3, k + 3)] += s2;
+            }
+        }
+        let ncc = fc * pcc * fc.transpose() + Self::white_accel_q(self.tuning.chief_accel_psd, dt);
+        let ncd = fc * pcd * fd.transpose();
+        let ndd = fd * pdd * fd.transpose() + qd;
+        self.p.fixed_view_mut::<6, 6>(0, 0).copy_from(&ncc);
+        self.p.fixed_view_mut::<6, 6>(0, 6).copy_from(&ncd);
+        self.p.fixed_view_mut::<6, 6>(6, 0).copy_from(&ncd.transpose());
+        self.p.fixed_view_mut::<6, 6>(6, 6).copy_from(&ndd);
+    }
+
+    /// Process the 18 GPS channels [chief(6), deputy(6), rel pos(3), rel vel(3)] with
+    /// variances `r` (already scaled). Channels with a non-positive variance are skipped.
+    pub fn measurement_update(&mut self, z: &[f64; 18], r: &[f64; 18]) {
+        for ch in 0..18 {
+            if r[ch] <= 0.0 {
+                continue;
+            }
+            // h has one or two non-zero entries: +1 on a state, or (+1 deputy, -1 chief).
+            // Relative channel k (0..2 position, 3..5 velocity) reads deputy[k] - chief[k].
+            let (i_pos, i_neg) = if ch < 12 { (ch, None) } else { (6 + ch - 12, Some(ch - 12)) };
+            let hx = self.x[i_pos] - i_neg.map_or(0.0, |j| self.x[j]);
+            // ph = P h^T
+            let mut ph = Vec12::zeros();
+            for i in 0..12 {
+                ph[i] = self.p[(i, i_pos)] - i_neg.map_or(0.0, |j| self.p[(i, j)]);
+            }
+            let hph = ph[i_pos] - i_neg.map_or(0.0, |j| ph[j]);
+            let s = hph + r[ch];
+            if !(s > 0.0) {
+                continue;
+            }
+            let k = ph / s;
+            self.x += k * (z[ch] - hx);
+            // Joseph form for a scalar channel: P - k ph^T - ph k^T + s k k^T.
+            self.p = self.p - k * ph.transpose() - ph * k.transpose() + (k * k.transpose()) * s;
+        }
+        // Keep exact symmetry against round-off.
+        self.p = (self.p + self.p.transpose()) * 0.5;
+    }
+
+    /// Normalized estimation error squared against a truth state.
+    pub fn nees(&self, truth: &Vec12) -> f64 {
+        let e = self.x - truth;
+        match self.p.cholesky() {
+            Some(ch) => e.dot(&ch.solve(&e)),
+            None => f64::NAN,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix1;
+
+    #[test]
+    fn scalar_joseph_matches_full_form() {
+        // Random SPD P and the first relative-position channel.
+        let mut p = Mat12::identity();
+        for i in 0..12 {
+            for j in 0..12 {
+                p[(i, j)] += 0.1 * ((i * 7 + j * 3) % 5) as f64 / 5.0 * if i == j { 1.0 } else { 0.0 } + 0.01 * ((i + j) % 3) as f64;
+            }
+        }
+        p = p * p.transpose();
+        let mut h = SMatrix::<f64, 1, 12>::zeros();
+        h[6] = 1.0;
+        h[0] = -1.0;
+        let r = 0.3;
+        let s = (h * p * h.transpose())[0] + r;
+        let k = p * h.transpose() / s;
+        let a = Mat12::identity() - k * h;
+        let full = a * p * a.transpose() + k * Matrix1::new(r) * k.transpose();
+        let tuning = EkfTuning { chief_accel_psd: 0.0, deputy_accel_psd: 0.0, burn_error_sigma: 0.0, r_scale: 1.0 };
+        let mut f = FormationEkf::new(Vec12::zeros(), p, tuning, ForceModel::new(crate::dynamics::Gravity::point_mass(), None), 1.0);
+        let mut z = [0.0; 18];
+        let mut rr = [0.0; 18];
+        z[12] = 1.0;
+        rr[12] = r;
+        f.measurement_update(&z, &rr);
+        assert!((f.p - full).norm() < 1e-12 * full.norm());
+        assert!(((f.x - k * 1.0).norm()) < 1e-12);
+    }
+}

@@ -1,0 +1,200 @@
+//! FIONA's navigation (section 7): GPS every GNC tick when both receivers have lock, an
+//! EKF with the onboard propagator, and the control state handed to the LQR:
+//! - `Gps`: relative position and velocity from GPS (the EKF carries outages);
+//! - `Hybrid` (eq. 27): relative position from GPS, relative velocity from the EKF;
+//! - `Ekf`: both from the EKF.
+//! The Hill rotation always uses the EKF chief state. During an outage every mode falls
+//! back to the EKF, which only propagates.
+
+use super::ekf::{EkfTuning, FormationEkf, Mat12, Vec12};
+use super::gps::{measure, GpsMeasurement, GpsNoise};
+use super::navigator::{NavEstimate, Navigator};
+use super::outages::{OutageSettings, OutageTimeline};
+use crate::dynamics::ForceModel;
+use crate::error::FfResult;
+use crate::frames::hill_from_eci;
+use crate::frames::hill_perturbed::{hill_angular_velocity_perturbed, rel_state_hill_model};
+use crate::sim::rng::{stream, Component};
+use crate::{State6, Vec3};
+use rand_distr::{Distribution, StandardNormal};
+use rand_pcg::Pcg64Mcg;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControlState {
+    Gps,
+    Hybrid,
+    Ekf,
+}
+
+#[derive(Debug, Clone)]
+pub struct NavSettings {
+    pub noise: GpsNoise,
+    pub outages: OutageSettings,
+    pub tuning: EkfTuning,
+    pub control_state: ControlState,
+    /// Initial estimation error 1-sigmas, used both to draw the initial error and as P0:
+    /// position [m] and velocity [m/s] of each spacecraft.
+    pub init_pos_sigma_m: f64,
+    pub init_vel_sigma_m_s: f64,
+    /// Onboard propagator step [s].
+    pub propagator_step_s: f64,
+    /// Horizon over which random outages are drawn [s].
+    pub horizon_s: f64,
+}
+
+impl NavSettings {
+    pub fn validate(&self) -> FfResult<()> {
+        self.noise.validate()?;
+        self.outages.validate()?;
+        crate::error::require_non_negative("init_pos_sigma_m", self.init_pos_sigma_m)?;
+        crate::error::require_non_negative("init_vel_sigma_m_s", self.init_vel_sigma_m_s)?;
+        crate::error::require_positive("propagator_step_s", self.propagator_step_s)?;
+        crate::error::require_non_negative("ekf.chief_accel_psd", self.tuning.chief_accel_psd)?;
+        crate::error::require_non_negative("ekf.deputy_accel_psd", self.tuning.deputy_accel_psd)?;
+        crate::error::require_non_negative("ekf.burn_error_sigma", self.tuning.burn_error_sigma)?;
+        crate::error::require_positive("ekf.r_scale", self.tuning.r_scale)?;
+        Ok(())
+    }
+}
+
+/// Diagnostics of the latest update (truth is used only here, never by the flight code).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NavDiagnostics {
+    pub gps_available: bool,
+    pub nees: f64,
+    /// 1-sigma of the relative position estimate (sqrt of the trace of its covariance) [m].
+    pub rel_pos_sigma_m: f64,
+    /// Pre-fit residual of the relative position measurement, ECI [m].
+    pub rel_pos_residual_m: Vec3,
+    /// Estimation errors, ECI: relative position [m] and velocity [m/s].
+    pub rel_pos_error_m: Vec3,
+    pub rel_vel_error_m_s: Vec3,
+}
+
+pub struct GpsEkfNavigation {
+    pub settings: NavSettings,
+    pub ekf: FormationEkf,
+    pub outages: OutageTimeline,
+    rng: Pcg64Mcg,
+    last_t_s: f64,
+    pub diagnostics: NavDiagnostics,
+    last_gps: Option<GpsMeasurement>,
+    init_rng: Pcg64Mcg,
+}
+
+/// Estimate drawn around the truth with the initial sigmas, and the matching P0.
+fn initial_estimate(s: &NavSettings, chief: &State6, deputy: &State6, rng: &mut Pcg64Mcg) -> (Vec12, Mat12) {
+    let mut x0 = Vec12::zeros();
+    let mut p0 = Mat12::zeros();
+    for k in 0..6 {
+        let sig = if k < 3 { s.init_pos_sigma_m } else { s.init_vel_sigma_m_s };
+        let e1: f64 = StandardNormal.sample(rng);
+        let e2: f64 = StandardNormal.sample(rng);
+        x0[k] = chief[k] + sig * e1;
+        x0[6 + k] = deputy[k] + sig * e2;
+        p0[(k, k)] = (sig * sig).max(1e-12);
+        p0[(6 + k, 6 + k)] = (sig * sig).max(1e-12);
+    }
+    (x0, p0)
+}
+
+impl GpsEkfNavigation {
+    pub fn new(settings: NavSettings, model: ForceModel, chief0: &State6, deputy0: &State6, seed: u64, run: u64) -> FfResult<Self> {
+        settings.validate()?;
+        let mut init_rng = stream(seed, run, Component::InitialDispersion as u64 + 100);
+        let (x0, p0) = initial_estimate(&settings, chief0, deputy0, &mut init_rng);
+        let ekf = FormationEkf::new(x0, p0, settings.tuning, model, settings.propagator_step_s);
+        let mut orng = stream(seed, run, Component::Outages as u64);
+        let outages = OutageTimeline::random(&settings.outages, settings.horizon_s, &mut orng);
+        Ok(GpsEkfNavigation {
+            settings,
+            ekf,
+            outages,
+            rng: stream(seed, run, Component::GpsNoise as u64),
+            last_t_s: 0.0,
+            diagnostics: NavDiagnostics::default(),
+            last_gps: None,
+            init_rng,
+        })
+    }
+
+    fn measurement_variances(&self) -> [f64; 18] {
+        let s = self.settings.noise.sigmas();
+        let k = self.settings.tuning.r_scale;
+        let mut r = [0.0; 18];
+        for i in 0..18 {
+            r[i] = (k * s[i]).powi(2).max(1e-16);
+        }
+        r
+    }
+}
+
+impl Navigator for GpsEkfNavigation {
+    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[(f64, f64, Vec3)]) -> NavEstimate {
+        let dt = t_s - self.last_t_s;
+        self.ekf.time_update(dt, burns);
+        self.last_t_s = t_s;
+        let available = self.outages.available(t_s);
+        let mut d = NavDiagnostics { gps_available: available, ..Default::default() };
+        self.last_gps = None;
+        if available {
+            let m = measure(chief, deputy, &self.settings.noise, &mut self.rng);
+            let z = m.stacked();
+            let pre = self.ekf.deputy() - self.ekf.chief();
+            d.rel_pos_residual_m = m.rel_pos - Vec3::new(pre[0], pre[1], pre[2]);
+            let r = self.measurement_variances();
+            self.ekf.measurement_update(&z, &r);
+            self.last_gps = Some(m);
+        }
+        let c_est = self.ekf.chief();
+        let d_est = self.ekf.deputy();
+        let mut truth = Vec12::zeros();
+        truth.fixed_rows_mut::<6>(0).copy_from(chief);
+        truth.fixed_rows_mut::<6>(6).copy_from(deputy);
+        d.nees = self.ekf.nees(&truth);
+        let p = &self.ekf.p;
+        let mut var = 0.0;
+        for k in 0..3 {
+            var += p[(6 + k, 6 + k)] + p[(k, k)] - 2.0 * p[(k, 6 + k)];
+        }
+        d.rel_pos_sigma_m = var.max(0.0).sqrt();
+        let e = (d_est - c_est) - (deputy - chief);
+        d.rel_pos_error_m = Vec3::new(e[0], e[1], e[2]);
+        d.rel_vel_error_m_s = Vec3::new(e[3], e[4], e[5]);
+        self.diagnostics = d;
+        let ekf_rel = rel_state_hill_model(self.ekf.model(), &c_est, &d_est);
+        let rel = match (self.settings.control_state, &self.last_gps) {
+            (ControlState::Ekf, _) | (_, None) => ekf_rel,
+            (mode, Some(m)) => {
+                let c = hill_from_eci(&c_est);
+                let rho = c * m.rel_pos;
+                let a = self.ekf.model().accel(&Vec3::new(c_est[0], c_est[1], c_est[2]), &Vec3::new(c_est[3], c_est[4], c_est[5]));
+                let w = hill_angular_velocity_perturbed(&c_est, &a);
+                let v_gps = c * m.rel_vel - w.cross(&rho);
+                match mode {
+                    ControlState::Gps => State6::new(rho.x, rho.y, rho.z, v_gps.x, v_gps.y, v_gps.z),
+                    _ => State6::new(rho.x, rho.y, rho.z, ekf_rel[3], ekf_rel[4], ekf_rel[5]),
+                }
+            }
+        };
+        NavEstimate { chief_eci: c_est, deputy_eci: d_est, rel_hill: rel }
+    }
+
+    fn reset(&mut self, t_s: f64, chief: &State6, deputy: &State6) {
+        let (x0, p0) = initial_estimate(&self.settings, chief, deputy, &mut self.init_rng);
+        self.ekf.x = x0;
+        self.ekf.p = p0;
+        self.last_t_s = t_s;
+    }
+
+    fn notify_slew(&mut self, t_s: f64, angle_rad: f64, rate_rad_s: f64) {
+        let s = &self.settings.outages;
+        if s.enabled && s.slew_threshold_rad > 0.0 && angle_rad > s.slew_threshold_rad {
+            self.outages.push(t_s, t_s + angle_rad / rate_rad_s + s.warm_start_s);
+        }
+    }
+
+    fn diagnostics(&self) -> NavDiagnostics {
+        self.diagnostics
+    }
+}

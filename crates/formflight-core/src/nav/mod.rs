@@ -1,0 +1,10 @@
+//! Navigation: what the flight software knows of the two spacecraft.
+
+pub mod ekf;
+pub mod gps;
+pub mod gps_ekf_navigation;
+pub mod navigator;
+pub mod outages;
+
+pub use gps_ekf_navigation::{ControlState, GpsEkfNavigation, NavDiagnostics, NavSettings};
+pub use navigator::{NavEstimate, Navigator, PerfectNavigation};

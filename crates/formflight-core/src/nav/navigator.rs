@@ -1,0 +1,51 @@
+//! The interface between the truth simulation and the flight software's knowledge.
+
+use super::gps_ekf_navigation::NavDiagnostics;
+use crate::{State6, Vec3};
+
+/// What the controller sees at a GNC tick.
+#[derive(Debug, Clone, Copy)]
+pub struct NavEstimate {
+    /// Chief ECI state used for the Hill rotations [m, m/s].
+    pub chief_eci: State6,
+    /// Deputy ECI state (onboard propagator initial condition) [m, m/s].
+    pub deputy_eci: State6,
+    /// Relative state for the control law, chief Hill frame [m, m/s].
+    pub rel_hill: State6,
+}
+
+/// A navigation system, stepped at the GNC rate.
+pub trait Navigator: Send {
+    /// Advance to GNC tick `t_s` with the truth states and the thrust acceleration the
+    /// deputy applied since the last tick (known to the flight software), as
+    /// (start offset [s], duration [s], ECI acceleration [m/s^2]) segments.
+    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[(f64, f64, Vec3)]) -> NavEstimate;
+
+    /// The truth states were set anew (a study that starts the deputy on its reference):
+    /// re-initialize the estimate around them.
+    fn reset(&mut self, _t_s: f64, _chief: &State6, _deputy: &State6) {}
+
+    /// A slew of `angle_rad` starts at `t_s` (receivers may lose lock).
+    fn notify_slew(&mut self, _t_s: f64, _angle_rad: f64, _rate_rad_s: f64) {}
+
+    /// Diagnostics of the last update.
+    fn diagnostics(&self) -> NavDiagnostics {
+        NavDiagnostics { gps_available: true, ..Default::default() }
+    }
+}
+
+/// Truth states, no noise. `model` gives the chief acceleration for the Hill-frame rate.
+#[derive(Debug, Clone)]
+pub struct PerfectNavigation {
+    pub model: crate::dynamics::ForceModel,
+}
+
+impl Navigator for PerfectNavigation {
+    fn update(&mut self, _t_s: f64, chief: &State6, deputy: &State6, _burns: &[(f64, f64, Vec3)]) -> NavEstimate {
+        NavEstimate {
+            chief_eci: *chief,
+            deputy_eci: *deputy,
+            rel_hill: crate::frames::hill_perturbed::rel_state_hill_model(&self.model, chief, deputy),
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! Settings of a chief-deputy formation simulation (FIONA) and their validation.
+
+use crate::actuators::{PwmSettings, ThrusterSettings};
+use crate::control::Lqr;
+use crate::dynamics::ForceModel;
+use crate::error::{require_positive, FfError, FfResult};
+use crate::guidance::ReferenceModel;
+use crate::relative::references::Formation;
+
+/// Settings that hold for a whole run.
+#[derive(Debug, Clone)]
+pub struct FormationConfig {
+    /// Truth force model of both spacecraft.
+    pub truth_model: ForceModel,
+    /// Onboard propagator model (attitude prediction, EKF time update).
+    pub onboard_model: ForceModel,
+    /// Truth integration step [s] (RK4).
+    pub step_s: f64,
+    /// GNC period: navigation, reference update, attitude re-targeting [s].
+    pub gnc_period_s: f64,
+    /// Onboard propagator step for predictions [s].
+    pub prediction_step_s: f64,
+    pub pwm: PwmSettings,
+    pub thruster: ThrusterSettings,
+    /// Attitude slew rate [rad/s].
+    pub slew_rate_rad_s: f64,
+    /// Attitude prediction (section 6.1): on, or compute at the period start and thrust late.
+    pub attitude_prediction: bool,
+    pub lqr: Lqr,
+    /// Record a row every this many seconds (a multiple of the GNC period) [s].
+    pub record_period_s: f64,
+    pub seed: u64,
+    pub run: u64,
+}
+
+impl FormationConfig {
+    pub fn validate(&self) -> FfResult<()> {
+        require_positive("step_s", self.step_s)?;
+        require_positive("gnc_period_s", self.gnc_period_s)?;
+        require_positive("prediction_step_s", self.prediction_step_s)?;
+        require_positive("slew_rate", self.slew_rate_rad_s)?;
+        require_positive("record_period_s", self.record_period_s)?;
+        self.pwm.validate()?;
+        self.thruster.validate()?;
+        if self.pwm.window_start_s() < 0.0 {
+            return Err(FfError::invalid("thrust_window_s", self.pwm.thrust_window_s, "must not exceed the PWM period"));
+        }
+        Ok(())
+    }
+}
+
+/// One station-keeping formation.
+#[derive(Debug, Clone, Copy)]
+pub struct FormationSegment {
+    pub formation: Formation,
+    /// Separation distance d_ref [m].
+    pub d_m: f64,
+    /// Phase angle alpha [rad].
+    pub alpha_rad: f64,
+    pub reference: ReferenceModel,
+    /// Duration [s].
+    pub duration_s: f64,
+    /// Reset the deputy onto the reference at the start (a station-keeping study);
+    /// false in a mission, where the deputy arrives by a maneuver.
+    pub start_on_reference: bool,
+}
+
+/// A planned finite burn of a maneuver, times from the maneuver start.
+#[derive(Debug, Clone, Copy)]
+pub struct PlannedBurn {
+    /// Start [s].
+    pub start_s: f64,
+    /// On-time [s].
+    pub duration_s: f64,
+    /// Thrust direction in the Hill frame at the burn start (unit vector).
+    pub direction_hill: crate::Vec3,
+}
+
+/// What a segment of the run did.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SegmentSummary {
+    pub start_s: f64,
+    pub end_s: f64,
+    /// Delta-v spent [m/s].
+    pub dv_m_s: f64,
+    /// Propellant spent [kg].
+    pub propellant_kg: f64,
+    /// Thruster on-time [s].
+    pub on_time_s: f64,
+    /// RMS and maximum 3D tracking error, truth against reference, after `settle_s` [m].
+    pub rms_tracking_error_m: f64,
+    pub max_tracking_error_m: f64,
+    pub firings: usize,
+}

@@ -1,0 +1,60 @@
+//! A run as a sequence of phases (separation, coasts, formations, maneuvers), flown by
+//! one [`FormationSim`] so the state, the propellant and the records carry over.
+
+use super::formation_config::{FormationSegment, PlannedBurn, SegmentSummary};
+use super::formation_sim::FormationSim;
+use crate::error::FfResult;
+use crate::Vec3;
+use rayon::prelude::*;
+
+#[derive(Debug, Clone)]
+pub enum Phase {
+    /// Instantaneous velocity changes of both spacecraft in the chief's Hill frame [m/s].
+    Separation { dv_chief_hill: Vec3, dv_deputy_hill: Vec3 },
+    /// Free drift [s].
+    Coast { duration_s: f64 },
+    /// Station keeping; tracking statistics start `settle_s` after the phase start.
+    StationKeeping { segment: FormationSegment, settle_s: f64 },
+    /// Planned burns, then coast to the end of `duration_s`.
+    Maneuver { burns: Vec<PlannedBurn>, duration_s: f64 },
+}
+
+/// Fly every phase in order. On an error the summaries so far and the error are
+/// returned together, and the records stay in `sim`.
+pub fn run_phases(sim: &mut FormationSim, phases: &[Phase]) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
+    let mut out = Vec::with_capacity(phases.len());
+    for (k, p) in phases.iter().enumerate() {
+        sim.set_phase_index(k);
+        let r = match p {
+            Phase::Separation { dv_chief_hill, dv_deputy_hill } => {
+                let t = sim.t_s();
+                sim.apply_impulses_hill(dv_chief_hill, dv_deputy_hill);
+                Ok(SegmentSummary { start_s: t, end_s: t, ..Default::default() })
+            }
+            Phase::Coast { duration_s } => sim.coast(*duration_s),
+            Phase::StationKeeping { segment, settle_s } => sim.run_station_keeping(segment, *settle_s),
+            Phase::Maneuver { burns, duration_s } => sim.run_maneuver(burns, *duration_s),
+        };
+        match r {
+            Ok(s) => out.push(s),
+            Err(e) => return (out, Some(e)),
+        }
+    }
+    (out, None)
+}
+
+/// Final relative states (chief Hill frame) of many candidate maneuvers flown from the
+/// same initial states, in parallel. `make_sim` builds a fresh simulation per candidate.
+pub fn evaluate_maneuvers<F>(make_sim: F, candidates: &[Vec<PlannedBurn>], duration_s: f64) -> Vec<FfResult<(crate::State6, f64)>>
+where
+    F: Fn() -> FfResult<FormationSim> + Sync,
+{
+    candidates
+        .par_iter()
+        .map(|burns| {
+            let mut sim = make_sim()?;
+            let s = sim.run_maneuver(burns, duration_s)?;
+            Ok((sim.rel_hill(), s.dv_m_s))
+        })
+        .collect()
+}

@@ -1,0 +1,52 @@
+"""LQR gain design for the HCW error dynamics (eqs. 18-21 of Eyer et al. 2010)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import solve_continuous_are
+
+from formflight._checks import finite_positive
+
+
+def hcw_a_matrix(n: float) -> np.ndarray:
+    """HCW system matrix (6, 6) for mean motion n [rad/s], state [x y z vx vy vz] (Hill)."""
+    n = finite_positive("n", n)
+    a = np.zeros((6, 6))
+    a[0:3, 3:6] = np.eye(3)
+    a[3, 0] = 3 * n * n
+    a[3, 4] = 2 * n
+    a[4, 3] = -2 * n
+    a[5, 2] = -n * n
+    return a
+
+
+def hcw_b_matrix() -> np.ndarray:
+    """Input matrix B = [0; I] (6, 3): the control is an acceleration [m/s^2]."""
+    return np.vstack([np.zeros((3, 3)), np.eye(3)])
+
+
+def paper_weights(n: float, q_scale: float = 1.0, r_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Q = diag(n^2, n^2, n^2, 1, 1, 1) and R = 0.01 / n^2 I (eq. 20), optionally scaled."""
+    n = finite_positive("n", n)
+    q = np.diag([n * n] * 3 + [1.0] * 3) * finite_positive("q_scale", q_scale)
+    r = np.eye(3) * 0.01 / (n * n) * finite_positive("r_scale", r_scale)
+    return q, r
+
+
+def lqr_gain(n: float, q: np.ndarray | None = None, r: np.ndarray | None = None) -> np.ndarray:
+    """Gain K (3, 6) minimizing the integral of x'Qx + u'Ru under the HCW dynamics:
+    K = R^-1 B^T P with P from the continuous algebraic Riccati equation."""
+    a = hcw_a_matrix(n)
+    b = hcw_b_matrix()
+    if q is None or r is None:
+        q0, r0 = paper_weights(n)
+        q = q0 if q is None else q
+        r = r0 if r is None else r
+    q = np.asarray(q, dtype=float)
+    r = np.asarray(r, dtype=float)
+    if q.shape != (6, 6):
+        raise ValueError(f"q: shape {q.shape} is not allowed; expected (6, 6)")
+    if r.shape != (3, 3):
+        raise ValueError(f"r: shape {r.shape} is not allowed; expected (3, 3)")
+    p = solve_continuous_are(a, b, q, r)
+    return np.linalg.solve(r, b.T @ p)

@@ -1,0 +1,69 @@
+"""Navigation settings: GPS noise, blackouts, the EKF and the control state (section 7).
+
+Defaults are the middle of the paper's ranges: absolute position 3.5 m and velocity
+7.5 cm/s, relative position 3.5 cm and velocity 2 cm/s (RMS per axis), 20-50 outages an
+orbit lasting 5-360 s with a 30 s warm start, hybrid control state (eq. 27).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, replace
+
+from formflight._checks import finite_non_negative, finite_positive
+
+CONTROL_STATES = ("gps", "hybrid", "ekf")
+
+
+@dataclass(frozen=True)
+class NavigationConfig:
+    abs_pos_sigma_m: float = 3.5
+    abs_vel_sigma_m_s: float = 0.075
+    rel_pos_sigma_m: float = 0.035
+    rel_vel_sigma_m_s: float = 0.02
+    outages: bool = True
+    outage_count_min: int = 20
+    outage_count_max: int = 50
+    outage_duration_min_s: float = 5.0
+    outage_duration_max_s: float = 360.0
+    warm_start_s: float = 30.0
+    # > 0: outages follow slews larger than this instead of the random process [deg].
+    slew_threshold_deg: float = 0.0
+    # EKF tuning: white-acceleration densities [m/s^2/sqrt(Hz)], assumed burn execution
+    # error (relative), and the factor on the measurement sigmas the filter assumes.
+    chief_accel_psd: float = 1e-7
+    deputy_accel_psd: float = 1e-7
+    burn_error_sigma: float = 0.02
+    r_scale: float = 1.0
+    control_state: str = "hybrid"
+    init_pos_sigma_m: float = 1.0
+    init_vel_sigma_m_s: float = 0.01
+    propagator_step_s: float = 5.0
+
+    def __post_init__(self):
+        for name in ("abs_pos_sigma_m", "abs_vel_sigma_m_s", "rel_pos_sigma_m", "rel_vel_sigma_m_s",
+                     "warm_start_s", "slew_threshold_deg", "chief_accel_psd", "deputy_accel_psd",
+                     "burn_error_sigma", "init_pos_sigma_m", "init_vel_sigma_m_s"):
+            finite_non_negative(f"navigation.{name}", getattr(self, name))
+        for name in ("outage_duration_min_s", "outage_duration_max_s", "r_scale", "propagator_step_s"):
+            finite_positive(f"navigation.{name}", getattr(self, name))
+        for name in ("outage_count_min", "outage_count_max"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < 0:
+                raise ValueError(f"navigation.{name} = {v!r}: must be a whole number >= 0")
+        if self.outage_count_min > self.outage_count_max:
+            raise ValueError(f"navigation.outage_count_min = {self.outage_count_min}: must not exceed outage_count_max = {self.outage_count_max}")
+        if self.outage_duration_min_s > self.outage_duration_max_s:
+            raise ValueError(f"navigation.outage_duration_min_s = {self.outage_duration_min_s}: must not exceed outage_duration_max_s = {self.outage_duration_max_s}")
+        if self.control_state not in CONTROL_STATES:
+            raise ValueError(f"navigation.control_state = {self.control_state!r}: must be one of {', '.join(map(repr, CONTROL_STATES))}")
+
+    def replace(self, **kw) -> "NavigationConfig":
+        return replace(self, **kw)
+
+    def core_dict(self, orbit_period_s: float, horizon_s: float) -> dict:
+        d = asdict(self)
+        d["slew_threshold_rad"] = math.radians(d.pop("slew_threshold_deg"))
+        d["orbit_period_s"] = float(orbit_period_s)
+        d["horizon_s"] = float(horizon_s)
+        return d

@@ -1,0 +1,179 @@
+"""Settings of a FIONA run, with the CanX-4&5 values of Eyer et al. (2010) as defaults.
+
+Every quantity carries its unit in its name. `FionaConfig.core_dict()` produces the plain
+dict that the Rust core builds its simulation from.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+from formflight._checks import finite_non_negative, finite_positive
+from formflight.elements import elements_to_state
+from formflight.fiona.lqr import lqr_gain, paper_weights
+from formflight.gravity import Drag, Gravity
+
+_G0 = 9.80665
+
+# Propellant that gives the paper's 14.22 m/s on a 7 kg deputy at Isp 35 s (rocket equation).
+CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * _G0)))
+
+
+REFERENCE_CHOICES = ("auto", "paper", "circular", "elliptical")
+# Chief eccentricity above which the elliptical ATO reference beats the circular one
+# (measured sweep, docs/validation.md, "Reference selection").
+ATO_ELLIPTICAL_MIN_E = 0.007
+
+
+@dataclass(frozen=True)
+class FormationSpec:
+    """One formation: kind "ato" or "pco", separation d_ref [m], phase alpha [deg], and
+    the reference model:
+    - "paper": the paper's choice (section 4.4), elliptical for ATO, circular for PCO;
+    - "auto": circular for PCO; for ATO elliptical only when the chief's eccentricity is
+      at least `ATO_ELLIPTICAL_MIN_E`, the crossover measured in docs/validation.md
+      (below it the J2 noise on the osculating true anomaly costs more than the
+      eccentricity the elliptical reference follows);
+    - "circular" or "elliptical": forced."""
+
+    kind: str = "ato"
+    separation_m: float = 1000.0
+    phase_deg: float = 0.0
+    reference: str = "auto"
+
+    def __post_init__(self):
+        if self.kind not in ("ato", "pco"):
+            raise ValueError(f"formation.kind = {self.kind!r}: must be \"ato\" or \"pco\"")
+        finite_positive("formation.separation_m", self.separation_m)
+        if not math.isfinite(self.phase_deg):
+            raise ValueError(f"formation.phase_deg = {self.phase_deg!r}: must be finite")
+        if self.reference not in REFERENCE_CHOICES:
+            raise ValueError(f"formation.reference = {self.reference!r}: must be one of {', '.join(map(repr, REFERENCE_CHOICES))}")
+
+    def reference_model(self, e: float) -> str:
+        """The reference model flown for a chief of eccentricity e."""
+        if self.reference in ("circular", "elliptical"):
+            return self.reference
+        if self.kind == "pco":
+            return "circular"
+        if self.reference == "paper":
+            return "elliptical"
+        return "elliptical" if e >= ATO_ELLIPTICAL_MIN_E else "circular"
+
+
+@dataclass(frozen=True)
+class FionaConfig:
+    """Chief orbit, force models, timing, thruster, attitude and controller settings."""
+
+    # Chief orbit (osculating elements at the start).
+    altitude_m: float = 650e3
+    e: float = 0.001
+    inc_deg: float = 98.0
+    raan_deg: float = 0.0
+    argp_deg: float = 0.0
+    nu_deg: float = 0.0
+    # Force models.
+    gravity_degree: int = 6
+    onboard_gravity_degree: int = 6
+    drag_ballistic_coeff_kg_m2: float | None = None
+    # Timing.
+    step_s: float = 1.0
+    gnc_period_s: float = 5.0
+    pwm_period_s: float = 65.0
+    thrust_window_s: float = 15.0
+    prediction_step_s: float = 25.0
+    record_period_s: float = 5.0
+    # Thruster (CNAPS).
+    thrust_n: float = 0.005
+    isp_s: float = 35.0
+    wet_mass_kg: float = 7.0
+    propellant_kg: float = CANX45_PROPELLANT_KG
+    min_on_time_s: float = 0.02
+    thrust_magnitude_sigma: float = 0.01
+    thrust_direction_sigma_deg: float = 0.5
+    # Attitude.
+    slew_rate_deg_s: float = 3.0
+    attitude_prediction: bool = True
+    # Controller (eq. 20 weights, scaled).
+    lqr_q_scale: float = 1.0
+    lqr_r_scale: float = 1.0
+    seed: int = 0
+    run: int = 0
+
+    def __post_init__(self):
+        for name in ("altitude_m", "step_s", "gnc_period_s", "pwm_period_s", "thrust_window_s",
+                     "prediction_step_s", "record_period_s", "thrust_n", "isp_s", "wet_mass_kg",
+                     "slew_rate_deg_s", "lqr_q_scale", "lqr_r_scale"):
+            finite_positive(name, getattr(self, name))
+        for name in ("propellant_kg", "min_on_time_s", "thrust_magnitude_sigma", "thrust_direction_sigma_deg"):
+            finite_non_negative(name, getattr(self, name))
+        if not (0.0 <= self.e < 1.0):
+            raise ValueError(f"e = {self.e!r}: must satisfy 0 <= e < 1")
+        for name in ("gravity_degree", "onboard_gravity_degree"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or not 1 <= v <= 6:
+                raise ValueError(f"{name} = {v!r}: must be a whole number from 1 (point mass) to 6 (J2..J6)")
+        if self.propellant_kg >= self.wet_mass_kg:
+            raise ValueError(f"propellant_kg = {self.propellant_kg!r}: must be less than wet_mass_kg = {self.wet_mass_kg}")
+        if self.thrust_window_s > self.pwm_period_s:
+            raise ValueError(f"thrust_window_s = {self.thrust_window_s!r}: must not exceed pwm_period_s = {self.pwm_period_s}")
+        for name in ("seed", "run"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or v < 0:
+                raise ValueError(f"{name} = {v!r}: must be a whole number >= 0")
+
+    def replace(self, **kw) -> "FionaConfig":
+        return replace(self, **kw)
+
+    @property
+    def gravity(self) -> Gravity:
+        return Gravity.egm2008(self.gravity_degree)
+
+    def chief_state0(self) -> np.ndarray:
+        g = self.gravity
+        a = g.radius + self.altitude_m
+        return elements_to_state(a, self.e, math.radians(self.inc_deg), math.radians(self.raan_deg),
+                                 math.radians(self.argp_deg), math.radians(self.nu_deg), gravity=g)
+
+    @property
+    def a_m(self) -> float:
+        return self.gravity.radius + self.altitude_m
+
+    @property
+    def mean_motion_rad_s(self) -> float:
+        return math.sqrt(self.gravity.mu / self.a_m**3)
+
+    @property
+    def period_s(self) -> float:
+        return 2 * math.pi / self.mean_motion_rad_s
+
+    def gain(self) -> np.ndarray:
+        q, r = paper_weights(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale)
+        return lqr_gain(self.mean_motion_rad_s, q, r)
+
+    def core_dict(self, gain: np.ndarray | None = None) -> dict:
+        g = self.gravity
+        k = self.gain() if gain is None else np.asarray(gain, dtype=float)
+        drag = None
+        if self.drag_ballistic_coeff_kg_m2 is not None:
+            drag = Drag(self.drag_ballistic_coeff_kg_m2).to_core()
+        return dict(
+            mu=g.mu, radius_m=g.radius, zonal=list(g.zonal), drag=drag,
+            onboard_zonal=list(Gravity.egm2008(self.onboard_gravity_degree).zonal),
+            step_s=self.step_s, gnc_period_s=self.gnc_period_s, prediction_step_s=self.prediction_step_s,
+            pwm_period_s=self.pwm_period_s, thrust_window_s=self.thrust_window_s,
+            min_on_time_s=self.min_on_time_s, thrust_n=self.thrust_n, isp_s=self.isp_s,
+            wet_mass_kg=self.wet_mass_kg, propellant_kg=self.propellant_kg,
+            magnitude_sigma=self.thrust_magnitude_sigma,
+            direction_sigma_rad=math.radians(self.thrust_direction_sigma_deg),
+            slew_rate_rad_s=math.radians(self.slew_rate_deg_s),
+            attitude_prediction=bool(self.attitude_prediction),
+            lqr_gain=[float(v) for v in k.reshape(-1)], record_period_s=self.record_period_s,
+            seed=int(self.seed), run=int(self.run), navigation=None,
+        )
+
+    def as_dict(self) -> dict:
+        return asdict(self)

@@ -1,0 +1,79 @@
+"""Station keeping in one formation: the deputy tracks its reference for whole orbits."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from formflight import _core
+from formflight.fiona.settings import FionaConfig, FormationSpec
+from formflight.fiona.navigation import NavigationConfig
+
+
+@dataclass
+class StationKeepingResult:
+    """Time histories (`history`: column name -> array, unit-suffixed, one row per record
+    period), the firing log (`firings`), the phase summary (`summary`), and the config."""
+
+    config: FionaConfig
+    formation: FormationSpec
+    orbits: int
+    history: dict
+    firings: dict
+    summary: dict
+    error: str | None = None
+
+    @property
+    def t_s(self) -> np.ndarray:
+        return self.history["t_s"]
+
+    @property
+    def dv_per_orbit_m_s(self) -> float:
+        return self.summary["dv_m_s"] / self.orbits
+
+    def rel_pos_hill_m(self) -> np.ndarray:
+        h = self.history
+        return np.column_stack([h["rel_pos_hill_x_m"], h["rel_pos_hill_y_m"], h["rel_pos_hill_z_m"]])
+
+    def ref_pos_hill_m(self) -> np.ndarray:
+        h = self.history
+        return np.column_stack([h["ref_pos_hill_x_m"], h["ref_pos_hill_y_m"], h["ref_pos_hill_z_m"]])
+
+
+def formation_phase(formation: FormationSpec, e: float, duration_s: float, settle_s: float,
+                    start_on_reference: bool) -> dict:
+    """The core's description of a station-keeping phase."""
+    return dict(kind="station_keeping", formation=formation.kind, separation_m=float(formation.separation_m),
+                phase_rad=math.radians(formation.phase_deg), reference=formation.reference_model(e),
+                duration_s=float(duration_s), start_on_reference=bool(start_on_reference), settle_s=float(settle_s))
+
+
+def run_station_keeping(config: FionaConfig | None = None, formation: FormationSpec | None = None,
+                        orbits: int = 50, *, settle_orbits: float = 1.0, gain=None,
+                        navigation: "NavigationConfig | None" = None) -> StationKeepingResult:
+    """Fly `orbits` whole orbits of station keeping, starting on the reference.
+
+    The tracking statistics in `summary` (RMS and maximum 3D error, truth against the
+    reference) skip the first `settle_orbits` orbits, as the deputy settles into its
+    controlled limit cycle.
+    """
+    config = FionaConfig() if config is None else config
+    formation = FormationSpec() if formation is None else formation
+    if not isinstance(orbits, (int, np.integer)) or isinstance(orbits, bool) or orbits < 1:
+        raise ValueError(f"orbits = {orbits!r}: must be a whole number >= 1")
+    if not (math.isfinite(settle_orbits) and 0 <= settle_orbits < orbits):
+        raise ValueError(f"settle_orbits = {settle_orbits!r}: must be >= 0 and less than orbits = {orbits}")
+    period = config.period_s
+    # A whole number of record periods keeps the phase end on the tick grid.
+    duration = math.ceil(orbits * period / config.record_period_s) * config.record_period_s
+    chief0 = config.chief_state0()
+    phase = formation_phase(formation, config.e, duration, settle_orbits * period, True)
+    cfg = config.core_dict(gain)
+    if navigation is not None:
+        cfg["navigation"] = navigation.core_dict(period, duration + 10 * period)
+    out = _core.run_formation(cfg, chief0, chief0.copy(), [phase])
+    summary = out["phases"][0] if out["phases"] else {}
+    return StationKeepingResult(config=config, formation=formation, orbits=int(orbits), history=out["history"],
+                                firings=out["firings"], summary=summary, error=out["error"])
