@@ -31,9 +31,9 @@ class NavigationConfig:
     slew_threshold_deg: float = 0.0
     # EKF tuning: white-acceleration densities [m/s^2/sqrt(Hz)], assumed burn execution
     # error (relative), and the factor on the measurement sigmas the filter assumes.
-    chief_accel_psd: float = 1e-7
-    deputy_accel_psd: float = 1e-7
-    burn_error_sigma: float = 0.02
+    chief_accel_psd: float = 1e-9
+    deputy_accel_psd: float = 1e-9
+    burn_error_sigma: float = 0.01
     r_scale: float = 1.0
     control_state: str = "hybrid"
     init_pos_sigma_m: float = 1.0

@@ -117,11 +117,16 @@ impl FormationEkf {
         let pcd = self.p.fixed_view::<6, 6>(0, 6).into_owned();
         let pdd = self.p.fixed_view::<6, 6>(6, 6).into_owned();
         let mut qd = Self::white_accel_q(self.tuning.deputy_accel_psd, dt);
-        for &(_, du, a) in burns {
-            // Execution error of a burn: a velocity error of sigma |a| du per axis, and
-            // about half of it times the remaining time in position (neglected: < dt).
+        for &(s0, du, a) in burns {
+            // Execution error of a burn: a velocity error of sigma |a| du per axis, which
+            // has moved the position by that error times the time left after the burn's
+            // midpoint.
             let s2 = (self.tuning.burn_error_sigma * a.norm() * du).powi(2);
+            let tau = (dt - (s0 + 0.5 * du)).max(0.0);
             for k in 0..3 {
+                qd[(k, k)] += s2 * tau * tau;
+                qd[(k, k + 3)] += s2 * tau;
+                qd[(k + 3, k)] += s2 * tau;
                 qd[(k + 3, k + 3)] += s2;
             }
         }

@@ -65,6 +65,10 @@ struct ActiveFiring {
     direction_eci: Vec3,
     /// Maneuver burns hold this direction in the Hill frame (errors included).
     direction_hill: Option<Vec3>,
+    /// The direction the flight software believes it thrusts along: the thrust axis as
+    /// the attitude determination knows it, without the thruster's own misalignment and
+    /// magnitude errors; with the nominal thrust it is all the filter knows of a burn.
+    nominal_dir_eci: Vec3,
 }
 
 pub struct FormationSim {
@@ -234,7 +238,8 @@ impl FormationSim {
             return;
         }
         let t = self.t_s();
-        self.firing = Some(ActiveFiring { start_s: t, end_s: t + dur, magnitude_factor: f.magnitude_factor, direction_eci: f.direction_eci, direction_hill: None });
+        let nominal = self.slew.axis_eci;
+        self.firing = Some(ActiveFiring { start_s: t, end_s: t + dur, magnitude_factor: f.magnitude_factor, direction_eci: f.direction_eci, direction_hill: None, nominal_dir_eci: nominal });
         let dvec = f.direction_eci;
         self.firings.push(&[t, dur, self.phase_index as f64, dvec[0], dvec[1], dvec[2], cmd_hill[0], cmd_hill[1], cmd_hill[2]]);
     }
@@ -294,8 +299,9 @@ impl FormationSim {
             let a = on_start.max(t0);
             let b = on_end.min(t1);
             if b > a {
+                let nominal = fi.nominal_dir_eci * (self.cfg.thruster.thrust_n / self.thruster.mass_kg);
                 self.thruster.consume(b - a, fi.magnitude_factor);
-                self.pending_burns.push((a, b - a, accel_on));
+                self.pending_burns.push((a, b - a, nominal));
             }
             if on_end <= t1 {
                 self.firing = None;
@@ -472,7 +478,8 @@ impl FormationSim {
                     let dur = b.duration_s.min(self.thruster.burn_time_left_s(f.magnitude_factor));
                     let ts = s_from_ticks(start) + b.start_s;
                     let dir_hill = crate::frames::hill_from_eci(&self.chief) * f.direction_eci;
-                    self.firing = Some(ActiveFiring { start_s: ts, end_s: ts + dur, magnitude_factor: f.magnitude_factor, direction_eci: f.direction_eci, direction_hill: Some(dir_hill) });
+                    let nominal = self.slew.axis_eci;
+                    self.firing = Some(ActiveFiring { start_s: ts, end_s: ts + dur, magnitude_factor: f.magnitude_factor, direction_eci: f.direction_eci, direction_hill: Some(dir_hill), nominal_dir_eci: nominal });
                     let d = f.direction_eci;
                     let h = b.direction_hill;
                     self.firings.push(&[ts, dur, self.phase_index as f64, d[0], d[1], d[2], h[0], h[1], h[2]]);
@@ -485,6 +492,9 @@ impl FormationSim {
             if let Some(fi) = self.firing.as_mut() {
                 if let Some(h) = fi.direction_hill {
                     fi.direction_eci = eci_from_hill(&chief) * h;
+                }
+                if let Some(b) = burns.get(next.saturating_sub(1)) {
+                    fi.nominal_dir_eci = eci_from_hill(&chief) * b.direction_hill.normalize();
                 }
             }
         }
