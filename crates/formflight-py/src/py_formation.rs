@@ -365,7 +365,34 @@ fn run_formation_batch<'py>(py: Python<'py>, runs: Bound<'py, PyList>, threads: 
     Ok(list)
 }
 
+/// The reference state (Hill, (6,)) a formation starts from for a chief state: exactly
+/// what the station-keeping phase tracks at its first tick. `reference` is "circular"
+/// or "elliptical", `formation` "ato" or "pco".
+#[pyfunction]
+#[pyo3(signature = (formation, separation_m, phase_rad, reference, chief, mu))]
+fn formation_reference_state<'py>(
+    py: Python<'py>,
+    formation: &str,
+    separation_m: f64,
+    phase_rad: f64,
+    reference: &str,
+    chief: PyReadonlyArray1<f64>,
+    mu: f64,
+) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let f = Formation::from_name(formation).map_err(to_py_err)?;
+    let model = match reference {
+        "circular" => ReferenceModel::Circular,
+        "elliptical" => ReferenceModel::Elliptical,
+        other => return Err(PyValueError::new_err(format!("reference = {other:?}: must be \"circular\" or \"elliptical\""))),
+    };
+    let c = state6("chief", &chief)?;
+    let tr = formflight_core::guidance::ReferenceTracker::new(f, model, separation_m, phase_rad, &c, mu, 5.0).map_err(to_py_err)?;
+    let x = tr.state(&c).map_err(to_py_err)?;
+    Ok(crate::convert::state_to_py(py, &x))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(formation_reference_state, m)?)?;
     m.add_function(wrap_pyfunction!(run_formation, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_maneuver_batch, m)?)?;
     m.add_function(wrap_pyfunction!(run_formation_batch, m)?)?;
