@@ -77,6 +77,7 @@ pub struct PyNavConfig {
     init_vel_sigma_m_s: f64,
     propagator_step_s: f64,
     horizon_s: f64,
+    scheduled_outages: Vec<(f64, f64)>,
 }
 
 impl PyNavConfig {
@@ -105,6 +106,7 @@ impl PyNavConfig {
             init_vel_sigma_m_s: self.init_vel_sigma_m_s,
             propagator_step_s: self.propagator_step_s,
             horizon_s: self.horizon_s,
+            scheduled_outages: self.scheduled_outages.clone(),
         })
     }
 }

@@ -31,14 +31,16 @@ class NavigationConfig:
     slew_threshold_deg: float = 0.0
     # EKF tuning: white-acceleration densities [m/s^2/sqrt(Hz)], assumed burn execution
     # error (relative), and the factor on the measurement sigmas the filter assumes.
-    chief_accel_psd: float = 1e-9
-    deputy_accel_psd: float = 1e-9
+    chief_accel_psd: float = 1e-8
+    deputy_accel_psd: float = 1e-8
     burn_error_sigma: float = 0.01
     r_scale: float = 1.0
     control_state: str = "hybrid"
     init_pos_sigma_m: float = 1.0
     init_vel_sigma_m_s: float = 0.01
     propagator_step_s: float = 5.0
+    # Outages at given times, ((start_s, end_s), ...), on top of the random ones.
+    scheduled_outages: tuple = ()
 
     def __post_init__(self):
         for name in ("abs_pos_sigma_m", "abs_vel_sigma_m_s", "rel_pos_sigma_m", "rel_vel_sigma_m_s",
@@ -55,6 +57,16 @@ class NavigationConfig:
             raise ValueError(f"navigation.outage_count_min = {self.outage_count_min}: must not exceed outage_count_max = {self.outage_count_max}")
         if self.outage_duration_min_s > self.outage_duration_max_s:
             raise ValueError(f"navigation.outage_duration_min_s = {self.outage_duration_min_s}: must not exceed outage_duration_max_s = {self.outage_duration_max_s}")
+        sched = []
+        for k, iv in enumerate(self.scheduled_outages):
+            try:
+                a, b = (float(v) for v in iv)
+            except (TypeError, ValueError):
+                raise ValueError(f"navigation.scheduled_outages[{k}] = {iv!r}: must be (start_s, end_s)") from None
+            if not (math.isfinite(a) and math.isfinite(b) and 0 <= a < b):
+                raise ValueError(f"navigation.scheduled_outages[{k}] = {iv!r}: must satisfy 0 <= start_s < end_s")
+            sched.append((a, b))
+        object.__setattr__(self, "scheduled_outages", tuple(sched))
         if self.control_state not in CONTROL_STATES:
             raise ValueError(f"navigation.control_state = {self.control_state!r}: must be one of {', '.join(map(repr, CONTROL_STATES))}")
 
@@ -66,4 +78,5 @@ class NavigationConfig:
         d["slew_threshold_rad"] = math.radians(d.pop("slew_threshold_deg"))
         d["orbit_period_s"] = float(orbit_period_s)
         d["horizon_s"] = float(horizon_s)
+        d["scheduled_outages"] = [tuple(iv) for iv in self.scheduled_outages]
         return d

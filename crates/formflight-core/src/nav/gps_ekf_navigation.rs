@@ -40,6 +40,8 @@ pub struct NavSettings {
     pub propagator_step_s: f64,
     /// Horizon over which random outages are drawn [s].
     pub horizon_s: f64,
+    /// Outages at given times [start, end) [s], in addition to the random ones.
+    pub scheduled_outages: Vec<(f64, f64)>,
 }
 
 impl NavSettings {
@@ -53,6 +55,11 @@ impl NavSettings {
         crate::error::require_non_negative("ekf.deputy_accel_psd", self.tuning.deputy_accel_psd)?;
         crate::error::require_non_negative("ekf.burn_error_sigma", self.tuning.burn_error_sigma)?;
         crate::error::require_positive("ekf.r_scale", self.tuning.r_scale)?;
+        for (k, &(a, b)) in self.scheduled_outages.iter().enumerate() {
+            if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a) {
+                return Err(crate::FfError::invalid(&format!("scheduled_outages[{k}]"), format!("({a}, {b})"), "must be (start_s, end_s) with 0 <= start_s < end_s"));
+            }
+        }
         Ok(())
     }
 }
@@ -105,7 +112,8 @@ impl GpsEkfNavigation {
         let (x0, p0) = initial_estimate(&settings, chief0, deputy0, &mut init_rng);
         let ekf = FormationEkf::new(x0, p0, settings.tuning, model, settings.propagator_step_s);
         let mut orng = stream(seed, run, Component::Outages as u64);
-        let outages = OutageTimeline::random(&settings.outages, settings.horizon_s, &mut orng);
+        let mut outages = OutageTimeline::random(&settings.outages, settings.horizon_s, &mut orng);
+        outages.add_all(&settings.scheduled_outages);
         Ok(GpsEkfNavigation {
             settings,
             ekf,

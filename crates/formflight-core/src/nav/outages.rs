@@ -89,6 +89,12 @@ impl OutageTimeline {
         self.cursor = 0;
     }
 
+    /// Add outages at given times and re-merge.
+    pub fn add_all(&mut self, intervals: &[(f64, f64)]) {
+        self.intervals.extend_from_slice(intervals);
+        self.normalize();
+    }
+
     /// Add an outage (slew-tied mode); intervals must arrive in time order.
     pub fn push(&mut self, start_s: f64, end_s: f64) {
         match self.intervals.last_mut() {
