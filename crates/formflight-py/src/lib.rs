@@ -9,6 +9,7 @@ mod convert;
 mod py_astro;
 mod py_formation;
 mod py_propagation;
+mod py_relative;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -16,5 +17,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_astro::register(m)?;
     py_propagation::register(m)?;
     py_formation::register(m)?;
+    py_relative::register(m)?;
     Ok(())
 }
