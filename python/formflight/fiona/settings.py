@@ -120,6 +120,16 @@ class FionaConfig:
             raise ValueError(f"propellant_kg = {self.propellant_kg!r}: must be less than wet_mass_kg = {self.wet_mass_kg}")
         if self.thrust_window_s > self.pwm_period_s:
             raise ValueError(f"thrust_window_s = {self.thrust_window_s!r}: must not exceed pwm_period_s = {self.pwm_period_s}")
+        def multiple(name, slow, fast_name, fast):
+            k = slow / fast
+            if abs(k - round(k)) > 1e-9 or round(k) < 1:
+                raise ValueError(f"{name} = {slow!r}: must be a whole multiple of {fast_name} = {fast}")
+        multiple("gnc_period_s", self.gnc_period_s, "step_s", self.step_s)
+        multiple("pwm_period_s", self.pwm_period_s, "gnc_period_s", self.gnc_period_s)
+        multiple("record_period_s", self.record_period_s, "gnc_period_s", self.gnc_period_s)
+        if self.thrust_window_s < self.pwm_period_s:
+            multiple("pwm_period_s - thrust_window_s", self.pwm_period_s - self.thrust_window_s,
+                     "gnc_period_s", self.gnc_period_s)
         for name in ("seed", "run"):
             v = getattr(self, name)
             if not isinstance(v, int) or v < 0:

@@ -74,6 +74,9 @@ def run_station_keeping(config: FionaConfig | None = None, formation: FormationS
     if navigation is not None:
         cfg["navigation"] = navigation.core_dict(period, duration + 10 * period)
     out = _core.run_formation(cfg, chief0, chief0.copy(), [phase])
+    if not out["phases"] and out["error"]:
+        # Nothing ran: a configuration the core rejects.
+        raise ValueError(out["error"])
     summary = out["phases"][0] if out["phases"] else {}
     return StationKeepingResult(config=config, formation=formation, orbits=int(orbits), history=out["history"],
                                 firings=out["firings"], summary=summary, error=out["error"])
