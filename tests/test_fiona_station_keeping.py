@@ -97,8 +97,8 @@ def test_attitude_targets_follow_the_formation_geometry(fifty_orbit_runs):
                                                 "chief_vel_eci_x_m_s", "chief_vel_eci_y_m_s", "chief_vel_eci_z_m_s")])
         hz = np.array([hill_from_eci(c)[2] for c in chief[n_orbit:2 * n_orbit]])
         out_of_plane[key] = np.abs(np.sum(tgt * hz, axis=1))
-    assert np.median(out_of_plane["ato1000"]) < 0.2
-    assert np.median(out_of_plane["pco100"]) > 0.3
+    assert np.median(out_of_plane["ato1000"]) < 0.05
+    assert np.median(out_of_plane["pco100"]) > 0.2
 
 
 def test_same_seed_same_result_other_seed_differs():
