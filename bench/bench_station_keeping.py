@@ -30,7 +30,7 @@ def best_of(fn, repeats=5):
 def main():
     cfg = FionaConfig()
     ato = FormationSpec("ato", 1000.0)
-    run_station_keeping(cfg, ato, 1)  # warm up
+    run_station_keeping(cfg, ato, 2)  # warm up
     t_perfect = best_of(lambda: run_station_keeping(cfg, ato, 50))
     t_nav = best_of(lambda: run_station_keeping(cfg, ato, 50, navigation=NavigationConfig()))
     x0 = cfg.chief_state0()
