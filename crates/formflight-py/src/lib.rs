@@ -10,6 +10,7 @@ mod py_astro;
 mod py_formation;
 mod py_propagation;
 mod py_relative;
+mod py_simulation;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -18,5 +19,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_propagation::register(m)?;
     py_formation::register(m)?;
     py_relative::register(m)?;
+    py_simulation::register(m)?;
     Ok(())
 }

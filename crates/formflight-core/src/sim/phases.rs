@@ -22,9 +22,15 @@ pub enum Phase {
 /// Fly every phase in order. On an error the summaries so far and the error are
 /// returned together, and the records stay in `sim`.
 pub fn run_phases(sim: &mut FormationSim, phases: &[Phase]) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
+    run_phases_indexed(sim, phases, 0)
+}
+
+/// [`run_phases`] with the recorded phase index of the first phase set to `first_index`
+/// (a sequencer that flies one phase at a time).
+pub fn run_phases_indexed(sim: &mut FormationSim, phases: &[Phase], first_index: usize) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
     let mut out = Vec::with_capacity(phases.len());
     for (k, p) in phases.iter().enumerate() {
-        sim.set_phase_index(k);
+        sim.set_phase_index(first_index + k);
         let r = match p {
             Phase::Separation { dv_chief_hill, dv_deputy_hill } => {
                 let t = sim.t_s();

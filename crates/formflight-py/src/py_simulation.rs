@@ -1,0 +1,91 @@
+//! A stateful formation simulation for Python sequencers (the mission runner): fly one
+//! phase at a time, read the states between phases, collect the records at the end.
+
+use crate::convert::{state_to_py, to_py_err};
+use crate::py_formation::{make_sim, parse_phases, summary_dict, PyFormationConfig};
+use formflight_core::sim::formation_sim::FormationSim;
+use formflight_core::sim::phases::run_phases_indexed;
+use numpy::{PyArray1, PyReadonlyArray1, ToPyArray};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+#[pyclass(name = "FormationSimulation", module = "formflight._core")]
+pub struct PySimulation {
+    sim: FormationSim,
+    phases_flown: usize,
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    fn new(config: PyFormationConfig, chief0: PyReadonlyArray1<f64>, deputy0: PyReadonlyArray1<f64>) -> PyResult<Self> {
+        let cfg = config.build()?;
+        let nav = config.nav_settings()?;
+        let c0 = crate::convert::state6("chief0", &chief0)?;
+        let d0 = crate::convert::state6("deputy0", &deputy0)?;
+        let sim = make_sim(&cfg, &nav, c0, d0).map_err(to_py_err)?;
+        Ok(PySimulation { sim, phases_flown: 0 })
+    }
+
+    /// Fly one phase dict (see run_formation); returns its summary. The GIL is released.
+    /// A failure mid-phase raises and keeps everything recorded so far.
+    fn run_phase<'py>(&mut self, py: Python<'py>, phase: Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+        let list = PyList::new_bound(py, [phase]);
+        let ph = parse_phases(&list)?;
+        let k = self.phases_flown;
+        let sim = &mut self.sim;
+        let (summaries, err) = py.allow_threads(move || run_phases_indexed(sim, &ph, k));
+        self.phases_flown += 1;
+        if let Some(e) = err {
+            return Err(PyValueError::new_err(format!("phase {k}: {e}")));
+        }
+        summary_dict(py, &summaries[0])
+    }
+
+    /// Current time since the start [s].
+    fn t_s(&self) -> f64 {
+        self.sim.t_s()
+    }
+
+    /// Truth chief ECI state (6,).
+    fn chief<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        state_to_py(py, &self.sim.chief)
+    }
+
+    /// Truth deputy ECI state (6,).
+    fn deputy<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        state_to_py(py, &self.sim.deputy)
+    }
+
+    /// Truth relative state in the chief's Hill frame (6,).
+    fn rel_hill<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        state_to_py(py, &self.sim.rel_hill())
+    }
+
+    /// Deputy mass [kg] and the dV delivered so far [m/s].
+    fn mass_kg(&self) -> f64 {
+        self.sim.thruster.mass_kg
+    }
+
+    fn dv_m_s(&self) -> f64 {
+        self.sim.thruster.dv_m_s
+    }
+
+    /// The time history and the firing log recorded so far: two dicts of numpy arrays.
+    fn records<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        let h = PyDict::new_bound(py);
+        for (k, v) in self.sim.history.clone().into_map() {
+            h.set_item(k, v.to_pyarray_bound(py))?;
+        }
+        let f = PyDict::new_bound(py);
+        for (k, v) in self.sim.firings.clone().into_map() {
+            f.set_item(k, v.to_pyarray_bound(py))?;
+        }
+        Ok((h, f))
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySimulation>()
+}

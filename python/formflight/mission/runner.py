@@ -1,0 +1,147 @@
+"""Fly a mission: one simulation carries the states, the propellant and the records from
+phase to phase; each maneuver is planned from the states at its start."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from formflight import _core
+from formflight.fiona.navigation import NavigationConfig
+from formflight.fiona.settings import FionaConfig, FormationSpec
+from formflight.fiona.station_keeping import formation_phase
+from formflight.mission.spec import FormationPhase, MissionSpec, ReconfigurationPhase, SeparationPhase
+
+G0 = 9.80665
+
+
+@dataclass
+class MissionResult:
+    """Per-phase summary (`phases`), the whole time history and firing log, and totals."""
+
+    spec: MissionSpec
+    config: FionaConfig
+    navigation: NavigationConfig | None
+    phases: list
+    history: dict
+    firings: dict
+    total_dv_m_s: float
+    propellant_used_kg: float
+    dv_budget_m_s: float
+    wall_time_s: float
+    optimization_time_s: float
+    plans: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+
+    def summary(self) -> dict:
+        return {
+            "scenario": self.spec.name,
+            "seed": self.config.seed,
+            "phases": self.phases,
+            "total_dv_m_s": self.total_dv_m_s,
+            "propellant_used_kg": self.propellant_used_kg,
+            "dv_budget_m_s": self.dv_budget_m_s,
+            "wall_time_s": self.wall_time_s,
+            "optimization_time_s": self.optimization_time_s,
+            "warnings": self.warnings,
+        }
+
+
+def dv_budget_m_s(config: FionaConfig) -> float:
+    """Rocket-equation dV of the deputy's propellant [m/s]."""
+    m0 = config.wet_mass_kg
+    return config.isp_s * G0 * math.log(m0 / (m0 - config.propellant_kg))
+
+
+def _arrival_error(sim, target: FormationSpec, config: FionaConfig) -> tuple[float, float]:
+    """Position and velocity distance [m, m/s] of the deputy from the target formation's
+    starting reference at the current chief state."""
+    ref = _core.formation_reference_state(target.kind, float(target.separation_m), math.radians(target.phase_deg),
+                                          target.reference_model(config.e), sim.chief(), config.gravity.mu)
+    rel = sim.rel_hill()
+    return float(np.linalg.norm(rel[:3] - ref[:3])), float(np.linalg.norm(rel[3:] - ref[3:]))
+
+
+def _maneuver_phase(plan) -> dict:
+    return dict(kind="maneuver", duration_s=float(plan.duration_s),
+                burns=[dict(start_s=float(b["start_s"]), duration_s=float(b["duration_s"]),
+                            direction_hill=[float(v) for v in b["direction_hill"]]) for b in plan.burns])
+
+
+def _row(name, kind, orbits, dv, rms=None, mx=None, overshoot=None, overshoot_vel=None) -> dict:
+    return dict(name=name, kind=kind, orbits=orbits, dv_m_s=dv, dv_per_orbit_m_s=dv / orbits if orbits else None,
+                rms_tracking_error_m=rms, max_tracking_error_m=mx, overshoot_m=overshoot,
+                overshoot_vel_m_s=overshoot_vel)
+
+
+def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation: NavigationConfig | None = None, *,
+                progress=None, planner=None) -> MissionResult:
+    """Fly `spec`. `navigation` None flies perfect navigation; pass NavigationConfig() for
+    the paper's GPS/EKF. `progress(k, n, name)` is called before each phase. `planner`
+    replaces the maneuver planner (a callable (config, chief, deputy, target, method) ->
+    plan with `.burns` and `.duration_s`), e.g. to reuse plans optimized once."""
+    config = FionaConfig() if config is None else config
+    if planner is None:
+        from formflight.maneuvers import plan_reconfiguration as planner
+    period = config.period_s
+    total_s = sum(p.orbits for p in spec.phases if isinstance(p, FormationPhase)) * period + 8 * period
+    cfg = config.core_dict()
+    if navigation is not None:
+        cfg["navigation"] = navigation.core_dict(period, total_s)
+    chief0 = config.chief_state0()
+    sim = _core.FormationSimulation(cfg, chief0, chief0.copy())
+    rows, plans, warnings = [], [], []
+    t_sim = 0.0
+    t_opt = 0.0
+    phases = list(spec.phases)
+    n_phase = len(phases)
+
+    def fly(phase_dict):
+        nonlocal t_sim
+        t0 = time.perf_counter()
+        s = sim.run_phase(phase_dict)
+        t_sim += time.perf_counter() - t0
+        return s
+
+    def maneuver(name, kind, target, method, orbits_extra=0.0, dv_extra=0.0):
+        nonlocal t_opt
+        t0 = time.perf_counter()
+        plan = planner(config, sim.chief(), sim.deputy(), target, method)
+        t_opt += time.perf_counter() - t0
+        plans.append(plan)
+        s = fly(_maneuver_phase(plan))
+        pos, vel = _arrival_error(sim, target, config)
+        orbits = (s["end_s"] - s["start_s"]) / period + orbits_extra
+        rows.append(_row(name, kind, orbits, s["dv_m_s"] + dv_extra, overshoot=pos, overshoot_vel=vel))
+
+    for k, p in enumerate(phases):
+        if progress is not None:
+            progress(k, n_phase, getattr(p, "name", ""))
+        if isinstance(p, SeparationPhase):
+            at = p.along_track_m_s
+            normal = math.sqrt(max(p.dv_each_m_s ** 2 - at ** 2, 0.0))
+            # Deputy backward along-track (lower, faster orbit): it drifts ahead of the chief.
+            fly(dict(kind="separation", dv_chief_hill_m_s=[0.0, at, normal], dv_deputy_hill_m_s=[0.0, -at, -normal]))
+            coast = math.ceil(p.coast_orbits * period / config.record_period_s) * config.record_period_s
+            fly(dict(kind="coast", duration_s=coast))
+            maneuver(p.name, "separation", phases[k + 1].formation, p.method, orbits_extra=coast / period)
+        elif isinstance(p, FormationPhase):
+            duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
+            s = fly(formation_phase(p.formation, config.e, duration, period, False))
+            rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"], s["max_tracking_error_m"]))
+        elif isinstance(p, ReconfigurationPhase):
+            a, b = phases[k - 1].formation, phases[k + 1].formation
+            name = p.name or f"{a.kind.upper()} -> {b.kind.upper()}"
+            maneuver(name, "reconfiguration", b, p.method)
+    history, firings = sim.records()
+    budget = dv_budget_m_s(config)
+    total = float(sim.dv_m_s())
+    if total > budget:
+        warnings.append(f"total dV {total:.3f} m/s exceeds the propellant budget {budget:.3f} m/s")
+    return MissionResult(spec=spec, config=config, navigation=navigation, phases=rows, history=history, firings=firings,
+                         total_dv_m_s=total, propellant_used_kg=config.wet_mass_kg - float(sim.mass_kg()),
+                         dv_budget_m_s=budget, wall_time_s=t_sim, optimization_time_s=t_opt, plans=plans,
+                         warnings=warnings)

@@ -1,0 +1,1 @@
+"""Figures of formflight results (matplotlib, PNG)."""
