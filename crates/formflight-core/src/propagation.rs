@@ -1,6 +1,6 @@
 //! Propagation of single spacecraft and of batches, with validated inputs.
 
-use crate::dynamics::ForceModel;
+use crate::dynamics::{ForceModel, ForceRhs};
 use crate::error::{require_finite, require_positive, FfError, FfResult};
 use crate::integrators::{dop853_integrate, rk4_step};
 use crate::{State6, Vec3};
@@ -38,9 +38,15 @@ pub fn validate_state(field: &str, x: &State6, body_radius_m: f64) -> FfResult<(
     Ok(())
 }
 
+/// Number of intervals of at most `dt` covering `duration_s`; a remainder below 1e-9 dt
+/// is absorbed by the last interval instead of making a vanishing extra step.
+pub fn rk4_step_count(duration_s: f64, dt: f64) -> usize {
+    (duration_s / dt - 1e-9).ceil().max(1.0) as usize
+}
+
 /// Output grid t = 0, dt, 2 dt, ..., with the last point exactly at `duration_s`.
 pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
-    let n = (duration_s / dt - 1e-9).ceil().max(1.0) as usize;
+    let n = rk4_step_count(duration_s, dt);
     let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     t.push(duration_s);
     t
@@ -50,8 +56,7 @@ pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
 pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<Trajectory> {
     validate_state("state0", x0, body_floor(fm))?;
     require_positive("duration", duration_s)?;
-    let zero = Vec3::zeros();
-    let f = |_t: f64, x: &State6| fm.derivative(x, &zero);
+    let rhs = ForceRhs::coast(fm);
     match integ {
         Integrator::Rk4 { step_s } => {
             require_positive("step", step_s)?;
@@ -60,7 +65,7 @@ pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceMode
             let mut x = *x0;
             states.push(x);
             for w in times.windows(2) {
-                x = rk4_step(&f, w[0], &x, w[1] - w[0]);
+                x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
                 if !x.iter().all(|v| v.is_finite()) {
                     return Err(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
                 }
@@ -72,7 +77,7 @@ pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceMode
         Integrator::Dop853 { rtol, atol, output_step_s } => {
             require_positive("step", output_step_s)?;
             let times = output_times(duration_s, output_step_s);
-            let (mut states, stats) = dop853_integrate(&f, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
+            let (mut states, stats) = dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
             states.insert(0, *x0);
             Ok(Trajectory { t_s: times, states, evaluations: stats.evaluations })
         }
@@ -105,16 +110,18 @@ pub fn propagate_batch_final(
 pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<State6> {
     validate_state("state0", x0, body_floor(fm))?;
     require_positive("duration", duration_s)?;
-    let zero = Vec3::zeros();
-    let f = |_t: f64, x: &State6| fm.derivative(x, &zero);
+    let rhs = ForceRhs::coast(fm);
     match integ {
         Integrator::Rk4 { step_s } => {
             require_positive("step", step_s)?;
-            let n = (duration_s / step_s - 1e-9).ceil().max(1.0) as usize;
-            let h = duration_s / n as f64;
+            // The same step sequence as `propagate` (steps of `step_s`, a shorter last one),
+            // computed with the same arithmetic, so both give bit-identical final states.
+            let n = rk4_step_count(duration_s, step_s);
             let mut x = *x0;
             for k in 0..n {
-                x = rk4_step(&f, k as f64 * h, &x, h);
+                let t0 = k as f64 * step_s;
+                let t1 = if k + 1 == n { duration_s } else { (k + 1) as f64 * step_s };
+                x = rk4_step(&rhs, t0, &x, t1 - t0);
             }
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(FfError::NumericalBlowup { t_s: duration_s, state: format!("{:?}", x.as_slice()) });
@@ -122,7 +129,7 @@ pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &For
             Ok(x)
         }
         Integrator::Dop853 { rtol, atol, .. } => {
-            let (xs, _) = dop853_integrate(&f, 0.0, x0, &[duration_s], rtol, atol, 0.0)?;
+            let (xs, _) = dop853_integrate(&rhs, 0.0, x0, &[duration_s], rtol, atol, 0.0)?;
             Ok(xs[0])
         }
     }
@@ -132,4 +139,92 @@ pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &For
 /// polar states of an oblate Earth (polar radius ~21 km less) stay valid.
 fn body_floor(fm: &ForceModel) -> f64 {
     fm.gravity.radius_m - 30_000.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::astro::kepler::KeplerElements;
+    use crate::dynamics::Gravity;
+
+    fn leo(g: &Gravity) -> (State6, f64) {
+        let el = KeplerElements {
+            a_m: g.radius_m + 650e3,
+            e: 0.001,
+            inc: 98f64.to_radians(),
+            raan: 0.3,
+            argp: 0.5,
+            nu: 0.1,
+        };
+        (el.to_cartesian(g.mu), el.period_s(g.mu))
+    }
+
+    #[test]
+    fn two_body_invariants_conserved_by_dop853_over_10_orbits() {
+        let g = Gravity::point_mass();
+        let el = KeplerElements { a_m: g.radius_m + 2000e3, e: 0.1, inc: 1.1, raan: 1.0, argp: 2.0, nu: 0.5 };
+        let x0 = el.to_cartesian(g.mu);
+        let fm = ForceModel::new(g.clone(), None);
+        let integ = Integrator::Dop853 { rtol: 1e-12, atol: 1e-6, output_step_s: 60.0 };
+        let traj = propagate(&x0, 10.0 * el.period_s(g.mu), integ, &fm).unwrap();
+        let inv = |x: &State6| {
+            let r = Vec3::new(x[0], x[1], x[2]);
+            let v = Vec3::new(x[3], x[4], x[5]);
+            (0.5 * v.norm_squared() - g.mu / r.norm(), r.cross(&v))
+        };
+        let (e0, h0) = inv(&x0);
+        for x in &traj.states {
+            let (e, h) = inv(x);
+            assert!((e / e0 - 1.0).abs() < 1e-10);
+            assert!((h - h0).norm() / h0.norm() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn rk4_1s_within_1mm_of_tight_dop853_after_10_orbits() {
+        let g = Gravity::egm2008(6).unwrap();
+        let (x0, period) = leo(&g);
+        let fm = ForceModel::new(g, None);
+        let t = 10.0 * period;
+        let rk = propagate_final(&x0, t, Integrator::Rk4 { step_s: 1.0 }, &fm).unwrap();
+        let dp = Integrator::Dop853 { rtol: 1e-13, atol: 1e-9, output_step_s: t };
+        let reference = propagate_final(&x0, t, dp, &fm).unwrap();
+        let err = (rk.fixed_rows::<3>(0) - reference.fixed_rows::<3>(0)).norm();
+        assert!(err < 1e-3, "{err}");
+    }
+
+    #[test]
+    fn final_only_equals_last_state_of_history() {
+        let g = Gravity::egm2008(6).unwrap();
+        let (x0, _) = leo(&g);
+        let fm = ForceModel::new(g, None);
+        let integ = Integrator::Rk4 { step_s: 3.0 };
+        let hist = propagate(&x0, 1000.5, integ, &fm).unwrap();
+        let last = propagate_final(&x0, 1000.5, integ, &fm).unwrap();
+        assert_eq!(hist.states.last().copied().unwrap(), last);
+        assert_eq!(*hist.t_s.last().unwrap(), 1000.5);
+        assert_eq!(hist.t_s.len(), 335);
+        let batch = propagate_batch_final(&[x0, x0], 1000.5, integ, &fm).unwrap();
+        assert_eq!(batch[1], last);
+    }
+
+    #[test]
+    fn bad_inputs_name_the_field() {
+        let fm = ForceModel::new(Gravity::point_mass(), None);
+        let x0 = State6::new(7e6, 0.0, 0.0, 0.0, 7.5e3, 0.0);
+        let field = |e: FfError| match e {
+            FfError::InvalidInput { field, .. } => field,
+            other => panic!("{other}"),
+        };
+        let rk = Integrator::Rk4 { step_s: 1.0 };
+        assert_eq!(field(propagate(&x0, 0.0, rk, &fm).unwrap_err()), "duration");
+        assert_eq!(field(propagate(&x0, 10.0, Integrator::Rk4 { step_s: -1.0 }, &fm).unwrap_err()), "step");
+        let mut bad = x0;
+        bad[4] = f64::NAN;
+        assert_eq!(field(propagate(&bad, 10.0, rk, &fm).unwrap_err()), "state0[4]");
+        let inside = State6::new(6.0e6, 0.0, 0.0, 0.0, 7.5e3, 0.0);
+        assert_eq!(field(propagate(&inside, 10.0, rk, &fm).unwrap_err()), "state0");
+        let e = propagate_batch_final(&[x0, inside], 10.0, rk, &fm).unwrap_err();
+        assert_eq!(field(e), "states0[1].state0");
+    }
 }

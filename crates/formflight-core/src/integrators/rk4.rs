@@ -2,17 +2,37 @@
 
 use nalgebra::SVector;
 
+/// A right-hand side x' = f(t, x) of dimension N.
+///
+/// Every closure `Fn(f64, &SVector) -> SVector` is one. A type can implement it with an
+/// `#[inline(always)]` `eval` (as `ForceModel` does): on stable Rust a closure cannot be
+/// marked so, and LLVM calls a large closure out of line at each of the four RK4 stages,
+/// which spills every float register and cost a factor 1.8 in propagation speed.
+pub trait Rhs<const N: usize> {
+    fn eval(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+impl<const N: usize, F> Rhs<N> for F
+where
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N> + ?Sized,
+{
+    #[inline(always)]
+    fn eval(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        self(t, x)
+    }
+}
+
 /// One RK4 step of size h from (t, x).
 #[inline(always)]
 pub fn rk4_step<const N: usize, F>(f: &F, t: f64, x: &SVector<f64, N>, h: f64) -> SVector<f64, N>
 where
-    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    F: Rhs<N> + ?Sized,
 {
     let half = 0.5 * h;
-    let k1 = f(t, x);
-    let k2 = f(t + half, &(x + half * k1));
-    let k3 = f(t + half, &(x + half * k2));
-    let k4 = f(t + h, &(x + h * k3));
+    let k1 = f.eval(t, x);
+    let k2 = f.eval(t + half, &(x + half * k1));
+    let k3 = f.eval(t + half, &(x + half * k2));
+    let k4 = f.eval(t + h, &(x + h * k3));
     x + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
 }
 
@@ -22,6 +42,7 @@ where
 /// `f(t, x, t_mid)` also receives the midpoint of the current sub-interval, so a caller
 /// with a discontinuous right-hand side picks its branch from the sub-interval, not from
 /// the stage time (the last stage of a sub-interval sits exactly on the event).
+/// `h_max` [s] must be > 0 (validate it with `require_positive`).
 pub fn rk4_advance<const N: usize, F>(
     f: &F,
     t0: f64,
@@ -43,7 +64,9 @@ where
         if span <= 0.0 {
             continue;
         }
-        let n = (span / h_max).ceil().max(1.0) as usize;
+        // Callers validate h_max (`require_positive`); a non-positive or NaN value here
+        // takes one step per interval rather than looping without end.
+        let n = if h_max > 0.0 { (span / h_max).ceil().max(1.0) as usize } else { 1 };
         let h = span / n as f64;
         let mid = t + 0.5 * span;
         let g = |tt: f64, xx: &SVector<f64, N>| f(tt, xx, mid);
@@ -75,6 +98,14 @@ mod tests {
         };
         let ratio = err(0.02) / err(0.01);
         assert!((ratio - 16.0).abs() < 0.5, "ratio {ratio}");
+    }
+
+    #[test]
+    fn closures_and_trait_objects_are_right_hand_sides() {
+        let f = |_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -x[0]);
+        let d: &dyn Fn(f64, &Vector2<f64>) -> Vector2<f64> = &f;
+        let x0 = Vector2::new(1.0, 0.0);
+        assert_eq!(rk4_step(&f, 0.0, &x0, 0.1), rk4_step(d, 0.0, &x0, 0.1));
     }
 
     #[test]
