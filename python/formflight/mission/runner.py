@@ -65,12 +65,6 @@ def _arrival_error(sim, target: FormationSpec, config: FionaConfig) -> tuple[flo
     return float(np.linalg.norm(rel[:3] - ref[:3])), float(np.linalg.norm(rel[3:] - ref[3:]))
 
 
-def _maneuver_phase(plan) -> dict:
-    return dict(kind="maneuver", duration_s=float(plan.duration_s),
-                burns=[dict(start_s=float(b["start_s"]), duration_s=float(b["duration_s"]),
-                            direction_hill=[float(v) for v in b["direction_hill"]]) for b in plan.burns])
-
-
 def _row(name, kind, orbits, dv, rms=None, mx=None, overshoot=None, overshoot_vel=None) -> dict:
     return dict(name=name, kind=kind, orbits=orbits, dv_m_s=dv, dv_per_orbit_m_s=dv / orbits if orbits else None,
                 rms_tracking_error_m=rms, max_tracking_error_m=mx, overshoot_m=overshoot,
@@ -112,7 +106,7 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         plan = planner(config, sim.chief(), sim.deputy(), target, method)
         t_opt += time.perf_counter() - t0
         plans.append(plan)
-        s = fly(_maneuver_phase(plan))
+        s = fly(plan.to_phase())
         pos, vel = _arrival_error(sim, target, config)
         orbits = (s["end_s"] - s["start_s"]) / period + orbits_extra
         rows.append(_row(name, kind, orbits, s["dv_m_s"] + dv_extra, overshoot=pos, overshoot_vel=vel))
