@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod convert;
 mod py_astro;
 mod py_formation;
+mod py_maneuvers;
 mod py_propagation;
 mod py_relative;
 
@@ -18,5 +19,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_propagation::register(m)?;
     py_formation::register(m)?;
     py_relative::register(m)?;
+    py_maneuvers::register(m)?;
     Ok(())
 }

@@ -477,10 +477,15 @@ impl FormationSim {
                     let f = self.thruster.draw_firing(&self.slew.target_eci, &mut self.thrust_rng);
                     let dur = b.duration_s.min(self.thruster.burn_time_left_s(f.magnitude_factor));
                     let ts = s_from_ticks(start) + b.start_s;
-                    let dir_hill = crate::frames::hill_from_eci(&self.chief) * f.direction_eci;
+                    // The attitude loop holds the planned Hill direction (with the firing's
+                    // errors) in the frame it pointed with, so the held direction does not
+                    // depend on how old the last navigation fix is; the thrust then acts
+                    // along it in the true frame from the first step on.
+                    let dir_hill = crate::frames::hill_from_eci(&c_est) * f.direction_eci;
+                    let dir_eci = eci_from_hill(&self.chief) * dir_hill;
                     let nominal = self.slew.axis_eci;
-                    self.firing = Some(ActiveFiring { start_s: ts, end_s: ts + dur, magnitude_factor: f.magnitude_factor, direction_eci: f.direction_eci, direction_hill: Some(dir_hill), nominal_dir_eci: nominal });
-                    let d = f.direction_eci;
+                    self.firing = Some(ActiveFiring { start_s: ts, end_s: ts + dur, magnitude_factor: f.magnitude_factor, direction_eci: dir_eci, direction_hill: Some(dir_hill), nominal_dir_eci: nominal });
+                    let d = dir_eci;
                     let h = b.direction_hill;
                     self.firings.push(&[ts, dur, self.phase_index as f64, d[0], d[1], d[2], h[0], h[1], h[2]]);
                 }

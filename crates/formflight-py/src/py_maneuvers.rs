@@ -1,0 +1,55 @@
+//! Bindings for maneuver planning: fly a phase list and hand back the final states, so
+//! the planner can start from exactly the state the simulation reaches (after a
+//! separation and its coast, or at a maneuver end for the target formation).
+
+use crate::convert::{state6, state_to_py};
+use crate::py_formation::{make_sim, parse_phases, summary_dict, PyFormationConfig};
+use formflight_core::sim::phases::run_phases;
+use numpy::PyReadonlyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// Fly `phases` from chief0 and deputy0 (ECI, (6,)) and return {"t_s", "chief",
+/// "deputy" (ECI, (6,)), "rel_hill" ((6,), truth, chief Hill frame), "mass_kg",
+/// "phases" (summaries)}. A failure mid-run raises ValueError with the core's message.
+#[pyfunction]
+fn maneuver_final_states<'py>(
+    py: Python<'py>,
+    config: PyFormationConfig,
+    chief0: PyReadonlyArray1<f64>,
+    deputy0: PyReadonlyArray1<f64>,
+    phases: Bound<'py, PyList>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = config.build()?;
+    let nav = config.nav_settings()?;
+    let c0 = state6("chief0", &chief0)?;
+    let d0 = state6("deputy0", &deputy0)?;
+    let ph = parse_phases(&phases)?;
+    let res = py.allow_threads(|| -> Result<_, formflight_core::FfError> {
+        let mut sim = make_sim(&cfg, &nav, c0, d0)?;
+        let (summaries, err) = run_phases(&mut sim, &ph);
+        if let Some(e) = err {
+            return Err(e);
+        }
+        Ok((sim.t_s(), sim.chief, sim.deputy, sim.rel_hill(), sim.thruster.mass_kg, summaries))
+    });
+    let (t, c, d, rel, mass, summaries) = res.map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let out = PyDict::new_bound(py);
+    out.set_item("t_s", t)?;
+    out.set_item("chief", state_to_py(py, &c))?;
+    out.set_item("deputy", state_to_py(py, &d))?;
+    out.set_item("rel_hill", state_to_py(py, &rel))?;
+    out.set_item("mass_kg", mass)?;
+    let s = PyList::empty_bound(py);
+    for x in &summaries {
+        s.append(summary_dict(py, x)?)?;
+    }
+    out.set_item("phases", s)?;
+    Ok(out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(maneuver_final_states, m)?)?;
+    Ok(())
+}

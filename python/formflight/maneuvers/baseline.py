@@ -1,0 +1,96 @@
+"""The baseline: an impulsive two-burn HCW transfer (in the manner of Vaddi et al., 2005).
+
+Two impulses at times t1 < t2 inside the maneuver window take the deputy from its state
+at the start to the target reference at the end under the HCW model (eq. 28 with zero
+burn durations). The impulse times are the ones that minimize the impulsive delta-v
+|dv1| + |dv2| in that model: the fuel-optimal two-impulse HCW transfer, found by a grid
+over the window refined by a local search. Each impulse is then flown as a finite burn of
+on-time |dv| / U_max centred on its impulse time, along the impulse direction, in the
+high-fidelity propagation. Nothing about the real environment enters the plan, which is
+why it overshoots.
+
+Vaddi, S. S., Alfriend, K. T., Vadali, S. R., Sengupta, P. (2005). Formation establishment
+and reconfiguration using impulsive control. JGCD 28(2), 262-268.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from scipy.optimize import minimize
+
+from formflight.maneuvers.plans import Burn, ManeuverPlan
+from formflight.maneuvers.transfer import TransferProblem, burns_as_core, evaluate, impulsive_solution
+
+# Grid over the window for the impulse times [fraction of the duration].
+_GRID_POINTS = 40
+
+
+def _centred_fits(p: TransferProblem, t1: float, t2: float, dv1, dv2) -> bool:
+    """Both centred burns inside the window and apart."""
+    d1 = np.linalg.norm(dv1) / p.u_max_m_s2
+    d2 = np.linalg.norm(dv2) / p.u_max_m_s2
+    return t1 - 0.5 * d1 >= 0.0 and t2 + 0.5 * d2 <= p.duration_s and t1 + 0.5 * d1 <= t2 - 0.5 * d2
+
+
+def _impulsive_cost(p: TransferProblem, t) -> float:
+    """Impulsive delta-v [m/s] at times t, or inf where the burns do not fit or the solve
+    is singular."""
+    t1, t2 = float(t[0]), float(t[1])
+    if not (0.0 <= t1 < t2 <= p.duration_s):
+        return np.inf
+    try:
+        dv1, dv2 = impulsive_solution(p, (t1, t2))
+    except ValueError:
+        return np.inf
+    if not _centred_fits(p, t1, t2, dv1, dv2):
+        return np.inf
+    return float(np.linalg.norm(dv1) + np.linalg.norm(dv2))
+
+
+def optimal_impulse_times(p: TransferProblem) -> tuple[float, float]:
+    """Impulse times [s] minimizing the impulsive HCW delta-v over the window."""
+    T = p.duration_s
+    grid = np.linspace(0.0, T, _GRID_POINTS + 1)[1:-1]
+    best = (np.inf, None)
+    for i, t1 in enumerate(grid):
+        for t2 in grid[i + 1:]:
+            c = _impulsive_cost(p, (t1, t2))
+            if c < best[0]:
+                best = (c, (t1, t2))
+    if best[1] is None:
+        raise ValueError(f"duration_s = {T}: no pair of impulse times fits both burns in the window")
+    # Local refinement (derivative-free: the cost has kinks where a burn touches the window edge).
+    res = minimize(lambda t: _impulsive_cost(p, t), np.array(best[1]), method="Nelder-Mead",
+                   options=dict(xatol=0.5, fatol=1e-9, maxiter=400, initial_simplex=np.array(best[1]) + np.array([[0, 0], [T / 80, 0], [0, T / 80]])))
+    t = res.x if np.isfinite(res.fun) and res.fun <= best[0] else np.array(best[1])
+    return float(t[0]), float(t[1])
+
+
+def centred_burns(p: TransferProblem, times_s) -> tuple[list[dict], np.ndarray, np.ndarray]:
+    """Core burns realizing the impulses at times_s as finite burns centred on them.
+    Returns (core burns, impulses (2, 3) [m/s], on-times (2,) [s])."""
+    dv1, dv2 = impulsive_solution(p, times_s)
+    dv = np.vstack([dv1, dv2])
+    mag = np.linalg.norm(dv, axis=1)
+    on = mag / p.u_max_m_s2
+    dirs = dv / np.where(mag > 0, mag, 1.0)[:, None]
+    starts = [times_s[0] - 0.5 * on[0], times_s[1] - 0.5 * on[1]]
+    return burns_as_core(starts, on, dirs), dv, on
+
+
+def plan_baseline(p: TransferProblem) -> ManeuverPlan:
+    """The baseline plan of a transfer problem, with its arrival error in the
+    high-fidelity propagation (thrust errors off)."""
+    t0 = time.perf_counter()
+    times = optimal_impulse_times(p)
+    burns, dv, on = centred_burns(p, times)
+    err, dvs = evaluate(p, [burns])
+    return ManeuverPlan(
+        burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="baseline", target=p.target,
+        target_rel_hill=p.target_rel_hill, predicted_error_hill=err[0], predicted_dv_m_s=float(dvs[0]),
+        info=dict(impulse_times_s=list(times), impulses_hill_m_s=dv.tolist(),
+                  impulsive_dv_m_s=float(np.linalg.norm(dv, axis=1).sum()), hcw_rate_rad_s=p.n_rad_s,
+                  planning_time_s=time.perf_counter() - t0),
+    )

@@ -1,0 +1,183 @@
+"""The optimized method (paper section 8): eq. 28 burns, SQP-optimized start times.
+
+Design variables: the two burn start times (scaled by the transfer duration). For given
+start times eq. 28 with finite burns gives the thrust directions and on-times
+(`transfer.finite_burn_solution`); the candidate is flown in the J2..J6 propagation with
+the constant-thrust thruster, and its arrival error is constrained per component:
+|error position| <= 2.5 m, |error velocity| <= 0.1 m/s, written as the 12 smooth
+inequalities 1 -+ e_k / tol_k >= 0. The objective is the total on-time. The burns must
+not overlap and must end by the maneuver end (linear-model constraints, exact).
+
+scipy's SLSQP needs gradients: the high-fidelity constraints are differentiated by
+forward differences whose stencil (the point and one shifted start time per variable) is
+flown as one batch in the core, in parallel. The on-time and the burn-fit constraints
+come from the linear model and are differenced in Python at no cost.
+
+Every high-fidelity evaluation is kept; the plan returned is the one of least on-time
+among those that meet the constraints (the SLSQP answer, unless it ended infeasible).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from scipy.optimize import minimize
+
+from formflight.maneuvers.baseline import centred_burns, optimal_impulse_times
+from formflight.maneuvers.plans import POSITION_TOLERANCE_M, VELOCITY_TOLERANCE_M_S, Burn, ManeuverPlan
+from formflight.maneuvers.transfer import (TransferProblem, burns_as_core, evaluate, finite_burn_solution,
+                                           impulsive_solution)
+
+# Least margin of the burns from the window edges [s].
+_EDGE_S = 2.0
+_TOL = np.array([POSITION_TOLERANCE_M] * 3 + [VELOCITY_TOLERANCE_M_S] * 3)
+
+
+class _Problem:
+    """Caches the eq. 28 solution and the high-fidelity errors per design point."""
+
+    def __init__(self, p: TransferProblem, step_s: float, gap_s: float, tolerance_scale: float):
+        self.p = p
+        self.scale = p.duration_s
+        self.h = step_s / self.scale
+        self.gap = gap_s
+        self.tol = _TOL * tolerance_scale
+        self.lin: dict[tuple, tuple] = {}
+        self.hifi: dict[tuple, tuple] = {}
+        self.n_evaluations = 0
+        self.n_batches = 0
+
+    def starts(self, x) -> tuple[float, float]:
+        return float(x[0]) * self.scale, float(x[1]) * self.scale
+
+    def linear(self, x):
+        key = tuple(np.round(x, 15))
+        if key not in self.lin:
+            try:
+                dirs, dur, _ = finite_burn_solution(self.p, self.starts(x), max_iter=40)
+            except ValueError:
+                dirs, dur = None, None
+            self.lin[key] = (dirs, dur)
+        return self.lin[key]
+
+    def _durations_unchecked(self, x):
+        """On-times even where the burns do not fit (for the fit constraints)."""
+        d = self.linear(x)[1]
+        if d is not None:
+            return d
+        try:
+            dv1, dv2 = impulsive_solution(self.p, self.starts(x))
+        except ValueError:
+            return np.array([self.p.duration_s, self.p.duration_s])
+        return np.array([np.linalg.norm(dv1), np.linalg.norm(dv2)]) / self.p.u_max_m_s2
+
+    def candidate(self, x) -> list[dict]:
+        dirs, dur = self.linear(x)
+        s1, s2 = self.starts(x)
+        if dur is None:
+            # Burns that do not fit: fly them clipped, the fit constraints push back.
+            dur = self._durations_unchecked(x)
+            try:
+                dv1, dv2 = impulsive_solution(self.p, (s1, s2))
+                u = np.vstack([dv1, dv2])
+                dirs = u / np.maximum(np.linalg.norm(u, axis=1), 1e-30)[:, None]
+            except ValueError:
+                dirs = np.array([[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+        T = self.p.duration_s
+        s1 = min(max(s1, 0.0), T)
+        s2 = min(max(s2, s1), T)
+        d1 = max(0.0, min(dur[0], T - s1))
+        d2 = max(0.0, min(dur[1], T - s2))
+        return burns_as_core([s1, s2], [d1, d2], dirs)
+
+    def ensure(self, points):
+        todo = [x for x in points if tuple(np.round(x, 15)) not in self.hifi]
+        if todo:
+            err, dv = evaluate(self.p, [self.candidate(x) for x in todo])
+            self.n_evaluations += len(todo)
+            self.n_batches += 1
+            for x, e, d in zip(todo, err, dv):
+                self.hifi[tuple(np.round(x, 15))] = (e, float(d))
+
+    def error(self, x) -> np.ndarray:
+        self.ensure([x])
+        return self.hifi[tuple(np.round(x, 15))][0]
+
+    # --- SLSQP callbacks
+    def on_time(self, x) -> float:
+        return float(self._durations_unchecked(x).sum()) / 100.0
+
+    def on_time_grad(self, x) -> np.ndarray:
+        f0 = self.on_time(x)
+        return np.array([(self.on_time(x + self.h * e) - f0) / self.h for e in np.eye(2)])
+
+    def hifi_cons(self, x) -> np.ndarray:
+        e = self.error(x) / self.tol
+        return np.concatenate([1.0 - e, 1.0 + e])
+
+    def hifi_jac(self, x) -> np.ndarray:
+        pts = [x] + [x + self.h * e for e in np.eye(2)]
+        self.ensure(pts)
+        c0 = self.hifi_cons(x)
+        return np.column_stack([(self.hifi_cons(q) - c0) / self.h for q in pts[1:]])
+
+    def fit_cons(self, x) -> np.ndarray:
+        s1, s2 = self.starts(x)
+        d = self._durations_unchecked(x)
+        return np.array([s2 - s1 - d[0] - self.gap, self.p.duration_s - s2 - d[1] - _EDGE_S, s1 - _EDGE_S]) / self.scale
+
+    def fit_jac(self, x) -> np.ndarray:
+        c0 = self.fit_cons(x)
+        return np.column_stack([(self.fit_cons(x + self.h * e) - c0) / self.h for e in np.eye(2)])
+
+
+def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: float = 2.0, gap_s: float = 10.0,
+                   tolerance_scale: float = 1.0, max_iter: int = 60) -> ManeuverPlan:
+    """Optimize the burn start times of a transfer problem (see the module notes).
+
+    initial_starts_s: start times [s] to begin from; by default those of the baseline's
+    centred burns (the impulsive HCW optimum). fd_step_s: finite-difference step [s].
+    gap_s: least coast between the two burns [s]. tolerance_scale: scales the 2.5 m /
+    0.1 m/s constraints (1 = the paper's).
+    """
+    t0 = time.perf_counter()
+    prob = _Problem(p, fd_step_s, gap_s, tolerance_scale)
+    if initial_starts_s is None:
+        times = optimal_impulse_times(p)
+        burns, _, _ = centred_burns(p, times)
+        # Start a little inside the window: the finite burns are slightly longer than
+        # the impulses' on-times.
+        s1 = max(burns[0]["start_s"], _EDGE_S)
+        s2 = min(burns[1]["start_s"], p.duration_s - 1.05 * burns[1]["duration_s"] - _EDGE_S)
+        initial_starts_s = [s1, max(s2, s1 + burns[0]["duration_s"] + gap_s)]
+    x0 = np.array(initial_starts_s, dtype=float) / prob.scale
+    cons = [dict(type="ineq", fun=prob.hifi_cons, jac=prob.hifi_jac),
+            dict(type="ineq", fun=prob.fit_cons, jac=prob.fit_jac)]
+    res = minimize(prob.on_time, x0, jac=prob.on_time_grad, constraints=cons, method="SLSQP",
+                   bounds=[(0.0, 1.0), (0.0, 1.0)], options=dict(maxiter=max_iter, ftol=1e-8))
+    prob.ensure([res.x])
+    # The best feasible point flown (SLSQP's answer when it ended feasible).
+    best = None
+    for key, (e, _dv) in prob.hifi.items():
+        x = np.array(key)
+        dirs, dur = prob.linear(x)
+        if dur is None or np.any(np.abs(e) > prob.tol) or np.any(prob.fit_cons(x) < -1e-12):
+            continue
+        if best is None or dur.sum() < best[1]:
+            best = (x, dur.sum())
+    feasible = best is not None
+    x = best[0] if feasible else res.x
+    dirs, dur = prob.linear(x)
+    if dur is None:
+        raise ValueError(f"optimized plan: no feasible burn times found ({res.message})")
+    burns = burns_as_core(prob.starts(x), dur, dirs)
+    err, dvs = evaluate(p, [burns])
+    return ManeuverPlan(
+        burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="optimized", target=p.target,
+        target_rel_hill=p.target_rel_hill, predicted_error_hill=err[0], predicted_dv_m_s=float(dvs[0]),
+        info=dict(feasible=bool(feasible), slsqp_success=bool(res.success), slsqp_message=str(res.message),
+                  slsqp_iterations=int(res.nit), evaluations=prob.n_evaluations, batches=prob.n_batches,
+                  initial_starts_s=[float(v) for v in np.asarray(x0) * prob.scale],
+                  hcw_rate_rad_s=p.n_rad_s, optimization_time_s=time.perf_counter() - t0),
+    )

@@ -1,0 +1,173 @@
+"""Maneuver plans: what the mission sequencer flies, serializable to and from JSON.
+
+A plan holds finite burns (start [s] from the maneuver start, on-time [s], unit thrust
+direction in the chief's Hill frame, held through the burn), the total maneuver
+duration [s] (the burns, then a coast to the end), the method that made it, the target
+formation, the Hill-frame relative state it aims at when the maneuver ends, and the
+arrival error predicted by the planning propagation.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from formflight._checks import finite_non_negative, finite_positive, float_array
+from formflight.fiona.settings import FormationSpec
+
+METHODS = ("optimized", "baseline")
+
+# Arrival constraints of the paper (section 8): each position component [m] and each
+# velocity component [m/s] of the arrival error.
+POSITION_TOLERANCE_M = 2.5
+VELOCITY_TOLERANCE_M_S = 0.1
+
+
+@dataclass(frozen=True)
+class Burn:
+    """One finite constant-thrust burn: start [s] from the maneuver start, on-time [s],
+    thrust direction (unit vector) in the chief's Hill frame."""
+
+    start_s: float
+    duration_s: float
+    direction_hill: tuple[float, float, float]
+
+    def __post_init__(self):
+        finite_non_negative("burn.start_s", self.start_s)
+        finite_non_negative("burn.duration_s", self.duration_s)
+        d = float_array("burn.direction_hill", self.direction_hill, (3,))
+        norm = float(np.linalg.norm(d))
+        if not (abs(norm - 1.0) < 1e-6):
+            raise ValueError(f"burn.direction_hill = {list(d)}: must be a unit vector (norm {norm:.6g})")
+        object.__setattr__(self, "direction_hill", tuple(float(v) for v in d / norm))
+
+    def to_core(self) -> dict:
+        return dict(start_s=float(self.start_s), duration_s=float(self.duration_s),
+                    direction_hill=[float(v) for v in self.direction_hill])
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Burn":
+        return cls(start_s=float(d["start_s"]), duration_s=float(d["duration_s"]),
+                   direction_hill=tuple(float(v) for v in d["direction_hill"]))
+
+
+@dataclass
+class ManeuverPlan:
+    """A reconfiguration (or separation stop) ready to fly.
+
+    `target_rel_hill` [m, m/s] is the reference state of `target` at the maneuver end;
+    `predicted_error_hill` [m, m/s] the planning propagation's arrival state minus it
+    (thrust errors off). `predicted_dv_m_s` is the delta-v of the planning propagation.
+    `info` holds method details (impulse times, mean motion used, optimizer figures).
+    """
+
+    burns: list[Burn]
+    duration_s: float
+    method: str
+    target: FormationSpec
+    target_rel_hill: np.ndarray
+    predicted_error_hill: np.ndarray
+    predicted_dv_m_s: float
+    info: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        finite_positive("plan.duration_s", self.duration_s)
+        if self.method not in METHODS:
+            raise ValueError(f"plan.method = {self.method!r}: must be one of {', '.join(map(repr, METHODS))}")
+        self.target_rel_hill = float_array("plan.target_rel_hill", self.target_rel_hill, (6,))
+        self.predicted_error_hill = np.asarray(self.predicted_error_hill, dtype=float).reshape(6)
+        end = 0.0
+        for k, b in enumerate(self.burns):
+            if b.start_s < end - 1e-9:
+                raise ValueError(f"plan.burns[{k}].start_s = {b.start_s}: must not start before the previous burn ends ({end} s)")
+            end = b.start_s + b.duration_s
+        if end > self.duration_s + 1e-9:
+            raise ValueError(f"plan.duration_s = {self.duration_s}: the burns end at {end} s, after the maneuver")
+
+    # ------------------------------------------------------------------ derived figures
+    @property
+    def on_time_s(self) -> float:
+        """Total thruster on-time [s]."""
+        return float(sum(b.duration_s for b in self.burns))
+
+    @property
+    def predicted_position_error_m(self) -> float:
+        """Norm of the predicted arrival position error [m]."""
+        return float(np.linalg.norm(self.predicted_error_hill[:3]))
+
+    @property
+    def predicted_velocity_error_m_s(self) -> float:
+        """Norm of the predicted arrival velocity error [m/s]."""
+        return float(np.linalg.norm(self.predicted_error_hill[3:]))
+
+    def meets_tolerances(self, error_hill=None) -> bool:
+        """Each position component within 2.5 m and each velocity component within 0.1 m/s."""
+        e = self.predicted_error_hill if error_hill is None else np.asarray(error_hill, dtype=float)
+        return bool(np.all(np.abs(e[:3]) <= POSITION_TOLERANCE_M) and np.all(np.abs(e[3:]) <= VELOCITY_TOLERANCE_M_S))
+
+    # ------------------------------------------------------------------ core and JSON
+    def core_burns(self) -> list[dict]:
+        return [b.to_core() for b in self.burns]
+
+    def to_phase(self) -> dict:
+        """The core's phase dict: fly the burns, coast to the end of the maneuver."""
+        return dict(kind="maneuver", burns=self.core_burns(), duration_s=float(self.duration_s))
+
+    def to_dict(self) -> dict:
+        t = self.target
+        return dict(
+            method=self.method, duration_s=float(self.duration_s),
+            burns=[b.to_core() for b in self.burns],
+            target=dict(kind=t.kind, separation_m=float(t.separation_m), phase_deg=float(t.phase_deg), reference=t.reference),
+            target_rel_hill=[float(v) for v in self.target_rel_hill],
+            predicted_error_hill=[float(v) for v in self.predicted_error_hill],
+            predicted_dv_m_s=float(self.predicted_dv_m_s),
+            on_time_s=self.on_time_s,
+            info=_jsonable(self.info),
+        )
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ManeuverPlan":
+        for key in ("method", "duration_s", "burns", "target", "target_rel_hill", "predicted_error_hill", "predicted_dv_m_s"):
+            if key not in d:
+                raise ValueError(f"maneuver plan: missing key {key!r}")
+        return cls(burns=[Burn.from_dict(b) for b in d["burns"]], duration_s=float(d["duration_s"]),
+                   method=str(d["method"]), target=FormationSpec(**d["target"]),
+                   target_rel_hill=np.asarray(d["target_rel_hill"], dtype=float),
+                   predicted_error_hill=np.asarray(d["predicted_error_hill"], dtype=float),
+                   predicted_dv_m_s=float(d["predicted_dv_m_s"]), info=dict(d.get("info", {})))
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2)
+
+    @classmethod
+    def from_json(cls, text: str) -> "ManeuverPlan":
+        return cls.from_dict(json.loads(text))
+
+    def save(self, path) -> Path:
+        p = Path(path)
+        p.write_text(self.to_json())
+        return p
+
+    @classmethod
+    def load(cls, path) -> "ManeuverPlan":
+        return cls.from_json(Path(path).read_text())
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, (np.floating, float)):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    return x

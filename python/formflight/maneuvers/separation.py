@@ -1,0 +1,101 @@
+"""The separation sequence (paper section 3, Fig. 5).
+
+The separation springs give each spacecraft `dv_each_m_s` (about 8 cm/s) in opposite
+directions. Of it, `along_track_each_m_s` (2.6 cm/s) is along the negative along-track
+axis for the deputy (positive for the chief) and the rest along the orbit normal, so the
+deputy drifts ahead (+y) and oscillates out of plane. After `coast_orbits` (one) orbit
+the drift has carried the deputy some 900 m ahead, back in the orbit plane
+(z = 0 after a whole period), and the deputy stops the drift and drops into the 1000 m
+ATO's starting conditions: a two-burn reconfiguration planned like the others, from the
+state the coast actually reaches to the ATO reference at its end.
+
+Under HCW an along-track relative impulse dv_y moves the deputy by -6 pi dv_y / n along
+track per orbit; the two spacecraft together give a relative dv_y of twice the single
+value, and a relative out-of-plane velocity that the stop has to cancel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from formflight import _core
+from formflight._checks import finite_non_negative, finite_positive, float_array
+from formflight.fiona.settings import FionaConfig, FormationSpec
+from formflight.maneuvers.plans import ManeuverPlan
+from formflight.maneuvers.reconfiguration import (MISSION_FORMATIONS, PLAN_METHODS, default_duration_s,
+                                                  plan_reconfiguration)
+from formflight.maneuvers.transfer import planning_core_dict
+
+
+@dataclass
+class SeparationPlan:
+    """The separation impulses [m/s, chief Hill frame] of both spacecraft, the coast [s]
+    that follows, and the stop maneuver into the first formation."""
+
+    dv_chief_hill_m_s: np.ndarray
+    dv_deputy_hill_m_s: np.ndarray
+    coast_s: float
+    stop: ManeuverPlan
+
+    def phases(self) -> list[dict]:
+        """The core's phases: separation, coast, stop maneuver."""
+        return [dict(kind="separation", dv_chief_hill_m_s=[float(v) for v in self.dv_chief_hill_m_s],
+                     dv_deputy_hill_m_s=[float(v) for v in self.dv_deputy_hill_m_s]),
+                dict(kind="coast", duration_s=float(self.coast_s)),
+                self.stop.to_phase()]
+
+    def to_dict(self) -> dict:
+        return dict(dv_chief_hill_m_s=[float(v) for v in self.dv_chief_hill_m_s],
+                    dv_deputy_hill_m_s=[float(v) for v in self.dv_deputy_hill_m_s],
+                    coast_s=float(self.coast_s), stop=self.stop.to_dict())
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SeparationPlan":
+        return cls(dv_chief_hill_m_s=float_array("dv_chief_hill_m_s", d["dv_chief_hill_m_s"], (3,)),
+                   dv_deputy_hill_m_s=float_array("dv_deputy_hill_m_s", d["dv_deputy_hill_m_s"], (3,)),
+                   coast_s=float(d["coast_s"]), stop=ManeuverPlan.from_dict(d["stop"]))
+
+
+def separation_impulses(dv_each_m_s: float = 0.08, along_track_each_m_s: float = 0.026) -> tuple[np.ndarray, np.ndarray]:
+    """(chief, deputy) spring impulses [m/s, Hill]: equal and opposite, |dv| = dv_each_m_s,
+    the deputy's along-track component -along_track_each_m_s, the rest along +z."""
+    dv = finite_positive("dv_each_m_s", dv_each_m_s)
+    a = finite_non_negative("along_track_each_m_s", along_track_each_m_s)
+    if a > dv:
+        raise ValueError(f"along_track_each_m_s = {a!r}: must not exceed dv_each_m_s = {dv}")
+    deputy = np.array([0.0, -a, math.sqrt(dv * dv - a * a)])
+    return -deputy, deputy
+
+
+def plan_separation(config: FionaConfig, chief0=None, *, dv_each_m_s: float = 0.08, along_track_each_m_s: float = 0.026,
+                    coast_orbits: float = 1.0, stop_orbits: float = 1.0, target: FormationSpec | None = None,
+                    method: str = "optimized", **options) -> tuple[tuple[np.ndarray, np.ndarray], float, ManeuverPlan]:
+    """Plan the separation from the joined spacecraft at chief0 (ECI; default the
+    config's chief start).
+
+    Returns ((dv_chief_hill, dv_deputy_hill) [m/s], coast duration [s], the stop
+    ManeuverPlan into `target` (default the 1000 m ATO) lasting `stop_orbits` orbits).
+    """
+    if method not in PLAN_METHODS:
+        raise ValueError(f"method = {method!r}: must be one of {', '.join(map(repr, PLAN_METHODS))}")
+    c0 = config.chief_state0() if chief0 is None else float_array("chief0", chief0, (6,))
+    target = MISSION_FORMATIONS[0] if target is None else target
+    dv_c, dv_d = separation_impulses(dv_each_m_s, along_track_each_m_s)
+    coast = default_duration_s(config, finite_positive("coast_orbits", coast_orbits))
+    phases = [dict(kind="separation", dv_chief_hill_m_s=list(dv_c), dv_deputy_hill_m_s=list(dv_d)),
+              dict(kind="coast", duration_s=coast)]
+    end = _core.maneuver_final_states(planning_core_dict(config), c0, c0.copy(), phases)
+    stop = plan_reconfiguration(config, end["chief"], end["deputy"], target, method,
+                                duration_s=default_duration_s(config, finite_positive("stop_orbits", stop_orbits)),
+                                **options)
+    stop.info["separation_start_rel_hill"] = [float(v) for v in end["rel_hill"]]
+    return (dv_c, dv_d), coast, stop
+
+
+def separation_plan(config: FionaConfig, chief0=None, **kw) -> SeparationPlan:
+    """`plan_separation` packed as a SeparationPlan (with its core phases)."""
+    (dv_c, dv_d), coast, stop = plan_separation(config, chief0, **kw)
+    return SeparationPlan(dv_chief_hill_m_s=dv_c, dv_deputy_hill_m_s=dv_d, coast_s=coast, stop=stop)

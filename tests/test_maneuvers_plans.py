@@ -1,0 +1,91 @@
+"""Maneuver plans: the eq. 28 finite-burn solve at the thruster's one thrust level, the
+baseline's impulse times against the closed-form HCW optimum, and the JSON form."""
+
+import math
+
+import numpy as np
+import pytest
+
+from formflight import relative as rel
+from formflight.fiona.settings import FionaConfig, FormationSpec
+from formflight.maneuvers import (MISSION_FORMATIONS, Burn, ManeuverPlan, default_duration_s, formation_start_states,
+                                  plan_reconfiguration, transfer_problem)
+from formflight.maneuvers.baseline import optimal_impulse_times
+from formflight.maneuvers.transfer import _burn_accels, finite_burn_solution, impulsive_solution
+
+CFG = FionaConfig()
+
+
+@pytest.fixture(scope="module")
+def ato_problem():
+    c0, d0 = formation_start_states(CFG, MISSION_FORMATIONS[0])
+    return transfer_problem(CFG, c0, d0, MISSION_FORMATIONS[1], default_duration_s(CFG))
+
+
+def test_duration_is_one_orbit_on_the_gnc_grid():
+    T = default_duration_s(CFG)
+    assert T % CFG.gnc_period_s == 0
+    assert 0 <= T - CFG.period_s < CFG.gnc_period_s
+
+
+@pytest.mark.parametrize("starts", [(300.0, 5000.0), (40.0, 3100.0), (1500.0, 4400.0)])
+def test_finite_burns_reach_the_target_in_the_linear_model_at_thrust_level(ato_problem, starts):
+    p = ato_problem
+    dirs, dur, u = finite_burn_solution(p, starts)
+    acc = _burn_accels(p, dur)
+    # One thrust level: the accelerations eq. 28 asks for are the thruster's.
+    np.testing.assert_allclose(np.linalg.norm(u, axis=1), acc, rtol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(dirs, axis=1), 1.0, rtol=1e-12)
+    x = rel.hcw_state_with_thrusts(p.rel0, p.n_rad_s, p.duration_s, starts, tuple(dur),
+                                   dirs[0] * acc[0], dirs[1] * acc[1])
+    np.testing.assert_allclose(x, p.target_rel_hill, atol=1e-9)
+    # The finite burns deliver about the impulsive delta-v (more, by the finite-burn loss).
+    dv1, dv2 = impulsive_solution(p, starts)
+    imp = np.linalg.norm(dv1) + np.linalg.norm(dv2)
+    assert imp * 0.99 < float((acc * dur).sum()) < imp * 1.05
+
+
+def test_baseline_impulse_times_meet_the_closed_form_along_track_optimum(ato_problem):
+    # An along-track shift dy by two tangential impulses one period apart costs
+    # |dy| n / (3 pi) (each impulse |dy| n / (6 pi)); the optimum in a one-orbit window,
+    # with the burns a little less than a period apart at the window edges, is within a
+    # fraction of a percent of it (a small radial component trades against the shorter time).
+    p = ato_problem
+    t1, t2 = optimal_impulse_times(p)
+    dv1, dv2 = impulsive_solution(p, (t1, t2))
+    closed = 500.0 * p.n_rad_s / (3 * math.pi)
+    total = np.linalg.norm(dv1) + np.linalg.norm(dv2)
+    assert abs(total / closed - 1.0) < 0.005
+    assert abs(dv1[1]) / np.linalg.norm(dv1) > 0.999 and abs(dv2[1]) / np.linalg.norm(dv2) > 0.999
+    assert t2 - t1 > 0.97 * p.duration_s
+
+
+def test_plan_json_round_trip(tmp_path, ato_problem):
+    p = ato_problem
+    plan = plan_reconfiguration(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], "baseline")
+    back = ManeuverPlan.load(plan.save(tmp_path / "plan.json"))
+    assert back.burns == plan.burns and back.duration_s == plan.duration_s and back.method == "baseline"
+    assert back.target == plan.target
+    np.testing.assert_array_equal(back.target_rel_hill, plan.target_rel_hill)
+    np.testing.assert_array_equal(back.predicted_error_hill, plan.predicted_error_hill)
+    assert back.to_phase() == plan.to_phase()
+
+
+def test_bad_input_names_the_field(ato_problem):
+    with pytest.raises(ValueError, match="direction_hill"):
+        Burn(0.0, 10.0, (1.0, 1.0, 0.0))
+    with pytest.raises(ValueError, match="burn.duration_s"):
+        Burn(0.0, -1.0, (1.0, 0.0, 0.0))
+    p = ato_problem
+    with pytest.raises(ValueError, match="method"):
+        plan_reconfiguration(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], "vaddi")
+    with pytest.raises(ValueError, match="duration_s"):
+        transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 100.5)
+    with pytest.raises(ValueError, match="deputy_mass_kg"):
+        transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 1000.0, deputy_mass_kg=1.0)
+    with pytest.raises(ValueError, match="hcw_rate"):
+        transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 1000.0, hcw_rate="mean")
+    with pytest.raises(ValueError, match="overlap"):
+        finite_burn_solution(p, (0.0, 5.0))
+    with pytest.raises(ValueError, match="plan.duration_s"):
+        ManeuverPlan([Burn(10.0, 50.0, (0, 1, 0))], 40.0, "baseline", FormationSpec(), np.zeros(6), np.zeros(6), 0.0)
