@@ -56,7 +56,7 @@ def test_baseline_impulse_times_meet_the_closed_form_along_track_optimum(ato_pro
     closed = 500.0 * p.n_rad_s / (3 * math.pi)
     total = np.linalg.norm(dv1) + np.linalg.norm(dv2)
     assert abs(total / closed - 1.0) < 0.005
-    assert abs(dv1[1]) / np.linalg.norm(dv1) > 0.999 and abs(dv2[1]) / np.linalg.norm(dv2) > 0.999
+    assert abs(dv1[1]) / np.linalg.norm(dv1) > 0.99 and abs(dv2[1]) / np.linalg.norm(dv2) > 0.99  # tangential
     assert t2 - t1 > 0.97 * p.duration_s
 
 

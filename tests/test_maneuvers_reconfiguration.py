@@ -1,0 +1,87 @@
+"""The three mission reconfigurations (1000 m ATO -> 500 m ATO -> 50 m PCO -> 100 m PCO),
+planned by both methods and checked in the J2..J6 propagation with the constant-thrust
+thruster; and a more eccentric chief orbit, where the baseline overshoots."""
+
+import json
+
+import numpy as np
+import pytest
+
+from formflight import _core
+from formflight.fiona.settings import FionaConfig
+from formflight.maneuvers import (MISSION_FORMATIONS, MISSION_RECONFIGURATIONS, POSITION_TOLERANCE_M,
+                                  VELOCITY_TOLERANCE_M_S, ManeuverPlan, formation_start_states, plan_reconfiguration)
+from formflight.maneuvers.transfer import planning_core_dict
+
+CFG = FionaConfig()
+
+
+def _within(err) -> bool:
+    e = np.asarray(err)
+    return bool(np.all(np.abs(e[:3]) < POSITION_TOLERANCE_M) and np.all(np.abs(e[3:]) < VELOCITY_TOLERANCE_M_S))
+
+
+@pytest.fixture(scope="module")
+def plans(tmp_path_factory):
+    """Both methods' plans of the three reconfigurations, cached to JSON for this module."""
+    path = tmp_path_factory.mktemp("plans") / "mission_plans.json"
+    out = {}
+    for name, a, b in MISSION_RECONFIGURATIONS:
+        c0, d0 = formation_start_states(CFG, MISSION_FORMATIONS[a])
+        for method in ("baseline", "optimized"):
+            out[(name, method)] = (plan_reconfiguration(CFG, c0, d0, MISSION_FORMATIONS[b], method), c0, d0)
+    path.write_text(json.dumps({f"{k[0]}|{k[1]}": v[0].to_dict() for k, v in out.items()}))
+    back = {tuple(k.split("|")): ManeuverPlan.from_dict(d) for k, d in json.loads(path.read_text()).items()}
+    return {k: (back[k], c0, d0) for k, (_, c0, d0) in out.items()}
+
+
+@pytest.mark.parametrize("name", [r[0] for r in MISSION_RECONFIGURATIONS])
+def test_optimized_meets_the_arrival_constraints(plans, name):
+    plan, _, _ = plans[(name, "optimized")]
+    assert plan.info["feasible"]
+    assert _within(plan.predicted_error_hill), plan.predicted_error_hill
+    assert len(plan.burns) == 2
+
+
+@pytest.mark.parametrize("name", [r[0] for r in MISSION_RECONFIGURATIONS])
+def test_baseline_overshoot_and_dv_reported(plans, name):
+    base, _, _ = plans[(name, "baseline")]
+    opt, _, _ = plans[(name, "optimized")]
+    # The centred finite burns deliver the impulses' delta-v (on-time |dv| / U_max; the
+    # rocket equation adds the mass loss, ~1e-4).
+    assert base.predicted_dv_m_s == pytest.approx(base.info["impulsive_dv_m_s"], rel=1e-3)
+    assert np.all(np.isfinite(base.predicted_error_hill))
+    # Starting from the baseline's times, SQP never spends less than the impulsive HCW
+    # optimum by more than the finite-burn difference, and spends more only to meet the
+    # constraints.
+    assert opt.predicted_dv_m_s > 0.995 * base.predicted_dv_m_s
+    if _within(base.predicted_error_hill):
+        assert opt.predicted_dv_m_s < 1.01 * base.predicted_dv_m_s
+
+
+@pytest.mark.parametrize("name", [r[0] for r in MISSION_RECONFIGURATIONS])
+def test_reflown_plan_reproduces_its_evaluation(plans, name):
+    plan, c0, d0 = plans[(name, "optimized")]
+    cfg = planning_core_dict(CFG)
+    # A short coast after the maneuver records the state at the maneuver end.
+    out = _core.run_formation(cfg, c0, d0, [plan.to_phase(), dict(kind="coast", duration_s=CFG.gnc_period_s)])
+    assert out["error"] is None
+    h = out["history"]
+    k = int(np.flatnonzero(np.isclose(h["t_s"], plan.duration_s))[0])
+    x = np.array([h[f"rel_{q}_hill_{a}_{u}"][k] for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"])
+    np.testing.assert_allclose(x - plan.target_rel_hill, plan.predicted_error_hill, atol=1e-9)
+    assert out["phases"][0]["dv_m_s"] == pytest.approx(plan.predicted_dv_m_s, rel=1e-12)
+    assert out["phases"][0]["on_time_s"] == pytest.approx(plan.on_time_s, rel=1e-9)
+
+
+def test_eccentric_chief_baseline_overshoots_and_the_optimizer_meets_the_constraints():
+    # e = 0.005: the HCW model error grows with the eccentricity; the impulsive plan
+    # misses the 500 m ATO by more than 2.5 m along track, the optimized one moves its
+    # burn times to meet every constraint, at a higher delta-v (the paper's trade-off).
+    cfg = FionaConfig(e=0.005)
+    c0, d0 = formation_start_states(cfg, MISSION_FORMATIONS[0])
+    base = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "baseline")
+    opt = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "optimized")
+    assert np.max(np.abs(base.predicted_error_hill[:3])) > 2 * POSITION_TOLERANCE_M
+    assert opt.info["feasible"] and _within(opt.predicted_error_hill)
+    assert opt.predicted_dv_m_s > base.predicted_dv_m_s
