@@ -93,8 +93,11 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
     phases = list(spec.phases)
     n_phase = len(phases)
 
+    sim_phase_row = []  # summary row of each phase the core flies
+
     def fly(phase_dict):
         nonlocal t_sim
+        sim_phase_row.append(len(rows))
         t0 = time.perf_counter()
         s = sim.run_phase(phase_dict)
         t_sim += time.perf_counter() - t0
@@ -131,6 +134,10 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
             name = p.name or f"{a.kind.upper()} -> {b.kind.upper()}"
             maneuver(name, "reconfiguration", b, p.method)
     history, firings = sim.records()
+    # The summary row each record belongs to (a separation spans three core phases).
+    lookup = np.asarray(sim_phase_row, dtype=float)
+    history["phase_row"] = lookup[history["phase_index"].astype(int)]
+    firings["phase_row"] = lookup[firings["phase_index"].astype(int)]
     budget = dv_budget_m_s(config)
     total = float(sim.dv_m_s())
     if total > budget:

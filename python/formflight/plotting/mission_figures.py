@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 
 def _phase_masks(history, phases):
-    idx = history["phase_index"].astype(int)
+    idx = history["phase_row"].astype(int)
     return [(k, p, idx == k) for k, p in enumerate(phases)]
 
 

@@ -73,7 +73,7 @@ def _png(path: Path, alt: str) -> str:
 def _hill_path_3d(history: dict, phases: list, max_points: int = 20000) -> str:
     import plotly.graph_objects as go
 
-    idx = history["phase_index"].astype(int)
+    idx = history["phase_row"].astype(int)
     traces = []
     for k, p in enumerate(phases):
         m = np.flatnonzero(idx == k)
