@@ -3,6 +3,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m pip install --quiet --upgrade pip >/dev/null 2>&1 || true
+# The report test loads report.html in Debian's chromium.
+if ! command -v chromium >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+    else
+        echo "chromium is needed for the report test: install Debian's chromium package" >&2
+    fi
+fi
 python3 -m pip install --quiet -e '.[test]'
 cargo test --release -p formflight-core
 python3 -m pytest -q

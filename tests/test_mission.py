@@ -1,0 +1,84 @@
+"""The CanX-4&5 mission end to end, shortened to 2 orbits per formation, and its report
+checked in a real browser (Debian's chromium, installed by scripts/test.sh)."""
+
+import json
+import math
+import shutil
+import subprocess
+import tempfile
+
+import numpy as np
+import pytest
+
+from formflight.fiona import FionaConfig, NavigationConfig
+from formflight.mission import canx45_mission, run_mission
+from formflight.mission.outputs import write_mission_outputs
+
+KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfiguration", "formation",
+         "reconfiguration", "formation"]
+
+
+@pytest.fixture(scope="module")
+def short_mission(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mission")
+    r = run_mission(canx45_mission(2), FionaConfig(), NavigationConfig())
+    files = write_mission_outputs(r, out)
+    return r, out, files
+
+
+def test_summary_structure_and_bounds(short_mission):
+    r, out, _ = short_mission
+    s = json.loads((out / "summary.json").read_text())
+    assert s["scenario"] == "canx45" and s["seed"] == 0
+    assert [p["kind"] for p in s["phases"]] == KINDS
+    for p in s["phases"]:
+        assert set(p) >= {"name", "kind", "orbits", "dv_m_s", "dv_per_orbit_m_s", "rms_tracking_error_m",
+                          "max_tracking_error_m", "overshoot_m"}
+        assert p["dv_m_s"] > 0
+        if p["kind"] == "formation":
+            assert p["rms_tracking_error_m"] < 1.0  # mission requirement
+            assert p["overshoot_m"] is None
+        else:
+            assert p["rms_tracking_error_m"] is None
+            assert p["overshoot_m"] < (20.0 if p["kind"] == "separation" else 2.5 * math.sqrt(3))
+    dv_sum = sum(p["dv_m_s"] for p in s["phases"])
+    assert s["total_dv_m_s"] == pytest.approx(dv_sum, rel=1e-9)
+    assert s["total_dv_m_s"] < s["dv_budget_m_s"] == pytest.approx(14.22, abs=0.01)
+    # Propellant and dV agree through the rocket equation.
+    m0 = FionaConfig().wet_mass_kg
+    dv_rocket = 35.0 * 9.80665 * math.log(m0 / (m0 - s["propellant_used_kg"]))
+    assert s["total_dv_m_s"] == pytest.approx(dv_rocket, rel=1e-6)
+
+
+def test_outputs_on_disk(short_mission):
+    import pyarrow.parquet as pq
+
+    r, out, files = short_mission
+    t = pq.read_table(out / "history.parquet")
+    for col in ("t_s", "rel_pos_hill_x_m", "chief_pos_eci_x_m", "dv_m_s", "tracking_error_m", "gps_available"):
+        assert col in t.column_names
+    assert np.all(np.diff(t.column("t_s").to_numpy()) > 0)
+    for name in ("hill_path.png", "tracking_and_dv.png", "attitude_targets.png", "outage_timeline.png", "report.html"):
+        assert (out / name).stat().st_size > 1000, name
+
+
+def test_report_renders_in_headless_chromium(short_mission):
+    _, out, _ = short_mission
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert browser, "chromium is required (scripts/test.sh installs Debian's chromium)"
+    profile = tempfile.mkdtemp()
+    proc = subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0", "--virtual-time-budget=8000",
+         "--dump-dom", (out / "report.html").as_uri()],
+        capture_output=True, text=True, timeout=120)
+    shutil.rmtree(profile, ignore_errors=True)
+    dom = proc.stdout
+    start = dom.index('<div id="render-check">') + len('<div id="render-check">')
+    check = json.loads(dom[start:dom.index("</div>", start)])
+    assert check["errors"] == []
+    assert check["figures"] == 4 and check["broken_figures"] == 0
+    assert check["plotly_svgs"] >= 1
+    assert check["table_rows"] == 10
+    assert "Uncaught" not in proc.stderr
