@@ -71,6 +71,27 @@ struct ActiveFiring {
     nominal_dir_eci: Vec3,
 }
 
+/// Chief and deputy stacked in one 12-state, the deputy with a constant thrust
+/// acceleration; a struct rather than a closure so RK4 inlines the force model.
+struct PairRhs<'a> {
+    model: &'a crate::dynamics::ForceModel,
+    u_deputy: Vec3,
+}
+
+impl crate::integrators::rk4::Rhs<12> for PairRhs<'_> {
+    #[inline(always)]
+    fn eval(&self, _t: f64, x: &State12) -> State12 {
+        let c = x.fixed_rows::<6>(0).into_owned();
+        let d = x.fixed_rows::<6>(6).into_owned();
+        let dc = self.model.derivative(&c, &Vec3::zeros());
+        let dd = self.model.derivative(&d, &self.u_deputy);
+        let mut out = State12::zeros();
+        out.fixed_rows_mut::<6>(0).copy_from(&dc);
+        out.fixed_rows_mut::<6>(6).copy_from(&dd);
+        out
+    }
+}
+
 pub struct FormationSim {
     pub cfg: FormationConfig,
     /// Current time [ticks].
@@ -256,16 +277,6 @@ impl FormationSim {
             on_end = fi.end_s;
             accel_on = fi.direction_eci * (self.cfg.thruster.thrust_n * fi.magnitude_factor / self.thruster.mass_kg);
         }
-        let f = |x: &State12, u: &Vec3| {
-            let c = x.fixed_rows::<6>(0).into_owned();
-            let d = x.fixed_rows::<6>(6).into_owned();
-            let dc = tm.derivative(&c, &zero);
-            let dd = tm.derivative(&d, u);
-            let mut out = State12::zeros();
-            out.fixed_rows_mut::<6>(0).copy_from(&dc);
-            out.fixed_rows_mut::<6>(6).copy_from(&dd);
-            out
-        };
         let mut x = State12::zeros();
         x.fixed_rows_mut::<6>(0).copy_from(&self.chief);
         x.fixed_rows_mut::<6>(6).copy_from(&self.deputy);
@@ -287,8 +298,7 @@ impl FormationSim {
             }
             let mid = 0.5 * (a + b);
             let u = if mid > on_start && mid < on_end { accel_on } else { zero };
-            let g = |_t: f64, xx: &State12| f(xx, &u);
-            x = rk4_step(&g, a, &x, b - a);
+            x = rk4_step(&PairRhs { model: tm, u_deputy: u }, a, &x, b - a);
         }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(FfError::NumericalBlowup { t_s: t0, state: format!("{:?}", self.deputy.as_slice()) });
