@@ -8,15 +8,21 @@ use pyo3::prelude::*;
 mod convert;
 mod py_astro;
 mod py_cluster;
+mod py_formation;
+mod py_maneuvers;
 mod py_propagation;
 mod py_relative;
+mod py_simulation;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     py_astro::register(m)?;
     py_propagation::register(m)?;
+    py_formation::register(m)?;
     py_relative::register(m)?;
     py_cluster::register(m)?;
+    py_simulation::register(m)?;
+    py_maneuvers::register(m)?;
     Ok(())
 }
