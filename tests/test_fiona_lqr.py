@@ -51,7 +51,7 @@ def test_riccati_residual_vanishes():
 
 
 def test_gain_pinned_for_paper_weights():
-    # Regression pin of the validated gain at n = 1.0695e-3 rad/s (650 km).
+    # Regression pin of the validated gain at a fixed n = 1.0695e-3 rad/s (a LEO rate).
     k = lqr_gain(1.0695e-3)
     expected_diag_pos = np.array([k[0, 0], k[1, 1], k[2, 2]])
     expected_diag_vel = np.array([k[0, 3], k[1, 4], k[2, 5]])

@@ -9,7 +9,7 @@
 use crate::astro::kepler::{self, wrap_pi};
 use crate::error::{FfError, FfResult};
 use crate::relative::orbital_rate::TrueAnomalyRateEstimator;
-use crate::relative::references::{circular_reference, elliptical_reference, Formation};
+use crate::relative::references::{circular_reference, elliptical_reference_phased, Formation};
 use crate::{State6, Vec3};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -113,7 +113,7 @@ impl ReferenceTracker {
             ReferenceModel::Elliptical => {
                 let el = kepler::KeplerElements::from_cartesian(chief, self.mu)?;
                 let nu = kepler::true_anomaly_of_state(chief, self.mu)?;
-                Ok(elliptical_reference(self.formation, self.d_m, el.e, nu, self.nu_dot))
+                Ok(elliptical_reference_phased(self.formation, self.d_m, self.alpha_rad + std::f64::consts::FRAC_PI_2, el.e, nu, self.nu_dot))
             }
         }
     }

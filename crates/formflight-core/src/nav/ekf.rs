@@ -11,6 +11,7 @@
 
 use crate::dynamics::ForceModel;
 use crate::integrators::rk4_advance;
+use super::navigator::KnownBurn;
 use crate::{State6, Vec3};
 use nalgebra::{SMatrix, SVector};
 
@@ -82,9 +83,8 @@ impl FormationEkf {
         m
     }
 
-    /// Propagate by dt with the known deputy burns (start offset [s], duration [s], ECI
-    /// acceleration [m/s^2]).
-    pub fn time_update(&mut self, dt: f64, burns: &[(f64, f64, Vec3)]) {
+    /// Propagate by dt with the known deputy burns.
+    pub fn time_update(&mut self, dt: f64, burns: &[KnownBurn]) {
         if dt <= 0.0 {
             return;
         }
@@ -95,15 +95,15 @@ impl FormationEkf {
         let m = &self.model;
         let gc = |_t: f64, x: &State6, _mid: f64| m.derivative(x, &zero);
         let mut events = Vec::with_capacity(2 * burns.len());
-        for &(s, du, _) in burns {
-            events.push(s);
-            events.push(s + du);
+        for b in burns {
+            events.push(b.start_s);
+            events.push(b.start_s + b.duration_s);
         }
         let gd = |_t: f64, x: &State6, mid: f64| {
             let mut u = zero;
-            for &(s, du, a) in burns {
-                if mid > s && mid < s + du {
-                    u += a;
+            for b in burns {
+                if mid > b.start_s && mid < b.start_s + b.duration_s {
+                    u += b.accel_eci;
                 }
             }
             m.derivative(x, &u)
@@ -117,11 +117,14 @@ impl FormationEkf {
         let pcd = self.p.fixed_view::<6, 6>(0, 6).into_owned();
         let pdd = self.p.fixed_view::<6, 6>(6, 6).into_owned();
         let mut qd = Self::white_accel_q(self.tuning.deputy_accel_psd, dt);
-        for &(s0, du, a) in burns {
-            // Execution error of a burn: a velocity error of sigma |a| du per axis, which
-            // has moved the position by that error times the time left after the burn's
-            // midpoint.
-            let s2 = (self.tuning.burn_error_sigma * a.norm() * du).powi(2);
+        for b in burns {
+            // Execution error of a firing: a velocity error of sigma |a| D per axis for a
+            // firing of on-time D. A part of length du carries the share du / D of that
+            // variance, so the parts of a firing add up to the whole; each part has
+            // moved the position by its error times the time left after its midpoint.
+            let (s0, du) = (b.start_s, b.duration_s);
+            let whole = b.firing_duration_s.max(du);
+            let s2 = (self.tuning.burn_error_sigma * b.accel_eci.norm()).powi(2) * du * whole;
             let tau = (dt - (s0 + 0.5 * du)).max(0.0);
             for k in 0..3 {
                 qd[(k, k)] += s2 * tau * tau;

@@ -8,7 +8,7 @@
 
 use super::ekf::{EkfTuning, FormationEkf, Mat12, Vec12};
 use super::gps::{measure, GpsMeasurement, GpsNoise};
-use super::navigator::{NavEstimate, Navigator};
+use super::navigator::{KnownBurn, NavEstimate, Navigator};
 use super::outages::{OutageSettings, OutageTimeline};
 use crate::dynamics::ForceModel;
 use crate::error::FfResult;
@@ -138,7 +138,7 @@ impl GpsEkfNavigation {
 }
 
 impl Navigator for GpsEkfNavigation {
-    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[(f64, f64, Vec3)]) -> NavEstimate {
+    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[KnownBurn]) -> NavEstimate {
         let dt = t_s - self.last_t_s;
         self.ekf.time_update(dt, burns);
         self.last_t_s = t_s;

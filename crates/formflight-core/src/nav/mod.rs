@@ -7,4 +7,4 @@ pub mod navigator;
 pub mod outages;
 
 pub use gps_ekf_navigation::{ControlState, GpsEkfNavigation, NavDiagnostics, NavSettings};
-pub use navigator::{NavEstimate, Navigator, PerfectNavigation};
+pub use navigator::{KnownBurn, NavEstimate, Navigator, PerfectNavigation};

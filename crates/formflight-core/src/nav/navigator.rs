@@ -3,6 +3,20 @@
 use super::gps_ekf_navigation::NavDiagnostics;
 use crate::{State6, Vec3};
 
+/// A deputy firing the flight software knows of, within one navigation interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnownBurn {
+    /// Start, from the previous navigation update [s].
+    pub start_s: f64,
+    /// Part of the firing inside this interval [s].
+    pub duration_s: f64,
+    /// Nominal acceleration (ECI) [m/s^2].
+    pub accel_eci: Vec3,
+    /// Whole on-time of the firing this part belongs to [s]: its execution error is one
+    /// draw for the whole firing, which the filter spreads over the parts.
+    pub firing_duration_s: f64,
+}
+
 /// What the controller sees at a GNC tick.
 #[derive(Debug, Clone, Copy)]
 pub struct NavEstimate {
@@ -18,8 +32,8 @@ pub struct NavEstimate {
 pub trait Navigator: Send {
     /// Advance to GNC tick `t_s` with the truth states and the thrust acceleration the
     /// deputy applied since the last tick (known to the flight software), as
-    /// (start offset [s], duration [s], ECI acceleration [m/s^2]) segments.
-    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[(f64, f64, Vec3)]) -> NavEstimate;
+    /// [`KnownBurn`] parts.
+    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[KnownBurn]) -> NavEstimate;
 
     /// The truth states were set anew (a study that starts the deputy on its reference):
     /// re-initialize the estimate around them.
@@ -41,7 +55,7 @@ pub struct PerfectNavigation {
 }
 
 impl Navigator for PerfectNavigation {
-    fn update(&mut self, _t_s: f64, chief: &State6, deputy: &State6, _burns: &[(f64, f64, Vec3)]) -> NavEstimate {
+    fn update(&mut self, _t_s: f64, chief: &State6, deputy: &State6, _burns: &[KnownBurn]) -> NavEstimate {
         NavEstimate {
             chief_eci: *chief,
             deputy_eci: *deputy,

@@ -97,6 +97,11 @@ impl OutageTimeline {
 
     /// Add an outage (slew-tied mode); intervals must arrive in time order.
     pub fn push(&mut self, start_s: f64, end_s: f64) {
+        if self.intervals.last().is_some_and(|l| start_s < l.0) {
+            // Out of order (a scheduled outage lies ahead): insert and re-merge.
+            self.add_all(&[(start_s, end_s)]);
+            return;
+        }
         match self.intervals.last_mut() {
             Some(last) if start_s <= last.1 => last.1 = last.1.max(end_s),
             _ => self.intervals.push((start_s, end_s)),

@@ -20,7 +20,7 @@ use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
 use crate::guidance::ReferenceTracker;
 use crate::integrators::rk4_step;
-use crate::nav::{NavEstimate, Navigator, PerfectNavigation};
+use crate::nav::{KnownBurn, NavEstimate, Navigator, PerfectNavigation};
 use crate::{State6, Vec3};
 use nalgebra::SVector;
 use rand_pcg::Pcg64Mcg;
@@ -109,7 +109,7 @@ pub struct FormationSim {
     pub firings: Recorder,
     firing: Option<ActiveFiring>,
     /// Burns applied since the last navigation update, for the filter's time update.
-    pending_burns: Vec<(f64, f64, Vec3)>,
+    pending_burns: Vec<KnownBurn>,
     last_nav_t_s: f64,
     last_nav: NavEstimate,
     u_cmd_hill: Vec3,
@@ -211,11 +211,17 @@ impl FormationSim {
 
     fn navigate(&mut self) {
         let t = self.t_s();
-        let burns: Vec<(f64, f64, Vec3)> = self
-            .pending_burns
-            .drain(..)
-            .map(|(s, d, a)| (s - self.last_nav_t_s, d, a))
-            .collect();
+        // Parts of one firing in consecutive steps merge into one part per interval.
+        let mut burns: Vec<KnownBurn> = Vec::with_capacity(self.pending_burns.len());
+        for b in self.pending_burns.drain(..) {
+            let b = KnownBurn { start_s: b.start_s - self.last_nav_t_s, ..b };
+            match burns.last_mut() {
+                Some(l) if (l.start_s + l.duration_s - b.start_s).abs() < 1e-9 && (l.accel_eci - b.accel_eci).norm() <= 1e-3 * l.accel_eci.norm() => {
+                    l.duration_s += b.duration_s;
+                }
+                _ => burns.push(b),
+            }
+        }
         self.last_nav = self.nav.update(t, &self.chief, &self.deputy, &burns);
         self.last_nav_t_s = t;
     }
@@ -311,14 +317,16 @@ impl FormationSim {
             if b > a {
                 let nominal = fi.nominal_dir_eci * (self.cfg.thruster.thrust_n / self.thruster.mass_kg);
                 self.thruster.consume(b - a, fi.magnitude_factor);
-                self.pending_burns.push((a, b - a, nominal));
+                self.pending_burns.push(KnownBurn { start_s: a, duration_s: b - a, accel_eci: nominal, firing_duration_s: fi.end_s - fi.start_s });
             }
             if on_end <= t1 {
                 self.firing = None;
             }
         }
         if self.firing.is_none() {
-            self.slew.advance(self.cfg.step_s);
+            // The axis is free to slew after a firing that ends inside the step.
+            let free = if on_end > t0 && on_end < t1 { t1 - on_end } else { t1 - t0 };
+            self.slew.advance(free);
         }
         self.t += self.step;
         Ok(())
@@ -364,16 +372,19 @@ impl FormationSim {
             return Err(FfError::invalid("duration_s", seg.duration_s, "must be a finite duration > 0 s"));
         }
         let mu = self.cfg.truth_model.gravity.mu;
-        let mut tracker = ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &self.chief, mu, self.cfg.gnc_period_s)?;
+        let truth_tracker0 = ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &self.chief, mu, self.cfg.gnc_period_s)?;
         if seg.start_on_reference {
-            let x0 = tracker.state(&self.chief)?;
+            let x0 = truth_tracker0.state(&self.chief)?;
             self.deputy = eci_state_from_rel_hill_model(&self.cfg.truth_model, &self.chief, &x0);
             let t = self.t_s();
             self.nav.reset(t, &self.chief, &self.deputy);
             self.pending_burns.clear();
             self.navigate();
         }
-        let mut truth_tracker = tracker.clone();
+        // The flight software's tracker starts from its estimate of the chief; the truth
+        // tracker (for the tracking-error statistics only) from the true chief.
+        let mut truth_tracker = truth_tracker0;
+        let mut tracker = ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &self.last_nav.chief_eci, mu, self.cfg.gnc_period_s)?;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
         let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
