@@ -38,7 +38,8 @@ def plans(tmp_path_factory):
 @pytest.mark.parametrize("name", [r[0] for r in MISSION_RECONFIGURATIONS])
 def test_optimized_meets_the_arrival_constraints(plans, name):
     plan, _, _ = plans[(name, "optimized")]
-    assert plan.info["feasible"]
+    # Met by the start times alone (the paper's method), no aim correction needed.
+    assert plan.info["feasible"] and plan.info["aim_corrections"] == 0
     assert _within(plan.predicted_error_hill), plan.predicted_error_hill
     assert len(plan.burns) == 2
 
@@ -85,3 +86,20 @@ def test_eccentric_chief_baseline_overshoots_and_the_optimizer_meets_the_constra
     assert np.max(np.abs(base.predicted_error_hill[:3])) > 2 * POSITION_TOLERANCE_M
     assert opt.info["feasible"] and _within(opt.predicted_error_hill)
     assert opt.predicted_dv_m_s > base.predicted_dv_m_s
+
+
+def test_very_eccentric_chief_needs_the_aim_correction():
+    # e = 0.01: the start times alone cannot trade away the ~11 m along-track model error
+    # (SLSQP ends infeasible); the differential correction of the aim point at the
+    # impulsive-optimum times then meets the constraints at about the baseline delta-v.
+    cfg = FionaConfig(e=0.01)
+    c0, d0 = formation_start_states(cfg, MISSION_FORMATIONS[0])
+    base = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "baseline")
+    opt = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "optimized")
+    assert np.max(np.abs(base.predicted_error_hill[:3])) > 4 * POSITION_TOLERANCE_M
+    assert opt.info["aim_corrections"] >= 1 and opt.info["feasible"] and _within(opt.predicted_error_hill)
+    assert opt.predicted_dv_m_s == pytest.approx(base.predicted_dv_m_s, rel=0.05)
+    # Without the correction the paper's method reports the miss instead of hiding it.
+    c0b, d0b = formation_start_states(cfg, MISSION_FORMATIONS[0])
+    only_times = plan_reconfiguration(cfg, c0b, d0b, MISSION_FORMATIONS[1], "optimized", aim_corrections=0)
+    assert not only_times.info["feasible"]

@@ -15,6 +15,10 @@ come from the linear model and are differenced in Python at no cost.
 
 Every high-fidelity evaluation is kept; the plan returned is the one of least on-time
 among those that meet the constraints (the SLSQP answer, unless it ended infeasible).
+When no start times meet them (a larger model error than the times can trade away: a
+more eccentric chief, a re-plan from a drifting state), the aim point of eq. 28 is
+corrected by the measured miss at the best times (`aim_corrections`), so the plan
+still arrives within the constraints; `info["aim_corrections"]` says how many were used.
 """
 
 from __future__ import annotations
@@ -132,14 +136,39 @@ class _Problem:
         return np.column_stack([(self.fit_cons(x + self.h * e) - c0) / self.h for e in np.eye(2)])
 
 
+def _aim_corrected(p: TransferProblem, prob: _Problem, x, n_max: int):
+    """Differential correction of the aim point at fixed start times x; returns
+    (burns, errors, dv, corrections, feasible) or None where eq. 28 has no solution."""
+    try:
+        dirs, dur, _ = finite_burn_solution(p, prob.starts(x))
+    except ValueError:
+        return None
+    burns = burns_as_core(prob.starts(x), dur, dirs)
+    err, dvs = evaluate(p, [burns])
+    aim = p.target_rel_hill.copy()
+    k = 0
+    while k < n_max and not np.all(np.abs(err[0]) <= 0.5 * prob.tol):
+        aim = aim - err[0]
+        try:
+            dirs, dur, _ = finite_burn_solution(p, prob.starts(x), aim=aim)
+        except ValueError:
+            break
+        burns = burns_as_core(prob.starts(x), dur, dirs)
+        err, dvs = evaluate(p, [burns])
+        k += 1
+    return burns, err, dvs, k, bool(np.all(np.abs(err[0]) <= prob.tol))
+
+
 def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: float = 2.0, gap_s: float = 10.0,
-                   tolerance_scale: float = 1.0, max_iter: int = 60) -> ManeuverPlan:
+                   tolerance_scale: float = 1.0, max_iter: int = 60, aim_corrections: int = 8) -> ManeuverPlan:
     """Optimize the burn start times of a transfer problem (see the module notes).
 
     initial_starts_s: start times [s] to begin from; by default those of the baseline's
     centred burns (the impulsive HCW optimum). fd_step_s: finite-difference step [s].
     gap_s: least coast between the two burns [s]. tolerance_scale: scales the 2.5 m /
-    0.1 m/s constraints (1 = the paper's).
+    0.1 m/s constraints (1 = the paper's). aim_corrections: if no start times meet the
+    constraints, up to this many differential corrections of eq. 28's aim point at the
+    best start times found (0 = the paper's method only).
     """
     t0 = time.perf_counter()
     prob = _Problem(p, fd_step_s, gap_s, tolerance_scale)
@@ -167,16 +196,32 @@ def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: floa
         if best is None or dur.sum() < best[1]:
             best = (x, dur.sum())
     feasible = best is not None
-    x = best[0] if feasible else res.x
-    dirs, dur = prob.linear(x)
-    if dur is None:
-        raise ValueError(f"optimized plan: no feasible burn times found ({res.message})")
-    burns = burns_as_core(prob.starts(x), dur, dirs)
-    err, dvs = evaluate(p, [burns])
+    corrections = 0
+    if feasible:
+        x = best[0]
+        dirs, dur = prob.linear(x)
+        burns = burns_as_core(prob.starts(x), dur, dirs)
+        err, dvs = evaluate(p, [burns])
+    else:
+        # The start times alone cannot absorb the model error: at the initial times (the
+        # impulsive optimum) and at SLSQP's last point, correct the aim point of eq. 28 by
+        # the measured miss (a differential correction with the identity as the
+        # sensitivity; the miss varies slowly with the aim, so it converges), and keep
+        # the cheaper plan that meets the constraints.
+        found = []
+        for xs in (x0, res.x):
+            got = _aim_corrected(p, prob, xs, aim_corrections)
+            if got is not None:
+                found.append(got)
+        if not found:
+            raise ValueError(f"optimized plan: no feasible burn times found ({res.message})")
+        ok = [f for f in found if f[4]]
+        burns, err, dvs, corrections, feasible = min(ok or found, key=lambda f: sum(b["duration_s"] for b in f[0]))
+        x = np.array([burns[0]["start_s"], burns[-1]["start_s"]]) / prob.scale
     return ManeuverPlan(
         burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="optimized", target=p.target,
         target_rel_hill=p.target_rel_hill, predicted_error_hill=err[0], predicted_dv_m_s=float(dvs[0]),
-        info=dict(feasible=bool(feasible), slsqp_success=bool(res.success), slsqp_message=str(res.message),
+        info=dict(feasible=bool(feasible), aim_corrections=int(corrections), slsqp_success=bool(res.success), slsqp_message=str(res.message),
                   slsqp_iterations=int(res.nit), evaluations=prob.n_evaluations, batches=prob.n_batches,
                   initial_starts_s=[float(v) for v in np.asarray(x0) * prob.scale],
                   hcw_rate_rad_s=p.n_rad_s, optimization_time_s=time.perf_counter() - t0),

@@ -135,10 +135,11 @@ def transfer_problem(config: FionaConfig, chief0, deputy0, target: FormationSpec
 # ------------------------------------------------------------------ eq. 28 burns
 
 
-def impulsive_solution(p: TransferProblem, times_s) -> tuple[np.ndarray, np.ndarray]:
+def impulsive_solution(p: TransferProblem, times_s, aim=None) -> tuple[np.ndarray, np.ndarray]:
     """Impulses dv1, dv2 [m/s, Hill] at times_s (2,) meeting the target at the end (eq. 28,
-    zero durations)."""
-    return rel.solve_two_thrusts(p.rel0, p.target_rel_hill, p.n_rad_s, p.duration_s, times_s, (0.0, 0.0))
+    zero durations); `aim` replaces the target state the linear model aims at."""
+    xt = p.target_rel_hill if aim is None else aim
+    return rel.solve_two_thrusts(p.rel0, xt, p.n_rad_s, p.duration_s, times_s, (0.0, 0.0))
 
 
 def _burn_accels(p: TransferProblem, durations) -> np.ndarray:
@@ -154,16 +155,18 @@ def _burn_accels(p: TransferProblem, durations) -> np.ndarray:
     return np.array(out)
 
 
-def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40):
+def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40, aim=None):
     """Eq. 28 with finite constant-thrust burns starting at starts_s (2,) [s].
 
     The thruster has one thrust level, so the unknowns are each burn's direction and
     on-time: the durations are iterated until the accelerations eq. 28 asks for equal
     the thruster's (D <- D |u| / U, starting from the impulsive |dv| / U).
+    `aim` replaces the target state the linear model aims at (differential correction).
     Returns (directions (2, 3) unit Hill vectors, durations (2,) [s], accelerations (2, 3)).
     """
     st = (float(starts_s[0]), float(starts_s[1]))
-    dv1, dv2 = impulsive_solution(p, st)
+    xt = p.target_rel_hill if aim is None else np.asarray(aim, dtype=float)
+    dv1, dv2 = impulsive_solution(p, st, xt)
     dur = np.array([np.linalg.norm(dv1), np.linalg.norm(dv2)]) / _burn_accels(p, (0.0, 0.0))
     u = np.vstack([dv1, dv2])
     room = np.array([st[1] - st[0], p.duration_s - st[1]])
@@ -172,7 +175,7 @@ def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40):
     for _ in range(max_iter):
         # While iterating a burn may not outgrow its room; the converged one is checked.
         d_try = np.minimum(dur, room)
-        u1, u2 = rel.solve_two_thrusts(p.rel0, p.target_rel_hill, p.n_rad_s, p.duration_s, st, tuple(d_try))
+        u1, u2 = rel.solve_two_thrusts(p.rel0, xt, p.n_rad_s, p.duration_s, st, tuple(d_try))
         u = np.vstack([u1, u2])
         dur_new = d_try * np.linalg.norm(u, axis=1) / _burn_accels(p, d_try)
         done = np.max(np.abs(dur_new - dur)) < 1e-9
