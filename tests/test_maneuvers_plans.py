@@ -89,3 +89,24 @@ def test_bad_input_names_the_field(ato_problem):
         finite_burn_solution(p, (0.0, 5.0))
     with pytest.raises(ValueError, match="plan.duration_s"):
         ManeuverPlan([Burn(10.0, 50.0, (0, 1, 0))], 40.0, "baseline", FormationSpec(), np.zeros(6), np.zeros(6), 0.0)
+
+
+def test_arrival_is_smooth_in_the_burn_start_time_across_gnc_ticks():
+    # The optimizer differentiates the arrival by finite differences in the start times,
+    # so a burn must be held along its planned Hill direction whatever the age of the
+    # last navigation fix (5 s GNC ticks at 5 and 10 s here). A stale frame would turn
+    # the burn by up to n * 5 s = 5 mrad and make the arrival jump by ~0.1 m at a tick;
+    # flown continuously, the second differences over 0.25 s steps stay at the 1e-5 m
+    # level of the curve's own bending.
+    from formflight import _core
+    from formflight.maneuvers.transfer import planning_core_dict
+
+    c0, d0 = formation_start_states(CFG, MISSION_FORMATIONS[0])
+    starts = np.arange(2.0, 13.0, 0.25)
+    cands = [[dict(start_s=float(s), duration_s=40.0, direction_hill=[0.0, 1.0, 0.0])] for s in starts]
+    states, _, errs = _core.evaluate_maneuver_batch(planning_core_dict(CFG), c0, d0, cands, 3000.0)
+    assert not any(errs)
+    d1 = np.diff(states[:, :3], axis=0)
+    d2 = np.diff(d1, axis=0)
+    assert np.abs(d1[:, 1]).max() > 0.04  # the start time matters (0.05 m per 0.25 s along track)
+    assert np.abs(d2).max() < 1e-4
