@@ -103,3 +103,43 @@ def test_very_eccentric_chief_needs_the_aim_correction():
     c0b, d0b = formation_start_states(cfg, MISSION_FORMATIONS[0])
     only_times = plan_reconfiguration(cfg, c0b, d0b, MISSION_FORMATIONS[1], "optimized", aim_corrections=0)
     assert not only_times.info["feasible"]
+
+
+@pytest.mark.parametrize("formation", [MISSION_FORMATIONS[2], MISSION_FORMATIONS[0]], ids=["pco50", "ato1000"])
+def test_nominal_states_after_a_formation_match_the_station_keeping(formation):
+    # The reconfiguration after a formation starts where its station keeping left the
+    # deputy. Against an error-free FIONA station keeping of 5 orbits: the chief agrees
+    # to the step splitting at the firings (< 1e-5 m), the deputy to its control limit
+    # cycle; for a PCO only with the phase the reference gained from the chief's
+    # argument of latitude (without it the 50 m PCO is off by 1.4 m after 5 orbits).
+    from formflight.fiona.station_keeping import formation_phase
+    from formflight.maneuvers import states_after_formation
+
+    dur = 5 * CFG.period_s // CFG.gnc_period_s * CFG.gnc_period_s
+    c0, d0 = formation_start_states(CFG, formation)
+    flown = _core.maneuver_final_states(CFG.core_dict(), c0, d0, [formation_phase(formation, CFG.e, dur, 0.0, False)])
+    c1, d1 = states_after_formation(CFG, c0, formation, dur)
+    assert np.abs(flown["chief"] - c1).max() < 1e-5
+    assert np.linalg.norm(flown["deputy"][:3] - d1[:3]) < 0.1
+    if formation.kind == "pco":
+        _, d_no_gain = formation_start_states(CFG, formation, c1)
+        assert np.linalg.norm(flown["deputy"][:3] - d_no_gain[:3]) > 1.0
+
+
+def test_plan_rescaled_for_a_lighter_deputy_keeps_its_arrival(plans):
+    # A plan made for 7 kg flown by a 6.94 kg deputy (0.9 % lighter, about what 50 orbits
+    # of station keeping use): unscaled it overshoots by metres, rescaled by the mass
+    # ratio it arrives where the plan said (to the burns' small change of shape).
+    plan, c0, d0 = plans[("ATO -> ATO", "optimized")]
+    assert plan.mass_kg == CFG.wet_mass_kg
+    light = 6.94
+    cfg = planning_core_dict(CFG, deputy_mass_kg=light)
+    def arrival(p):
+        out = _core.maneuver_final_states(cfg, c0, d0, [p.to_phase()])
+        return out["rel_hill"] - p.target_rel_hill
+    scaled = plan.for_mass(light)
+    assert scaled.on_time_s == pytest.approx(plan.on_time_s * light / CFG.wet_mass_kg, rel=1e-12)
+    e_scaled, e_raw = arrival(scaled), arrival(plan)
+    assert np.max(np.abs(e_raw[:3] - plan.predicted_error_hill[:3])) > 2.0
+    assert np.max(np.abs(e_scaled[:3] - plan.predicted_error_hill[:3])) < 0.1
+    assert ManeuverPlan.from_json(scaled.to_json()).mass_kg == light

@@ -90,7 +90,7 @@ def plan_baseline(p: TransferProblem) -> ManeuverPlan:
     return ManeuverPlan(
         burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="baseline", target=p.target,
         target_rel_hill=p.target_rel_hill, predicted_error_hill=err[0], predicted_dv_m_s=float(dvs[0]),
-        info=dict(impulse_times_s=list(times), impulses_hill_m_s=dv.tolist(),
+        mass_kg=p.mass_kg, info=dict(impulse_times_s=list(times), impulses_hill_m_s=dv.tolist(),
                   impulsive_dv_m_s=float(np.linalg.norm(dv, axis=1).sum()), hcw_rate_rad_s=p.n_rad_s,
                   planning_time_s=time.perf_counter() - t0),
     )

@@ -221,7 +221,7 @@ def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: floa
     return ManeuverPlan(
         burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="optimized", target=p.target,
         target_rel_hill=p.target_rel_hill, predicted_error_hill=err[0], predicted_dv_m_s=float(dvs[0]),
-        info=dict(feasible=bool(feasible), aim_corrections=int(corrections), slsqp_success=bool(res.success), slsqp_message=str(res.message),
+        mass_kg=p.mass_kg, info=dict(feasible=bool(feasible), aim_corrections=int(corrections), slsqp_success=bool(res.success), slsqp_message=str(res.message),
                   slsqp_iterations=int(res.nit), evaluations=prob.n_evaluations, batches=prob.n_batches,
                   initial_starts_s=[float(v) for v in np.asarray(x0) * prob.scale],
                   hcw_rate_rad_s=p.n_rad_s, optimization_time_s=time.perf_counter() - t0),

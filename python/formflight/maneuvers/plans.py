@@ -63,6 +63,7 @@ class ManeuverPlan:
     `predicted_error_hill` [m, m/s] the planning propagation's arrival state minus it
     (thrust errors off). `predicted_dv_m_s` is the delta-v of the planning propagation.
     `info` holds method details (impulse times, mean motion used, optimizer figures).
+    `mass_kg` is the deputy mass the on-times were planned for; `for_mass` rescales them.
     """
 
     burns: list[Burn]
@@ -73,6 +74,8 @@ class ManeuverPlan:
     predicted_error_hill: np.ndarray
     predicted_dv_m_s: float
     info: dict = field(default_factory=dict)
+    # Deputy mass the on-times were planned for [kg] (None: not recorded).
+    mass_kg: float | None = None
 
     def __post_init__(self):
         finite_positive("plan.duration_s", self.duration_s)
@@ -109,6 +112,30 @@ class ManeuverPlan:
         e = self.predicted_error_hill if error_hill is None else np.asarray(error_hill, dtype=float)
         return bool(np.all(np.abs(e[:3]) <= POSITION_TOLERANCE_M) and np.all(np.abs(e[3:]) <= VELOCITY_TOLERANCE_M_S))
 
+    def for_mass(self, mass_kg: float) -> "ManeuverPlan":
+        """The plan for a deputy of `mass_kg` [kg]: each on-time scaled by the mass ratio
+        (the same delta-v from the same constant thrust), about the same burn centre,
+        kept inside the window and in order. A plan made for a 7 kg deputy but flown at
+        6.94 kg (after 50 orbits of station keeping) would otherwise deliver 0.9 % more
+        delta-v: metres of arrival error after an orbit."""
+        m = finite_positive("mass_kg", mass_kg)
+        if self.mass_kg is None:
+            raise ValueError("plan.mass_kg: not recorded, cannot rescale the on-times")
+        k = m / self.mass_kg
+        burns, end = [], 0.0
+        for b in self.burns:
+            d = b.duration_s * k
+            s = max(b.start_s + 0.5 * b.duration_s - 0.5 * d, end)
+            s = min(s, self.duration_s - d)
+            if s < end:
+                raise ValueError(f"mass_kg = {m!r}: the rescaled burns no longer fit the {self.duration_s} s maneuver")
+            burns.append(Burn(s, d, b.direction_hill))
+            end = s + d
+        info = dict(self.info, rescaled_from_mass_kg=self.mass_kg)
+        return ManeuverPlan(burns=burns, duration_s=self.duration_s, method=self.method, target=self.target,
+                            target_rel_hill=self.target_rel_hill, predicted_error_hill=self.predicted_error_hill,
+                            predicted_dv_m_s=self.predicted_dv_m_s, info=info, mass_kg=m)
+
     # ------------------------------------------------------------------ core and JSON
     def core_burns(self) -> list[dict]:
         return [b.to_core() for b in self.burns]
@@ -126,7 +153,7 @@ class ManeuverPlan:
             target_rel_hill=[float(v) for v in self.target_rel_hill],
             predicted_error_hill=[float(v) for v in self.predicted_error_hill],
             predicted_dv_m_s=float(self.predicted_dv_m_s),
-            on_time_s=self.on_time_s,
+            on_time_s=self.on_time_s, mass_kg=self.mass_kg,
             info=_jsonable(self.info),
         )
 
@@ -139,7 +166,8 @@ class ManeuverPlan:
                    method=str(d["method"]), target=FormationSpec(**d["target"]),
                    target_rel_hill=np.asarray(d["target_rel_hill"], dtype=float),
                    predicted_error_hill=np.asarray(d["predicted_error_hill"], dtype=float),
-                   predicted_dv_m_s=float(d["predicted_dv_m_s"]), info=dict(d.get("info", {})))
+                   predicted_dv_m_s=float(d["predicted_dv_m_s"]), info=dict(d.get("info", {})),
+                   mass_kg=None if d.get("mass_kg") is None else float(d["mass_kg"]))
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict(), indent=2)

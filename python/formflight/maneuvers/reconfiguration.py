@@ -19,11 +19,12 @@ import math
 import numpy as np
 
 from formflight import _core
+from formflight._checks import finite_positive, float_array
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.maneuvers.baseline import plan_baseline
 from formflight.maneuvers.optimized import plan_optimized
 from formflight.maneuvers.plans import ManeuverPlan
-from formflight.maneuvers.transfer import reference_state, transfer_problem
+from formflight.maneuvers.transfer import transfer_problem
 
 # The CanX-4&5 formation sequence (section 3): 1000 m ATO, 500 m ATO, 50 m PCO, 100 m PCO.
 MISSION_FORMATIONS = (
@@ -67,21 +68,57 @@ def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: Formation
     return plan_optimized(p, **options)
 
 
-def formation_start_states(config: FionaConfig, formation: FormationSpec, chief0=None) -> tuple[np.ndarray, np.ndarray]:
-    """ECI states (chief, deputy) with the deputy exactly on `formation`'s reference."""
-    c0 = config.chief_state0() if chief0 is None else np.asarray(chief0, dtype=float)
-    x = reference_state(formation, config, c0)
-    # The core's own Hill-frame conversion (full frame rotation), as the simulation uses.
-    cfg = config.core_dict()
-    out = _core.run_formation(cfg, c0, c0.copy(), [dict(kind="station_keeping", formation=formation.kind,
-                                                           separation_m=float(formation.separation_m),
-                                                           phase_rad=math.radians(formation.phase_deg),
-                                                           reference=formation.reference_model(config.e),
-                                                           duration_s=config.step_s, start_on_reference=True,
-                                                           settle_s=0.0)])
+def formation_start_states(config: FionaConfig, formation: FormationSpec, chief0=None, *,
+                           phase_gain_rad: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """ECI states (chief, deputy) with the deputy exactly on `formation`'s reference for
+    the chief state chief0 (default the config's start), the formation's phase advanced
+    by `phase_gain_rad` (the argument of latitude a station keeping has gained)."""
+    c0 = config.chief_state0() if chief0 is None else float_array("chief0", chief0, (6,))
+    phase = math.radians(formation.phase_deg) + float(phase_gain_rad)
+    x = np.asarray(_core.formation_reference_state(formation.kind, float(formation.separation_m), phase,
+                                                   formation.reference_model(config.e), c0, config.gravity.mu))
+    # The core's own Hill-frame conversion (full frame rotation), as the simulation uses:
+    # a station-keeping phase that starts on the reference records the deputy at t = 0.
+    out = _core.run_formation(config.core_dict(), c0, c0.copy(), [dict(
+        kind="station_keeping", formation=formation.kind, separation_m=float(formation.separation_m),
+        phase_rad=phase, reference=formation.reference_model(config.e), duration_s=config.step_s,
+        start_on_reference=True, settle_s=0.0)])
     h = out["history"]
     d0 = np.array([h[f"deputy_{q}_eci_{a}_{u}"][0] for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"])
     rel0 = np.array([h[f"rel_{q}_hill_{a}_{u}"][0] for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"])
     if not np.allclose(rel0, x, atol=1e-6):
         raise RuntimeError(f"formation start state: {rel0} does not match the reference {x}")
     return c0, d0
+
+
+def _argument_of_latitude(states: np.ndarray) -> np.ndarray:
+    """Argument of latitude [rad] of ECI states (N, 6): angle of r from the ascending node."""
+    r, v = states[:, :3], states[:, 3:]
+    h = np.cross(r, v)
+    node = np.cross(np.array([0.0, 0.0, 1.0]), h)
+    n_hat = node / np.linalg.norm(node, axis=1)[:, None]
+    m_hat = np.cross(h / np.linalg.norm(h, axis=1)[:, None], n_hat)
+    return np.arctan2(np.einsum("ij,ij->i", r, m_hat), np.einsum("ij,ij->i", r, n_hat))
+
+
+def states_after_formation(config: FionaConfig, chief0, formation: FormationSpec,
+                           duration_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Nominal ECI states (chief, deputy) at the end of `duration_s` [s] of station keeping
+    in `formation` started at chief0: the chief propagated (it never thrusts), the deputy
+    on the formation's reference there. A PCO's reference phase turns with the chief's
+    argument of latitude, which J2 advances ~7e-4 faster than 2 pi per Keplerian
+    period (~13 deg over 50 orbits), so the phase gain is taken from the propagation;
+    the reconfiguration that follows can be planned from these states before the run."""
+    c0 = float_array("chief0", chief0, (6,))
+    dur = finite_positive("duration_s", duration_s)
+    cfg = config.core_dict()
+    coast = [dict(kind="coast", duration_s=dur)]
+    run = _core.run_formation(cfg, c0, c0.copy(), coast)
+    if run["error"]:
+        raise ValueError(f"states_after_formation: {run['error']}")
+    end = _core.maneuver_final_states(cfg, c0, c0.copy(), coast)
+    h = run["history"]
+    track = np.column_stack([h[f"chief_{q}_eci_{a}_{u}"] for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"])
+    track = np.vstack([track, end["chief"]])
+    gain = float(np.unwrap(_argument_of_latitude(track))[-1] - _argument_of_latitude(track[:1])[0])
+    return formation_start_states(config, formation, end["chief"], phase_gain_rad=gain)
