@@ -2,7 +2,9 @@
 for the impulsive HCW baseline and the optimized eq. 28 / SQP method, in the CanX-4&5
 settings (650 km, e = 0.001, J2..J6, 5 mN thruster, 7 kg deputy).
 
-For each maneuver: the delta-v, the planned arrival error (deterministic, thrust errors
+The maneuvers are those of the mission: planned ahead from the nominal states it
+reaches (the separation, then 50 orbits of each formation with the deputy on its
+reference; the chief never thrusts). For each maneuver: the delta-v, the planned arrival error (deterministic, thrust errors
 off: the quantity the optimizer constrains, each position component < 2.5 m and each
 velocity component < 0.1 m/s), the arrival error when the plan is flown with the
 thruster's errors (1 % magnitude, 0.5 deg direction; median and 95th percentile of the
@@ -10,9 +12,10 @@ position error norm over seeded runs), the paper's row, and the optimization tim
 
 It asserts what the table shows:
 - the optimized plans meet the constraints on all three reconfigurations and the stop;
-- each plan re-flown reproduces its planned arrival state (checked in the tests too);
-- the separation ends in the 1000 m ATO;
-- the flown overshoot, dominated by the thrust errors, is of the paper's size (a few m).
+- the baseline misses by more than 10 m in the worst reconfiguration (paper: 14-74 m);
+- the separation ends in the 1000 m ATO, its stop costing the relative spring velocity;
+- the flown overshoot of the optimized plans, set by the thrust errors, is of the
+  paper's size (a few m).
 
 Run:  python examples/reconfiguration_table.py [--seeds 40]
 """
@@ -20,14 +23,11 @@ Run:  python examples/reconfiguration_table.py [--seeds 40]
 from __future__ import annotations
 
 import argparse
-import time
-
 import numpy as np
 
 from formflight import _core
 from formflight.fiona.settings import FionaConfig
-from formflight.maneuvers import (MISSION_FORMATIONS, MISSION_RECONFIGURATIONS, formation_start_states,
-                                  plan_reconfiguration, separation_plan)
+from formflight.maneuvers import MISSION_RECONFIGURATIONS, plan_mission_maneuvers
 
 # Paper Table 1, maneuver rows: (dV [m/s], overshoot [m]).
 PAPER = {"Separation": (0.1017, 6.81), "ATO -> ATO": (0.0880, 3.68), "ATO -> PCO": (0.1204, 3.29),
@@ -53,29 +53,29 @@ def flown_errors(config: FionaConfig, plan, chief0, deputy0, seeds: int, lead_ph
     return np.array(out)
 
 
-def build_table(config: FionaConfig, seeds: int) -> list[dict]:
+def build_table(config: FionaConfig, seeds: int, orbits: float) -> list[dict]:
+    """Both methods' plans of the mission's maneuvers, planned ahead from the nominal
+    states the mission reaches (separation, then `orbits` orbits of each formation)."""
     rows = []
     c0 = config.chief_state0()
     for method in ("baseline", "optimized"):
-        t = time.perf_counter()
-        sep = separation_plan(config, c0, method=method)
-        dt = time.perf_counter() - t
-        lead = sep.phases()[:2]
-        fe = flown_errors(config, sep.stop, c0, c0.copy(), seeds, lead)
-        rows.append(dict(maneuver="Separation", method=method, plan=sep.stop, time_s=dt, flown=fe))
-    for name, a, b in MISSION_RECONFIGURATIONS:
-        c, d = formation_start_states(config, MISSION_FORMATIONS[a], c0)
-        for method in ("baseline", "optimized"):
-            t = time.perf_counter()
-            plan = plan_reconfiguration(config, c, d, MISSION_FORMATIONS[b], method)
-            dt = time.perf_counter() - t
-            rows.append(dict(maneuver=name, method=method, plan=plan, time_s=dt,
-                             flown=flown_errors(config, plan, c, d, seeds)))
-    return rows
+        mm = plan_mission_maneuvers(config, orbits_per_formation=orbits, method=method)
+        sep = mm.separation
+        fe = flown_errors(config, sep.stop, c0, c0.copy(), seeds, sep.phases()[:2])
+        rows.append(dict(maneuver="Separation", method=method, plan=sep.stop, flown=fe,
+                         time_s=sep.stop.info.get("optimization_time_s", sep.stop.info.get("planning_time_s"))))
+        for (name, _, _), plan in zip(MISSION_RECONFIGURATIONS, mm.reconfigurations):
+            c = np.array(plan.info["start_chief_eci"])
+            d = np.array(plan.info["start_deputy_eci"])
+            rows.append(dict(maneuver=name, method=method, plan=plan, flown=flown_errors(config, plan, c, d, seeds),
+                             time_s=plan.info.get("optimization_time_s", plan.info.get("planning_time_s"))))
+    order = ["Separation"] + [r[0] for r in MISSION_RECONFIGURATIONS]
+    return sorted(rows, key=lambda r: (order.index(r["maneuver"]), r["method"]))
 
 
 def print_table(rows: list[dict], seeds: int) -> None:
-    print(f"Maneuvers, CanX-4&5 settings; planned = thrust errors off, flown = {seeds} seeded runs with errors")
+    print(f"Mission maneuvers, CanX-4&5 settings, planned from the nominal states after separation and each formation;\n"
+          f"planned = thrust errors off, flown = {seeds} seeded runs with errors")
     hdr = (f"{'maneuver':<11} {'method':<9} {'dV_m_s':>8} {'plan_pos_m':>10} {'plan_max_m':>10} {'plan_vel_m_s':>12} "
            f"{'flown_p50_m':>11} {'flown_p95_m':>11} {'paper_dV':>8} {'paper_m':>7} {'time_s':>7}")
     print(hdr)
@@ -94,15 +94,20 @@ def print_table(rows: list[dict], seeds: int) -> None:
 
 
 def check(rows: list[dict]) -> None:
+    recon = [r for r in rows if r["maneuver"] != "Separation"]
     for r in rows:
         p = r["plan"]
         e = p.predicted_error_hill
         if r["method"] == "optimized":
             assert p.info["feasible"] and np.all(np.abs(e[:3]) < 2.5) and np.all(np.abs(e[3:]) < 0.1), (r["maneuver"], e)
-        # Flown with thrust errors the overshoot is metres, like the paper's 3.3-6.8 m.
-        med = float(np.median(np.linalg.norm(r["flown"][:, :3], axis=1)))
-        assert 0.5 < med < 15.0, (r["maneuver"], r["method"], med)
-    sep = [r for r in rows if r["maneuver"] == "Separation"][1]["plan"]
+            # Flown with thrust errors the overshoot is metres, like the paper's 3.3-6.8 m.
+            med = float(np.median(np.linalg.norm(r["flown"][:, :3], axis=1)))
+            limit = 12.0 if r["maneuver"] == "Separation" else 6.0
+            assert 0.5 < med < limit, (r["maneuver"], med)
+    # The impulsive HCW plans miss by metres to tens of metres in the mission (paper: 14-74 m).
+    worst = max(np.abs(r["plan"].predicted_error_hill[:3]).max() for r in recon if r["method"] == "baseline")
+    assert worst > 10.0, worst
+    sep = [r for r in rows if r["maneuver"] == "Separation" and r["method"] == "optimized"][0]["plan"]
     assert sep.target.kind == "ato" and sep.target.separation_m == 1000.0
     # The stop cancels the relative velocity the springs gave (twice one satellite's).
     assert 0.15 < sep.predicted_dv_m_s < 0.17
@@ -111,8 +116,9 @@ def check(rows: list[dict]) -> None:
 def main(argv=None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=40, help="seeded runs with thrust errors per plan")
+    ap.add_argument("--orbits", type=float, default=50.0, help="orbits of station keeping per formation")
     args = ap.parse_args(argv)
-    rows = build_table(FionaConfig(), args.seeds)
+    rows = build_table(FionaConfig(), args.seeds, args.orbits)
     print_table(rows, args.seeds)
     check(rows)
     return rows

@@ -49,23 +49,38 @@ def _impulsive_cost(p: TransferProblem, t) -> float:
     return float(np.linalg.norm(dv1) + np.linalg.norm(dv2))
 
 
-def optimal_impulse_times(p: TransferProblem) -> tuple[float, float]:
-    """Impulse times [s] minimizing the impulsive HCW delta-v over the window."""
+def impulse_time_grid(p: TransferProblem) -> list[tuple[float, float, float]]:
+    """(impulsive delta-v [m/s], t1 [s], t2 [s]) over a grid of the window where both
+    centred burns fit, cheapest first."""
     T = p.duration_s
     grid = np.linspace(0.0, T, _GRID_POINTS + 1)[1:-1]
-    best = (np.inf, None)
+    out = []
     for i, t1 in enumerate(grid):
         for t2 in grid[i + 1:]:
             c = _impulsive_cost(p, (t1, t2))
-            if c < best[0]:
-                best = (c, (t1, t2))
-    if best[1] is None:
+            if np.isfinite(c):
+                out.append((c, float(t1), float(t2)))
+    if not out:
         raise ValueError(f"duration_s = {T}: no pair of impulse times fits both burns in the window")
-    # Local refinement (derivative-free: the cost has kinks where a burn touches the window edge).
-    res = minimize(lambda t: _impulsive_cost(p, t), np.array(best[1]), method="Nelder-Mead",
-                   options=dict(xatol=0.5, fatol=1e-9, maxiter=400, initial_simplex=np.array(best[1]) + np.array([[0, 0], [T / 80, 0], [0, T / 80]])))
-    t = res.x if np.isfinite(res.fun) and res.fun <= best[0] else np.array(best[1])
-    return float(t[0]), float(t[1])
+    return sorted(out)
+
+
+def refine_impulse_times(p: TransferProblem, t) -> tuple[float, float]:
+    """Local refinement of impulse times t (derivative-free: the cost has kinks where a
+    burn touches the window edge)."""
+    T = p.duration_s
+    t = np.asarray(t, dtype=float)
+    res = minimize(lambda x: _impulsive_cost(p, x), t, method="Nelder-Mead",
+                   options=dict(xatol=0.5, fatol=1e-9, maxiter=400,
+                                initial_simplex=t + np.array([[0, 0], [T / 80, 0], [0, T / 80]])))
+    best = res.x if np.isfinite(res.fun) and res.fun <= _impulsive_cost(p, t) else t
+    return float(best[0]), float(best[1])
+
+
+def optimal_impulse_times(p: TransferProblem) -> tuple[float, float]:
+    """Impulse times [s] minimizing the impulsive HCW delta-v over the window."""
+    _, t1, t2 = impulse_time_grid(p)[0]
+    return refine_impulse_times(p, (t1, t2))
 
 
 def centred_burns(p: TransferProblem, times_s) -> tuple[list[dict], np.ndarray, np.ndarray]:

@@ -28,7 +28,7 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
-from formflight.maneuvers.baseline import centred_burns, optimal_impulse_times
+from formflight.maneuvers.baseline import centred_burns, impulse_time_grid, optimal_impulse_times
 from formflight.maneuvers.plans import POSITION_TOLERANCE_M, VELOCITY_TOLERANCE_M_S, Burn, ManeuverPlan
 from formflight.maneuvers.transfer import (TransferProblem, burns_as_core, evaluate, finite_burn_solution,
                                            impulsive_solution)
@@ -136,6 +136,29 @@ class _Problem:
         return np.column_stack([(self.fit_cons(x + self.h * e) - c0) / self.h for e in np.eye(2)])
 
 
+def _initial_starts(p: TransferProblem, gap_s: float) -> list[float]:
+    """Burn starts to begin from: the baseline's centred burns at the impulsive optimum,
+    moved a little inside the window (finite burns are slightly longer than the impulses'
+    on-times). Near a singular pair of times (half a period apart, where the out-of-plane
+    impulses barely reach the target) the finite burns of eq. 28 can need far more than
+    the impulses; then the next-cheapest grid pairs are tried."""
+    pairs = [optimal_impulse_times(p)] + [(t1, t2) for _, t1, t2 in impulse_time_grid(p)[:40]]
+    for times in pairs:
+        burns, dv, on = centred_burns(p, times)
+        if len(burns) < 2:
+            continue
+        s1 = max(burns[0]["start_s"], _EDGE_S)
+        s2 = min(burns[1]["start_s"], p.duration_s - 1.05 * burns[1]["duration_s"] - _EDGE_S)
+        starts = [s1, max(s2, s1 + burns[0]["duration_s"] + gap_s)]
+        try:
+            _, dur, _ = finite_burn_solution(p, starts)
+        except ValueError:
+            continue
+        if dur.sum() <= 1.2 * on.sum():
+            return starts
+    raise ValueError("optimized plan: no start times found where the finite burns of eq. 28 stay near the impulses")
+
+
 def _aim_corrected(p: TransferProblem, prob: _Problem, x, n_max: int):
     """Differential correction of the aim point at fixed start times x; returns
     (burns, errors, dv, corrections, feasible) or None where eq. 28 has no solution."""
@@ -173,13 +196,7 @@ def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: floa
     t0 = time.perf_counter()
     prob = _Problem(p, fd_step_s, gap_s, tolerance_scale)
     if initial_starts_s is None:
-        times = optimal_impulse_times(p)
-        burns, _, _ = centred_burns(p, times)
-        # Start a little inside the window: the finite burns are slightly longer than
-        # the impulses' on-times.
-        s1 = max(burns[0]["start_s"], _EDGE_S)
-        s2 = min(burns[1]["start_s"], p.duration_s - 1.05 * burns[1]["duration_s"] - _EDGE_S)
-        initial_starts_s = [s1, max(s2, s1 + burns[0]["duration_s"] + gap_s)]
+        initial_starts_s = _initial_starts(p, gap_s)
     x0 = np.array(initial_starts_s, dtype=float) / prob.scale
     cons = [dict(type="ineq", fun=prob.hifi_cons, jac=prob.hifi_jac),
             dict(type="ineq", fun=prob.fit_cons, jac=prob.fit_jac)]

@@ -64,8 +64,13 @@ def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: Formation
     if method == "baseline":
         if options:
             raise ValueError(f"method = 'baseline' takes no options; got {sorted(options)}")
-        return plan_baseline(p)
-    return plan_optimized(p, **options)
+        plan = plan_baseline(p)
+    else:
+        plan = plan_optimized(p, **options)
+    # Where the plan starts from, so that it can be re-flown or checked later.
+    plan.info["start_chief_eci"] = [float(v) for v in p.chief0]
+    plan.info["start_deputy_eci"] = [float(v) for v in p.deputy0]
+    return plan
 
 
 def formation_start_states(config: FionaConfig, formation: FormationSpec, chief0=None, *,
