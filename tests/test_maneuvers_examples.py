@@ -10,7 +10,7 @@ def test_reconfiguration_table_example(capsys):
     spec = importlib.util.spec_from_file_location("reconfiguration_table", EXAMPLE)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    rows = mod.main(["--seeds", "8"])
+    rows = mod.main(["--seeds", "16"])
     out = capsys.readouterr().out
     assert "extra dV of the optimized method" in out
     assert len(rows) == 8
