@@ -19,7 +19,7 @@ import numpy as np
 
 from formflight.fiona.settings import FionaConfig
 from formflight.maneuvers import (MISSION_FORMATIONS, MISSION_RECONFIGURATIONS, formation_start_states,
-                                  plan_reconfiguration, separation_plan)
+                                  plan_mission_maneuvers, plan_reconfiguration, separation_plan)
 from formflight.maneuvers.transfer import evaluate, transfer_problem
 
 
@@ -56,6 +56,17 @@ def main(argv=None):
             print(f"{name:<11} {method:<9} {dt:11.3f} {i.get('evaluations', 1):11d} {i.get('batches', 1):7d} "
                   f"{i.get('slsqp_iterations', 0):10d}")
     print(f"optimized, three reconfigurations together: {total:.3f} s")
+
+    # The mission's own maneuvers (after separation and 50 orbits per formation), where
+    # the start times alone do not meet the constraints in the ATO departures.
+    print("mission maneuvers (plan_mission_maneuvers, 50 orbits per formation), optimized:")
+    print(f"{'maneuver':<11} {'time_s':>7} {'evaluations':>11} {'slsqp_iter':>10} {'aim_corr':>8}")
+    mm = plan_mission_maneuvers(cfg, orbits_per_formation=50)
+    names = ["Separation"] + [r[0] for r in MISSION_RECONFIGURATIONS]
+    for name, plan in zip(names, [mm.separation.stop] + mm.reconfigurations):
+        i = plan.info
+        print(f"{name:<11} {i['optimization_time_s']:7.3f} {i['evaluations']:11d} {i['slsqp_iterations']:10d} "
+              f"{i['aim_corrections']:8d}")
 
     c, d = formation_start_states(cfg, MISSION_FORMATIONS[0], c0)
     p = transfer_problem(cfg, c, d, MISSION_FORMATIONS[1], 5865.0)
