@@ -38,7 +38,8 @@ def plans(tmp_path_factory):
 @pytest.mark.parametrize("name", [r[0] for r in MISSION_RECONFIGURATIONS])
 def test_optimized_meets_the_arrival_constraints(plans, name):
     plan, _, _ = plans[(name, "optimized")]
-    assert plan.info["feasible"]
+    # Met by the start times alone (the paper's method), no aim correction needed.
+    assert plan.info["feasible"] and plan.info["aim_corrections"] == 0
     assert _within(plan.predicted_error_hill), plan.predicted_error_hill
     assert len(plan.burns) == 2
 
@@ -85,3 +86,60 @@ def test_eccentric_chief_baseline_overshoots_and_the_optimizer_meets_the_constra
     assert np.max(np.abs(base.predicted_error_hill[:3])) > 2 * POSITION_TOLERANCE_M
     assert opt.info["feasible"] and _within(opt.predicted_error_hill)
     assert opt.predicted_dv_m_s > base.predicted_dv_m_s
+
+
+def test_very_eccentric_chief_needs_the_aim_correction():
+    # e = 0.01: the start times alone cannot trade away the ~11 m along-track model error
+    # (SLSQP ends infeasible); the differential correction of the aim point at the
+    # impulsive-optimum times then meets the constraints at about the baseline delta-v.
+    cfg = FionaConfig(e=0.01)
+    c0, d0 = formation_start_states(cfg, MISSION_FORMATIONS[0])
+    base = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "baseline")
+    opt = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "optimized")
+    assert np.max(np.abs(base.predicted_error_hill[:3])) > 4 * POSITION_TOLERANCE_M
+    assert opt.info["aim_corrections"] >= 1 and opt.info["feasible"] and _within(opt.predicted_error_hill)
+    assert opt.predicted_dv_m_s == pytest.approx(base.predicted_dv_m_s, rel=0.05)
+    # Without the correction the paper's method reports the miss instead of hiding it.
+    c0b, d0b = formation_start_states(cfg, MISSION_FORMATIONS[0])
+    only_times = plan_reconfiguration(cfg, c0b, d0b, MISSION_FORMATIONS[1], "optimized", aim_corrections=0)
+    assert not only_times.info["feasible"]
+
+
+@pytest.mark.parametrize("formation", [MISSION_FORMATIONS[2], MISSION_FORMATIONS[0]], ids=["pco50", "ato1000"])
+def test_nominal_states_after_a_formation_match_the_station_keeping(formation):
+    # The reconfiguration after a formation starts where its station keeping left the
+    # deputy. Against an error-free FIONA station keeping of 5 orbits: the chief agrees
+    # to the step splitting at the firings (< 1e-5 m), the deputy to its control limit
+    # cycle; for a PCO only with the phase the reference gained from the chief's
+    # argument of latitude (without it the 50 m PCO is off by 1.4 m after 5 orbits).
+    from formflight.fiona.station_keeping import formation_phase
+    from formflight.maneuvers import states_after_formation
+
+    dur = 5 * CFG.period_s // CFG.gnc_period_s * CFG.gnc_period_s
+    c0, d0 = formation_start_states(CFG, formation)
+    flown = _core.maneuver_final_states(CFG.core_dict(), c0, d0, [formation_phase(formation, CFG.e, dur, 0.0, False)])
+    c1, d1 = states_after_formation(CFG, c0, formation, dur)
+    assert np.abs(flown["chief"] - c1).max() < 1e-5
+    assert np.linalg.norm(flown["deputy"][:3] - d1[:3]) < 0.1
+    if formation.kind == "pco":
+        _, d_no_gain = formation_start_states(CFG, formation, c1)
+        assert np.linalg.norm(flown["deputy"][:3] - d_no_gain[:3]) > 1.0
+
+
+def test_plan_rescaled_for_a_lighter_deputy_keeps_its_arrival(plans):
+    # A plan made for 7 kg flown by a 6.94 kg deputy (0.9 % lighter, about what 50 orbits
+    # of station keeping use): unscaled it overshoots by metres, rescaled by the mass
+    # ratio it arrives where the plan said (to the burns' small change of shape).
+    plan, c0, d0 = plans[("ATO -> ATO", "optimized")]
+    assert plan.mass_kg == CFG.wet_mass_kg
+    light = 6.94
+    cfg = planning_core_dict(CFG, deputy_mass_kg=light)
+    def arrival(p):
+        out = _core.maneuver_final_states(cfg, c0, d0, [p.to_phase()])
+        return out["rel_hill"] - p.target_rel_hill
+    scaled = plan.for_mass(light)
+    assert scaled.on_time_s == pytest.approx(plan.on_time_s * light / CFG.wet_mass_kg, rel=1e-12)
+    e_scaled, e_raw = arrival(scaled), arrival(plan)
+    assert np.max(np.abs(e_raw[:3] - plan.predicted_error_hill[:3])) > 2.0
+    assert np.max(np.abs(e_scaled[:3] - plan.predicted_error_hill[:3])) < 0.1
+    assert ManeuverPlan.from_json(scaled.to_json()).mass_kg == light
