@@ -40,7 +40,9 @@ def test_summary_structure_and_bounds(short_mission):
             assert p["overshoot_m"] is None
         else:
             assert p["rms_tracking_error_m"] is None
-            assert p["overshoot_m"] < (20.0 if p["kind"] == "separation" else 2.5 * math.sqrt(3))
+            # Planned with SQP, corrected once mid-course, flown with thrust errors and
+            # the EKF: the arrival is within the paper's 2.5 m constraint.
+            assert p["overshoot_m"] < 2.5
     dv_sum = sum(p["dv_m_s"] for p in s["phases"])
     assert s["total_dv_m_s"] == pytest.approx(dv_sum, rel=1e-9)
     assert s["total_dv_m_s"] < s["dv_budget_m_s"] == pytest.approx(14.22, abs=0.01)

@@ -63,6 +63,13 @@ impl PySimulation {
         state_to_py(py, &self.sim.rel_hill())
     }
 
+    /// The flight software's estimates of the chief and deputy ECI states at the last
+    /// navigation update: (chief (6,), deputy (6,)). Truth under perfect navigation.
+    fn estimate<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let e = self.sim.nav_estimate();
+        (state_to_py(py, &e.chief_eci), state_to_py(py, &e.deputy_eci))
+    }
+
     /// Deputy mass [kg] and the dV delivered so far [m/s].
     fn mass_kg(&self) -> f64 {
         self.sim.thruster.mass_kg

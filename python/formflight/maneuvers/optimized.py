@@ -212,29 +212,27 @@ def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: floa
             continue
         if best is None or dur.sum() < best[1]:
             best = (x, dur.sum())
-    feasible = best is not None
-    corrections = 0
-    if feasible:
-        x = best[0]
-        dirs, dur = prob.linear(x)
-        burns = burns_as_core(prob.starts(x), dur, dirs)
-        err, dvs = evaluate(p, [burns])
-    else:
-        # The start times alone cannot absorb the model error: at the initial times (the
-        # impulsive optimum) and at SLSQP's last point, correct the aim point of eq. 28 by
-        # the measured miss (a differential correction with the identity as the
-        # sensitivity; the miss varies slowly with the aim, so it converges), and keep
-        # the cheaper plan that meets the constraints.
-        found = []
+    # Candidates: SLSQP's best feasible point (the paper's method) and, unless disabled,
+    # the aim-point correction at the initial times (the impulsive optimum) and at
+    # SLSQP's last point. SLSQP can end at a feasible but expensive corner (long burns
+    # trading dV for arrival error); the cheapest plan that meets the constraints wins.
+    candidates = []
+    if best is not None:
+        xb = best[0]
+        dirs, dur = prob.linear(xb)
+        burns_b = burns_as_core(prob.starts(xb), dur, dirs)
+        err_b, dvs_b = evaluate(p, [burns_b])
+        candidates.append((burns_b, err_b, dvs_b, 0, bool(np.all(np.abs(err_b[0]) <= prob.tol))))
+    if aim_corrections > 0:
         for xs in (x0, res.x):
             got = _aim_corrected(p, prob, xs, aim_corrections)
             if got is not None:
-                found.append(got)
-        if not found:
-            raise ValueError(f"optimized plan: no feasible burn times found ({res.message})")
-        ok = [f for f in found if f[4]]
-        burns, err, dvs, corrections, feasible = min(ok or found, key=lambda f: sum(b["duration_s"] for b in f[0]))
-        x = np.array([burns[0]["start_s"], burns[-1]["start_s"]]) / prob.scale
+                candidates.append(got)
+    if not candidates:
+        raise ValueError(f"optimized plan: no feasible burn times found ({res.message})")
+    ok = [c for c in candidates if c[4]]
+    burns, err, dvs, corrections, feasible = min(ok or candidates, key=lambda c: sum(b["duration_s"] for b in c[0]))
+    x = np.array([burns[0]["start_s"], burns[-1]["start_s"]]) / prob.scale
     return ManeuverPlan(
         burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="optimized", target=p.target,
         target_rel_hill=p.target_rel_hill, predicted_error_hill=err[0], predicted_dv_m_s=float(dvs[0]),

@@ -71,8 +71,20 @@ def _row(name, kind, orbits, dv, rms=None, mx=None, overshoot=None, overshoot_ve
                 overshoot_vel_m_s=overshoot_vel)
 
 
+def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> float | None:
+    """Mid-course correction time: halfway between the end of the first burn and the
+    start of the second, on the GNC grid; None when the gap is too short to help."""
+    if len(plan.burns) < 2:
+        return None
+    a = plan.burns[0].start_s + plan.burns[0].duration_s
+    b = plan.burns[1].start_s
+    if b - a < min_gap_s:
+        return None
+    return math.floor(0.5 * (a + b) / gnc_period_s) * gnc_period_s
+
+
 def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation: NavigationConfig | None = None, *,
-                progress=None, planner=None) -> MissionResult:
+                progress=None, planner=None, midcourse: bool = True) -> MissionResult:
     """Fly `spec`. `navigation` None flies perfect navigation; pass NavigationConfig() for
     the paper's GPS/EKF. `progress(k, n, name)` is called before each phase. `planner`
     replaces the maneuver planner (a callable (config, chief, deputy, target, method) ->
@@ -103,16 +115,33 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         t_sim += time.perf_counter() - t0
         return s
 
-    def maneuver(name, kind, target, method, orbits_extra=0.0, dv_extra=0.0):
+    def plan(target, method, duration_s=None):
         nonlocal t_opt
         t0 = time.perf_counter()
-        plan = planner(config, sim.chief(), sim.deputy(), target, method)
+        chief, deputy = sim.estimate()
+        p = planner(config, chief, deputy, target, method, duration_s=duration_s, deputy_mass_kg=float(sim.mass_kg()))
         t_opt += time.perf_counter() - t0
-        plans.append(plan)
-        s = fly(plan.to_phase())
+        plans.append(p)
+        return p
+
+    def maneuver(name, kind, target, method, orbits_extra=0.0):
+        p = plan(target, method)
+        t_mc = _midcourse_time(p, config.gnc_period_s) if (midcourse and method == "optimized") else None
+        if t_mc is None:
+            s = fly(p.to_phase())
+            dv, start, end = s["dv_m_s"], s["start_s"], s["end_s"]
+        else:
+            # Fly to the mid-course point, then re-plan the rest from the estimates: the
+            # first burn's execution errors are corrected before they grow into metres.
+            first = dict(kind="maneuver", duration_s=float(t_mc),
+                         burns=[b for b in p.to_phase()["burns"] if b["start_s"] + b["duration_s"] <= t_mc])
+            s1 = fly(first)
+            p2 = plan(target, method, duration_s=p.duration_s - t_mc)
+            s2 = fly(p2.to_phase())
+            dv, start, end = s1["dv_m_s"] + s2["dv_m_s"], s1["start_s"], s2["end_s"]
         pos, vel = _arrival_error(sim, target, config)
-        orbits = (s["end_s"] - s["start_s"]) / period + orbits_extra
-        rows.append(_row(name, kind, orbits, s["dv_m_s"] + dv_extra, overshoot=pos, overshoot_vel=vel))
+        orbits = (end - start) / period + orbits_extra
+        rows.append(_row(name, kind, orbits, dv, overshoot=pos, overshoot_vel=vel))
 
     for k, p in enumerate(phases):
         if progress is not None:

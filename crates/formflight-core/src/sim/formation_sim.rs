@@ -183,6 +183,11 @@ impl FormationSim {
         rel_state_hill_model(&self.cfg.truth_model, &self.chief, &self.deputy)
     }
 
+    /// The navigation's latest estimate (what the flight software knows).
+    pub fn nav_estimate(&self) -> &NavEstimate {
+        &self.last_nav
+    }
+
     pub fn set_phase_index(&mut self, k: usize) {
         self.phase_index = k;
     }
