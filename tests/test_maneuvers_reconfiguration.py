@@ -77,15 +77,16 @@ def test_reflown_plan_reproduces_its_evaluation(plans, name):
 
 def test_eccentric_chief_baseline_overshoots_and_the_optimizer_meets_the_constraints():
     # e = 0.005: the HCW model error grows with the eccentricity; the impulsive plan
-    # misses the 500 m ATO by more than 2.5 m along track, the optimized one moves its
-    # burn times to meet every constraint, at a higher delta-v (the paper's trade-off).
+    # misses the 500 m ATO by more than 2.5 m along track; the optimized planner meets
+    # every constraint and keeps the cheapest plan that does (here within 5 % of the
+    # baseline's delta-v, where the paper's times-only optimizer paid extra).
     cfg = FionaConfig(e=0.005)
     c0, d0 = formation_start_states(cfg, MISSION_FORMATIONS[0])
     base = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "baseline")
     opt = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1], "optimized")
     assert np.max(np.abs(base.predicted_error_hill[:3])) > 2 * POSITION_TOLERANCE_M
     assert opt.info["feasible"] and _within(opt.predicted_error_hill)
-    assert opt.predicted_dv_m_s > base.predicted_dv_m_s
+    assert opt.predicted_dv_m_s == pytest.approx(base.predicted_dv_m_s, rel=0.05)
 
 
 def test_very_eccentric_chief_needs_the_aim_correction():

@@ -223,7 +223,7 @@ def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: floa
         burns_b = burns_as_core(prob.starts(xb), dur, dirs)
         err_b, dvs_b = evaluate(p, [burns_b])
         candidates.append((burns_b, err_b, dvs_b, 0, bool(np.all(np.abs(err_b[0]) <= prob.tol))))
-    if aim_corrections > 0:
+    if aim_corrections > 0 or best is None:
         for xs in (x0, res.x):
             got = _aim_corrected(p, prob, xs, aim_corrections)
             if got is not None:

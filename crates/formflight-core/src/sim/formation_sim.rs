@@ -386,10 +386,11 @@ impl FormationSim {
             self.pending_burns.clear();
             self.navigate();
         }
-        // The flight software's tracker starts from its estimate of the chief; the truth
-        // tracker (for the tracking-error statistics only) from the true chief.
+        // The flight software's tracker starts from its estimate of the chief at the first
+        // GNC tick (a fresh navigation update); the truth tracker (for the tracking-error
+        // statistics only) from the true chief.
         let mut truth_tracker = truth_tracker0;
-        let mut tracker = ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &self.last_nav.chief_eci, mu, self.cfg.gnc_period_s)?;
+        let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
         let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
@@ -404,7 +405,14 @@ impl FormationSim {
                 self.navigate();
                 let local_s = s_from_ticks(local);
                 let (c_est, d_est) = self.nav_states();
-                tracker.update(local_s, &c_est)?;
+                let tracker = match flight_tracker.as_mut() {
+                    Some(t) => {
+                        t.update(local_s, &c_est)?;
+                        t
+                    }
+                    None => flight_tracker.insert(ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &c_est, mu, self.cfg.gnc_period_s)?),
+                };
+                let tracker = tracker.clone();
                 self.ref_hill = tracker.state(&c_est)?;
                 truth_tracker.update(local_s, &self.chief)?;
                 let truth_ref = truth_tracker.state(&self.chief)?;
