@@ -1,0 +1,107 @@
+"""A run's results directory: time histories (Parquet), summary.json and manifest.json.
+
+Every file is written to a temporary name and renamed into place, and manifest.json is
+written last, so a directory with a manifest is complete and an interrupted run leaves no
+half-written file."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import tempfile
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from formflight.io.tables import read_table, write_table
+
+EPHEMERIS_FILE = "ephemeris.parquet"
+_AXES = ("x", "y", "z")
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, (np.floating,)):
+        value = float(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.bool_,)):
+        return bool(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return value
+
+
+def write_json(path: str | Path, data: Mapping[str, Any]) -> Path:
+    """JSON file written atomically (temporary file + rename); NaN becomes null."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(_jsonable(data), fh, indent=2, allow_nan=False)
+            fh.write("\n")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def read_json(path: str | Path) -> dict:
+    return json.loads(Path(path).read_text(encoding="utf-8"))
+
+
+def state_columns(prefix: str, frame: str, states: np.ndarray) -> dict[str, np.ndarray]:
+    """Columns `{prefix}_pos_{frame}_x_m` ... `{prefix}_vel_{frame}_z_m_s` of states (N, 6)."""
+    states = np.asarray(states, dtype=float)
+    cols = {}
+    pre = f"{prefix}_" if prefix else ""
+    for k, ax in enumerate(_AXES):
+        cols[f"{pre}pos_{frame}_{ax}_m"] = states[:, k]
+    for k, ax in enumerate(_AXES):
+        cols[f"{pre}vel_{frame}_{ax}_m_s"] = states[:, 3 + k]
+    return cols
+
+
+def write_ephemerides(out_dir: str | Path, t_s: np.ndarray, states_eci: Mapping[str, np.ndarray]) -> Path:
+    """ECI ephemerides of named spacecraft in `ephemeris.parquet` (what export-oem reads):
+    columns t_s and `{name}_pos_eci_x_m` ... `{name}_vel_eci_z_m_s`."""
+    cols: dict[str, np.ndarray] = {"t_s": np.asarray(t_s, dtype=float)}
+    for name, st in states_eci.items():
+        cols.update(state_columns(name, "eci", st))
+    return write_table(Path(out_dir) / EPHEMERIS_FILE, cols, metadata={"spacecraft": ",".join(states_eci)})
+
+
+def read_ephemerides(out_dir: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """(t_s, {name: ECI states (N, 6)}) from a results directory."""
+    cols = read_table(Path(out_dir) / EPHEMERIS_FILE)
+    names = [c[: -len("_pos_eci_x_m")] for c in cols if c.endswith("_pos_eci_x_m")]
+    out = {}
+    for n in names:
+        out[n] = np.column_stack([cols[f"{n}_pos_eci_{a}_m"] for a in _AXES] +
+                                 [cols[f"{n}_vel_eci_{a}_m_s"] for a in _AXES])
+    return np.asarray(cols["t_s"], dtype=float), out
+
+
+def write_manifest(out_dir: str | Path, *, scenario: Mapping[str, Any], seed: int, wall_time_s: float,
+                   files: list[str] | None = None, extra: Mapping[str, Any] | None = None) -> Path:
+    """manifest.json: the scenario as run, the seed, the formflight version and the wall time."""
+    from formflight import __version__
+
+    out_dir = Path(out_dir)
+    listed = sorted(files) if files is not None else sorted(
+        p.name for p in out_dir.iterdir() if p.is_file() and not p.name.startswith(".") and p.name != "manifest.json")
+    data = {"formflight_version": __version__, "scenario": dict(scenario), "seed": int(seed),
+            "wall_time_s": float(wall_time_s), "python": platform.python_version(), "files": listed}
+    if extra:
+        data.update(extra)
+    return write_json(out_dir / "manifest.json", data)

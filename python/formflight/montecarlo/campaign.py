@@ -1,0 +1,342 @@
+"""Monte Carlo campaigns: the same dispersed runs serially, on local threads, or on a Dask
+cluster, each run written to DIR/runs/ as it finishes so a campaign can be resumed."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import math
+import tempfile
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from formflight.io.results import read_json, write_json
+from formflight.montecarlo.dispersions import dispersed_scenario, draw, nominal_dict, run_seeds
+from formflight.scenario import MonteCarlo, validate_scenario
+
+RUNS_DIR = "runs"
+TIMING_SUFFIXES = ("wall_time_s", "optimization_time_s")
+
+
+def run_file(out_dir: Path, index: int) -> Path:
+    return Path(out_dir) / RUNS_DIR / f"run_{index:06d}.parquet"
+
+
+def flatten(summary: Any, prefix: str = "") -> dict[str, float]:
+    """Numeric leaves of a summary as {dotted.key: float} (lists indexed by position)."""
+    out: dict[str, float] = {}
+    if isinstance(summary, dict):
+        items: Iterable = summary.items()
+    elif isinstance(summary, (list, tuple)):
+        items = enumerate(summary)
+    else:
+        if isinstance(summary, (bool, np.bool_)):
+            return {prefix: float(summary)}
+        if isinstance(summary, (int, float, np.integer, np.floating)):
+            return {prefix: float(summary)}
+        return {}
+    for k, v in items:
+        out.update(flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+    return out
+
+
+def _envelope(runner, model, tmp: Path, points: int) -> tuple[list[float], list[float]]:
+    fname = runner.envelope_file
+    column = runner.envelope_column_for(model)
+    if not fname or not column or not (tmp / fname).is_file():
+        return [], []
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(tmp / fname, columns=["t_s", column])
+    t = table.column("t_s").to_numpy()
+    y = table.column(column).to_numpy()
+    if len(t) == 0:
+        return [], []
+    grid = np.linspace(t[0], t[-1], points)
+    return grid.tolist(), np.interp(grid, t, y).tolist()
+
+
+def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int = 200) -> dict:
+    """Run `index` of a campaign: draw, check, simulate, summarize. Never raises: a failure
+    comes back as status "failed" with its error, so the campaign goes on. A pure function of
+    its arguments, so any thread, process or machine computes the same record."""
+    from formflight.runners import get_runner
+
+    t0 = time.perf_counter()
+    rng, seed = run_seeds(root_seed, index)
+    record: dict[str, Any] = {"run": int(index), "seed": seed, "status": "ok", "error": "",
+                              "dispersions": {}, "figures": {}, "timing": {}, "envelope_t_s": [], "envelope": []}
+    try:
+        mc = MonteCarlo.model_validate(nominal.get("montecarlo") or {})
+        record["dispersions"] = draw(mc, rng, nominal)
+        model = dispersed_scenario(nominal, record["dispersions"])
+        runner = get_runner(model.kind)
+        with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-") as tmp:
+            summary = runner.fn(model, Path(tmp), seed)
+            record["envelope_t_s"], record["envelope"] = _envelope(runner, model, Path(tmp), envelope_points)
+        flat = flatten(summary)
+        for k, v in flat.items():
+            if k.endswith(TIMING_SUFFIXES):
+                record["timing"][k] = v
+            elif k != "seed":
+                record["figures"][k] = v
+        bad = [k for k, v in record["figures"].items() if not math.isfinite(v)]
+        if bad:
+            raise FloatingPointError(f"summary figures not finite: {', '.join(bad[:5])}")
+    except Exception as exc:  # noqa: BLE001 - a failed run is data, not a crash
+        record["status"] = "failed"
+        last = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
+        where = f" (at {Path(last.filename).name}:{last.lineno})" if last else ""
+        record["error"] = f"{type(exc).__name__}: {exc}{where}".replace("\n", "; ")
+    record["wall_time_s"] = time.perf_counter() - t0
+    return record
+
+
+def write_run(out_dir: Path, record: dict) -> Path:
+    """One row Parquet per run: run, seed, status, error, wall_time_s, disp.*, fig.*,
+    timing.*, and the envelope as two list columns. Written atomically."""
+    import pyarrow as pa
+    import os
+
+    import pyarrow.parquet as pq
+
+    cols: dict[str, Any] = {"run": pa.array([record["run"]], pa.int64()),
+                            "seed": pa.array([record["seed"]], pa.uint64()),
+                            "status": pa.array([record["status"]]), "error": pa.array([record["error"]]),
+                            "wall_time_s": pa.array([record["wall_time_s"]], pa.float64())}
+    for group, pre in (("dispersions", "disp."), ("figures", "fig."), ("timing", "timing.")):
+        for k, v in record[group].items():
+            cols[pre + k] = pa.array([v], pa.float64())
+    cols["envelope_t_s"] = pa.array([record["envelope_t_s"]], pa.list_(pa.float64()))
+    cols["envelope"] = pa.array([record["envelope"]], pa.list_(pa.float64()))
+    path = run_file(out_dir, record["run"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    pq.write_table(pa.table(cols), tmp)
+    os.replace(tmp, path)
+    return path
+
+
+def read_runs(out_dir: Path) -> list[dict]:
+    """Every run record written so far, ordered by run index."""
+    import pyarrow.parquet as pq
+
+    out = []
+    for p in sorted((Path(out_dir) / RUNS_DIR).glob("run_*.parquet")):
+        row = pq.read_table(p).to_pylist()[0]
+        rec: dict[str, Any] = {"run": row["run"], "seed": row["seed"], "status": row["status"], "error": row["error"],
+                               "wall_time_s": row["wall_time_s"], "dispersions": {}, "figures": {}, "timing": {},
+                               "envelope_t_s": row["envelope_t_s"], "envelope": row["envelope"]}
+        for k, v in row.items():
+            for group, pre in (("dispersions", "disp."), ("figures", "fig."), ("timing", "timing.")):
+                if k.startswith(pre):
+                    rec[group][k[len(pre):]] = v
+        out.append(rec)
+    return sorted(out, key=lambda r: r["run"])
+
+
+@dataclass
+class CampaignResult:
+    out_dir: Path
+    runs: int
+    completed: int
+    failed: int
+    executed: int
+    wall_time_s: float
+    statistics: dict = field(default_factory=dict)
+
+
+class CampaignMismatch(ValueError):
+    pass
+
+
+def _manifest(out_dir: Path, nominal: dict, root_seed: int, runs: int, executor: str, status: str,
+              wall_time_s: float, completed: int, failed: int) -> None:
+    from formflight import __version__
+    from formflight.runners import get_runner
+
+    model = validate_scenario(nominal)
+    runner = get_runner(model.kind)
+    write_json(out_dir / "manifest.json", {
+        "formflight_version": __version__, "kind": nominal["kind"], "scenario": nominal,
+        "root_seed": int(root_seed), "runs": int(runs), "executor": executor, "status": status,
+        "completed": int(completed), "failed": int(failed), "wall_time_s": float(wall_time_s),
+        "envelope_column": runner.envelope_column_for(model),
+        "seeding": "numpy SeedSequence(root_seed, spawn_key=(run,)): child 0 draws the dispersions, child 1 seeds the run",
+    })
+
+
+def _check_resume(out_dir: Path, nominal: dict, root_seed: int) -> None:
+    path = out_dir / "manifest.json"
+    if not path.exists():
+        return
+    old = read_json(path)
+    if old.get("scenario") != json.loads(json.dumps(nominal)) or int(old.get("root_seed", -1)) != int(root_seed):
+        raise CampaignMismatch(
+            f"--out = {str(out_dir)!r}: holds a campaign of a different scenario or root seed; "
+            "allowed: the same scenario and seed (to resume) or an empty directory")
+
+
+def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None, threads: int = 1,
+                 scheduler: str | None = None, local_cluster: int | None = None, retry_failed: bool = False,
+                 progress: bool = False, on_record: Callable[[dict], None] | None = None,
+                 finalize: bool = True) -> CampaignResult:
+    """Run (or resume) the campaign of `scenario` into `out_dir`.
+
+    runs: number of runs (default: the scenario's montecarlo.runs). threads: local worker
+    threads (1 = serial in this thread). scheduler: address of a running Dask scheduler
+    ("tcp://host:port"); local_cluster: start a Dask LocalCluster with that many worker
+    processes. Runs already in out_dir/runs are kept (and failed ones too, unless
+    retry_failed); only the missing ones are computed."""
+    model = validate_scenario(scenario) if isinstance(scenario, dict) else scenario
+    mc = model.montecarlo or MonteCarlo()
+    nominal = nominal_dict(model.model_copy(update={"montecarlo": mc}))
+    nominal = validate_scenario(nominal).model_dump(mode="json")
+    runs = mc.runs if runs is None else runs
+    if not isinstance(runs, int) or runs < 1:
+        raise ValueError(f"runs = {runs!r}: must be a whole number >= 1")
+    if not isinstance(threads, int) or threads < 1:
+        raise ValueError(f"threads = {threads!r}: must be a whole number >= 1")
+    if scheduler is not None and local_cluster is not None:
+        raise ValueError("scheduler and local_cluster: give at most one")
+    if local_cluster is not None and (not isinstance(local_cluster, int) or local_cluster < 1):
+        raise ValueError(f"local_cluster = {local_cluster!r}: must be a whole number >= 1")
+    from formflight.runners import get_runner
+
+    get_runner(model.kind)  # fail before any work if the kind cannot run
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    _check_resume(out, nominal, mc.root_seed)
+    done = {r["run"]: r["status"] for r in read_runs(out)}
+    todo = [i for i in range(runs) if i not in done or (retry_failed and done[i] != "ok")]
+    executor = ("dask " + scheduler if scheduler else f"dask LocalCluster({local_cluster})" if local_cluster
+                else f"threads({threads})" if threads > 1 else "serial")
+    t0 = time.perf_counter()
+    _manifest(out, nominal, mc.root_seed, runs, executor, "running", 0.0,
+              sum(1 for i, s in done.items() if i < runs), sum(1 for i, s in done.items() if i < runs and s != "ok"))
+    args = (nominal, mc.root_seed, mc.envelope_points)
+
+    bar = _Progress(progress, runs, runs - len(todo))
+    executed = 0
+
+    def accept(record: dict) -> None:
+        nonlocal executed
+        write_run(out, record)
+        executed += 1
+        bar.advance(record["status"] != "ok")
+        if on_record is not None:
+            on_record(record)
+
+    try:
+        with bar:
+            if scheduler is not None or local_cluster is not None:
+                _run_dask(todo, args, accept, scheduler, local_cluster)
+            elif threads == 1:
+                for i in todo:
+                    accept(execute_run(nominal, i, mc.root_seed, mc.envelope_points))
+            else:
+                _run_threads(todo, args, accept, threads)
+    finally:
+        records = [r for r in read_runs(out) if r["run"] < runs]
+        failed = sum(1 for r in records if r["status"] != "ok")
+        complete = len(records) == runs
+        wall = time.perf_counter() - t0
+        _manifest(out, nominal, mc.root_seed, runs, executor, "complete" if complete else "interrupted",
+                  wall, len(records), failed)
+    stats: dict = {}
+    if finalize and complete:
+        from formflight.montecarlo.statistics import finalize_campaign
+
+        stats = finalize_campaign(out, records, nominal)
+    return CampaignResult(out, runs, len(records), failed, executed, wall, stats)
+
+
+def _run_threads(todo: list[int], args: tuple, accept: Callable[[dict], None], threads: int) -> None:
+    nominal, root_seed, points = args
+    pool = cf.ThreadPoolExecutor(max_workers=threads, thread_name_prefix="formflight-mc")
+    futures = [pool.submit(execute_run, nominal, i, root_seed, points) for i in todo]
+    accepted: set[int] = set()
+    try:
+        for fut in cf.as_completed(futures):
+            accept(fut.result())
+            accepted.add(id(fut))
+    except BaseException:
+        # Interrupted: drop the runs not started, keep those that finish meanwhile.
+        for f in futures:
+            f.cancel()
+        pool.shutdown(wait=True)
+        for f in futures:
+            if id(f) not in accepted and f.done() and not f.cancelled() and f.exception() is None:
+                accept(f.result())
+        raise
+    pool.shutdown(wait=True)
+
+
+def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], scheduler: str | None,
+              local_cluster: int | None) -> None:
+    from distributed import Client, LocalCluster, as_completed
+
+    nominal, root_seed, points = args
+    cluster = None
+    if local_cluster is not None:
+        cluster = LocalCluster(n_workers=local_cluster, threads_per_worker=1, processes=True,
+                               dashboard_address=None, host="127.0.0.1")
+        client = Client(cluster)
+    else:
+        client = Client(scheduler, timeout=30)
+    try:
+        import uuid
+
+        token = uuid.uuid4().hex[:8]
+        futures = [client.submit(execute_run, nominal, i, root_seed, points, key=f"formflight-run-{i}-{token}",
+                                 pure=False, retries=2) for i in todo]
+        for fut in as_completed(futures):
+            try:
+                rec = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. a task lost on too many dead workers
+                i = int(fut.key.split("-")[2])
+                rec = {"run": i, "seed": run_seeds(root_seed, i)[1], "status": "failed",
+                       "error": f"{type(exc).__name__}: {exc}", "dispersions": {}, "figures": {}, "timing": {},
+                       "envelope_t_s": [], "envelope": [], "wall_time_s": 0.0}
+            accept(rec)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+class _Progress:
+    """rich progress bar (on stderr) when asked for, else nothing."""
+
+    def __init__(self, enabled: bool, total: int, completed: int) -> None:
+        self.enabled = enabled
+        self.total, self.completed, self.failed = total, completed, 0
+        self._prog = None
+
+    def __enter__(self):
+        if self.enabled:
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self._prog = Progress(TextColumn("[bold]runs"), BarColumn(), MofNCompleteColumn(),
+                                  TextColumn("{task.fields[failed]} failed"), TimeRemainingColumn(),
+                                  console=Console(stderr=True))
+            self._prog.__enter__()
+            self._task = self._prog.add_task("runs", total=self.total, completed=self.completed, failed=0)
+        return self
+
+    def advance(self, failed: bool) -> None:
+        self.completed += 1
+        self.failed += int(failed)
+        if self._prog is not None:
+            self._prog.update(self._task, advance=1, failed=self.failed)
+
+    def __exit__(self, *exc):
+        if self._prog is not None:
+            self._prog.__exit__(*exc)
+        return False

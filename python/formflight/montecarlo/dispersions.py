@@ -1,0 +1,58 @@
+"""Per-run seeds from one root seed, and the dispersed scenario of each run.
+
+Run i of a campaign with root seed R uses SeedSequence(R, spawn_key=(i,)); its first child
+draws the dispersions, its second gives the seed handed to the simulation (GPS noise,
+outages, thrust errors). A run's numbers therefore depend only on (R, i), not on the number
+of runs, their order, or the machine that computes them."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+
+from formflight.scenario import MonteCarlo, get_path, set_path, validate_scenario
+
+
+def run_seeds(root_seed: int, index: int) -> tuple[np.random.Generator, int]:
+    """(generator for the dispersions, simulation seed) of run `index`."""
+    if index < 0:
+        raise ValueError(f"index = {index}: must be >= 0")
+    ss = np.random.SeedSequence(int(root_seed), spawn_key=(int(index),))
+    disp_ss, sim_ss = ss.spawn(2)
+    sim_seed = int(sim_ss.generate_state(1, dtype=np.uint64)[0])
+    return np.random.Generator(np.random.PCG64(disp_ss)), sim_seed
+
+
+def draw(mc: MonteCarlo, rng: np.random.Generator, nominal: dict) -> dict[str, float]:
+    """The dispersed values of one run, in the order of the table: {parameter: value}."""
+    values: dict[str, float] = {}
+    for d in mc.dispersions:
+        if d.distribution == "normal":
+            x = d.mean + d.sigma * float(rng.standard_normal())
+        else:
+            x = d.low + (d.high - d.low) * float(rng.random())
+        if d.apply == "set":
+            v = x
+        else:
+            base = get_path(nominal, d.parameter)
+            v = base + x if d.apply == "add" else base * x
+        values[d.parameter] = float(v)
+    return values
+
+
+def dispersed_scenario(nominal: dict, values: dict[str, float]):
+    """The checked scenario model with `values` put in place; ScenarioError if a draw
+    leaves the allowed range (the run then fails with that message)."""
+    data = copy.deepcopy(nominal)
+    for path, v in values.items():
+        current = get_path(data, path)
+        # Whole-number keys (counts) take the rounded draw; the model rejects a fraction otherwise.
+        set_path(data, path, int(round(v)) if isinstance(current, int) and not isinstance(current, bool) else v)
+    return validate_scenario(data)
+
+
+def nominal_dict(scenario: Any) -> dict:
+    """JSON-able dict of a scenario model (what campaigns ship to workers)."""
+    return scenario.model_dump(mode="json")

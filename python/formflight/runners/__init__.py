@@ -1,0 +1,87 @@
+"""Runner registry: one function per scenario kind turns a checked scenario into results.
+
+A runner is `fn(scenario, out_dir, seed) -> dict`: it writes its time histories into
+`out_dir` (Parquet, unit- and frame-suffixed columns; ECI ephemerides through
+`formflight.io.results.write_ephemerides` so `export-oem` finds them) and returns the summary
+(JSON-able). `run_scenario` times it and writes `summary.json` and `manifest.json`.
+
+Owners register their kind either by calling `register(kind, fn)` or, for the kinds shipped
+with formflight, by naming the module in `_BUILTIN_MODULES` (imported on first use, where the
+module calls `register`)."""
+
+from __future__ import annotations
+
+import importlib
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+RunnerFn = Callable[[Any, Path, int], dict]
+
+
+@dataclass(frozen=True)
+class Runner:
+    kind: str
+    fn: RunnerFn
+    envelope_file: str | None = None
+    envelope_column: str | Callable[[Any], str] | None = None
+
+    def envelope_column_for(self, scenario: Any) -> str | None:
+        c = self.envelope_column
+        return c(scenario) if callable(c) else c
+
+
+_REGISTRY: dict[str, Runner] = {}
+_BUILTIN_MODULES: dict[str, str] = {
+    "propagation": "formflight.runners.propagation_runner",
+}
+
+
+def register(kind: str, fn: RunnerFn, *, envelope_file: str | None = None,
+             envelope_column: str | Callable[[Any], str] | None = None) -> None:
+    """Register the runner of `kind`. envelope_file/envelope_column: the time history a
+    Monte Carlo campaign keeps per run for its envelope plot (e.g. the tracking error);
+    a column of a Parquet file the runner writes, beside a `t_s` column; envelope_column
+    may be a function of the scenario returning the column name."""
+    if not callable(fn):
+        raise ValueError(f"fn = {fn!r}: must be callable as fn(scenario, out_dir, seed)")
+    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column)
+
+
+def get_runner(kind: str) -> Runner:
+    if kind not in _REGISTRY and kind in _BUILTIN_MODULES:
+        importlib.import_module(_BUILTIN_MODULES[kind])
+    if kind not in _REGISTRY:
+        have = sorted(set(_REGISTRY) | set(_BUILTIN_MODULES))
+        raise ValueError(f"kind = {kind!r}: no runner registered for this kind yet; runnable kinds: {', '.join(have)}")
+    return _REGISTRY[kind]
+
+
+def registered_kinds() -> list[str]:
+    return sorted(set(_REGISTRY) | set(_BUILTIN_MODULES))
+
+
+def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
+    """Run `scenario` into `out_dir`: histories, summary.json, then manifest.json (last)."""
+    from formflight.io.results import write_json, write_manifest
+
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0 or seed >= 2**64:
+        raise ValueError(f"seed = {seed!r}: must be a whole number from 0 to 2**64 - 1")
+    runner = get_runner(scenario.kind)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    stale = out / "manifest.json"
+    if stale.exists():
+        stale.unlink()  # the directory is complete again only when this run finishes
+    t0 = time.perf_counter()
+    summary = runner.fn(scenario, out, seed)
+    wall = time.perf_counter() - t0
+    summary = dict(summary)
+    summary.setdefault("scenario", scenario.name or scenario.kind)
+    summary.setdefault("seed", seed)
+    summary.setdefault("wall_time_s", wall)
+    write_json(out / "summary.json", summary)
+    write_manifest(out, scenario=scenario.model_dump(mode="json"), seed=seed, wall_time_s=wall,
+                   extra={"kind": scenario.kind})
+    return summary

@@ -1,0 +1,87 @@
+"""Runner of `kind = "propagation"`: the chief and its deputies in free flight."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from formflight import Drag, Gravity, propagate
+from formflight.elements import elements_to_state
+from formflight.frames import eci_from_rel_hill, rel_state_hill
+from formflight.io.results import state_columns, write_ephemerides
+from formflight.io.tables import write_table
+from formflight.runners import register
+from formflight.scenario.propagation import PropagationScenario
+
+RELATIVE_FILE = "relative.parquet"
+
+
+def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag):
+    if sc.integrator == "rk4":
+        res = propagate(x0, duration, integrator="rk4", step=sc.dynamics.step_s, gravity=gravity, drag=drag)
+        every = max(1, int(round(sc.output_step_s / sc.dynamics.step_s)))
+        idx = np.arange(0, len(res.t), every)
+        if idx[-1] != len(res.t) - 1:
+            idx = np.append(idx, len(res.t) - 1)
+        return res.t[idx], res.states[idx]
+    res = propagate(x0, duration, integrator="dop853", step=sc.output_step_s, rtol=sc.rtol, gravity=gravity, drag=drag)
+    return res.t, res.states
+
+
+def run_propagation(sc: PropagationScenario, out_dir: Path, seed: int) -> dict:
+    gravity = Gravity.egm2008(sc.dynamics.gravity_degree)
+    drag = Drag(sc.dynamics.ballistic_coeff_kg_m2) if sc.dynamics.drag else None
+    o = sc.chief
+    a = o.semi_major_axis_m()
+    chief0 = elements_to_state(a, o.e, math.radians(o.inc_deg), math.radians(o.raan_deg),
+                               math.radians(o.argp_deg), math.radians(o.nu_deg), gravity=gravity)
+    duration = sc.orbits * 2 * math.pi * math.sqrt(a**3 / gravity.mu)
+    t, chief = _trajectory(chief0, duration, sc, gravity, drag)
+    ephem = {"chief": chief}
+    rel_cols: dict[str, np.ndarray] = {"t_s": t}
+    deputies = {}
+    for d in sc.deputies:
+        dep0 = eci_from_rel_hill(chief0, np.array(d.vector()))
+        td, dep = _trajectory(dep0, duration, sc, gravity, drag)
+        if len(td) != len(t) or not np.array_equal(td, t):
+            raise RuntimeError(f"deputies.{d.name}: output times differ from the chief's")
+        ephem[d.name] = dep
+        rel = rel_state_hill(chief, dep)
+        rng = np.linalg.norm(rel[:, :3], axis=1)
+        rel_cols.update(state_columns(f"{d.name}_rel", "hill", rel))
+        rel_cols[f"{d.name}_rel_range_m"] = rng
+        deputies[d.name] = {
+            "final_rel_pos_hill_x_m": rel[-1, 0], "final_rel_pos_hill_y_m": rel[-1, 1],
+            "final_rel_pos_hill_z_m": rel[-1, 2], "min_range_m": float(rng.min()),
+            "max_range_m": float(rng.max()), "rms_range_m": float(np.sqrt(np.mean(rng**2))),
+        }
+    r = np.linalg.norm(chief[:, :3], axis=1)
+    rel_cols["chief_radius_m"] = r
+    for name, st in ephem.items():
+        if not np.all(np.isfinite(st)):
+            bad = int(np.argmax(~np.all(np.isfinite(st), axis=1)))
+            raise FloatingPointError(f"{name}: state not finite at t_s = {t[bad]:.3f}")
+    write_ephemerides(out_dir, t, ephem)
+    write_table(out_dir / RELATIVE_FILE, rel_cols)
+    v = np.linalg.norm(chief[:, 3:], axis=1)
+    energy = 0.5 * v**2 - gravity.mu / r
+    return {
+        "kind": "propagation",
+        "duration_s": float(duration),
+        "samples": int(len(t)),
+        "chief": {"min_radius_m": float(r.min()), "max_radius_m": float(r.max()),
+                  "final_pos_eci_x_m": chief[-1, 0], "final_pos_eci_y_m": chief[-1, 1],
+                  "final_pos_eci_z_m": chief[-1, 2],
+                  "point_mass_energy_change_j_kg": float(energy[-1] - energy[0])},
+        "deputies": deputies,
+    }
+
+
+def _envelope_column(sc: PropagationScenario) -> str:
+    # The first deputy's range shows how dispersed starts spread; without deputies, the radius.
+    return f"{sc.deputies[0].name}_rel_range_m" if sc.deputies else "chief_radius_m"
+
+
+register("propagation", run_propagation, envelope_file=RELATIVE_FILE, envelope_column=_envelope_column)

@@ -1,0 +1,136 @@
+"""Building blocks shared by every scenario kind: strict models, finite numbers, the chief
+orbit, the force model settings and the problem type that names field, value and range."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Annotated, Any, Iterator, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+# EGM2008 values (python/formflight/gravity.py); kept here so checking a file needs no Rust.
+EARTH_RADIUS_M = 6378136.3
+EARTH_MU_M3_S2 = 3.986004415e14
+# Perigee and apogee altitudes the force models are built for: below ~100 km an orbit decays
+# within a revolution; above ~2000 km the zonal-only gravity and the exponential atmosphere
+# are no longer the dominant terms (third bodies, resonances) and the defaults stop being LEO.
+MIN_PERIGEE_ALTITUDE_M = 100e3
+MAX_APOGEE_ALTITUDE_M = 2000e3
+
+SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with a scenario: where (dotted path), the value, what is allowed."""
+
+    path: str
+    value: Any
+    allowed: str
+
+    def line(self) -> str:
+        return f"{self.path or '<file>'}: value {_show(self.value)}: allowed: {self.allowed}"
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (dict, list)):
+        text = repr(value)
+        return text if len(text) <= 60 else text[:57] + "..."
+    return repr(value)
+
+
+def _whole(value: Any) -> Any:
+    # TOML writers often emit 50.0 for 50; accept whole floats, leave the rest to strict int.
+    if isinstance(value, float) and math.isfinite(value) and value.is_integer():
+        return int(value)
+    return value
+
+
+Whole = Annotated[int, BeforeValidator(_whole)]
+Real = float  # finite by the model config (allow_inf_nan=False)
+
+
+class Strict(BaseModel):
+    """Base of every scenario table: unknown keys rejected, no string->number coercion,
+    NaN and infinity rejected, assignment re-validated."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False,
+                              validate_assignment=True, validate_default=False)
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        """Cross-field checks of this table; `path` is the table's dotted location."""
+        return iter(())
+
+
+def join(path: str, key: str | int) -> str:
+    return f"{path}.{key}" if path else str(key)
+
+
+class ChiefOrbit(Strict):
+    """Osculating Keplerian elements of the chief at the scenario epoch."""
+
+    altitude_m: Real | None = Field(None, description="Semi-major axis minus the equatorial radius [m]; give this or a_m.")
+    a_m: Real | None = Field(None, gt=0, description="Semi-major axis [m]; give this or altitude_m.")
+    e: Real = Field(0.001, ge=0, description="Eccentricity [-], 0 <= e < 1.")
+    inc_deg: Real = Field(98.0, ge=0, le=180, description="Inclination [deg].")
+    raan_deg: Real = Field(0.0, ge=-360, le=360, description="Right ascension of the ascending node [deg].")
+    argp_deg: Real = Field(0.0, ge=-360, le=360, description="Argument of periapsis [deg].")
+    nu_deg: Real = Field(0.0, ge=-360, le=360, description="True anomaly [deg].")
+
+    def semi_major_axis_m(self) -> float:
+        if self.a_m is not None:
+            return self.a_m
+        return EARTH_RADIUS_M + (650e3 if self.altitude_m is None else self.altitude_m)
+
+    def period_s(self) -> float:
+        a = self.semi_major_axis_m()
+        return 2 * math.pi * math.sqrt(a**3 / EARTH_MU_M3_S2)
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.altitude_m is not None and self.a_m is not None:
+            yield Problem(join(path, "a_m"), self.a_m, "only one of altitude_m and a_m")
+            return
+        if self.e >= 1.0:
+            yield Problem(join(path, "e"), self.e, "0 <= e < 1 (closed orbits only)")
+            return
+        a = self.semi_major_axis_m()
+        key = "a_m" if self.a_m is not None else "altitude_m"
+        value = self.a_m if self.a_m is not None else self.altitude_m
+        perigee_alt = a * (1 - self.e) - EARTH_RADIUS_M
+        apogee_alt = a * (1 + self.e) - EARTH_RADIUS_M
+        if perigee_alt < MIN_PERIGEE_ALTITUDE_M:
+            yield Problem(join(path, key), value,
+                          f"perigee altitude >= {MIN_PERIGEE_ALTITUDE_M:.0f} m above the surface "
+                          f"(this orbit's perigee altitude is {perigee_alt:.0f} m)")
+        elif apogee_alt > MAX_APOGEE_ALTITUDE_M:
+            yield Problem(join(path, key), value,
+                          f"apogee altitude <= {MAX_APOGEE_ALTITUDE_M:.0f} m, the LEO range the force models suit "
+                          f"(this orbit's apogee altitude is {apogee_alt:.0f} m)")
+
+
+class Dynamics(Strict):
+    """Truth force model and integration."""
+
+    gravity_degree: Whole = Field(6, ge=1, le=6, description="Zonal degree: 1 point mass, 2 J2, ..., 6 J2..J6 [-].")
+    drag: bool = Field(False, description="Atmospheric drag on (piecewise-exponential atmosphere).")
+    ballistic_coeff_kg_m2: Real = Field(80.0, gt=0, description="Ballistic coefficient m/(C_D A) [kg/m^2], used with drag.")
+    step_s: Real = Field(1.0, gt=0, le=60, description="Fixed RK4 integration step [s].")
+
+
+class RelativeState(Strict):
+    """Deputy relative to the chief in the chief's Hill frame (x radial, z orbit normal),
+    velocity as seen in the rotating frame."""
+
+    rel_pos_hill_x_m: Real = 0.0
+    rel_pos_hill_y_m: Real = 0.0
+    rel_pos_hill_z_m: Real = 0.0
+    rel_vel_hill_x_m_s: Real = 0.0
+    rel_vel_hill_y_m_s: Real = 0.0
+    rel_vel_hill_z_m_s: Real = 0.0
+
+    def vector(self) -> list[float]:
+        return [self.rel_pos_hill_x_m, self.rel_pos_hill_y_m, self.rel_pos_hill_z_m,
+                self.rel_vel_hill_x_m_s, self.rel_vel_hill_y_m_s, self.rel_vel_hill_z_m_s]

@@ -1,0 +1,231 @@
+"""Station keeping (one formation) and the whole mission (phases), with the CanX-4&5 settings
+of Eyer et al. (2010) as defaults."""
+
+from __future__ import annotations
+
+from typing import Annotated, Iterator, Literal, Union
+
+from pydantic import Field
+
+from formflight.scenario.base import ScenarioBase
+from formflight.scenario.common import ChiefOrbit, Dynamics, Problem, Real, RelativeState, Strict, Whole, join
+
+# Eyer 2010, section 6: the PWM approximation breaks down above this period.
+PWM_STABILITY_LIMIT_S = 155.0
+
+
+class Deputy(Strict):
+    """The thrusting spacecraft."""
+
+    wet_mass_kg: Real = Field(7.0, gt=0, description="Deputy mass with its propellant at the start [kg].")
+    initial: RelativeState | None = Field(None, description="Initial relative state; default: on the reference.")
+
+
+class Thruster(Strict):
+    """Constant-thrust cold-gas thruster fired by pulse-width modulation."""
+
+    thrust_n: Real = Field(0.005, gt=0, le=10, description="Thrust when on [N].")
+    isp_s: Real = Field(35.0, gt=0, le=10000, description="Specific impulse [s].")
+    min_on_time_s: Real = Field(0.02, ge=0, description="Shortest firing; shorter commands are dropped [s].")
+    magnitude_error_sigma_frac: Real = Field(0.0, ge=0, le=1, description="1-sigma thrust magnitude error [fraction of thrust].")
+    direction_error_sigma_deg: Real = Field(0.0, ge=0, le=90, description="1-sigma thrust direction error [deg].")
+
+
+class Gnc(Strict):
+    """Rates of the flight software."""
+
+    gnc_period_s: Real = Field(5.0, gt=0, description="Navigation/guidance/control step [s].")
+    pwm_period_s: Real = Field(65.0, gt=0, description="PWM cycle [s]; a multiple of gnc_period_s below 155 s.")
+
+
+class Attitude(Strict):
+    """Single thrust axis pointed by a finite-rate slew."""
+
+    slew_rate_deg_s: Real = Field(3.0, gt=0, le=180, description="Maximum slew rate [deg/s].")
+    prediction: bool = Field(True, description="Point for the state predicted horizon_s ahead (Eyer 2010, 6.1).")
+    horizon_s: Real = Field(50.0, gt=0, description="Prediction horizon [s]; shorter than the PWM period.")
+
+
+class Formation(Strict):
+    """Reference trajectory: along-track (ATO) or projected circular (PCO)."""
+
+    kind: Literal["ato", "pco"] = "ato"
+    separation_m: Real = Field(1000.0, gt=0, le=100e3, description="ATO along-track separation or PCO radius [m].")
+    phase_deg: Real = Field(0.0, ge=-360, le=360, description="PCO phase angle at the epoch [deg].")
+    reference: Literal["circular", "elliptical", "auto"] = Field(
+        "auto", description="HCW circular or Lawden elliptical reference; auto: elliptical for ATO, circular for PCO.")
+
+
+class Lqr(Strict):
+    """Scalings of the paper's weights Q = diag(w^2, w^2, w^2, 1, 1, 1), R = 0.01/w^2 I (eq. 20)."""
+
+    q_pos_scale: Real = Field(1.0, gt=0, description="Factor on the position weights [-].")
+    q_vel_scale: Real = Field(1.0, gt=0, description="Factor on the velocity weights [-].")
+    r_scale: Real = Field(1.0, gt=0, description="Factor on the control weight [-].")
+
+
+class Gps(Strict):
+    """GPS noise (1-sigma per axis) and blackouts (Eyer 2010, sections 2.3 and 7)."""
+
+    measurement_period_s: Real = Field(5.0, gt=0, description="Time between GPS fixes [s].")
+    abs_pos_sigma_m: Real = Field(3.0, ge=0, description="Absolute position noise [m].")
+    abs_vel_sigma_m_s: Real = Field(0.05, ge=0, description="Absolute velocity noise [m/s].")
+    rel_pos_sigma_m: Real = Field(0.03, ge=0, description="Carrier-phase relative position noise [m].")
+    rel_vel_sigma_m_s: Real = Field(0.02, ge=0, description="Relative velocity noise [m/s].")
+    outages: bool = Field(True, description="Simulate GPS blackouts.")
+    outages_per_orbit_min: Whole = Field(20, ge=0, description="Fewest outages per orbit [-].")
+    outages_per_orbit_max: Whole = Field(50, ge=0, description="Most outages per orbit [-].")
+    outage_duration_min_s: Real = Field(5.0, ge=0, description="Shortest outage [s].")
+    outage_duration_max_s: Real = Field(360.0, ge=0, description="Longest outage [s].")
+    warm_start_s: Real = Field(30.0, ge=0, description="Time to reacquire lock after an outage [s].")
+    tie_to_slews: bool = Field(False, description="Start outages at large slews instead of at random times.")
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.outages_per_orbit_max < self.outages_per_orbit_min:
+            yield Problem(join(path, "outages_per_orbit_max"), self.outages_per_orbit_max,
+                          f">= outages_per_orbit_min ({self.outages_per_orbit_min})")
+        if self.outage_duration_max_s < self.outage_duration_min_s:
+            yield Problem(join(path, "outage_duration_max_s"), self.outage_duration_max_s,
+                          f">= outage_duration_min_s ({self.outage_duration_min_s!r})")
+
+
+class Ekf(Strict):
+    """Extended Kalman filter on both inertial states (12 states)."""
+
+    process_noise_accel_sigma_m_s2: Real = Field(1e-6, ge=0, description="Unmodelled acceleration, 1-sigma [m/s^2].")
+    initial_pos_sigma_m: Real = Field(5.0, ge=0, description="Initial position uncertainty [m].")
+    initial_vel_sigma_m_s: Real = Field(0.1, ge=0, description="Initial velocity uncertainty [m/s].")
+
+
+class Navigation(Strict):
+    """Where the controller's relative state comes from."""
+
+    mode: Literal["perfect", "gps", "hybrid", "ekf"] = Field(
+        "perfect", description="perfect: truth; gps: GPS only; hybrid: GPS position + EKF velocity (eq. 27); ekf: EKF only.")
+    gps: Gps = Field(default_factory=Gps)
+    ekf: Ekf = Field(default_factory=Ekf)
+
+
+class SpacecraftScenario(ScenarioBase):
+    """Settings shared by station keeping and the mission."""
+
+    chief: ChiefOrbit = Field(default_factory=ChiefOrbit)
+    dynamics: Dynamics = Field(default_factory=Dynamics)
+    deputy: Deputy = Field(default_factory=Deputy)
+    thruster: Thruster = Field(default_factory=Thruster)
+    gnc: Gnc = Field(default_factory=Gnc)
+    attitude: Attitude = Field(default_factory=Attitude)
+    lqr: Lqr = Field(default_factory=Lqr)
+    navigation: Navigation = Field(default_factory=Navigation)
+    dv_budget_m_s: Real = Field(14.22, gt=0, description="Delta-v the deputy's propellant provides [m/s].")
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        g = self.gnc
+        if g.pwm_period_s >= PWM_STABILITY_LIMIT_S:
+            yield Problem("gnc.pwm_period_s", g.pwm_period_s,
+                          f"< {PWM_STABILITY_LIMIT_S:g} s (above it the PWM loop goes unstable, Eyer 2010 section 6)")
+        ratio = g.pwm_period_s / g.gnc_period_s
+        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+            yield Problem("gnc.pwm_period_s", g.pwm_period_s,
+                          f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s)")
+        gnc_steps = g.gnc_period_s / self.dynamics.step_s
+        if abs(gnc_steps - round(gnc_steps)) > 1e-9 * max(1.0, gnc_steps) or round(gnc_steps) < 1:
+            yield Problem("gnc.gnc_period_s", g.gnc_period_s,
+                          f"a whole multiple of dynamics.step_s ({self.dynamics.step_s:g} s)")
+        if self.attitude.horizon_s >= g.pwm_period_s:
+            yield Problem("attitude.horizon_s", self.attitude.horizon_s,
+                          f"< gnc.pwm_period_s ({g.pwm_period_s:g} s); the thrust must fit in the cycle")
+        if self.navigation.gps.measurement_period_s < g.gnc_period_s * (1 - 1e-12):
+            yield Problem("navigation.gps.measurement_period_s", self.navigation.gps.measurement_period_s,
+                          f">= gnc.gnc_period_s ({g.gnc_period_s:g} s)")
+
+
+class StationKeepingScenario(SpacecraftScenario):
+    """One formation held for a whole number of orbits."""
+
+    kind: Literal["station_keeping"] = "station_keeping"
+    formation: Formation = Field(default_factory=Formation)
+    orbits: Whole = Field(50, ge=1, le=100_000, description="Chief orbital periods to simulate [-].")
+
+
+class SeparationPhase(Strict):
+    """Ejection from the chief and the maneuver into the first formation."""
+
+    kind: Literal["separation"] = "separation"
+    name: str = "separation"
+    ejection: RelativeState = Field(
+        default_factory=lambda: RelativeState(rel_vel_hill_y_m_s=-0.05),
+        description="Relative state just after the deputy is released.")
+    coast_s: Real = Field(600.0, ge=0, description="Drift after release before the first burn [s].")
+    transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Time allowed to reach the first formation [orbits].")
+    max_overshoot_m: Real = Field(10.0, gt=0, description="Allowed position error on arrival [m].")
+
+
+class FormationPhase(Strict):
+    """Station keeping in one formation."""
+
+    kind: Literal["formation"] = "formation"
+    name: str = ""
+    formation: Formation = Field(default_factory=Formation)
+    orbits: Whole = Field(50, ge=1, le=100_000, description="Orbits held [-].")
+
+
+class ReconfigurationPhase(Strict):
+    """Two-burn STM transfer to the next formation, burn times optimized by SQP (eqs. 28-29)."""
+
+    kind: Literal["reconfiguration"] = "reconfiguration"
+    name: str = ""
+    transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Longest time allowed for the transfer [orbits].")
+    max_overshoot_m: Real = Field(2.5, gt=0, description="Allowed position error per axis on arrival [m].")
+    optimize: bool = Field(True, description="Optimize the burn times (else burn at the window's ends).")
+
+
+Phase = Annotated[Union[SeparationPhase, FormationPhase, ReconfigurationPhase], Field(discriminator="kind")]
+
+
+def _default_phases() -> list:
+    ato = lambda s: FormationPhase(formation=Formation(kind="ato", separation_m=s), name=f"{s:g} m ATO")  # noqa: E731
+    pco = lambda s: FormationPhase(formation=Formation(kind="pco", separation_m=s), name=f"{s:g} m PCO")  # noqa: E731
+    return [SeparationPhase(), ato(1000.0), ReconfigurationPhase(name="ATO -> ATO"), ato(500.0),
+            ReconfigurationPhase(name="ATO -> PCO"), pco(50.0), ReconfigurationPhase(name="PCO -> PCO"), pco(100.0)]
+
+
+class MissionScenario(SpacecraftScenario):
+    """Separation, formations and the reconfigurations between them."""
+
+    kind: Literal["mission"] = "mission"
+    phases: list[Phase] = Field(default_factory=_default_phases, min_length=1, max_length=1000)
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        yield from super().problems(path)
+        for i, ph in enumerate(self.phases):
+            p = f"phases.{i}"
+            if isinstance(ph, SeparationPhase) and i != 0:
+                yield Problem(join(p, "kind"), ph.kind, "separation only as the first phase")
+            if isinstance(ph, ReconfigurationPhase):
+                prev = self.phases[i - 1] if i > 0 else None
+                nxt = self.phases[i + 1] if i + 1 < len(self.phases) else None
+                if not isinstance(nxt, FormationPhase):
+                    yield Problem(join(p, "kind"), ph.kind, "a reconfiguration must lead into a formation phase")
+                elif not isinstance(prev, (FormationPhase, SeparationPhase)):
+                    yield Problem(join(p, "kind"), ph.kind, "a reconfiguration must follow a formation phase")
+            if isinstance(ph, SeparationPhase) and not (i + 1 < len(self.phases) and isinstance(self.phases[i + 1], FormationPhase)):
+                yield Problem(join(p, "kind"), ph.kind, "separation must be followed by a formation phase")
+
+    def total_orbits(self) -> float:
+        n = 0.0
+        for ph in self.phases:
+            n += ph.orbits if isinstance(ph, FormationPhase) else ph.transfer_orbits
+        return n
+
+
+def lqr_weights(omega_rad_s: float, lqr: Lqr) -> tuple[list[float], float]:
+    """Diagonal of Q and the scalar of R = r I for the orbit rate (Eyer 2010, eq. 20)."""
+    w2 = omega_rad_s * omega_rad_s
+    q = [lqr.q_pos_scale * w2] * 3 + [lqr.q_vel_scale] * 3
+    return q, lqr.r_scale * 0.01 / w2
+
+
+__all__ = ["StationKeepingScenario", "MissionScenario", "Formation", "Thruster", "Gnc", "Attitude",
+           "Lqr", "Navigation", "Gps", "Ekf", "Deputy", "SeparationPhase", "FormationPhase",
+           "ReconfigurationPhase", "PWM_STABILITY_LIMIT_S", "lqr_weights"]
