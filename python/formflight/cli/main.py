@@ -6,7 +6,9 @@ import sys
 
 import typer
 
+from formflight.cli.mc_cmd import mc_cmd
 from formflight.cli.propagate_cmd import propagate_cmd
+from formflight.cli.scenario_cmds import export_oem_cmd, run_cmd, schema_cmd, validate_cmd
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="formflight: formation-flying GNC simulator.")
@@ -27,6 +29,11 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
 
 
 app.command("propagate")(propagate_cmd)
+app.command("run")(run_cmd)
+app.command("validate")(validate_cmd)
+app.command("schema")(schema_cmd)
+app.command("export-oem")(export_oem_cmd)
+app.command("mc")(mc_cmd)
 
 
 def fail(message: str, code: int = 2) -> None:

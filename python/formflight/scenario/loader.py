@@ -67,7 +67,8 @@ def _allowed(err: dict) -> str:
 
 def _loc_path(loc: tuple) -> str:
     # Discriminated unions insert the tag into the location; drop it to keep the file path.
-    parts = [str(p) for p in loc if not (isinstance(p, str) and p in _TAGS)]
+    parts = [str(p) for i, p in enumerate(loc)
+             if not (isinstance(p, str) and p in _TAGS and (i == 0 or isinstance(loc[i - 1], int)))]
     return ".".join(parts)
 
 

@@ -47,7 +47,6 @@ class MonteCarlo(Strict):
         seen: set[str] = set()
         for i, d in enumerate(self.dispersions):
             p = join(join(path, "dispersions"), i)
-            yield from d.problems(p)
             if d.parameter in seen:
                 yield Problem(join(p, "parameter"), d.parameter, "each parameter dispersed once")
             seen.add(d.parameter)

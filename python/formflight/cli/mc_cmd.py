@@ -1,0 +1,61 @@
+"""`formflight mc`: a Monte Carlo campaign on local threads or a Dask cluster."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+
+def mc_cmd(
+    scenario: str = typer.Argument(..., help="Scenario file (.toml) or built-in name; its [montecarlo] table sets the dispersions."),
+    runs: int = typer.Option(None, "--runs", min=1, help="Number of runs (default: montecarlo.runs)."),
+    out: Path = typer.Option(..., "--out", help="Campaign directory; rerunning into it resumes the campaign."),
+    threads: int = typer.Option(None, "--threads", min=1, help="Local worker threads (default: all cores)."),
+    scheduler: str = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler, tcp://HOST:PORT."),
+    local_cluster: int = typer.Option(None, "--local-cluster", min=1, help="Start a Dask cluster of K worker processes here."),
+    seed: int = typer.Option(None, "--seed", min=0, help="Root seed (default: montecarlo.root_seed)."),
+    retry_failed: bool = typer.Option(False, "--retry-failed", help="On resume, rerun the runs that failed too."),
+) -> None:
+    """Run (or resume) a campaign; writes runs/, campaign.parquet, statistics.json, plots/ and manifest.json."""
+    import os
+
+    from formflight.cli.scenario_cmds import _fail, _load
+    from formflight.montecarlo import CampaignMismatch, run_campaign
+    from formflight.scenario import MonteCarlo
+
+    chosen = [o for o, v in (("--threads", threads), ("--scheduler", scheduler), ("--local-cluster", local_cluster))
+              if v is not None]
+    if len(chosen) > 1:
+        _fail(f"error: {' and '.join(chosen)}: give only one of --threads, --scheduler, --local-cluster", 2)
+    if scheduler is not None and not scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
+        _fail(f"error: --scheduler = {scheduler!r}: allowed: an address like tcp://HOST:PORT", 2)
+    model = _load(scenario)
+    mc = model.montecarlo or MonteCarlo()
+    if seed is not None:
+        mc = mc.model_copy(update={"root_seed": seed})
+    model = model.model_copy(update={"montecarlo": mc})
+    n_threads = threads if threads is not None else (os.cpu_count() or 1)
+    try:
+        res = run_campaign(model, out, runs=runs, threads=n_threads, scheduler=scheduler,
+                           local_cluster=local_cluster, retry_failed=retry_failed, progress=True)
+    except KeyboardInterrupt:
+        _fail(f"interrupted: the finished runs are in {out}/runs; run the same command again to resume", 130)
+        return
+    except (CampaignMismatch, ValueError) as exc:
+        _fail(f"error: {exc}", 2)
+        return
+    typer.echo(f"{res.completed} of {res.runs} runs ({res.failed} failed, {res.executed} run now) "
+               f"in {res.wall_time_s:.2f} s; wrote {out}/")
+    figs = res.statistics.get("figures", {})
+    if figs:
+        from rich.console import Console
+        from rich.table import Table
+
+        table = Table(title="campaign statistics")
+        for c in ("figure", "mean", "p5", "p50", "p95", "max"):
+            table.add_column(c, justify="right" if c != "figure" else "left")
+        for k, d in list(figs.items())[:30]:
+            if d.get("n"):
+                table.add_row(k, *(f"{d[c]:.6g}" for c in ("mean", "p5", "p50", "p95", "max")))
+        Console().print(table)

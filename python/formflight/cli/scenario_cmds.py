@@ -1,0 +1,107 @@
+"""`formflight run | validate | schema | export-oem`: scenario files in, results out."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+
+def _fail(message: str, code: int = 2) -> None:
+    typer.echo(message, err=True)
+    raise typer.Exit(code)
+
+
+def _load(scenario: str):
+    from formflight.scenario import ScenarioError, load_scenario
+
+    try:
+        return load_scenario(scenario)
+    except ScenarioError as exc:
+        for p in exc.problems:
+            typer.echo(p.line(), err=True)
+        raise typer.Exit(2) from None
+
+
+def validate_cmd(file: str = typer.Argument(..., help="Scenario file (.toml) or built-in name.")) -> None:
+    """Check a scenario file: exit 0, or exit 2 with one line per problem
+    (`path.to.field: value V: allowed: ...`)."""
+    try:
+        model = _load(file)
+    except typer.Exit:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a checker must never show a traceback
+        _fail(f"<file>: value {file!r}: allowed: a readable scenario ({type(exc).__name__}: {exc})", 2)
+        return
+    typer.echo(f"{file}: ok ({model.kind}, schema_version {model.schema_version})")
+
+
+def schema_cmd(out: Path = typer.Option(None, "--out", help="Write the schema to this file instead of stdout.")) -> None:
+    """Print the JSON Schema of scenario files (for editors: completion and checking)."""
+    from formflight.scenario import json_schema
+
+    text = json.dumps(json_schema(), indent=2)
+    if out is None:
+        typer.echo(text)
+    else:
+        out.write_text(text + "\n", encoding="utf-8")
+        typer.echo(f"wrote {out}")
+
+
+def run_cmd(
+    scenario: str = typer.Argument(..., help="Scenario file (.toml) or built-in name (see `formflight validate`)."),
+    out: Path = typer.Option(..., "--out", help="Results directory (created)."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of every random draw of the run."),
+) -> None:
+    """Run a scenario and write its results (Parquet histories, summary.json, manifest.json)."""
+    from rich.console import Console
+
+    from formflight.runners import run_scenario
+
+    model = _load(scenario)
+    console = Console(stderr=True)
+    try:
+        with console.status(f"running {model.kind} scenario {model.name or scenario}"):
+            summary = run_scenario(model, out, seed)
+    except ValueError as exc:
+        _fail(f"error: {exc}", 2)
+        return
+    except (FloatingPointError, RuntimeError, ArithmeticError) as exc:
+        _fail(f"error: the run stopped: {exc}", 1)
+        return
+    _print_summary(summary)
+    typer.echo(f"wrote {out}/ (summary.json, manifest.json and time histories)")
+
+
+def _print_summary(summary: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from formflight.montecarlo.campaign import flatten
+
+    flat = flatten(summary)
+    table = Table(title="summary", show_header=True)
+    table.add_column("figure")
+    table.add_column("value", justify="right")
+    for k, v in list(flat.items())[:40]:
+        table.add_row(k, f"{v:.6g}")
+    Console().print(table)
+
+
+def export_oem_cmd(
+    dir: Path = typer.Argument(..., help="Results directory written by `formflight run`."),
+    out: Path = typer.Option(None, "--out", help="OEM file (default DIR/ephemeris.oem)."),
+) -> None:
+    """Write the chief's and deputies' ECI ephemerides as a CCSDS OEM (KVN)."""
+    from formflight.io.oem import export_oem
+
+    try:
+        path = export_oem(dir, out)
+    except ValueError as exc:
+        _fail(f"error: {exc}", 2)
+        return
+    typer.echo(f"wrote {path}")
+
+
+__all__ = ["validate_cmd", "schema_cmd", "run_cmd", "export_oem_cmd"]
