@@ -94,7 +94,23 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         where = f" (at {Path(last.filename).name}:{last.lineno})" if last else ""
         record["error"] = f"{type(exc).__name__}: {exc}{where}".replace("\n", "; ")
     record["wall_time_s"] = time.perf_counter() - t0
+    record["worker"] = _worker_name()
     return record
+
+
+def _worker_name() -> str:
+    """Who computed the run (a Dask worker's name, else the thread): provenance only."""
+    import sys
+    import threading
+
+    if "distributed" in sys.modules:
+        try:
+            from distributed import get_worker
+
+            return f"dask:{get_worker().name}"
+        except ValueError:
+            pass
+    return f"thread:{threading.current_thread().name}"
 
 
 def write_run(out_dir: Path, record: dict) -> Path:
@@ -108,7 +124,8 @@ def write_run(out_dir: Path, record: dict) -> Path:
     cols: dict[str, Any] = {"run": pa.array([record["run"]], pa.int64()),
                             "seed": pa.array([record["seed"]], pa.uint64()),
                             "status": pa.array([record["status"]]), "error": pa.array([record["error"]]),
-                            "wall_time_s": pa.array([record["wall_time_s"]], pa.float64())}
+                            "wall_time_s": pa.array([record["wall_time_s"]], pa.float64()),
+                            "worker": pa.array([record.get("worker", "")])}
     for group, pre in (("dispersions", "disp."), ("figures", "fig."), ("timing", "timing.")):
         for k, v in record[group].items():
             cols[pre + k] = pa.array([v], pa.float64())
@@ -130,7 +147,7 @@ def read_runs(out_dir: Path) -> list[dict]:
     for p in sorted((Path(out_dir) / RUNS_DIR).glob("run_*.parquet")):
         row = pq.read_table(p).to_pylist()[0]
         rec: dict[str, Any] = {"run": row["run"], "seed": row["seed"], "status": row["status"], "error": row["error"],
-                               "wall_time_s": row["wall_time_s"], "dispersions": {}, "figures": {}, "timing": {},
+                               "wall_time_s": row["wall_time_s"], "worker": row.get("worker", ""), "dispersions": {}, "figures": {}, "timing": {},
                                "envelope_t_s": row["envelope_t_s"], "envelope": row["envelope"]}
         for k, v in row.items():
             for group, pre in (("dispersions", "disp."), ("figures", "fig."), ("timing", "timing.")):

@@ -1,0 +1,36 @@
+"""Campaign cases the Monte Carlo tests run, one per scenario kind that has a runner.
+
+Each case is a scenario table with a [montecarlo] table, sized so that a run takes tens of
+milliseconds. Add a kind here (e.g. a 10-orbit 1000 m ATO with navigation for
+"station_keeping") and every campaign test runs it too."""
+
+from __future__ import annotations
+
+
+def propagation_case() -> dict:
+    # A deputy 1000 m behind the chief, its start dispersed in all six components, plus the
+    # chief's altitude: every run's figures differ, so a mix-up of runs cannot go unseen.
+    return {
+        "schema_version": 1, "kind": "propagation", "name": "mc-propagation", "orbits": 2,
+        "integrator": "rk4", "output_step_s": 20.0,
+        "chief": {"altitude_m": 650e3, "e": 0.001, "inc_deg": 98.0},
+        "dynamics": {"gravity_degree": 6, "step_s": 1.0},
+        "deputies": [{"name": "deputy", "rel_pos_hill_y_m": -1000.0}],
+        "montecarlo": {
+            "root_seed": 424242, "runs": 100, "envelope_points": 50,
+            "dispersions": [
+                {"parameter": "deputies.0.rel_pos_hill_x_m", "distribution": "normal", "sigma": 2.0},
+                {"parameter": "deputies.0.rel_pos_hill_y_m", "distribution": "normal", "sigma": 5.0},
+                {"parameter": "deputies.0.rel_pos_hill_z_m", "distribution": "normal", "sigma": 2.0},
+                {"parameter": "deputies.0.rel_vel_hill_x_m_s", "distribution": "normal", "sigma": 0.002},
+                {"parameter": "deputies.0.rel_vel_hill_y_m_s", "distribution": "uniform", "low": -0.002, "high": 0.002},
+                {"parameter": "deputies.0.rel_vel_hill_z_m_s", "distribution": "normal", "sigma": 0.002},
+                {"parameter": "chief.altitude_m", "distribution": "normal", "sigma": 1000.0},
+            ],
+        },
+    }
+
+
+CASES = {
+    "propagation": propagation_case,
+}

@@ -1,0 +1,191 @@
+"""Campaigns on a Dask cluster started here as separate `dask scheduler` and `dask worker`
+processes on 127.0.0.1: the same figures as the serial campaign, no run lost when a worker
+is killed mid-campaign, and an interrupted local campaign resumed to the same figures."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from formflight.io.results import read_json
+from formflight.montecarlo import read_runs, run_campaign
+from formflight.scenario import validate_scenario
+from montecarlo_cases import CASES
+
+KINDS = sorted(CASES)
+PY = sys.executable
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_worker(address: str, name: str, log: Path) -> subprocess.Popen:
+    # No nanny: killing this process really takes the worker away.
+    return subprocess.Popen([PY, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1", "--no-nanny",
+                             "--host", "127.0.0.1", "--no-dashboard", "--memory-limit", "0", "--name", name],
+                            stdout=log.open("w"), stderr=subprocess.STDOUT)
+
+
+def wait_workers(address: str, n: int, timeout: float = 60.0) -> None:
+    from distributed import Client
+
+    with Client(address, timeout=timeout) as c:
+        c.wait_for_workers(n, timeout=timeout)
+
+
+def stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout=10)
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    logs = tmp_path_factory.mktemp("dask-logs")
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [subprocess.Popen([PY, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], stdout=(logs / "scheduler.log").open("w"), stderr=subprocess.STDOUT)]
+    try:
+        procs += [start_worker(address, f"w{i}", logs / f"w{i}.log") for i in range(2)]
+        wait_workers(address, 2)
+        yield address, logs
+    finally:
+        for p in reversed(procs):
+            stop(p)
+
+
+@pytest.fixture(scope="module", params=KINDS)
+def reference(request, tmp_path_factory):
+    model = validate_scenario(CASES[request.param]())
+    out = tmp_path_factory.mktemp(f"ref-{request.param}")
+    run_campaign(model, out, threads=1, finalize=False)
+    return model, read_runs(out)
+
+
+def figures_of(records):
+    return [(r["run"], r["seed"], r["status"], r["dispersions"], r["figures"], r["envelope"]) for r in records]
+
+
+def test_dask_cluster_gives_bit_identical_figures(cluster, reference, tmp_path):
+    address, _ = cluster
+    model, ref = reference
+    res = run_campaign(model, tmp_path, scheduler=address)
+    assert res.completed == res.runs == len(ref)
+    assert figures_of(read_runs(tmp_path)) == figures_of(ref)
+    assert read_json(tmp_path / "manifest.json")["executor"] == f"dask {address}"
+
+
+def test_killing_a_worker_mid_campaign_loses_no_run(cluster, reference, tmp_path):
+    address, logs = cluster
+    model, ref = reference
+    victim = start_worker(address, "victim", logs / "victim.log")
+    try:
+        wait_workers(address, 3)
+        # Warm the victim up (imports, first run) so that it takes its share from the start.
+        from distributed import Client
+
+        from formflight.montecarlo import execute_run
+
+        mc = model.montecarlo
+        with Client(address) as probe:
+            addr = next(a for a, w in probe.scheduler_info()["workers"].items() if w["name"] == "victim")
+            probe.submit(execute_run, model.model_dump(mode="json"), 0, mc.root_seed, mc.envelope_points,
+                         workers=[addr], pure=False).result(timeout=60)
+        state = {"killed_after": None}
+
+        def on_record(rec):
+            on_record.count += 1
+            if state["killed_after"] is None and on_record.count >= 30:
+                os.kill(victim.pid, signal.SIGKILL)
+                state["killed_after"] = on_record.count
+
+        on_record.count = 0
+        res = run_campaign(model, tmp_path, scheduler=address, on_record=on_record)
+        assert victim.wait(timeout=10) == -signal.SIGKILL
+        assert state["killed_after"] < res.runs  # killed with most of the campaign still to run
+        recs = read_runs(tmp_path)
+        assert any(r["worker"] == "dask:victim" for r in recs)  # it took part before it died
+        assert res.completed == res.runs == len(ref) and res.failed == 0
+        assert figures_of(recs) == figures_of(ref)
+    finally:
+        stop(victim)
+
+
+def test_interrupted_local_campaign_resumes_to_the_same_figures(reference, tmp_path):
+    model, ref = reference
+    scen = tmp_path / "campaign.json"
+    scen.write_text(json.dumps(model.model_dump(mode="json")))
+    toml_path = tmp_path / "campaign.toml"
+    toml_path.write_text(_to_toml(model.model_dump(mode="json")))
+    out = tmp_path / "out"
+    exe = str(Path(PY).with_name("formflight"))
+    cmd = [exe, "mc", str(toml_path), "--runs", str(len(ref)), "--out", str(out), "--threads", "2"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        n = len(list((out / "runs").glob("run_*.parquet"))) if (out / "runs").exists() else 0
+        if n >= 15:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "resume" in err and "Traceback" not in err
+    done_before = len(list((out / "runs").glob("run_*.parquet")))
+    assert 15 <= done_before < len(ref)
+    assert read_json(out / "manifest.json")["status"] == "interrupted"
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert f"{len(ref) - done_before} run now" in res.stdout
+    assert read_json(out / "manifest.json")["status"] == "complete"
+    assert figures_of(read_runs(out)) == figures_of(ref)
+
+
+def _to_toml(data: dict, prefix: str = "") -> str:
+    """Enough TOML for a scenario dump: scalars, tables, arrays of tables (None left out)."""
+    def val(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, float):
+            return repr(v)
+        return str(v)
+
+    lines, tables, arrays = [], [], []
+    for k, v in data.items():
+        if v is None:
+            continue
+        if isinstance(v, dict):
+            tables.append((k, v))
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            arrays.append((k, v))
+        elif isinstance(v, list):
+            lines.append(f"{k} = [{', '.join(val(x) for x in v)}]")
+        else:
+            lines.append(f"{k} = {val(v)}")
+    text = "\n".join(lines) + "\n"
+    for k, v in tables:
+        name = f"{prefix}{k}"
+        text += f"\n[{name}]\n" + _to_toml(v, name + ".")
+    for k, items in arrays:
+        name = f"{prefix}{k}"
+        for item in items:
+            text += f"\n[[{name}]]\n" + _to_toml(item, name + ".")
+    return text
