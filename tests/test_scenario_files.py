@@ -126,3 +126,38 @@ pos_y_m = 50000.0
     m = loads_scenario(text)
     assert [s.role for s in m.satellites] == ["lead", "chaser", "chaser"]
     assert m.dynamics.gravity_degree == 1  # two-body, as the paper
+
+
+def _key_paths(model, prefix=""):
+    import typing
+
+    from pydantic import BaseModel
+
+    def sub(ann):
+        for a in (typing.get_args(ann) or (ann,)):
+            if isinstance(a, type) and issubclass(a, BaseModel):
+                return a
+            if typing.get_args(a) and (r := sub(a)) is not None:
+                return r
+        return None
+
+    for name, f in model.model_fields.items():
+        path = prefix + name
+        m = sub(f.annotation)
+        if name in ("montecarlo", "phases") or m is None:
+            yield path
+        else:
+            is_list = typing.get_origin(f.annotation) is list
+            yield path + ("[]" if is_list else "")
+            yield from _key_paths(m, path + ("[]." if is_list else "."))
+
+
+def test_docs_list_every_key_with_its_unit():
+    from formflight.scenario import ClusterScenario, MonteCarlo, PropagationScenario
+
+    text = (ROOT / "docs" / "scenarios.md").read_text()
+    models = [(PropagationScenario, ""), (StationKeepingScenario, ""), (MissionScenario, ""),
+              (ClusterScenario, ""), (SeparationPhase, "phases[]."), (FormationPhase, "phases[]."),
+              (ReconfigurationPhase, "phases[]."), (MonteCarlo, "montecarlo.")]
+    missing = [p for m, pre in models for p in _key_paths(m, pre) if f"| `{p}` |" not in text]
+    assert not missing, missing

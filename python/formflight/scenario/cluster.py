@@ -22,14 +22,14 @@ class ClusterDynamics(Dynamics):
 class Satellite(Strict):
     """One cluster member; velocity defaults to the circular velocity at its position."""
 
-    name: str = Field(..., pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
-    role: Literal["lead", "chaser"] = "chaser"
+    name: str = Field(..., pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="Satellite name (column prefix).")
+    role: Literal["lead", "chaser"] = Field("chaser", description="lead: flies its circular orbit; chaser: navigates.")
     pos_x_m: Real = Field(..., description="ECI x [m].")
     pos_y_m: Real = Field(..., description="ECI y [m].")
     pos_z_m: Real = Field(0.0, description="ECI z [m].")
     vel_x_m_s: Real | None = Field(None, description="ECI velocity x [m/s]; all three or none (circular).")
-    vel_y_m_s: Real | None = None
-    vel_z_m_s: Real | None = None
+    vel_y_m_s: Real | None = Field(None, description="ECI velocity y [m/s].")
+    vel_z_m_s: Real | None = Field(None, description="ECI velocity z [m/s].")
     stops_navigating_at_s: Real | None = Field(None, ge=0, description="Failure: stop maneuvering at this time [s].")
 
 
@@ -64,7 +64,8 @@ class PotentialField(Strict):
 class FailureHandling(Strict):
     """How the others react to a satellite that stops navigating."""
 
-    mode: Literal["follow", "ignore_departing", "weight_lead"] = "follow"
+    mode: Literal["follow", "ignore_departing", "weight_lead"] = Field(
+        "follow", description="follow: treat every satellite alike (paper); ignore_departing: drop one beyond the bound; weight_lead: favour the lead.")
     departure_bound_m: Real = Field(5e3, gt=0, description="Ignore a satellite whose radius departs from the lead's by more [m].")
     lead_weight: Real = Field(1.0, gt=0, description="Weight of the lead's field relative to the others [-].")
 
@@ -72,7 +73,7 @@ class FailureHandling(Strict):
 class ClusterScenario(ScenarioBase):
     """Decentralized cluster navigation."""
 
-    kind: Literal["cluster"] = "cluster"
+    kind: Literal["cluster"] = Field("cluster", description="Scenario kind (selects the model and the runner).")
     dims: Literal[2, 3] = Field(2, description="2: co-planar (paper); 3: spatial.")
     duration_s: Real = Field(6000.0, gt=0, le=10 * 86400, description="Simulated time [s].")
     spacing_m: Real = Field(1000.0, gt=0, description="Designed distance between neighbours [m].")

@@ -124,12 +124,12 @@ class RelativeState(Strict):
     """Deputy relative to the chief in the chief's Hill frame (x radial, z orbit normal),
     velocity as seen in the rotating frame."""
 
-    rel_pos_hill_x_m: Real = 0.0
-    rel_pos_hill_y_m: Real = 0.0
-    rel_pos_hill_z_m: Real = 0.0
-    rel_vel_hill_x_m_s: Real = 0.0
-    rel_vel_hill_y_m_s: Real = 0.0
-    rel_vel_hill_z_m_s: Real = 0.0
+    rel_pos_hill_x_m: Real = Field(0.0, description="Relative position, Hill x (radial) [m].")
+    rel_pos_hill_y_m: Real = Field(0.0, description="Relative position, Hill y (along-track) [m].")
+    rel_pos_hill_z_m: Real = Field(0.0, description="Relative position, Hill z (orbit normal) [m].")
+    rel_vel_hill_x_m_s: Real = Field(0.0, description="Relative velocity in the rotating Hill frame, x (radial) [m/s].")
+    rel_vel_hill_y_m_s: Real = Field(0.0, description="Relative velocity in the rotating Hill frame, y (along-track) [m/s].")
+    rel_vel_hill_z_m_s: Real = Field(0.0, description="Relative velocity in the rotating Hill frame, z (orbit normal) [m/s].")
 
     def vector(self) -> list[float]:
         return [self.rel_pos_hill_x_m, self.rel_pos_hill_y_m, self.rel_pos_hill_z_m,

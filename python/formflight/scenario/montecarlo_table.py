@@ -23,12 +23,12 @@ class Dispersion(Strict):
     """
 
     parameter: str = Field(..., min_length=1, description="Dotted path of the scenario key to disperse.")
-    distribution: Literal["normal", "uniform"] = "normal"
+    distribution: Literal["normal", "uniform"] = Field("normal", description="normal: mean + sigma N(0,1); uniform: in [low, high).")
     mean: Real = Field(0.0, description="Mean of a normal draw [unit of the key, or - for scale].")
     sigma: Real = Field(0.0, ge=0, description="Standard deviation of a normal draw [unit of the key].")
     low: Real = Field(0.0, description="Lower bound of a uniform draw.")
     high: Real = Field(0.0, description="Upper bound of a uniform draw.")
-    apply: Literal["add", "scale", "set"] = "add"
+    apply: Literal["add", "scale", "set"] = Field("add", description="add: nominal + draw; scale: nominal x draw; set: the draw.")
 
     def problems(self, path: str) -> Iterator[Problem]:
         if self.distribution == "uniform" and not self.high >= self.low:

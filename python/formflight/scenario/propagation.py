@@ -19,7 +19,7 @@ class DeputyStart(RelativeState):
 class PropagationScenario(ScenarioBase):
     """Propagate the chief (and deputies) for a whole number of chief orbits."""
 
-    kind: Literal["propagation"] = "propagation"
+    kind: Literal["propagation"] = Field("propagation", description="Scenario kind (selects the model and the runner).")
     chief: ChiefOrbit = Field(default_factory=ChiefOrbit)
     dynamics: Dynamics = Field(default_factory=Dynamics)
     deputies: list[DeputyStart] = Field(default_factory=list, max_length=100)

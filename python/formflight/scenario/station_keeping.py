@@ -49,7 +49,7 @@ class Attitude(Strict):
 class Formation(Strict):
     """Reference trajectory: along-track (ATO) or projected circular (PCO)."""
 
-    kind: Literal["ato", "pco"] = "ato"
+    kind: Literal["ato", "pco"] = Field("ato", description="ato: along-track orbit; pco: projected circular orbit.")
     separation_m: Real = Field(1000.0, gt=0, le=100e3, description="ATO along-track separation or PCO radius [m].")
     phase_deg: Real = Field(0.0, ge=-360, le=360, description="PCO phase angle at the epoch [deg].")
     reference: Literal["circular", "elliptical", "auto"] = Field(
@@ -143,7 +143,7 @@ class SpacecraftScenario(ScenarioBase):
 class StationKeepingScenario(SpacecraftScenario):
     """One formation held for a whole number of orbits."""
 
-    kind: Literal["station_keeping"] = "station_keeping"
+    kind: Literal["station_keeping"] = Field("station_keeping", description="Scenario kind (selects the model and the runner).")
     formation: Formation = Field(default_factory=Formation)
     orbits: Whole = Field(50, ge=1, le=100_000, description="Chief orbital periods to simulate [-].")
 
@@ -151,8 +151,8 @@ class StationKeepingScenario(SpacecraftScenario):
 class SeparationPhase(Strict):
     """Ejection from the chief and the maneuver into the first formation."""
 
-    kind: Literal["separation"] = "separation"
-    name: str = "separation"
+    kind: Literal["separation"] = Field("separation", description="Phase kind.")
+    name: str = Field("separation", description="Label of the phase in the summary.")
     ejection: RelativeState = Field(
         default_factory=lambda: RelativeState(rel_vel_hill_y_m_s=-0.05),
         description="Relative state just after the deputy is released.")
@@ -164,8 +164,8 @@ class SeparationPhase(Strict):
 class FormationPhase(Strict):
     """Station keeping in one formation."""
 
-    kind: Literal["formation"] = "formation"
-    name: str = ""
+    kind: Literal["formation"] = Field("formation", description="Phase kind.")
+    name: str = Field("", description="Label of the phase in the summary.")
     formation: Formation = Field(default_factory=Formation)
     orbits: Whole = Field(50, ge=1, le=100_000, description="Orbits held [-].")
 
@@ -173,8 +173,8 @@ class FormationPhase(Strict):
 class ReconfigurationPhase(Strict):
     """Two-burn STM transfer to the next formation, burn times optimized by SQP (eqs. 28-29)."""
 
-    kind: Literal["reconfiguration"] = "reconfiguration"
-    name: str = ""
+    kind: Literal["reconfiguration"] = Field("reconfiguration", description="Phase kind.")
+    name: str = Field("", description="Label of the phase in the summary.")
     transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Longest time allowed for the transfer [orbits].")
     max_overshoot_m: Real = Field(2.5, gt=0, description="Allowed position error per axis on arrival [m].")
     optimize: bool = Field(True, description="Optimize the burn times (else burn at the window's ends).")
@@ -193,7 +193,7 @@ def _default_phases() -> list:
 class MissionScenario(SpacecraftScenario):
     """Separation, formations and the reconfigurations between them."""
 
-    kind: Literal["mission"] = "mission"
+    kind: Literal["mission"] = Field("mission", description="Scenario kind (selects the model and the runner).")
     phases: list[Phase] = Field(default_factory=_default_phases, min_length=1, max_length=1000)
 
     def problems(self, path: str) -> Iterator[Problem]:

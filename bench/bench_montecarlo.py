@@ -1,0 +1,91 @@
+"""Monte Carlo throughput: the same campaign on 1 and on 2 local threads (the runners
+release the GIL in the Rust core), and the per-run cost that plans a 1,000-run mission
+campaign on a cluster.
+
+    python bench/bench_montecarlo.py [--runs 24] [--orbits 10] [--repeat 3]
+
+Prints runs per second for each thread count, the speed-up, and the measured per-run
+costs; figures go in docs/performance.md, section "Monte Carlo"."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from formflight.montecarlo import execute_run, run_campaign  # noqa: E402
+from formflight.runners import get_runner  # noqa: E402
+from formflight.scenario import load_scenario, validate_scenario  # noqa: E402
+from montecarlo_cases import propagation_case  # noqa: E402
+
+
+def campaign_time(model, runs: int, threads: int) -> float:
+    out = Path(tempfile.mkdtemp(prefix="ff-bench-mc-"))
+    try:
+        t0 = time.perf_counter()
+        res = run_campaign(model, out, runs=runs, threads=threads, finalize=False)
+        dt = time.perf_counter() - t0
+        assert res.completed == runs and res.failed == 0
+        return dt
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
+def per_run_cost(data: dict, repeat: int) -> float:
+    model = validate_scenario(data)
+    nominal = model.model_dump(mode="json")
+    mc = model.montecarlo
+    times = []
+    for i in range(repeat):
+        t0 = time.perf_counter()
+        rec = execute_run(nominal, i, mc.root_seed, mc.envelope_points)
+        times.append(time.perf_counter() - t0)
+        assert rec["status"] == "ok", rec["error"]
+    return statistics.median(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=24)
+    ap.add_argument("--orbits", type=int, default=10)
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+    data = propagation_case()
+    data["orbits"] = args.orbits
+    data["output_step_s"] = 60.0
+    model = validate_scenario(data)
+    print(f"machine: {os.cpu_count()} logical cores; campaign: {args.runs} runs of a {args.orbits}-orbit "
+          f"chief+deputy propagation (J2..J6, RK4 1 s) with 7 dispersions")
+    campaign_time(model, 2, 2)  # warm-up: imports, first allocation
+    results = {}
+    for threads in (1, 2):
+        ts = [campaign_time(model, args.runs, threads) for _ in range(args.repeat)]
+        results[threads] = min(ts)
+        print(f"threads={threads}: best {min(ts):.3f} s of {args.repeat} "
+              f"({args.runs / min(ts):.2f} runs/s; all: {', '.join(f'{t:.3f}' for t in ts)})")
+    print(f"speed-up 2 threads vs 1: {results[1] / results[2]:.2f}x (issue 9 asks >= 1.8x)")
+
+    # Per-run costs for the cluster plan.
+    mission_prop = propagation_case()
+    mission_prop.update(orbits=204, output_step_s=60.0)  # the mission's ~204 orbits of truth propagation
+    cost_prop = per_run_cost(mission_prop, args.repeat)
+    print(f"per run, truth propagation of chief + deputy over 204 orbits (J2..J6, RK4 1 s): {cost_prop:.3f} s")
+    try:
+        get_runner("mission")
+        mission = load_scenario("canx45").model_dump(mode="json")
+        mission["montecarlo"] = {"root_seed": 1, "runs": 1, "dispersions": []}
+        cost_mission = per_run_cost(mission, 1)
+        print(f"per run, full canx45 mission: {cost_mission:.3f} s")
+    except ValueError as exc:
+        print(f"full mission per-run cost: not measured here ({exc})")
+
+
+if __name__ == "__main__":
+    main()
