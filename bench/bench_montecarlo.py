@@ -26,14 +26,15 @@ from formflight.scenario import load_scenario, validate_scenario  # noqa: E402
 from montecarlo_cases import propagation_case  # noqa: E402
 
 
-def campaign_time(model, runs: int, threads: int) -> float:
+def campaign_time(model, runs: int, threads: int) -> tuple[float, float]:
+    """(wall time, CPU time of this process) of a campaign [s]."""
     out = Path(tempfile.mkdtemp(prefix="ff-bench-mc-"))
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = run_campaign(model, out, runs=runs, threads=threads, finalize=False)
-        dt = time.perf_counter() - t0
+        dt, dc = time.perf_counter() - t0, time.process_time() - c0
         assert res.completed == runs and res.failed == 0
-        return dt
+        return dt, dc
     finally:
         shutil.rmtree(out, ignore_errors=True)
 
@@ -64,13 +65,17 @@ def main() -> None:
     print(f"machine: {os.cpu_count()} logical cores; campaign: {args.runs} runs of a {args.orbits}-orbit "
           f"chief+deputy propagation (J2..J6, RK4 1 s) with 7 dispersions")
     campaign_time(model, 2, 2)  # warm-up: imports, first allocation
+    print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
     results = {}
     for threads in (1, 2):
-        ts = [campaign_time(model, args.runs, threads) for _ in range(args.repeat)]
-        results[threads] = min(ts)
-        print(f"threads={threads}: best {min(ts):.3f} s of {args.repeat} "
-              f"({args.runs / min(ts):.2f} runs/s; all: {', '.join(f'{t:.3f}' for t in ts)})")
+        ms = [campaign_time(model, args.runs, threads) for _ in range(args.repeat)]
+        wall, cpu = min(ms)
+        results[threads] = wall
+        print(f"threads={threads}: best {wall:.3f} s of {args.repeat} ({args.runs / wall:.2f} runs/s; "
+              f"CPU/wall {cpu / wall:.2f}; all: {', '.join(f'{t:.3f}' for t, _ in ms)})")
     print(f"speed-up 2 threads vs 1: {results[1] / results[2]:.2f}x (issue 9 asks >= 1.8x)")
+    print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          "(other processes on the same cores lower the 2-thread figure)")
 
     # Per-run costs for the cluster plan.
     mission_prop = propagation_case()

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 import jsonschema
+import numpy as np
 import pytest
 import tomllib
 
@@ -161,3 +162,21 @@ def test_docs_list_every_key_with_its_unit():
               (ReconfigurationPhase, "phases[]."), (MonteCarlo, "montecarlo.")]
     missing = [p for m, pre in models for p in _key_paths(m, pre) if f"| `{p}` |" not in text]
     assert not missing, missing
+
+
+def test_cluster_circular_starts_are_circular():
+    # No velocity given: v = sqrt(mu / r) along normal x r, so v . r = 0 and the specific
+    # energy is -mu / (2 r) (a circular orbit's closed form).
+    from formflight.scenario import loads_scenario
+
+    m = loads_scenario('schema_version = 1\nkind = "cluster"\n[[satellites]]\nname = "lead"\nrole = "lead"\n'
+                       'pos_x_m = 6678000.0\npos_y_m = 0.0\n[[satellites]]\nname = "c1"\npos_x_m = 6970000.0\n'
+                       'pos_y_m = 20000.0\n')
+    mu = 3.986004415e14
+    st = m.initial_states_eci(mu)
+    for s in st:
+        r = np.linalg.norm(s[:3])
+        assert abs(np.dot(s[:3], s[3:])) < 1e-6 * r
+        assert math.isclose(0.5 * np.dot(s[3:], s[3:]) - mu / r, -mu / (2 * r), rel_tol=1e-14)
+        assert s[5] == 0.0 and np.cross(s[:3], s[3:])[2] > 0  # prograde about +z
+    assert m.lead_index() == 0

@@ -6,6 +6,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import json
 import math
+import os
 import tempfile
 import time
 import traceback
@@ -61,6 +62,12 @@ def _envelope(runner, model, tmp: Path, points: int) -> tuple[list[float], list[
     return grid.tolist(), np.interp(grid, t, y).tolist()
 
 
+def _scratch_dir() -> str | None:
+    # A run's files are read once and deleted: keep them in memory where the system allows.
+    shm = Path("/dev/shm")
+    return str(shm) if shm.is_dir() and os.access(shm, os.W_OK) else None
+
+
 def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int = 200) -> dict:
     """Run `index` of a campaign: draw, check, simulate, summarize. Never raises: a failure
     comes back as status "failed" with its error, so the campaign goes on. A pure function of
@@ -76,7 +83,7 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         record["dispersions"] = draw(mc, rng, nominal)
         model = dispersed_scenario(nominal, record["dispersions"])
         runner = get_runner(model.kind)
-        with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-") as tmp:
+        with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
             summary = runner.fn(model, Path(tmp), seed)
             record["envelope_t_s"], record["envelope"] = _envelope(runner, model, Path(tmp), envelope_points)
         flat = flatten(summary)
@@ -117,8 +124,6 @@ def write_run(out_dir: Path, record: dict) -> Path:
     """One row Parquet per run: run, seed, status, error, wall_time_s, disp.*, fig.*,
     timing.*, and the envelope as two list columns. Written atomically."""
     import pyarrow as pa
-    import os
-
     import pyarrow.parquet as pq
 
     cols: dict[str, Any] = {"run": pa.array([record["run"]], pa.int64()),
