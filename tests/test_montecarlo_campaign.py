@@ -145,3 +145,15 @@ def test_resume_computes_only_missing_runs(serial, tmp_path):
     assert again.executed == 3 and again.completed == 12
     ref = [r for r in read_runs(out) if r["run"] < 12]
     assert figures_of(read_runs(tmp_path)) == figures_of(ref)
+
+
+def test_whole_number_keys_take_the_rounded_draw():
+    # An outage count dispersed by a normal draw: the run uses, and records, the nearest
+    # whole number, which the model accepts.
+    from formflight.montecarlo.dispersions import apply_values
+
+    nominal = validate_scenario({"kind": "station_keeping"}).model_dump(mode="json")
+    data, used = apply_values(nominal, {"navigation.gps.outages_per_orbit_max": 41.6, "deputy.wet_mass_kg": 6.9})
+    assert used == {"navigation.gps.outages_per_orbit_max": 42.0, "deputy.wet_mass_kg": 6.9}
+    model = validate_scenario(data)
+    assert model.navigation.gps.outages_per_orbit_max == 42 and model.deputy.wet_mass_kg == 6.9

@@ -189,3 +189,29 @@ def _to_toml(data: dict, prefix: str = "") -> str:
         for item in items:
             text += f"\n[[{name}]]\n" + _to_toml(item, name + ".")
     return text
+
+
+def test_cli_local_cluster_matches_the_reference(reference, tmp_path):
+    from typer.testing import CliRunner
+
+    from formflight.cli.main import app
+
+    model, ref = reference
+    toml_path = tmp_path / "c.toml"
+    toml_path.write_text(_to_toml(model.model_dump(mode="json")))
+    res = CliRunner().invoke(app, ["mc", str(toml_path), "--runs", "12", "--out", str(tmp_path / "o"),
+                                   "--local-cluster", "2"])
+    assert res.exit_code == 0, res.stdout + res.stderr
+    assert figures_of(read_runs(tmp_path / "o")) == figures_of(ref[:12])
+    assert read_json(tmp_path / "o" / "manifest.json")["executor"] == "dask LocalCluster(2)"
+
+
+def test_cli_rejects_two_executors(tmp_path):
+    from typer.testing import CliRunner
+
+    from formflight.cli.main import app
+
+    res = CliRunner().invoke(app, ["mc", "propagation_demo", "--out", str(tmp_path), "--threads", "2",
+                                   "--scheduler", "tcp://127.0.0.1:1"])
+    assert res.exit_code == 2
+    assert "--threads and --scheduler" in res.stderr and "Traceback" not in res.stderr

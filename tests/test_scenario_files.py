@@ -180,3 +180,13 @@ def test_cluster_circular_starts_are_circular():
         assert math.isclose(0.5 * np.dot(s[3:], s[3:]) - mu / r, -mu / (2 * r), rel_tol=1e-14)
         assert s[5] == 0.0 and np.cross(s[:3], s[3:])[2] > 0  # prograde about +z
     assert m.lead_index() == 0
+
+
+def test_schema_command_prints_the_json_schema():
+    from typer.testing import CliRunner
+
+    from formflight.cli.main import app
+
+    res = CliRunner().invoke(app, ["schema"])
+    assert res.exit_code == 0
+    assert json.loads(res.stdout) == json_schema()

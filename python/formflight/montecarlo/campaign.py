@@ -17,7 +17,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 from formflight.io.results import read_json, write_json
-from formflight.montecarlo.dispersions import dispersed_scenario, draw, nominal_dict, run_seeds
+from formflight.montecarlo.dispersions import apply_values, draw, nominal_dict, run_seeds
 from formflight.scenario import MonteCarlo, validate_scenario
 
 RUNS_DIR = "runs"
@@ -80,8 +80,8 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
                               "dispersions": {}, "figures": {}, "timing": {}, "envelope_t_s": [], "envelope": []}
     try:
         mc = MonteCarlo.model_validate(nominal.get("montecarlo") or {})
-        record["dispersions"] = draw(mc, rng, nominal)
-        model = dispersed_scenario(nominal, record["dispersions"])
+        data, record["dispersions"] = apply_values(nominal, draw(mc, rng, nominal))
+        model = validate_scenario(data)
         runner = get_runner(model.kind)
         with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
             summary = runner.fn(model, Path(tmp), seed)
@@ -307,7 +307,7 @@ def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], sche
     cluster = None
     if local_cluster is not None:
         cluster = LocalCluster(n_workers=local_cluster, threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1")
+                               dashboard_address=":0", host="127.0.0.1")
         client = Client(cluster)
     else:
         client = Client(scheduler, timeout=30)

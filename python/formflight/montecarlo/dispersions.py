@@ -42,15 +42,24 @@ def draw(mc: MonteCarlo, rng: np.random.Generator, nominal: dict) -> dict[str, f
     return values
 
 
+def apply_values(nominal: dict, values: dict[str, float]) -> tuple[dict, dict[str, float]]:
+    """(scenario table with `values` put in place, the values as used). Whole-number keys
+    (counts) take the rounded draw, which is what the run records."""
+    data = copy.deepcopy(nominal)
+    used: dict[str, float] = {}
+    for path, v in values.items():
+        current = get_path(data, path)
+        if isinstance(current, int) and not isinstance(current, bool):
+            v = int(round(v))
+        set_path(data, path, v)
+        used[path] = float(v)
+    return data, used
+
+
 def dispersed_scenario(nominal: dict, values: dict[str, float]):
     """The checked scenario model with `values` put in place; ScenarioError if a draw
     leaves the allowed range (the run then fails with that message)."""
-    data = copy.deepcopy(nominal)
-    for path, v in values.items():
-        current = get_path(data, path)
-        # Whole-number keys (counts) take the rounded draw; the model rejects a fraction otherwise.
-        set_path(data, path, int(round(v)) if isinstance(current, int) and not isinstance(current, bool) else v)
-    return validate_scenario(data)
+    return validate_scenario(apply_values(nominal, values)[0])
 
 
 def nominal_dict(scenario: Any) -> dict:
