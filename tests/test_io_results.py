@@ -105,15 +105,17 @@ def test_cli_run_writes_results(tmp_path):
     assert 40 < rng.min() and rng.max() < 120
 
 
-def test_cli_run_reports_unknown_kind_runner_cleanly(tmp_path):
+def test_cli_run_reports_a_kind_without_runner_cleanly(tmp_path, monkeypatch):
+    import formflight.runners as runners
+
+    monkeypatch.delitem(runners._REGISTRY, "station_keeping", raising=False)
+    monkeypatch.delitem(runners._BUILTIN_MODULES, "station_keeping", raising=False)
     f = tmp_path / "c.toml"
     f.write_text('schema_version = 1\nkind = "station_keeping"\n')
     res = CliRunner().invoke(app, ["run", str(f), "--out", str(tmp_path / "o")])
-    if "station_keeping" in registered_kinds():
-        assert res.exit_code in (0, 1)
-    else:
-        assert res.exit_code == 2
-        assert "no runner registered" in res.stderr and "Traceback" not in res.stderr
+    assert res.exit_code == 2
+    assert "no runner registered" in res.stderr and "Traceback" not in res.stderr
+    assert "station_keeping" not in registered_kinds()
 
 
 def test_register_a_runner(tmp_path):
