@@ -57,23 +57,60 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=24)
     ap.add_argument("--orbits", type=int, default=10)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--integrator", choices=("rk4", "dop853"), default="rk4",
+                    help="rk4 at 1 s returns every step to Python; dop853 returns only the output samples")
     args = ap.parse_args()
     data = propagation_case()
     data["orbits"] = args.orbits
     data["output_step_s"] = 60.0
+    data["integrator"] = args.integrator
     model = validate_scenario(data)
+    how = "RK4 1 s" if args.integrator == "rk4" else "DOP853 rtol 1e-12, output 60 s"
     print(f"machine: {os.cpu_count()} logical cores; campaign: {args.runs} runs of a {args.orbits}-orbit "
-          f"chief+deputy propagation (J2..J6, RK4 1 s) with 7 dispersions")
+          f"chief+deputy propagation (J2..J6, {how}) with 7 dispersions")
     campaign_time(model, 2, 2)  # warm-up: imports, first allocation
     print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    results = {}
+    # Alternate 1 and 2 threads so that both see the same background load on a shared machine.
+    ms: dict[int, list[tuple[float, float]]] = {1: [], 2: []}
+    for _ in range(args.repeat):
+        for threads in (1, 2):
+            ms[threads].append(campaign_time(model, args.runs, threads))
     for threads in (1, 2):
-        ms = [campaign_time(model, args.runs, threads) for _ in range(args.repeat)]
-        wall, cpu = min(ms)
-        results[threads] = wall
+        wall, cpu = min(ms[threads])
         print(f"threads={threads}: best {wall:.3f} s of {args.repeat} ({args.runs / wall:.2f} runs/s; "
-              f"CPU/wall {cpu / wall:.2f}; all: {', '.join(f'{t:.3f}' for t, _ in ms)})")
-    print(f"speed-up 2 threads vs 1: {results[1] / results[2]:.2f}x (issue 9 asks >= 1.8x)")
+              f"CPU/wall {cpu / wall:.2f}; all: {', '.join(f'{t:.3f}' for t, _ in ms[threads])})")
+    best = min(t for t, _ in ms[1]) / min(t for t, _ in ms[2])
+    pairs = sorted(a[0] / b[0] for a, b in zip(ms[1], ms[2]))
+    print(f"speed-up 2 threads vs 1: best-of {best:.2f}x, median of adjacent pairs {pairs[len(pairs) // 2]:.2f}x "
+          "(issue 9 asks >= 1.8x)")
+    # Share of a serial campaign spent in the Rust propagation (GIL released): on two free
+    # cores Amdahl's law bounds the speed-up by 1 / ((1 - p) + p / 2). Both parts stretch
+    # alike under background load, so p is a steadier figure than the speed-up itself.
+    import formflight.propagation as fprop
+
+    inner = fprop._core.propagate
+    spent = [0.0]
+
+    def timed(*a, **k):
+        t0 = time.perf_counter()
+        try:
+            return inner(*a, **k)
+        finally:
+            spent[0] += time.perf_counter() - t0
+
+    fprop._core.propagate = timed
+    try:
+        shares = []
+        for _ in range(3):
+            spent[0] = 0.0
+            wall, _ = campaign_time(model, args.runs, 1)
+            shares.append(spent[0] / wall)
+    finally:
+        fprop._core.propagate = inner
+    p = max(shares)
+    print(f"share of the serial campaign inside the Rust propagation (GIL released): {p:.3f} "
+          f"(all: {', '.join(f'{x:.3f}' for x in shares)}); Amdahl bound on two free cores "
+          f"counting only that part as parallel: {1 / ((1 - p) + p / 2):.2f}x")
     print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())} "
           "(other processes on the same cores lower the 2-thread figure)")
 

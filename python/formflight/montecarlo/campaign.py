@@ -245,10 +245,12 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
 
     bar = _Progress(progress, runs, runs - len(todo))
     executed = 0
+    status = {i: s for i, s in done.items() if i < runs}
 
     def accept(record: dict) -> None:
         nonlocal executed
         write_run(out, record)
+        status[record["run"]] = record["status"]
         executed += 1
         bar.advance(record["status"] != "ok")
         if on_record is not None:
@@ -264,18 +266,18 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
             else:
                 _run_threads(todo, args, accept, threads)
     finally:
-        records = [r for r in read_runs(out) if r["run"] < runs]
-        failed = sum(1 for r in records if r["status"] != "ok")
-        complete = len(records) == runs
+        failed = sum(1 for s in status.values() if s != "ok")
+        complete = len(status) == runs
         wall = time.perf_counter() - t0
         _manifest(out, nominal, mc.root_seed, runs, executor, "complete" if complete else "interrupted",
-                  wall, len(records), failed)
+                  wall, len(status), failed)
     stats: dict = {}
     if finalize and complete:
         from formflight.montecarlo.statistics import finalize_campaign
 
+        records = [r for r in read_runs(out) if r["run"] < runs]
         stats = finalize_campaign(out, records, nominal)
-    return CampaignResult(out, runs, len(records), failed, executed, wall, stats)
+    return CampaignResult(out, runs, len(status), failed, executed, wall, stats)
 
 
 def _run_threads(todo: list[int], args: tuple, accept: Callable[[dict], None], threads: int) -> None:
