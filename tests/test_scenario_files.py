@@ -190,3 +190,14 @@ def test_schema_command_prints_the_json_schema():
     res = CliRunner().invoke(app, ["schema"])
     assert res.exit_code == 0
     assert json.loads(res.stdout) == json_schema()
+
+
+def test_python_construction_runs_the_cross_field_checks():
+    # The checks across keys guard direct construction and assignment too.
+    import pydantic
+
+    with pytest.raises(pydantic.ValidationError, match="gnc.pwm_period_s: value 200.0"):
+        StationKeepingScenario(gnc={"pwm_period_s": 200.0})
+    sk = StationKeepingScenario()
+    with pytest.raises(ValueError, match="a whole multiple of gnc.gnc_period_s"):
+        sk.gnc = {"pwm_period_s": 63.0}

@@ -156,6 +156,14 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
         problems = []
         seen = set()
         for err in exc.errors(include_url=False):
+            if err["type"] == "scenario_checks":
+                prefix = _loc_path(err["loc"])
+                for path, value, allowed in err["ctx"]["problems"]:
+                    p = Problem(join(prefix, path) if prefix else path, value, allowed)
+                    if p.line() not in seen:
+                        seen.add(p.line())
+                        problems.append(p)
+                continue
             p = Problem(_loc_path(err["loc"]), err.get("input"), _allowed(err))
             if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
                 tag = str((err.get("ctx") or {}).get("discriminator", "kind")).strip("'")
@@ -168,10 +176,13 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
                 seen.add(p.line())
                 problems.append(p)
         raise ScenarioError(problems, source) from None
-    problems = list(_walk(model, "")) + list(dispersion_problems(model))
-    if problems:
-        raise ScenarioError(problems, source)
     return model
+
+
+def cross_field_problems(model: BaseModel) -> Iterator[Problem]:
+    """Checks across keys of a scenario whose keys are each valid on their own."""
+    yield from _walk(model, "")
+    yield from dispersion_problems(model)
 
 
 def builtin_names() -> list[str]:

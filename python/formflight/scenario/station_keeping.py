@@ -55,6 +55,12 @@ class Formation(Strict):
     reference: Literal["circular", "elliptical", "auto"] = Field(
         "auto", description="HCW circular or Lawden elliptical reference; auto: elliptical for ATO, circular for PCO.")
 
+    def resolved_reference(self) -> str:
+        """"circular" or "elliptical": auto follows the paper's choice (Eyer 2010, section 4.4)."""
+        if self.reference != "auto":
+            return self.reference
+        return "elliptical" if self.kind == "ato" else "circular"
+
 
 class Lqr(Strict):
     """Scalings of the paper's weights Q = diag(w^2, w^2, w^2, 1, 1, 1), R = 0.01/w^2 I (eq. 20)."""
