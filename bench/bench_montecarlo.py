@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from formflight.montecarlo import execute_run, run_campaign  # noqa: E402
 from formflight.runners import get_runner  # noqa: E402
 from formflight.scenario import load_scenario, validate_scenario  # noqa: E402
-from montecarlo_cases import propagation_case  # noqa: E402
+from montecarlo_cases import CASES, propagation_case  # noqa: E402
 
 
 def campaign_time(model, runs: int, threads: int) -> tuple[float, float]:
@@ -57,17 +57,33 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=24)
     ap.add_argument("--orbits", type=int, default=10)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--kind", default=None,
+                    help="campaign case from tests/montecarlo_cases.py (default: station_keeping when it has "
+                         "a runner, else the propagation case sized by --orbits)")
     ap.add_argument("--integrator", choices=("rk4", "dop853"), default="rk4",
                     help="rk4 at 1 s returns every step to Python; dop853 returns only the output samples")
     args = ap.parse_args()
-    data = propagation_case()
-    data["orbits"] = args.orbits
-    data["output_step_s"] = 60.0
-    data["integrator"] = args.integrator
+    kind = args.kind
+    if kind is None:
+        kind = "propagation"
+        if "station_keeping" in CASES:
+            try:
+                get_runner("station_keeping")
+                kind = "station_keeping"
+            except ValueError:
+                pass
+    if kind == "propagation":
+        data = propagation_case()
+        data["orbits"] = args.orbits
+        data["output_step_s"] = 60.0
+        data["integrator"] = args.integrator
+        how = "RK4 1 s" if args.integrator == "rk4" else "DOP853 rtol 1e-12, output 60 s"
+        what = f"a {args.orbits}-orbit chief+deputy propagation (J2..J6, {how}) with 7 dispersions"
+    else:
+        data = CASES[kind]()
+        what = f"the {kind} case of tests/montecarlo_cases.py"
     model = validate_scenario(data)
-    how = "RK4 1 s" if args.integrator == "rk4" else "DOP853 rtol 1e-12, output 60 s"
-    print(f"machine: {os.cpu_count()} logical cores; campaign: {args.runs} runs of a {args.orbits}-orbit "
-          f"chief+deputy propagation (J2..J6, {how}) with 7 dispersions")
+    print(f"machine: {os.cpu_count()} logical cores; campaign: {args.runs} runs of {what}")
     campaign_time(model, 2, 2)  # warm-up: imports, first allocation
     print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
     # Alternate 1 and 2 threads so that both see the same background load on a shared machine.
