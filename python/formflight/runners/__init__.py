@@ -3,7 +3,9 @@
 A runner is `fn(scenario, out_dir, seed) -> dict`: it writes its time histories into
 `out_dir` (Parquet, unit- and frame-suffixed columns; ECI ephemerides through
 `formflight.io.results.write_ephemerides` so `export-oem` finds them) and returns the summary
-(JSON-able). `run_scenario` times it and writes `summary.json` and `manifest.json`.
+(JSON-able; None for a figure that does not apply, since NaN or infinity in a summary marks
+a campaign run as failed). `run_scenario` times it and writes `summary.json` and
+`manifest.json`.
 
 Owners register their kind either by calling `register(kind, fn)` or, for the kinds shipped
 with formflight, by naming the module in `_BUILTIN_MODULES` (imported on first use, where the
