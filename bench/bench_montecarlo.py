@@ -2,7 +2,7 @@
 release the GIL in the Rust core), and the per-run cost that plans a 1,000-run mission
 campaign on a cluster.
 
-    python bench/bench_montecarlo.py [--runs 24] [--orbits 10] [--repeat 3]
+    python bench/bench_montecarlo.py [--runs 24] [--orbits 40] [--repeat 3]
 
 Prints runs per second for each thread count, the speed-up, and the measured per-run
 costs; figures go in docs/performance.md, section "Monte Carlo"."""
@@ -26,14 +26,29 @@ from formflight.scenario import load_scenario, validate_scenario  # noqa: E402
 from montecarlo_cases import CASES, propagation_case  # noqa: E402
 
 
+def machine_busy_s() -> float:
+    """CPU-seconds all processes have spent busy since boot (Linux /proc/stat), or NaN."""
+    try:
+        fields = [int(x) for x in Path("/proc/stat").read_text().splitlines()[0].split()[1:]]
+    except (OSError, ValueError):
+        return float("nan")
+    idle = fields[3] + (fields[4] if len(fields) > 4 else 0)
+    return (sum(fields[:8]) - idle) / os.sysconf("SC_CLK_TCK")
+
+
+OTHERS: dict[int, list[float]] = {1: [], 2: []}
+
+
 def campaign_time(model, runs: int, threads: int) -> tuple[float, float]:
-    """(wall time, CPU time of this process) of a campaign [s]."""
+    """(wall time, CPU time of this process) of a campaign [s]; records in OTHERS the cores
+    that other processes kept busy meanwhile."""
     out = Path(tempfile.mkdtemp(prefix="ff-bench-mc-"))
     try:
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0, b0 = time.perf_counter(), time.process_time(), machine_busy_s()
         res = run_campaign(model, out, runs=runs, threads=threads, finalize=False)
-        dt, dc = time.perf_counter() - t0, time.process_time() - c0
+        dt, dc, db = time.perf_counter() - t0, time.process_time() - c0, machine_busy_s() - b0
         assert res.completed == runs and res.failed == 0
+        OTHERS.setdefault(threads, []).append(max(0.0, (db - dc) / dt))
         return dt, dc
     finally:
         shutil.rmtree(out, ignore_errors=True)
@@ -55,7 +70,8 @@ def per_run_cost(data: dict, repeat: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=24)
-    ap.add_argument("--orbits", type=int, default=10)
+    ap.add_argument("--orbits", type=int, default=40,
+                    help="orbits per run; 40 makes a run cost about 0.1-0.2 s, like a 10-orbit station keeping with navigation")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--kind", default=None,
                     help="campaign case from tests/montecarlo_cases.py (default: station_keeping when it has "
@@ -91,10 +107,13 @@ def main() -> None:
     for _ in range(args.repeat):
         for threads in (1, 2):
             ms[threads].append(campaign_time(model, args.runs, threads))
+    OTHERS[1], OTHERS[2] = OTHERS[1][-args.repeat:], OTHERS[2][-args.repeat:]
     for threads in (1, 2):
         wall, cpu = min(ms[threads])
+        k = ms[threads].index(min(ms[threads]))
         print(f"threads={threads}: best {wall:.3f} s of {args.repeat} ({args.runs / wall:.2f} runs/s; "
-              f"CPU/wall {cpu / wall:.2f}; all: {', '.join(f'{t:.3f}' for t, _ in ms[threads])})")
+              f"CPU/wall {cpu / wall:.2f}; other processes busy {OTHERS[threads][k]:.2f} cores; "
+              f"all: {', '.join(f'{t:.3f}' for t, _ in ms[threads])})")
     best = min(t for t, _ in ms[1]) / min(t for t, _ in ms[2])
     pairs = sorted(a[0] / b[0] for a, b in zip(ms[1], ms[2]))
     print(f"speed-up 2 threads vs 1: best-of {best:.2f}x, median of adjacent pairs {pairs[len(pairs) // 2]:.2f}x "

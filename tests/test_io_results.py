@@ -144,3 +144,21 @@ def test_json_writer_never_writes_nan(tmp_path):
 def test_bad_seed_is_rejected(tmp_path):
     with pytest.raises(ValueError, match="seed"):
         run_scenario(load_scenario("propagation_demo"), tmp_path, seed=-1)
+
+
+def test_chunked_rk4_history_equals_one_long_propagation():
+    # The runner propagates RK4 in chunks; the force model is autonomous and every chunk is
+    # a whole number of steps, so the samples equal one uninterrupted propagation exactly.
+    from formflight import Gravity, propagate
+    from formflight.runners.propagation_runner import _trajectory
+
+    sc = validate_scenario({"kind": "propagation", "orbits": 2, "output_step_s": 10.0})
+    g = Gravity.egm2008(6)
+    x0 = np.array([7028e3, 0.0, 0.0, 0.0, 7530.0, 100.0])
+    duration = 11727.386525626696
+    t, states = _trajectory(x0, duration, sc, g, None)
+    full = propagate(x0, duration, step=1.0, gravity=g)
+    idx = np.arange(0, len(full.t), 10)
+    idx = np.append(idx, len(full.t) - 1) if idx[-1] != len(full.t) - 1 else idx
+    assert np.array_equal(states, full.states[idx])
+    assert np.array_equal(t, full.t[idx])
