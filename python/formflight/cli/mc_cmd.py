@@ -49,8 +49,9 @@ def mc_cmd(
                f"in {res.wall_time_s:.2f} s; wrote {out}/")
     figs = res.statistics.get("figures", {})
     if figs:
-        from rich.console import Console
         from rich.table import Table
+
+        from formflight.cli.scenario_cmds import _wide_console
 
         table = Table(title="campaign statistics")
         for c in ("figure", "mean", "p5", "p50", "p95", "max"):
@@ -58,4 +59,4 @@ def mc_cmd(
         for k, d in list(figs.items())[:30]:
             if d.get("n"):
                 table.add_row(k, *(f"{d[c]:.6g}" for c in ("mean", "p5", "p50", "p95", "max")))
-        Console().print(table)
+        _wide_console().print(table)

@@ -75,7 +75,6 @@ def run_cmd(
 
 
 def _print_summary(summary: dict) -> None:
-    from rich.console import Console
     from rich.table import Table
 
     from formflight.montecarlo.campaign import flatten
@@ -86,7 +85,7 @@ def _print_summary(summary: dict) -> None:
     table.add_column("value", justify="right")
     for k, v in list(flat.items())[:40]:
         table.add_row(k, f"{v:.6g}")
-    Console().print(table)
+    _wide_console().print(table)
 
 
 def export_oem_cmd(
@@ -105,3 +104,11 @@ def export_oem_cmd(
 
 
 __all__ = ["validate_cmd", "schema_cmd", "run_cmd", "export_oem_cmd"]
+
+
+def _wide_console():
+    """A rich console; when the output is not a terminal, wide enough for the figure names."""
+    from rich.console import Console
+
+    console = Console()
+    return console if console.is_terminal else Console(width=160)
