@@ -19,6 +19,7 @@ from formflight.io.results import read_json
 from formflight.montecarlo import read_runs, run_campaign
 from formflight.scenario import validate_scenario
 from montecarlo_cases import CASES
+from toml_writer import to_toml as _to_toml
 
 KINDS = sorted(CASES)
 PY = sys.executable
@@ -155,40 +156,6 @@ def test_interrupted_local_campaign_resumes_to_the_same_figures(reference, tmp_p
     assert f"{len(ref) - done_before} run now" in res.stdout
     assert read_json(out / "manifest.json")["status"] == "complete"
     assert figures_of(read_runs(out)) == figures_of(ref)
-
-
-def _to_toml(data: dict, prefix: str = "") -> str:
-    """Enough TOML for a scenario dump: scalars, tables, arrays of tables (None left out)."""
-    def val(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return json.dumps(v)
-        if isinstance(v, float):
-            return repr(v)
-        return str(v)
-
-    lines, tables, arrays = [], [], []
-    for k, v in data.items():
-        if v is None:
-            continue
-        if isinstance(v, dict):
-            tables.append((k, v))
-        elif isinstance(v, list) and v and isinstance(v[0], dict):
-            arrays.append((k, v))
-        elif isinstance(v, list):
-            lines.append(f"{k} = [{', '.join(val(x) for x in v)}]")
-        else:
-            lines.append(f"{k} = {val(v)}")
-    text = "\n".join(lines) + "\n"
-    for k, v in tables:
-        name = f"{prefix}{k}"
-        text += f"\n[{name}]\n" + _to_toml(v, name + ".")
-    for k, items in arrays:
-        name = f"{prefix}{k}"
-        for item in items:
-            text += f"\n[[{name}]]\n" + _to_toml(item, name + ".")
-    return text
 
 
 def test_cli_local_cluster_matches_the_reference(reference, tmp_path):

@@ -166,3 +166,26 @@ def test_accepted_propagations_run_finite(tmp_path_factory, data):
         assert np.all(np.isfinite(st_))
     # Every orbit accepted keeps its perigee above the surface during one revolution.
     assert summary["chief"]["min_radius_m"] > 6378136.3
+
+
+@settings(max_examples=60, deadline=5000, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(any_scenario)
+def test_validate_command_on_generated_files(tmp_path_factory, data):
+    # The same tables written as TOML files: `formflight validate` exits 0, or 2 with one
+    # `path: value V: allowed: ...` line per problem, and never shows a traceback.
+    import re
+
+    from typer.testing import CliRunner
+
+    from formflight.cli.main import app
+    from toml_writer import to_toml
+
+    path = tmp_path_factory.mktemp("gen") / "s.toml"
+    path.write_text(to_toml(data), encoding="utf-8")
+    res = CliRunner().invoke(app, ["validate", str(path)])
+    assert res.exit_code in (0, 2), (res.exit_code, res.stdout, res.stderr)
+    assert "Traceback" not in res.stdout + res.stderr
+    if res.exit_code == 2:
+        lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+        assert lines
+        assert all(re.match(r"^\S+: value .*: allowed: .+", ln) for ln in lines), lines
