@@ -133,7 +133,8 @@ def test_register_a_runner(tmp_path):
         assert seen["args"] == ("propagation", tmp_path, 9)
         assert read_json(tmp_path / "summary.json")["value_m"] == 1.5 == s["value_m"]
     finally:
-        register("propagation", old.fn, envelope_file=old.envelope_file, envelope_column=old.envelope_column)
+        register("propagation", old.fn, envelope_file=old.envelope_file, envelope_column=old.envelope_column,
+                 cli_table=old.cli_table)
 
 
 def test_json_writer_never_writes_nan(tmp_path):

@@ -70,7 +70,10 @@ def run_cmd(
     except (FloatingPointError, RuntimeError, ArithmeticError) as exc:
         _fail(f"error: the run stopped: {exc}", 1)
         return
-    _print_summary(summary)
+    from formflight.runners import get_runner
+
+    if get_runner(model.kind).cli_table:
+        _print_summary(summary)
     typer.echo(f"wrote {out}/ (summary.json, manifest.json and time histories)")
 
 

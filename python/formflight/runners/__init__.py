@@ -28,6 +28,7 @@ class Runner:
     fn: RunnerFn
     envelope_file: str | None = None
     envelope_column: str | Callable[[Any], str] | None = None
+    cli_table: bool = True
 
     def envelope_column_for(self, scenario: Any) -> str | None:
         c = self.envelope_column
@@ -41,14 +42,15 @@ _BUILTIN_MODULES: dict[str, str] = {
 
 
 def register(kind: str, fn: RunnerFn, *, envelope_file: str | None = None,
-             envelope_column: str | Callable[[Any], str] | None = None) -> None:
+             envelope_column: str | Callable[[Any], str] | None = None, cli_table: bool = True) -> None:
     """Register the runner of `kind`. envelope_file/envelope_column: the time history a
     Monte Carlo campaign keeps per run for its envelope plot (e.g. the tracking error);
     a column of a Parquet file the runner writes, beside a `t_s` column; envelope_column
-    may be a function of the scenario returning the column name."""
+    may be a function of the scenario returning the column name. cli_table=False: the runner
+    prints its own table, so `formflight run` does not print the flattened summary."""
     if not callable(fn):
         raise ValueError(f"fn = {fn!r}: must be callable as fn(scenario, out_dir, seed)")
-    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column)
+    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table)
 
 
 def get_runner(kind: str) -> Runner:
