@@ -179,3 +179,14 @@ def test_python_construction_runs_the_cross_field_checks():
     sk = StationKeepingScenario()
     with pytest.raises(ValueError, match="a whole multiple of gnc.gnc_period_s"):
         sk.gnc = {"pwm_period_s": 63.0}
+
+
+def test_unstable_pwm_period_only_when_asked_for():
+    from formflight.scenario import ScenarioError
+
+    with pytest.raises(ScenarioError, match="gnc.pwm_period_s"):
+        validate_scenario({"kind": "station_keeping", "gnc": {"pwm_period_s": 200.0}})
+    m = validate_scenario({"kind": "station_keeping", "gnc": {"pwm_period_s": 200.0, "allow_unstable_pwm": True}})
+    assert m.gnc.pwm_period_s == 200.0
+    with pytest.raises(ScenarioError, match="whole multiple"):
+        validate_scenario({"kind": "station_keeping", "gnc": {"pwm_period_s": 201.0, "allow_unstable_pwm": True}})

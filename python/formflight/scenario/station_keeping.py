@@ -36,6 +36,7 @@ class Gnc(Strict):
 
     gnc_period_s: Real = Field(5.0, gt=0, description="Navigation/guidance/control step [s].")
     pwm_period_s: Real = Field(65.0, gt=0, description="PWM cycle [s]; a multiple of gnc_period_s below 155 s.")
+    allow_unstable_pwm: bool = Field(False, description="Accept pwm_period_s >= 155 s (for stability sweeps only).")
 
 
 class Attitude(Strict):
@@ -127,9 +128,10 @@ class SpacecraftScenario(ScenarioBase):
 
     def problems(self, path: str) -> Iterator[Problem]:
         g = self.gnc
-        if g.pwm_period_s >= PWM_STABILITY_LIMIT_S:
+        if g.pwm_period_s >= PWM_STABILITY_LIMIT_S and not g.allow_unstable_pwm:
             yield Problem("gnc.pwm_period_s", g.pwm_period_s,
-                          f"< {PWM_STABILITY_LIMIT_S:g} s (above it the PWM loop goes unstable, Eyer 2010 section 6)")
+                          f"< {PWM_STABILITY_LIMIT_S:g} s (above it the PWM loop goes unstable, Eyer 2010 section 6; "
+                          "gnc.allow_unstable_pwm = true accepts it for a stability sweep)")
         ratio = g.pwm_period_s / g.gnc_period_s
         if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
             yield Problem("gnc.pwm_period_s", g.pwm_period_s,
