@@ -31,6 +31,31 @@ def propagation_case() -> dict:
     }
 
 
+def station_keeping_case() -> dict:
+    # FIONA station keeping of a 1000 m ATO with GPS noise, outages and the EKF, 3 orbits a
+    # run; the deputy's start, its mass, the thrust errors and the relative GPS noise are
+    # dispersed, and every run draws its own noise and outages from its seed.
+    return {
+        "schema_version": 1, "kind": "station_keeping", "name": "mc-station-keeping", "orbits": 3,
+        "chief": {"altitude_m": 650e3, "e": 0.001, "inc_deg": 98.0},
+        "deputy": {"wet_mass_kg": 7.0, "initial": {"rel_pos_hill_y_m": 1000.0}},
+        "formation": {"kind": "ato", "separation_m": 1000.0},
+        "navigation": {"mode": "hybrid"},
+        "montecarlo": {
+            "root_seed": 777, "runs": 100, "envelope_points": 50,
+            "dispersions": [
+                {"parameter": "deputy.initial.rel_pos_hill_x_m", "distribution": "normal", "sigma": 0.5},
+                {"parameter": "deputy.initial.rel_pos_hill_y_m", "distribution": "normal", "sigma": 1.0},
+                {"parameter": "deputy.initial.rel_vel_hill_z_m_s", "distribution": "normal", "sigma": 0.001},
+                {"parameter": "deputy.wet_mass_kg", "distribution": "uniform", "low": 6.9, "high": 7.1},
+                {"parameter": "thruster.magnitude_error_sigma_frac", "distribution": "uniform", "low": 0.0, "high": 0.02},
+                {"parameter": "navigation.gps.rel_pos_sigma_m", "distribution": "uniform", "low": 0.02, "high": 0.05},
+            ],
+        },
+    }
+
+
 CASES = {
     "propagation": propagation_case,
+    "station_keeping": station_keeping_case,
 }

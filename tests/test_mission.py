@@ -1,18 +1,22 @@
-"""The CanX-4&5 mission end to end, shortened to 2 orbits per formation, and its report
-checked in a real browser (Debian's chromium, installed by scripts/test.sh)."""
+"""The CanX-4&5 mission end to end through the command line, shortened to 2 orbits per
+formation, and its report checked in a real browser (Debian's chromium, installed by
+scripts/test.sh)."""
 
 import json
 import math
+import re
 import shutil
 import subprocess
+import sys
 import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from formflight.fiona import FionaConfig, NavigationConfig
-from formflight.mission import canx45_mission, run_mission
-from formflight.mission.outputs import write_mission_outputs
+from formflight.fiona import FionaConfig
+
+ROOT = Path(__file__).resolve().parents[1]
 
 KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfiguration", "formation",
          "reconfiguration", "formation"]
@@ -20,10 +24,18 @@ KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfigura
 
 @pytest.fixture(scope="module")
 def short_mission(tmp_path_factory):
-    out = tmp_path_factory.mktemp("mission")
-    r = run_mission(canx45_mission(2), FionaConfig(), NavigationConfig())
-    files = write_mission_outputs(r, out)
-    return r, out, files
+    d = tmp_path_factory.mktemp("mission")
+    text = (ROOT / "scenarios" / "canx45.toml").read_text()
+    short = re.sub(r"(?m)^orbits = 50$", "orbits = 2", text)
+    assert short.count("orbits = 2") == 4
+    (d / "canx45_short.toml").write_text(short)
+    out = d / "out"
+    proc = subprocess.run([sys.executable, "-m", "formflight", "run", str(d / "canx45_short.toml"), "--out", str(out)],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    # The table beside the paper's Table 1 is printed.
+    assert "Table 1" in proc.stdout and "ATO -> PCO" in proc.stdout and "6.93" in proc.stdout
+    return proc, out, None
 
 
 def test_summary_structure_and_bounds(short_mission):
@@ -84,3 +96,16 @@ def test_report_renders_in_headless_chromium(short_mission):
     assert check["plotly_svgs"] >= 1
     assert check["table_rows"] == 10
     assert "Uncaught" not in proc.stderr
+
+
+def test_station_keeping_scenario_runs_through_the_cli(tmp_path):
+    text = (ROOT / "scenarios" / "sk_pco100.toml").read_text()
+    (tmp_path / "sk.toml").write_text(re.sub(r"(?m)^orbits = 50$", "orbits = 3", text))
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "formflight", "run", str(tmp_path / "sk.toml"), "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["formation"] == "pco" and s["orbits"] == 3
+    assert 0 < s["rms_tracking_error_m"] < 0.25
+    assert (out / "manifest.json").exists() and (out / "ephemeris.parquet").exists()

@@ -49,7 +49,8 @@ def test_canx45_is_the_papers_mission():
     assert all(p.max_overshoot_m == 2.5 for p in m.phases if isinstance(p, ReconfigurationPhase))
     assert m.navigation.mode == "hybrid" and m.navigation.gps.outages
     assert m.dynamics.gravity_degree == 6
-    assert m.dv_budget_m_s == 14.22
+    assert m.dv_budget_m_s is None  # from the propellant by the rocket equation: 14.22 m/s
+    assert m.thruster.propellant_kg == pytest.approx(0.28408, abs=1e-5)
 
 
 def test_defaults_are_the_papers_settings():

@@ -59,11 +59,22 @@ def run_cmd(
 
     from formflight.runners import run_scenario
 
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from formflight.runners import progress_reporter
+
     model = _load(scenario)
     console = Console(stderr=True)
     try:
-        with console.status(f"running {model.kind} scenario {model.name or scenario}"):
-            summary = run_scenario(model, out, seed)
+        with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=console,
+                      transient=True) as bar:
+            task = bar.add_task(f"{model.kind} {model.name or scenario}", total=None)
+
+            def show(done, total, label):
+                bar.update(task, completed=done, total=total, description=f"{model.name or scenario}: {label}")
+
+            with progress_reporter(show):
+                summary = run_scenario(model, out, seed)
     except ValueError as exc:
         _fail(f"error: {exc}", 2)
         return
@@ -72,7 +83,10 @@ def run_cmd(
         return
     from formflight.runners import get_runner
 
-    if get_runner(model.kind).cli_table:
+    runner = get_runner(model.kind)
+    if runner.printer is not None:
+        runner.printer(summary)
+    elif runner.cli_table:
         _print_summary(summary)
     typer.echo(f"wrote {out}/ (summary.json, manifest.json and time histories)")
 

@@ -25,10 +25,14 @@ def hcw_b_matrix() -> np.ndarray:
     return np.vstack([np.zeros((3, 3)), np.eye(3)])
 
 
-def paper_weights(n: float, q_scale: float = 1.0, r_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Q = diag(n^2, n^2, n^2, 1, 1, 1) and R = 0.01 / n^2 I (eq. 20), optionally scaled."""
+def paper_weights(n: float, q_scale: float = 1.0, r_scale: float = 1.0, *,
+                  q_pos_scale: float = 1.0, q_vel_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Q = diag(n^2, n^2, n^2, 1, 1, 1) and R = 0.01 / n^2 I (eq. 20), optionally scaled
+    (q_scale on all of Q, q_pos_scale / q_vel_scale on its position / velocity parts)."""
     n = finite_positive("n", n)
-    q = np.diag([n * n] * 3 + [1.0] * 3) * finite_positive("q_scale", q_scale)
+    qp = finite_positive("q_pos_scale", q_pos_scale)
+    qv = finite_positive("q_vel_scale", q_vel_scale)
+    q = np.diag([n * n * qp] * 3 + [qv] * 3) * finite_positive("q_scale", q_scale)
     r = np.eye(3) * 0.01 / (n * n) * finite_positive("r_scale", r_scale)
     return q, r
 

@@ -99,6 +99,8 @@ class FionaConfig:
     attitude_prediction: bool = True
     # Controller (eq. 20 weights, scaled).
     lqr_q_scale: float = 1.0
+    lqr_q_pos_scale: float = 1.0
+    lqr_q_vel_scale: float = 1.0
     lqr_r_scale: float = 1.0
     seed: int = 0
     run: int = 0
@@ -106,7 +108,7 @@ class FionaConfig:
     def __post_init__(self):
         for name in ("altitude_m", "step_s", "gnc_period_s", "pwm_period_s", "thrust_window_s",
                      "prediction_step_s", "record_period_s", "thrust_n", "isp_s", "wet_mass_kg",
-                     "slew_rate_deg_s", "lqr_q_scale", "lqr_r_scale"):
+                     "slew_rate_deg_s", "lqr_q_scale", "lqr_q_pos_scale", "lqr_q_vel_scale", "lqr_r_scale"):
             finite_positive(name, getattr(self, name))
         for name in ("propellant_kg", "min_on_time_s", "thrust_magnitude_sigma", "thrust_direction_sigma_deg"):
             finite_non_negative(name, getattr(self, name))
@@ -161,7 +163,8 @@ class FionaConfig:
         return 2 * math.pi / self.mean_motion_rad_s
 
     def gain(self) -> np.ndarray:
-        q, r = paper_weights(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale)
+        q, r = paper_weights(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale,
+                             q_pos_scale=self.lqr_q_pos_scale, q_vel_scale=self.lqr_q_vel_scale)
         return lqr_gain(self.mean_motion_rad_s, q, r)
 
     def core_dict(self, gain: np.ndarray | None = None) -> dict:

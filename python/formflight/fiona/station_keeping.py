@@ -52,10 +52,12 @@ def formation_phase(formation: FormationSpec, e: float, duration_s: float, settl
 
 def run_station_keeping(config: FionaConfig | None = None, formation: FormationSpec | None = None,
                         orbits: int = 50, *, settle_orbits: float = 1.0, gain=None,
-                        navigation: "NavigationConfig | None" = None) -> StationKeepingResult:
+                        navigation: "NavigationConfig | None" = None,
+                        initial_rel_hill=None) -> StationKeepingResult:
     """Fly `orbits` whole orbits of station keeping, starting on the reference.
 
-    The tracking statistics in `summary` (RMS and maximum 3D error, truth against the
+    `initial_rel_hill` (6,) [m, m/s, chief Hill frame] starts the deputy there instead of
+    on the reference. The tracking statistics in `summary` (RMS and maximum 3D error, truth against the
     reference) skip the first `settle_orbits` orbits, as the deputy settles into its
     controlled limit cycle.
     """
@@ -69,11 +71,18 @@ def run_station_keeping(config: FionaConfig | None = None, formation: FormationS
     # A whole number of record periods keeps the phase end on the tick grid.
     duration = math.ceil(orbits * period / config.record_period_s) * config.record_period_s
     chief0 = config.chief_state0()
-    phase = formation_phase(formation, config.e, duration, settle_orbits * period, True)
+    if initial_rel_hill is None:
+        deputy0 = chief0.copy()
+    else:
+        from formflight._checks import float_array
+        from formflight.frames import eci_from_rel_hill
+
+        deputy0 = eci_from_rel_hill(chief0, float_array("initial_rel_hill", initial_rel_hill, (6,)))
+    phase = formation_phase(formation, config.e, duration, settle_orbits * period, initial_rel_hill is None)
     cfg = config.core_dict(gain)
     if navigation is not None:
         cfg["navigation"] = navigation.core_dict(period, duration + 10 * period)
-    out = _core.run_formation(cfg, chief0, chief0.copy(), [phase])
+    out = _core.run_formation(cfg, chief0, deputy0, [phase])
     if not out["phases"] and out["error"]:
         # Nothing ran: a configuration the core rejects.
         raise ValueError(out["error"])

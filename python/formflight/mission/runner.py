@@ -50,7 +50,7 @@ class MissionResult:
         }
 
 
-def dv_budget_m_s(config: FionaConfig) -> float:
+def dv_budget_from_propellant(config: FionaConfig) -> float:
     """Rocket-equation dV of the deputy's propellant [m/s]."""
     m0 = config.wet_mass_kg
     return config.isp_s * G0 * math.log(m0 / (m0 - config.propellant_kg))
@@ -84,7 +84,8 @@ def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> floa
 
 
 def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation: NavigationConfig | None = None, *,
-                progress=None, planner=None, midcourse: bool = True) -> MissionResult:
+                progress=None, planner=None, midcourse: bool = True,
+                dv_budget_m_s: float | None = None) -> MissionResult:
     """Fly `spec`. `navigation` None flies perfect navigation; pass NavigationConfig() for
     the paper's GPS/EKF. `progress(k, n, name)` is called before each phase. `planner`
     replaces the maneuver planner (a callable (config, chief, deputy, target, method) ->
@@ -124,9 +125,11 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         plans.append(p)
         return p
 
-    def maneuver(name, kind, target, method, orbits_extra=0.0):
-        p = plan(target, method)
-        t_mc = _midcourse_time(p, config.gnc_period_s) if (midcourse and method == "optimized") else None
+    def maneuver(name, kind, target, method, phase, orbits_extra=0.0):
+        dur = math.ceil(phase.transfer_orbits * period / config.gnc_period_s) * config.gnc_period_s
+        p = plan(target, method, duration_s=dur)
+        use_mc = midcourse and getattr(phase, "midcourse", True) and method == "optimized"
+        t_mc = _midcourse_time(p, config.gnc_period_s) if use_mc else None
         if t_mc is None:
             s = fly(p.to_phase())
             dv, start, end = s["dv_m_s"], s["start_s"], s["end_s"]
@@ -142,6 +145,8 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         pos, vel = _arrival_error(sim, target, config)
         orbits = (end - start) / period + orbits_extra
         rows.append(_row(name, kind, orbits, dv, overshoot=pos, overshoot_vel=vel))
+        if pos > phase.max_overshoot_m:
+            warnings.append(f"{name}: arrival position error {pos:.2f} m exceeds max_overshoot_m = {phase.max_overshoot_m:g} m")
 
     for k, p in enumerate(phases):
         if progress is not None:
@@ -153,7 +158,7 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
             fly(dict(kind="separation", dv_chief_hill_m_s=[0.0, at, normal], dv_deputy_hill_m_s=[0.0, -at, -normal]))
             coast = math.ceil(p.coast_orbits * period / config.record_period_s) * config.record_period_s
             fly(dict(kind="coast", duration_s=coast))
-            maneuver(p.name, "separation", phases[k + 1].formation, p.method, orbits_extra=coast / period)
+            maneuver(p.name, "separation", phases[k + 1].formation, p.method, p, orbits_extra=coast / period)
         elif isinstance(p, FormationPhase):
             duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
             s = fly(formation_phase(p.formation, config.e, duration, period, False))
@@ -161,16 +166,18 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         elif isinstance(p, ReconfigurationPhase):
             a, b = phases[k - 1].formation, phases[k + 1].formation
             name = p.name or f"{a.kind.upper()} -> {b.kind.upper()}"
-            maneuver(name, "reconfiguration", b, p.method)
+            maneuver(name, "reconfiguration", b, p.method, p)
     history, firings = sim.records()
     # The summary row each record belongs to (a separation spans three core phases).
     lookup = np.asarray(sim_phase_row, dtype=float)
     history["phase_row"] = lookup[history["phase_index"].astype(int)]
     firings["phase_row"] = lookup[firings["phase_index"].astype(int)]
-    budget = dv_budget_m_s(config)
+    budget = dv_budget_from_propellant(config) if dv_budget_m_s is None else float(dv_budget_m_s)
     total = float(sim.dv_m_s())
     if total > budget:
-        warnings.append(f"total dV {total:.3f} m/s exceeds the propellant budget {budget:.3f} m/s")
+        warnings.append(f"total dV {total:.3f} m/s exceeds the dV budget {budget:.3f} m/s")
+    if float(sim.mass_kg()) <= config.wet_mass_kg - config.propellant_kg + 1e-9:
+        warnings.append("the deputy ran out of propellant: thrusting stopped before the mission ended")
     return MissionResult(spec=spec, config=config, navigation=navigation, phases=rows, history=history, firings=firings,
                          total_dv_m_s=total, propellant_used_kg=config.wet_mass_kg - float(sim.mass_kg()),
                          dv_budget_m_s=budget, wall_time_s=t_sim, optimization_time_s=t_opt, plans=plans,

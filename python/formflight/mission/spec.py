@@ -20,6 +20,8 @@ class SeparationPhase:
     along_track_m_s: float = 0.026
     coast_orbits: float = 1.0
     method: str = "optimized"
+    transfer_orbits: float = 1.0
+    max_overshoot_m: float = 10.0
 
     def __post_init__(self):
         finite_positive("separation.dv_each_m_s", self.dv_each_m_s)
@@ -27,6 +29,8 @@ class SeparationPhase:
         if self.along_track_m_s > self.dv_each_m_s:
             raise ValueError(f"separation.along_track_m_s = {self.along_track_m_s}: must not exceed dv_each_m_s = {self.dv_each_m_s}")
         finite_positive("separation.coast_orbits", self.coast_orbits)
+        finite_positive("separation.transfer_orbits", self.transfer_orbits)
+        finite_positive("separation.max_overshoot_m", self.max_overshoot_m)
         _check_method("separation.method", self.method)
 
 
@@ -53,9 +57,14 @@ class ReconfigurationPhase:
 
     method: str = "optimized"
     name: str = ""
+    transfer_orbits: float = 1.0
+    midcourse: bool = True
+    max_overshoot_m: float = 2.5
 
     def __post_init__(self):
         _check_method("reconfiguration.method", self.method)
+        finite_positive("reconfiguration.transfer_orbits", self.transfer_orbits)
+        finite_positive("reconfiguration.max_overshoot_m", self.max_overshoot_m)
 
 
 def _check_method(field_name: str, m: str) -> None:

@@ -13,6 +13,8 @@ module calls `register`)."""
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import importlib
 import time
 from dataclasses import dataclass
@@ -29,6 +31,7 @@ class Runner:
     envelope_file: str | None = None
     envelope_column: str | Callable[[Any], str] | None = None
     cli_table: bool = True
+    printer: Callable[[dict], None] | None = None
 
     def envelope_column_for(self, scenario: Any) -> str | None:
         c = self.envelope_column
@@ -38,11 +41,34 @@ class Runner:
 _REGISTRY: dict[str, Runner] = {}
 _BUILTIN_MODULES: dict[str, str] = {
     "propagation": "formflight.runners.propagation_runner",
+    "station_keeping": "formflight.runners.fiona_runner",
+    "mission": "formflight.runners.fiona_runner",
 }
+
+# Progress of the run in hand, for a command-line progress bar: runners call
+# `report_progress`; only a caller that installed a reporter (the CLI) sees it, so
+# Monte Carlo workers stay quiet.
+_PROGRESS: contextvars.ContextVar = contextvars.ContextVar("formflight_progress", default=None)
+
+
+def report_progress(done: float, total: float, label: str = "") -> None:
+    cb = _PROGRESS.get()
+    if cb is not None:
+        cb(done, total, label)
+
+
+@contextlib.contextmanager
+def progress_reporter(callback: Callable[[float, float, str], None]):
+    token = _PROGRESS.set(callback)
+    try:
+        yield
+    finally:
+        _PROGRESS.reset(token)
 
 
 def register(kind: str, fn: RunnerFn, *, envelope_file: str | None = None,
-             envelope_column: str | Callable[[Any], str] | None = None, cli_table: bool = True) -> None:
+             envelope_column: str | Callable[[Any], str] | None = None, cli_table: bool = True,
+             printer: Callable[[dict], None] | None = None) -> None:
     """Register the runner of `kind`. envelope_file/envelope_column: the time history a
     Monte Carlo campaign keeps per run for its envelope plot (e.g. the tracking error);
     a column of a Parquet file the runner writes, beside a `t_s` column; envelope_column
@@ -50,7 +76,7 @@ def register(kind: str, fn: RunnerFn, *, envelope_file: str | None = None,
     prints its own table, so `formflight run` does not print the flattened summary."""
     if not callable(fn):
         raise ValueError(f"fn = {fn!r}: must be callable as fn(scenario, out_dir, seed)")
-    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table)
+    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table, printer)
 
 
 def get_runner(kind: str) -> Runner:

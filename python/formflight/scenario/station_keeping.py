@@ -3,12 +3,16 @@ of Eyer et al. (2010) as defaults."""
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Iterator, Literal, Union
 
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
 from formflight.scenario.common import ChiefOrbit, Dynamics, Problem, Real, RelativeState, Strict, Whole, join
+
+# Rocket equation: the propellant that gives 14.22 m/s (section 2.2) to a 7 kg deputy at Isp 35 s.
+CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * 9.80665)))
 
 # Eyer 2010, section 6: the PWM approximation breaks down above this period.
 PWM_STABILITY_LIMIT_S = 155.0
@@ -27,8 +31,10 @@ class Thruster(Strict):
     thrust_n: Real = Field(0.005, gt=0, le=10, description="Thrust when on [N].")
     isp_s: Real = Field(35.0, gt=0, le=10000, description="Specific impulse [s].")
     min_on_time_s: Real = Field(0.02, ge=0, description="Shortest firing; shorter commands are dropped [s].")
-    magnitude_error_sigma_frac: Real = Field(0.0, ge=0, le=1, description="1-sigma thrust magnitude error [fraction of thrust].")
-    direction_error_sigma_deg: Real = Field(0.0, ge=0, le=90, description="1-sigma thrust direction error [deg].")
+    propellant_kg: Real = Field(CANX45_PROPELLANT_KG, ge=0, description=(
+        "Propellant on board at the start [kg]; the default gives the paper's 14.22 m/s on 7 kg at Isp 35 s."))
+    magnitude_error_sigma_frac: Real = Field(0.01, ge=0, le=1, description="1-sigma thrust magnitude error [fraction of thrust].")
+    direction_error_sigma_deg: Real = Field(0.5, ge=0, le=90, description="1-sigma thrust direction error [deg].")
 
 
 class Gnc(Strict):
@@ -53,14 +59,19 @@ class Formation(Strict):
     kind: Literal["ato", "pco"] = Field("ato", description="ato: along-track orbit; pco: projected circular orbit.")
     separation_m: Real = Field(1000.0, gt=0, le=100e3, description="ATO along-track separation or PCO radius [m].")
     phase_deg: Real = Field(0.0, ge=-360, le=360, description="PCO phase angle at the epoch [deg].")
-    reference: Literal["circular", "elliptical", "auto"] = Field(
-        "auto", description="HCW circular or Lawden elliptical reference; auto: elliptical for ATO, circular for PCO.")
+    reference: Literal["circular", "elliptical", "auto", "paper"] = Field(
+        "auto", description=("HCW circular or Lawden elliptical reference; paper: elliptical for ATO, circular for PCO "
+                             "(Eyer 2010, 4.4); auto: as paper, but ATO elliptical only for chief e >= 0.007 (measured "
+                             "crossover, docs/validation.md)."))
 
-    def resolved_reference(self) -> str:
-        """"circular" or "elliptical": auto follows the paper's choice (Eyer 2010, section 4.4)."""
-        if self.reference != "auto":
-            return self.reference
-        return "elliptical" if self.kind == "ato" else "circular"
+    def resolved_reference(self, e: float) -> str:
+        """"circular" or "elliptical" for a chief of eccentricity e."""
+        return self.spec().reference_model(e)
+
+    def spec(self):
+        from formflight.fiona.settings import FormationSpec
+
+        return FormationSpec(self.kind, self.separation_m, self.phase_deg, self.reference)
 
 
 class Lqr(Strict):
@@ -86,6 +97,8 @@ class Gps(Strict):
     outage_duration_max_s: Real = Field(360.0, ge=0, description="Longest outage [s].")
     warm_start_s: Real = Field(30.0, ge=0, description="Time to reacquire lock after an outage [s].")
     tie_to_slews: bool = Field(False, description="Start outages at large slews instead of at random times.")
+    slew_threshold_deg: Real = Field(30.0, gt=0, le=180, description=(
+        "With tie_to_slews: a slew larger than this starts an outage lasting the slew plus the warm start [deg]."))
 
     def problems(self, path: str) -> Iterator[Problem]:
         if self.outages_per_orbit_max < self.outages_per_orbit_min:
@@ -97,11 +110,19 @@ class Gps(Strict):
 
 
 class Ekf(Strict):
-    """Extended Kalman filter on both inertial states (12 states)."""
+    """Extended Kalman filter on both inertial states (12 states), docs/models/formation_ekf.md."""
 
-    process_noise_accel_sigma_m_s2: Real = Field(1e-6, ge=0, description="Unmodelled acceleration, 1-sigma [m/s^2].")
-    initial_pos_sigma_m: Real = Field(5.0, ge=0, description="Initial position uncertainty [m].")
-    initial_vel_sigma_m_s: Real = Field(0.1, ge=0, description="Initial velocity uncertainty [m/s].")
+    chief_accel_noise_m_s2_per_sqrt_hz: Real = Field(1e-8, ge=0, description=(
+        "White unmodelled acceleration of the chief, density [m/s^2/sqrt(Hz)]."))
+    deputy_accel_noise_m_s2_per_sqrt_hz: Real = Field(1e-8, ge=0, description=(
+        "White unmodelled acceleration of the deputy, density [m/s^2/sqrt(Hz)]."))
+    burn_error_sigma_frac: Real = Field(0.01, ge=0, le=1, description=(
+        "Execution error the filter assumes for known burns, per axis [fraction of the burn's dV]."))
+    measurement_noise_scale: Real = Field(1.0, gt=0, description=(
+        "Factor on the GPS sigmas the filter assumes (> 1 trusts the propagator more) [-]."))
+    initial_pos_sigma_m: Real = Field(1.0, ge=0, description="Initial position error, 1-sigma per axis [m].")
+    initial_vel_sigma_m_s: Real = Field(0.01, ge=0, description="Initial velocity error, 1-sigma per axis [m/s].")
+    propagator_step_s: Real = Field(5.0, gt=0, le=60, description="Onboard propagator RK4 step [s].")
 
 
 class Navigation(Strict):
@@ -124,7 +145,8 @@ class SpacecraftScenario(ScenarioBase):
     attitude: Attitude = Field(default_factory=Attitude)
     lqr: Lqr = Field(default_factory=Lqr)
     navigation: Navigation = Field(default_factory=Navigation)
-    dv_budget_m_s: Real = Field(14.22, gt=0, description="Delta-v the deputy's propellant provides [m/s].")
+    dv_budget_m_s: Real | None = Field(None, gt=0, description=(
+        "Delta-v budget for the warning [m/s]; default: the rocket equation of thruster.propellant_kg (14.22 m/s)."))
 
     def problems(self, path: str) -> Iterator[Problem]:
         g = self.gnc
@@ -143,9 +165,17 @@ class SpacecraftScenario(ScenarioBase):
         if self.attitude.horizon_s >= g.pwm_period_s:
             yield Problem("attitude.horizon_s", self.attitude.horizon_s,
                           f"< gnc.pwm_period_s ({g.pwm_period_s:g} s); the thrust must fit in the cycle")
-        if self.navigation.gps.measurement_period_s < g.gnc_period_s * (1 - 1e-12):
+        if abs(self.navigation.gps.measurement_period_s - g.gnc_period_s) > 1e-9 * g.gnc_period_s:
             yield Problem("navigation.gps.measurement_period_s", self.navigation.gps.measurement_period_s,
-                          f">= gnc.gnc_period_s ({g.gnc_period_s:g} s)")
+                          f"= gnc.gnc_period_s ({g.gnc_period_s:g} s): a fix arrives at every GNC step")
+        if self.attitude.horizon_s < g.pwm_period_s:
+            k = self.attitude.horizon_s / g.gnc_period_s
+            if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
+                yield Problem("attitude.horizon_s", self.attitude.horizon_s,
+                              f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s): the thrust starts on a GNC step")
+        if self.thruster.propellant_kg >= self.deputy.wet_mass_kg:
+            yield Problem("thruster.propellant_kg", self.thruster.propellant_kg,
+                          f"< deputy.wet_mass_kg ({self.deputy.wet_mass_kg:g} kg)")
 
 
 class StationKeepingScenario(SpacecraftScenario):
@@ -157,16 +187,21 @@ class StationKeepingScenario(SpacecraftScenario):
 
 
 class SeparationPhase(Strict):
-    """Ejection from the chief and the maneuver into the first formation."""
+    """Spring separation (Eyer 2010, section 3) and the stop maneuver into the first formation."""
 
     kind: Literal["separation"] = Field("separation", description="Phase kind.")
-    name: str = Field("separation", description="Label of the phase in the summary.")
-    ejection: RelativeState = Field(
-        default_factory=lambda: RelativeState(rel_vel_hill_y_m_s=-0.05),
-        description="Relative state just after the deputy is released.")
-    coast_s: Real = Field(600.0, ge=0, description="Drift after release before the first burn [s].")
-    transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Time allowed to reach the first formation [orbits].")
-    max_overshoot_m: Real = Field(10.0, gt=0, description="Allowed position error on arrival [m].")
+    name: str = Field("Separation", description="Label of the phase in the summary.")
+    dv_each_m_s: Real = Field(0.08, gt=0, le=10, description="Spring delta-v of each spacecraft, opposite directions [m/s].")
+    along_track_m_s: Real = Field(0.026, ge=0, le=10, description=(
+        "Along-track part of dv_each_m_s (the deputy's backward); the rest is along the orbit normal [m/s]."))
+    coast_orbits: Real = Field(1.0, gt=0, le=50, description="Drift before the stop maneuver [orbits].")
+    transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Duration of the stop maneuver [orbits].")
+    optimize: bool = Field(True, description="SQP-optimized burn times (else the impulsive HCW baseline).")
+    max_overshoot_m: Real = Field(10.0, gt=0, description="Arrival position error above which the summary warns [m].")
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.along_track_m_s > self.dv_each_m_s:
+            yield Problem(join(path, "along_track_m_s"), self.along_track_m_s, f"<= dv_each_m_s ({self.dv_each_m_s!r})")
 
 
 class FormationPhase(Strict):
@@ -183,9 +218,10 @@ class ReconfigurationPhase(Strict):
 
     kind: Literal["reconfiguration"] = Field("reconfiguration", description="Phase kind.")
     name: str = Field("", description="Label of the phase in the summary.")
-    transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Longest time allowed for the transfer [orbits].")
-    max_overshoot_m: Real = Field(2.5, gt=0, description="Allowed position error per axis on arrival [m].")
-    optimize: bool = Field(True, description="Optimize the burn times (else burn at the window's ends).")
+    transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Duration of the transfer [orbits].")
+    max_overshoot_m: Real = Field(2.5, gt=0, description="Arrival position error above which the summary warns [m].")
+    optimize: bool = Field(True, description="SQP-optimized burn times (else the impulsive HCW baseline, flown open loop).")
+    midcourse_correction: bool = Field(True, description="Re-plan once halfway between the burns (optimized plans).")
 
 
 Phase = Annotated[Union[SeparationPhase, FormationPhase, ReconfigurationPhase], Field(discriminator="kind")]
