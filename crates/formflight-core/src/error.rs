@@ -11,6 +11,9 @@ pub enum FfError {
         value: String,
         allowed: String,
     },
+    /// A spacecraft went below the surface during the run; what was recorded before is kept.
+    #[error("{body} below the surface at t = {t_s} s: |r| = {radius_m:.1} m")]
+    Impact { t_s: f64, body: String, radius_m: f64 },
     /// The integration produced a non-finite state; what was recorded before is kept.
     #[error("numerical blow-up at t = {t_s} s: state {state}")]
     NumericalBlowup { t_s: f64, state: String },

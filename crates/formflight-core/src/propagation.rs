@@ -64,10 +64,15 @@ pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceMode
             let mut states = Vec::with_capacity(times.len());
             let mut x = *x0;
             states.push(x);
+            let floor = body_floor(fm);
             for w in times.windows(2) {
                 x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
                 if !x.iter().all(|v| v.is_finite()) {
                     return Err(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
+                }
+                let r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+                if r2 < floor * floor {
+                    return Err(FfError::Impact { t_s: w[1], body: "spacecraft".into(), radius_m: r2.sqrt() });
                 }
                 states.push(x);
             }

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 pub fn to_py_err(e: FfError) -> PyErr {
     match e {
         FfError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
-        FfError::NumericalBlowup { .. } => PyFloatingPointError::new_err(e.to_string()),
+        FfError::NumericalBlowup { .. } | FfError::Impact { .. } => PyFloatingPointError::new_err(e.to_string()),
     }
 }
 

@@ -72,7 +72,7 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
     """Run `index` of a campaign: draw, check, simulate, summarize. Never raises: a failure
     comes back as status "failed" with its error, so the campaign goes on. A pure function of
     its arguments, so any thread, process or machine computes the same record."""
-    from formflight.runners import get_runner
+    from formflight.runners import campaign_run, get_runner
 
     t0 = time.perf_counter()
     rng, seed = run_seeds(root_seed, index)
@@ -84,7 +84,8 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         model = validate_scenario(data)
         runner = get_runner(model.kind)
         with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
-            summary = runner.fn(model, Path(tmp), seed)
+            with campaign_run():
+                summary = runner.fn(model, Path(tmp), seed)
             record["envelope_t_s"], record["envelope"] = _envelope(runner, model, Path(tmp), envelope_points)
         flat = flatten(summary)
         for k, v in flat.items():

@@ -51,6 +51,25 @@ _BUILTIN_MODULES: dict[str, str] = {
 _PROGRESS: contextvars.ContextVar = contextvars.ContextVar("formflight_progress", default=None)
 
 
+# Figures and reports are for a person looking at one run; a campaign run keeps only its
+# figures of merit and envelope, so runners skip them there.
+_FIGURES: contextvars.ContextVar = contextvars.ContextVar("formflight_figures", default=True)
+
+
+def figures_wanted() -> bool:
+    return bool(_FIGURES.get())
+
+
+@contextlib.contextmanager
+def campaign_run():
+    """Inside: runners write their tables only (no figures, no reports)."""
+    token = _FIGURES.set(False)
+    try:
+        yield
+    finally:
+        _FIGURES.reset(token)
+
+
 def report_progress(done: float, total: float, label: str = "") -> None:
     cb = _PROGRESS.get()
     if cb is not None:

@@ -16,7 +16,7 @@ from formflight.frames import eci_from_rel_hill
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec
-from formflight.runners import register, report_progress
+from formflight.runners import figures_wanted, register, report_progress
 from formflight.scenario import station_keeping as sk
 
 _CHIEF = [f"chief_{q}_eci_{a}_{u}" for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"]
@@ -116,7 +116,10 @@ def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> di
     r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
                     progress=lambda k, total, name: report_progress(k, total + 1, name))
     report_progress(n, n + 1, "figures and report")
-    write_mission_outputs(r, out_dir)
+    if figures_wanted():
+        write_mission_outputs(r, out_dir)
+    else:
+        write_table(Path(out_dir) / "history.parquet", r.history)
     _ephemerides(Path(out_dir), r.history)
     report_progress(n + 1, n + 1, "done")
     return r.summary()

@@ -71,6 +71,9 @@ pub struct NavDiagnostics {
     pub nees: f64,
     /// 1-sigma of the relative position estimate (sqrt of the trace of its covariance) [m].
     pub rel_pos_sigma_m: f64,
+    /// Per-axis 1-sigmas (ECI) of the relative position [m] and velocity [m/s] estimates.
+    pub rel_pos_sigma_eci_m: Vec3,
+    pub rel_vel_sigma_eci_m_s: Vec3,
     /// Pre-fit residual of the relative position measurement, ECI [m].
     pub rel_pos_residual_m: Vec3,
     /// Estimation errors, ECI: relative position [m] and velocity [m/s].
@@ -163,7 +166,12 @@ impl Navigator for GpsEkfNavigation {
         let p = &self.ekf.p;
         let mut var = 0.0;
         for k in 0..3 {
-            var += p[(6 + k, 6 + k)] + p[(k, k)] - 2.0 * p[(k, 6 + k)];
+            // Var(d - c) = P_dd + P_cc - 2 P_cd, per axis.
+            let vp = (p[(6 + k, 6 + k)] + p[(k, k)] - 2.0 * p[(k, 6 + k)]).max(0.0);
+            let vv = (p[(9 + k, 9 + k)] + p[(3 + k, 3 + k)] - 2.0 * p[(3 + k, 9 + k)]).max(0.0);
+            d.rel_pos_sigma_eci_m[k] = vp.sqrt();
+            d.rel_vel_sigma_eci_m_s[k] = vv.sqrt();
+            var += vp;
         }
         d.rel_pos_sigma_m = var.max(0.0).sqrt();
         let e = (d_est - c_est) - (deputy - chief);

@@ -28,7 +28,7 @@ use rand_pcg::Pcg64Mcg;
 type State12 = SVector<f64, 12>;
 
 /// Columns of the time history, one row per record tick.
-pub const HISTORY_COLUMNS: [&str; 57] = [
+pub const HISTORY_COLUMNS: [&str; 63] = [
     "t_s", "phase_index",
     "chief_pos_eci_x_m", "chief_pos_eci_y_m", "chief_pos_eci_z_m",
     "chief_vel_eci_x_m_s", "chief_vel_eci_y_m_s", "chief_vel_eci_z_m_s",
@@ -48,6 +48,8 @@ pub const HISTORY_COLUMNS: [&str; 57] = [
     "est_err_rel_pos_eci_x_m", "est_err_rel_pos_eci_y_m", "est_err_rel_pos_eci_z_m",
     "est_err_rel_vel_eci_x_m_s", "est_err_rel_vel_eci_y_m_s", "est_err_rel_vel_eci_z_m_s",
     "residual_rel_pos_eci_x_m", "residual_rel_pos_eci_y_m", "residual_rel_pos_eci_z_m",
+    "est_sigma_rel_pos_eci_x_m", "est_sigma_rel_pos_eci_y_m", "est_sigma_rel_pos_eci_z_m",
+    "est_sigma_rel_vel_eci_x_m_s", "est_sigma_rel_vel_eci_y_m_s", "est_sigma_rel_vel_eci_z_m_s",
 ];
 
 /// Columns of the firing log, one row per firing.
@@ -257,6 +259,8 @@ impl FormationSim {
             nd.rel_pos_error_m[0], nd.rel_pos_error_m[1], nd.rel_pos_error_m[2],
             nd.rel_vel_error_m_s[0], nd.rel_vel_error_m_s[1], nd.rel_vel_error_m_s[2],
             nd.rel_pos_residual_m[0], nd.rel_pos_residual_m[1], nd.rel_pos_residual_m[2],
+            nd.rel_pos_sigma_eci_m[0], nd.rel_pos_sigma_eci_m[1], nd.rel_pos_sigma_eci_m[2],
+            nd.rel_vel_sigma_eci_m_s[0], nd.rel_vel_sigma_eci_m_s[1], nd.rel_vel_sigma_eci_m_s[2],
         ];
         self.history.push(&row);
     }
@@ -316,6 +320,13 @@ impl FormationSim {
         }
         self.chief = x.fixed_rows::<6>(0).into_owned();
         self.deputy = x.fixed_rows::<6>(6).into_owned();
+        let floor = self.cfg.truth_model.gravity.radius_m - 30e3;
+        for (body, s) in [("chief", &self.chief), ("deputy", &self.deputy)] {
+            let r = Vec3::new(s[0], s[1], s[2]).norm();
+            if r < floor {
+                return Err(FfError::Impact { t_s: t1, body: body.into(), radius_m: r });
+            }
+        }
         if let Some(fi) = self.firing {
             let a = on_start.max(t0);
             let b = on_end.min(t1);
@@ -552,5 +563,54 @@ impl FormationSim {
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.
     pub fn coast(&mut self, duration_s: f64) -> FfResult<SegmentSummary> {
         self.run_maneuver(&[], duration_s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actuators::{PwmSettings, ThrusterSettings};
+    use crate::astro::kepler::KeplerElements;
+    use crate::control::Lqr;
+    use crate::dynamics::{ForceModel, Gravity};
+
+    fn config() -> FormationConfig {
+        let fm = ForceModel::new(Gravity::egm2008(2).unwrap(), None);
+        FormationConfig {
+            truth_model: fm.clone(),
+            onboard_model: fm,
+            step_s: 1.0,
+            gnc_period_s: 5.0,
+            prediction_step_s: 25.0,
+            pwm: PwmSettings { period_s: 65.0, thrust_window_s: 15.0, min_on_time_s: 0.0 },
+            thruster: ThrusterSettings { thrust_n: 0.005, isp_s: 35.0, wet_mass_kg: 7.0, propellant_kg: 0.28, magnitude_sigma: 0.0, direction_sigma_rad: 0.0 },
+            slew_rate_rad_s: 0.05,
+            attitude_prediction: true,
+            lqr: Lqr::from_row_major(&[0.0; 18]).unwrap(),
+            record_period_s: 5.0,
+            seed: 1,
+            run: 0,
+        }
+    }
+
+    /// A chief on a suborbital trajectory stops the run with an impact error at the time
+    /// it crosses the surface, and the records up to then are kept.
+    #[test]
+    fn impact_stops_the_run_and_keeps_the_records() {
+        let g = Gravity::egm2008(2).unwrap();
+        // Perigee 100 km below the floor: a = R + 50 km, e such that rp = R - 130 km.
+        let ra = g.radius_m + 200e3;
+        let rp = g.radius_m - 130e3;
+        let el = KeplerElements { a_m: 0.5 * (ra + rp), e: (ra - rp) / (ra + rp), inc: 0.5, raan: 0.0, argp: 0.0, nu: std::f64::consts::PI };
+        let c0 = el.to_cartesian(g.mu);
+        let mut sim = FormationSim::new(config(), c0, c0).unwrap();
+        let err = sim.coast(4000.0).unwrap_err();
+        match err {
+            FfError::Impact { t_s, radius_m, .. } => {
+                assert!(radius_m < g.radius_m - 30e3 && t_s > 100.0 && t_s < 4000.0, "{t_s} {radius_m}");
+                assert!(sim.history.len() as f64 >= (t_s / 5.0).floor());
+            }
+            other => panic!("expected an impact, got {other:?}"),
+        }
     }
 }
