@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from formflight.cluster import (ClusterConfig, circular_state, load_scenario, random_starts, run_cluster,
+from formflight.cluster import (ClusterConfig, circular_state, load_config, random_starts, run_cluster,
                                 run_scenario)
 
 
@@ -30,7 +30,7 @@ def _best(f, repeat):
 
 
 def table1(repeat: int) -> None:
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     res = run_cluster(cfg)
     n_steps = int(cfg.duration_s / cfg.truth_step_s)
     best, med = _best(lambda: run_cluster(cfg), repeat)

@@ -31,6 +31,20 @@ def propagation_case() -> dict:
     }
 
 
+def cluster_case() -> dict:
+    # Kimmich (2009) Table 1 as shipped (its [montecarlo] table disperses the chasers'
+    # starts and the sensor noise levels), without figures, 100 runs of ~10 ms each.
+    import tomllib
+
+    from formflight.scenario.loader import builtin_text
+
+    data = tomllib.loads(builtin_text("kimmich2009"))
+    data.update(name="mc-cluster", figures=False, animation_frames=0)
+    data["montecarlo"].update(root_seed=20091, runs=100, envelope_points=50)
+    return data
+
+
 CASES = {
     "propagation": propagation_case,
+    "cluster": cluster_case,
 }

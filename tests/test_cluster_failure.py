@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import formflight as ff
-from formflight.cluster import load_scenario, run_cluster, run_scenario
+from formflight.cluster import load_config, run_cluster, run_scenario
 
 D = 1000.0
 
@@ -14,7 +14,7 @@ D = 1000.0
 def runs():
     out = {}
     for name in ("kimmich2009_failure", "kimmich2009_failure_guarded"):
-        _, cfg = load_scenario(name)
+        cfg = load_config(name)
         out[name] = run_cluster(cfg)
     return out
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import formflight as ff
-from formflight.cluster import ClusterConfig, load_scenario, run_cluster, run_scenario
+from formflight.cluster import ClusterConfig, load_config, run_cluster, run_scenario
 from formflight.io.tables import read_table
 
 
@@ -17,7 +17,7 @@ def scenario_run(tmp_path_factory):
 
 
 def test_table1_initial_positions_are_the_papers():
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     np.testing.assert_allclose(cfg.initial_states_eci[:, :3] / 1e3,
                                [[6678, 0, 0], [6970, 20, 0], [6480, 50, 0]], rtol=0, atol=1e-9)
     # Circular orbits: v^2 r = mu, v perpendicular to r, co-planar (z = 0).
@@ -41,7 +41,7 @@ def test_equilateral_triangle_within_tolerances(scenario_run):
 
 
 def test_triangle_forms_for_other_noise_seeds():
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     for seed in range(10):
         res = run_cluster(cfg.model_copy(update={"seed": seed}))
         d = res.pairwise_distances()[-1][np.triu_indices(3, 1)]
@@ -51,23 +51,26 @@ def test_triangle_forms_for_other_noise_seeds():
 
 def test_scenario_writes_every_product(scenario_run):
     out, s = scenario_run
-    for name in ("summary.json", "states.parquet", "distances.parquet", "guidance.parquet", "field_single.png",
-                 "field_cluster.png", "distances.png", "eci_animation.gif"):
+    for name in ("summary.json", "manifest.json", "ephemeris.parquet", "distances.parquet", "guidance.parquet",
+                 "field_single.png", "field_cluster.png", "distances.png", "eci_animation.gif"):
         assert (out / name).stat().st_size > 0, name
     assert json.loads((out / "summary.json").read_text())["dv_m_s"] == s["dv_m_s"]
     dist = read_table(out / "distances.parquet")
-    st = read_table(out / "states.parquet")
-    assert set(dist) == {"t_s", "dist_lead_chaser1_m", "dist_lead_chaser2_m", "dist_chaser1_chaser2_m"}
-    # The distance table agrees with the states table.
+    st = read_table(out / "ephemeris.parquet")
+    assert set(dist) == {"t_s", "dist_lead_chaser1_m", "dist_lead_chaser2_m", "dist_chaser1_chaser2_m",
+                         "min_pair_distance_m"}
+    # The distance table agrees with the ephemerides.
     d = np.sqrt(sum((st[f"lead_pos_eci_{a}_m"] - st[f"chaser1_pos_eci_{a}_m"]) ** 2 for a in "xyz"))
     np.testing.assert_allclose(dist["dist_lead_chaser1_m"], d, rtol=1e-12)
+    pairs = np.column_stack([dist[k] for k in dist if k.startswith("dist_")])
+    assert np.array_equal(dist["min_pair_distance_m"], pairs.min(axis=1))
     assert all(c == "t_s" or c.endswith(("_m", "_m_s", "_count")) for c in read_table(out / "guidance.parquet"))
 
 
 def test_lead_flies_its_orbit_as_an_independent_propagation():
     # The lead never maneuvers: its truth matches the foundation's propagator (RK4, 1 s),
     # here with J2..J6 truth (gravity_degree = 6).
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     cfg = cfg.model_copy(update={"gravity_degree": 6, "duration_s": 3000.0})
     res = run_cluster(cfg)
     ref = ff.propagate(cfg.initial_states_eci[0], 3000.0, step=1.0, gravity=ff.Gravity.egm2008(6))
@@ -76,7 +79,7 @@ def test_lead_flies_its_orbit_as_an_independent_propagation():
 
 
 def test_j2_to_j6_truth_also_forms_the_triangle():
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     res = run_cluster(cfg.model_copy(update={"gravity_degree": 6}))
     d = res.pairwise_distances()[-1][np.triu_indices(3, 1)]
     assert d.max() / d.min() - 1.0 < 0.05 and np.all(np.abs(d / 1000.0 - 1.0) < 0.10), d
@@ -84,7 +87,7 @@ def test_j2_to_j6_truth_also_forms_the_triangle():
 
 
 def test_same_seed_same_run_other_seed_other_noise():
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     cfg = cfg.model_copy(update={"duration_s": 600.0})
     a, b = run_cluster(cfg), run_cluster(cfg)
     c = run_cluster(cfg.model_copy(update={"seed": 2}))
@@ -100,7 +103,7 @@ def test_sensing_range_hides_far_satellites():
     # With a 250 km range, chaser1 (293 km from the lead, 491 km from chaser2, and drifting
     # away from both) never senses anyone: it never maneuvers and coasts on its circular
     # orbit, while chaser2 (204 km from the lead) closes in on the lead.
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     res = run_cluster(cfg.model_copy(update={"sensing_range_m": 250e3, "duration_s": 3000.0}))
     d = res.pairwise_distances()
     assert np.minimum(d[:, 1, 0], d[:, 1, 2]).min() > 250e3
@@ -118,18 +121,19 @@ def test_sensing_range_hides_far_satellites():
     ({"target_velocity": "warp"}, "target_velocity"),
 ])
 def test_bad_config_names_the_field(update, msg):
-    _, cfg = load_scenario("kimmich2009")
+    cfg = load_config("kimmich2009")
     with pytest.raises(ValueError, match=msg):
         ClusterConfig(**{**cfg.model_dump(), **update})
 
 
 def test_unknown_scenario_key_is_rejected(tmp_path):
-    from formflight.cluster.scenario import SCENARIO_DIR
+    from formflight.scenario import ScenarioError
+    from formflight.scenario.loader import builtin_text
 
-    text = (SCENARIO_DIR / "kimmich2009.toml").read_text().replace("spacing_m = 1000.0", "spacing_km = 1.0")
+    text = builtin_text("kimmich2009").replace("spacing_m = 1000.0", "spacing_km = 1.0")
     p = tmp_path / "bad.toml"
     p.write_text(text)
-    with pytest.raises(ValueError, match="spacing_km"):
-        load_scenario(p)
-    with pytest.raises(ValueError, match="not a .toml file nor a built-in"):
-        load_scenario("no_such_scenario")
+    with pytest.raises(ScenarioError, match="spacing_km: value 1.0: allowed: no such key"):
+        load_config(p)
+    with pytest.raises(ScenarioError, match="a scenario file or a built-in name"):
+        load_config("no_such_scenario")

@@ -100,7 +100,7 @@ def test_json_schema_rejects_unknown_keys_and_covers_every_kind():
 
 def test_cluster_model_takes_the_papers_table_1():
     # Kimmich 2009, Table 1 (km in the paper): lead (6678, 0), chasers (6970, 20), (6480, 50).
-    m = load_scenario(ROOT / "tests" / "data" / "kimmich2009_table1.toml")
+    m = load_scenario("kimmich2009")
     assert [s.role for s in m.satellites] == ["lead", "chaser", "chaser"]
     assert [(s.pos_x_m, s.pos_y_m) for s in m.satellites] == [(6678e3, 0.0), (6970e3, 20e3), (6480e3, 50e3)]
     assert (m.t_f_s, m.replan_s, m.keep_out_m) == (200.0, 30.0, 200.0)

@@ -1,8 +1,7 @@
 """Cluster-navigation configuration (SI units) and its validation.
 
-`ClusterConfig` is what the Rust core runs. Scenario files use km where the paper does
-(`position_eci_km`); `ClusterScenarioFile` reads them and converts to metres here, at the
-boundary, so nothing past this module sees km.
+`ClusterConfig` is what the Rust core runs; `formflight.cluster.scenario.cluster_config`
+builds it from a scenario file's `ClusterScenario` (formflight.scenario).
 """
 
 from __future__ import annotations
@@ -128,101 +127,3 @@ def circular_state(position_m, normal=(0.0, 0.0, 1.0), mu: float = _MU_EGM2008) 
         raise ValueError(f"position_m = {r.tolist()}: must not be parallel to the orbit normal {list(normal)}")
     v = math.sqrt(mu / np.linalg.norm(r)) * d / np.linalg.norm(d)
     return np.concatenate([r, v])
-
-
-class SatelliteSpec(BaseModel):
-    """One satellite of a scenario file. Position in km (as the paper's Table 1);
-    velocity in km/s, or omitted for a circular orbit about the scenario's orbit normal."""
-
-    model_config = ConfigDict(extra="forbid")
-    name: str
-    position_eci_km: tuple[float, float, float]
-    velocity_eci_km_s: tuple[float, float, float] | None = None
-
-    @field_validator("position_eci_km", "velocity_eci_km_s")
-    @classmethod
-    def _finite(cls, v, info):
-        if v is not None and not all(math.isfinite(x) for x in v):
-            raise ValueError(f"{info.field_name} = {v}: must be finite")
-        return v
-
-
-class ClusterScenarioFile(BaseModel):
-    """The `[cluster]`, `[sensors]`, `[[satellites]]`, `[failure]` and `[guard]` tables of
-    a cluster scenario file (unit-suffixed keys; km only in `*_km` keys)."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    class Cluster(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-        lead: str
-        dimensions: Literal[2, 3] = 2
-        orbit_normal_eci: tuple[float, float, float] = (0.0, 0.0, 1.0)
-        spacing_m: float = 1000.0
-        keep_out_m: float = 200.0
-        ridge_length_m: float | None = None
-        continuation_ratio: float = 1.3
-        continuation_anchor: Literal["lead", "farthest"] = "lead"
-        max_step_m: float = 100_000.0
-        transfer_time_s: float = 200.0
-        guidance_period_s: float = 30.0
-        duration_s: float = 10_000.0
-        truth_step_s: float = 1.0
-        target_velocity: Literal["comoving", "circular"] = "comoving"
-        gravity_degree: int = 1
-        seed: int = 0
-
-    class Sensors(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-        gps_pos_sigma_m: float = 5.0
-        gps_vel_sigma_m_s: float = 0.05
-        rel_pos_sigma_m: float = 1.0
-        sensing_range_m: float | None = None
-
-    class Failure(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-        satellite: str
-        t_s: float
-        dv_hill_m_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-    class Guard(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-        bound_m: float
-
-    scenario: dict = Field(default_factory=dict)
-    cluster: Cluster
-    sensors: Sensors = Sensors()
-    satellites: list[SatelliteSpec]
-    failure: Failure | None = None
-    guard: Guard | None = None
-
-    def to_config(self, seed: int | None = None) -> ClusterConfig:
-        names = [s.name for s in self.satellites]
-        if len(set(names)) != len(names):
-            raise ValueError(f"satellites: names {names} must be unique")
-
-        def index(field: str, name: str) -> int:
-            if name not in names:
-                raise ValueError(f"{field} = {name!r}: must name one of the satellites {names}")
-            return names.index(name)
-
-        c = self.cluster
-        mu = Gravity.egm2008(c.gravity_degree).mu if 1 <= c.gravity_degree <= 6 else _MU_EGM2008
-        states = []
-        for s in self.satellites:
-            r_m = np.asarray(s.position_eci_km, dtype=float) * 1e3
-            if s.velocity_eci_km_s is None:
-                states.append(circular_state(r_m, c.orbit_normal_eci, mu))
-            else:
-                states.append(np.concatenate([r_m, np.asarray(s.velocity_eci_km_s, dtype=float) * 1e3]))
-        failure = None
-        if self.failure is not None:
-            failure = FailureSpec(satellite=index("failure.satellite", self.failure.satellite),
-                                  t_s=self.failure.t_s, dv_hill_m_s=self.failure.dv_hill_m_s)
-        fields = c.model_dump(exclude={"lead", "orbit_normal_eci", "seed"})
-        return ClusterConfig(
-            initial_states_eci=np.array(states), names=tuple(names), lead=index("cluster.lead", c.lead),
-            seed=c.seed if seed is None else seed, failure=failure,
-            guard_bound_m=None if self.guard is None else self.guard.bound_m,
-            **fields, **self.sensors.model_dump(),
-        )

@@ -166,7 +166,7 @@ def plot_distances(res: ClusterResults, path) -> Path:
     return path
 
 
-def animate_eci(res: ClusterResults, path, frames: int = 80, fps: int = 10) -> Path:
+def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Path:
     """Fig. 4 as a GIF: the satellites in ECI (x, y of the orbit plane, km) beside their
     positions relative to the lead in the lead's Hill frame (km)."""
     plt = _plt()
@@ -186,48 +186,60 @@ def animate_eci(res: ClusterResults, path, frames: int = 80, fps: int = 10) -> P
         ez /= np.linalg.norm(ez)
         M = np.vstack([ex, np.cross(ez, ex), ez])
         rel[k] = (res.states[k, :, :3] - r) @ M.T / 1e3
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 5))
+    # The axes and artists are made once and only their data change per frame (clearing and
+    # redrawing the axes cost several times more); a small figure keeps each frame cheap.
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 4))
     th = np.linspace(0, 2 * np.pi, 200)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    a1.fill(6378.1 * np.cos(th), 6378.1 * np.sin(th), color="#cde")
+    a1.set_xlim(-8000, 8000)
+    a1.set_ylim(-8000, 8000)
+    a1.set_aspect("equal")
+    a1.set_xlabel("eci_x_km")
+    a1.set_ylabel("eci_y_km")
+    a2.set_aspect("equal")
+    a2.set_xlabel("hill_x_km (radial)")
+    a2.set_ylabel("hill_y_km (along-track)")
+    a2.set_title("relative to the lead (Hill frame)")
+    from matplotlib.ticker import MaxNLocator
+
+    for ax in (a1, a2):  # tick labels are most of a frame's drawing time: keep them few
+        ax.xaxis.set_major_locator(MaxNLocator(4))
+        ax.yaxis.set_major_locator(MaxNLocator(4))
+    n = len(names)
+    trail = [a1.plot([], [], color=colors[i % len(colors)], lw=0.5)[0] for i in range(n)]
+    dot = [a1.plot([], [], "o", color=colors[i % len(colors)], ms=4)[0] for i in range(n)]
+    rtrail = [a2.plot([], [], color=colors[i % len(colors)], lw=0.6)[0] for i in range(n)]
+    rdot = [a2.plot([], [], "o", color=colors[i % len(colors)], ms=5, label=names[i] if n <= 6 else None)[0]
+            for i in range(n)]
+    if n <= 6:
+        a2.legend(fontsize=7, loc="upper right")
+    title = a1.set_title("ECI, t = 00000 s")
+    fig.tight_layout()
     writer = PillowWriter(fps=fps)
     path = Path(path)
     with writer.saving(fig, str(path), dpi=70):
         for k in rows:
-            a1.cla()
-            a2.cla()
-            a1.fill(6378.1 * np.cos(th), 6378.1 * np.sin(th), color="#cde")
-            for i in range(len(names)):
-                col = colors[i % len(colors)]
-                a1.plot(P[: k + 1, i, 0], P[: k + 1, i, 1], color=col, lw=0.5)
-                a1.plot(P[k, i, 0], P[k, i, 1], "o", color=col, ms=4)
-                a2.plot(rel[max(0, k - 40): k + 1, i, 0], rel[max(0, k - 40): k + 1, i, 1], color=col, lw=0.6)
-                a2.plot(rel[k, i, 0], rel[k, i, 1], "o", color=col, ms=5, label=names[i] if len(names) <= 6 else None)
-            a1.set_xlim(-8000, 8000)
-            a1.set_ylim(-8000, 8000)
-            a1.set_aspect("equal")
-            a1.set_xlabel("eci_x_km")
-            a1.set_ylabel("eci_y_km")
-            a1.set_title(f"ECI, t = {res.t_s[k]:.0f} s")
+            for i in range(n):
+                trail[i].set_data(P[: k + 1, i, 0], P[: k + 1, i, 1])
+                dot[i].set_data(P[k: k + 1, i, 0], P[k: k + 1, i, 1])
+                rtrail[i].set_data(rel[max(0, k - 40): k + 1, i, 0], rel[max(0, k - 40): k + 1, i, 1])
+                rdot[i].set_data(rel[k: k + 1, i, 0], rel[k: k + 1, i, 1])
+            title.set_text(f"ECI, t = {res.t_s[k]:.0f} s")
             span = max(3.0 * cfg.spacing_m / 1e3, 1.2 * np.abs(rel[k, :, :2]).max())
             a2.set_xlim(-span, span)
             a2.set_ylim(-span, span)
-            a2.set_aspect("equal")
-            a2.set_xlabel("hill_x_km (radial)")
-            a2.set_ylabel("hill_y_km (along-track)")
-            a2.set_title("relative to the lead (Hill frame)")
-            if len(names) <= 6:
-                a2.legend(fontsize=7, loc="upper right")
             writer.grab_frame()
     plt.close(fig)
     return path
 
 
-def write_all(res: ClusterResults, out_dir, animation: bool = True) -> list[Path]:
+def write_all(res: ClusterResults, out_dir, animation_frames: int = 30) -> list[Path]:
     out = Path(out_dir)
     cfg = res.config
     files = [plot_field_single(cfg.spacing_m, cfg.keep_out_m, out / "field_single.png", cfg.ridge_length_m),
              plot_field_cluster(res, out / "field_cluster.png", row=len(res.t_s) - 2),
              plot_distances(res, out / "distances.png")]
-    if animation:
-        files.append(animate_eci(res, out / "eci_animation.gif"))
+    if animation_frames > 0:
+        files.append(animate_eci(res, out / "eci_animation.gif", frames=animation_frames))
     return files

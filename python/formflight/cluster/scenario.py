@@ -1,65 +1,85 @@
-"""Cluster scenarios: load a TOML file (or a built-in name), run it, write the results.
+"""Cluster scenarios: the framework's `ClusterScenario` (kind = "cluster") as a run.
 
-`run_scenario("kimmich2009", out_dir)` writes into out_dir:
+`run_scenario("kimmich2009", out_dir)` loads the scenario through
+`formflight.scenario.load_scenario` (a file path or a built-in name) and writes into out_dir:
   summary.json           final pairwise distances, smallest distance ever, time to
                          converge, dV per satellite, the field constants
-  states.parquet         t_s and, per satellite, pos/vel_eci_{x,y,z}_m(_s), dv_cum_m_s
-  distances.parquet      t_s and dist_{a}_{b}_m for every pair
-  guidance.parquet       t_s and, per chaser, dv_eci_*_m_s, step_eci_*_m, peak_eci_*_m,
-                         working_spacing_m, ignored_count
+  manifest.json          the scenario as run, the seed, the version, the wall time
+  ephemeris.parquet      t_s and, per satellite, {name}_pos/vel_eci_{x,y,z}_m(_s)
+  distances.parquet      t_s, dist_{a}_{b}_m for every pair, min_pair_distance_m
+  guidance.parquet       t_s and, per satellite, dv_cum_m_s; per chaser dv_eci_*_m_s,
+                         step_eci_*_m, peak_eci_*_m, working_spacing_m, ignored_count
   field_single.png       potential field of one satellite (the paper's Fig. 1)
   field_cluster.png      net field seen by a chaser (Fig. 2)
   distances.png          pairwise distances and dV over time
   eci_animation.gif      the satellites in ECI and around the lead (Fig. 4)
+The figures follow the scenario's `figures` and `animation_frames` keys.
 """
 
 from __future__ import annotations
 
-import json
-import math
-import time
-import tomllib
 from pathlib import Path
 
 import numpy as np
 
-from formflight.cluster.config import ClusterConfig, ClusterScenarioFile
-from formflight.cluster.simulate import ClusterResults, field_constants, run_cluster
-
-#: Where built-in scenario names are looked up (the repository's scenarios/ folder).
-SCENARIO_DIR = Path(__file__).resolve().parents[3] / "scenarios"
+from formflight.cluster.config import ClusterConfig, FailureSpec
+from formflight.cluster.simulate import ClusterResults, field_constants, random_starts, run_cluster
+from formflight.gravity import Gravity
+from formflight.scenario.cluster import ClusterScenario
 
 #: Relative tolerance on the nearest-neighbour distances that defines convergence.
 CONVERGE_TOL = 0.05
 
-
-def scenario_path(scenario: str | Path) -> Path:
-    """A scenario file path, or the file of a built-in name such as "kimmich2009"."""
-    p = Path(scenario)
-    if p.suffix == ".toml" and p.is_file():
-        return p
-    named = SCENARIO_DIR / f"{scenario}.toml"
-    if named.is_file():
-        return named
-    known = sorted(q.stem for q in SCENARIO_DIR.glob("*.toml")) if SCENARIO_DIR.is_dir() else []
-    raise ValueError(f"scenario = {str(scenario)!r}: not a .toml file nor a built-in scenario name "
-                     f"(built-in: {', '.join(known) or 'none found'})")
+DISTANCES_FILE = "distances.parquet"
 
 
-def load_scenario(scenario: str | Path, seed: int | None = None) -> tuple[dict, ClusterConfig]:
-    """Read and validate a cluster scenario; returns its [scenario] table and the config."""
-    path = scenario_path(scenario)
-    with open(path, "rb") as fh:
-        raw = tomllib.load(fh)
-    kind = raw.get("scenario", {}).get("kind", "cluster")
-    if kind != "cluster":
-        raise ValueError(f"scenario.kind = {kind!r}: this runner handles 'cluster' scenarios")
-    spec = ClusterScenarioFile.model_validate(raw)
-    meta = {"name": path.stem, **spec.scenario, "file": str(path)}
-    return meta, spec.to_config(seed=seed)
+def cluster_config(sc: ClusterScenario, seed: int = 0) -> ClusterConfig:
+    """The SI run configuration of a checked scenario; `seed` drives the sensor noise and
+    the positions of the `[random]` chasers."""
+    if not isinstance(sc, ClusterScenario):
+        raise ValueError(f"scenario = {sc!r}: must be a formflight.scenario.ClusterScenario")
+    gravity = Gravity.egm2008(sc.dynamics.gravity_degree)
+    states = sc.initial_states_eci(gravity.mu)
+    names = [s.name for s in sc.satellites]
+    lead = sc.lead_index()
+    if sc.random is not None:
+        extra = random_starts(states[lead], sc.random.count, sc.random.radius_m, sc.random.min_separation_m,
+                              planar=sc.dims == 2, mu=gravity.mu, seed=seed)[1:]
+        states = np.vstack([states, extra])
+        names += [f"random{i + 1}" for i in range(len(extra))]
+    failure = None
+    if sc.failure is not None:
+        f = sc.failure
+        failure = FailureSpec(satellite=names.index(f.satellite), t_s=f.t_s,
+                              dv_hill_m_s=(f.dv_hill_x_m_s, f.dv_hill_y_m_s, f.dv_hill_z_m_s))
+    fl, se = sc.field, sc.sensing
+    return ClusterConfig(
+        initial_states_eci=states, names=tuple(names), lead=lead, dimensions=sc.dims, spacing_m=sc.spacing_m,
+        keep_out_m=sc.keep_out_m, ridge_length_m=fl.ridge_length_m, continuation_ratio=fl.continuation_ratio,
+        continuation_anchor=fl.continuation_anchor, max_step_m=fl.max_step_m, transfer_time_s=sc.t_f_s,
+        guidance_period_s=sc.replan_s, duration_s=sc.duration_s, truth_step_s=sc.dynamics.step_s,
+        target_velocity=fl.target_velocity, gravity_degree=sc.dynamics.gravity_degree,
+        gps_pos_sigma_m=se.gps_pos_sigma_m, gps_vel_sigma_m_s=se.gps_vel_sigma_m_s,
+        rel_pos_sigma_m=se.rel_pos_sigma_m, sensing_range_m=se.range_m, seed=int(seed), failure=failure,
+        guard_bound_m=None if sc.guard is None else sc.guard.bound_m,
+    )
 
 
-def summarize(res: ClusterResults, wall_s: float | None = None) -> dict:
+def load_config(scenario: str | Path | ClusterScenario, seed: int = 0) -> ClusterConfig:
+    """The run configuration of a scenario file, built-in name or model."""
+    return cluster_config(_model(scenario), seed)
+
+
+def _model(scenario: str | Path | ClusterScenario) -> ClusterScenario:
+    from formflight.scenario import load_scenario
+
+    sc = scenario if isinstance(scenario, ClusterScenario) else load_scenario(scenario)
+    if not isinstance(sc, ClusterScenario):
+        raise ValueError(f"kind = {sc.kind!r}: this runner handles 'cluster' scenarios")
+    return sc
+
+
+def summarize(res: ClusterResults) -> dict:
     """The numbers of a run that summary.json reports (SI units, keys unit-suffixed)."""
     cfg = res.config
     names = res.names
@@ -70,7 +90,8 @@ def summarize(res: ClusterResults, wall_s: float | None = None) -> dict:
     t_conv = res.time_to_converge(CONVERGE_TOL, satellites=active)
     fin = np.array(list(pairs.values()))
     k = field_constants(cfg.spacing_m, cfg.keep_out_m, cfg.ridge_length_m)
-    out = {
+    return {
+        "kind": "cluster",
         "n_satellites": n,
         "spacing_m": cfg.spacing_m,
         "keep_out_m": cfg.keep_out_m,
@@ -85,35 +106,31 @@ def summarize(res: ClusterResults, wall_s: float | None = None) -> dict:
         "converge_satellites": [names[i] for i in active],
         "time_to_converge_s": t_conv,
         "dv_m_s": dict(zip(names, map(float, res.dv_total_m_s))),
+        "dv_total_m_s": float(res.dv_total_m_s.sum()),
         "duration_s": float(res.t_s[-1]),
         "field": {"ridge_length_m": k["ridge_length_m"], "lambda": k["lambda"], "valley_a_m6": k["a_m6"],
                   "reach_spacings": k["reach"]},
         "error": res.error,
     }
-    if wall_s is not None:
-        out["wall_time_s"] = wall_s
-    return out
 
 
 def write_histories(res: ClusterResults, out_dir: Path) -> list[Path]:
+    from formflight.io.results import write_ephemerides
     from formflight.io.tables import write_table
 
     names = res.names
     t = res.t_s
-    st = {"t_s": t}
-    for i, nm in enumerate(names):
-        for c, ax in enumerate("xyz"):
-            st[f"{nm}_pos_eci_{ax}_m"] = res.states[:, i, c]
-        for c, ax in enumerate("xyz"):
-            st[f"{nm}_vel_eci_{ax}_m_s"] = res.states[:, i, 3 + c]
-        st[f"{nm}_dv_cum_m_s"] = res.dv_cum_m_s[:, i]
+    ephem = write_ephemerides(out_dir, t, {nm: res.states[:, i] for i, nm in enumerate(names)})
     dist = {"t_s": t}
     D = res.pairwise_distances()
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
             dist[f"dist_{names[i]}_{names[j]}_m"] = D[:, i, j]
+    iu = np.triu_indices(len(names), 1)
+    dist["min_pair_distance_m"] = D[:, iu[0], iu[1]].min(axis=1)
     gd = {"t_s": t}
     for i, nm in enumerate(names):
+        gd[f"{nm}_dv_cum_m_s"] = res.dv_cum_m_s[:, i]
         if i == res.config.lead:
             continue
         for c, ax in enumerate("xyz"):
@@ -123,35 +140,34 @@ def write_histories(res: ClusterResults, out_dir: Path) -> list[Path]:
         gd[f"{nm}_working_spacing_m"] = res.working_spacing_m[:, i]
         gd[f"{nm}_ignored_count"] = res.ignored_count[:, i]
     meta = {"frame": "eci", "units": "SI"}
-    return [write_table(out_dir / "states.parquet", st, meta), write_table(out_dir / "distances.parquet", dist, meta),
-            write_table(out_dir / "guidance.parquet", gd, meta)]
+    return [ephem, write_table(out_dir / DISTANCES_FILE, dist, meta), write_table(out_dir / "guidance.parquet", gd, meta)]
 
 
-def run_scenario(scenario: str | Path, out_dir: str | Path, seed: int | None = None, *,
-                 animation: bool = True) -> dict:
-    """Run a cluster scenario (file path or built-in name) and write summary.json, the
-    Parquet histories, the figures and (unless `animation` is False) the ECI GIF into
-    `out_dir`. `seed` overrides the scenario's seed. Returns the summary."""
+def run_model(sc: ClusterScenario, out_dir: str | Path, seed: int = 0) -> dict:
+    """Run a checked scenario, write its histories and figures into `out_dir`, return the
+    summary (the framework's runner function; summary.json and manifest.json are the
+    framework's)."""
     from formflight.cluster import plots
 
-    meta, cfg = load_scenario(scenario, seed=seed)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    res = run_cluster(cfg)
-    wall = time.perf_counter() - t0
-    summary = {"scenario": meta, "seed": int(cfg.seed), **summarize(res, wall)}
-    files = [p.name for p in write_histories(res, out)]
-    files += [p.name for p in plots.write_all(res, out, animation=animation)]
-    summary["files"] = sorted(files + ["summary.json"])
-    tmp = out / ".summary.json.tmp"
-    tmp.write_text(json.dumps(summary, indent=2, allow_nan=False, default=_json_default))
-    tmp.replace(out / "summary.json")
-    return summary
+    res = run_cluster(cluster_config(sc, seed))
+    write_histories(res, out)
+    if sc.figures:
+        plots.write_all(res, out, animation_frames=sc.animation_frames)
+    elif sc.animation_frames > 0:
+        plots.animate_eci(res, out / "eci_animation.gif", frames=sc.animation_frames)
+    return summarize(res)
 
 
-def _json_default(o):
-    if isinstance(o, (np.floating, np.integer)):
-        v = o.item()
-        return None if isinstance(v, float) and not math.isfinite(v) else v
-    raise TypeError(f"{type(o).__name__} is not JSON serializable")
+def run_scenario(scenario: str | Path | ClusterScenario, out_dir: str | Path, seed: int = 0, *,
+                 animation: bool = True) -> dict:
+    """Run a cluster scenario (file path, built-in name or model) into `out_dir`: the
+    histories, figures, summary.json and manifest.json. animation=False leaves out the GIF.
+    Returns the summary."""
+    from formflight.runners import run_scenario as run_framework
+
+    sc = _model(scenario)
+    if not animation:
+        sc = sc.model_copy(update={"animation_frames": 0})
+    return run_framework(sc, out_dir, seed)

@@ -83,6 +83,8 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         data, record["dispersions"] = apply_values(nominal, draw(mc, rng, nominal))
         model = validate_scenario(data)
         runner = get_runner(model.kind)
+        if runner.campaign_overrides:
+            model = model.model_copy(update=dict(runner.campaign_overrides))
         with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
             summary = runner.fn(model, Path(tmp), seed)
             record["envelope_t_s"], record["envelope"] = _envelope(runner, model, Path(tmp), envelope_points)

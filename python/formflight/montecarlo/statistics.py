@@ -71,7 +71,10 @@ def plot_campaign(out_dir: Path, cols: dict[str, np.ndarray], env, envelope_colu
     plots.mkdir(exist_ok=True)
     written = []
     figs = [k for k in cols if k.startswith("fig.")]
-    spread = [k for k in figs if np.nanstd(cols[k]) > 0 and np.isfinite(cols[k]).sum() > 1]
+    # max > min, not std > 0: the std of a constant column can round to a tiny positive value,
+    # which leaves no range for the bins.
+    spread = [k for k in figs if np.isfinite(cols[k]).sum() > 1
+              and np.nanmax(cols[k]) > np.nanmin(cols[k])]
     for k in (spread or figs[:4])[:MAX_HISTOGRAMS]:
         v = cols[k][np.isfinite(cols[k])]
         if len(v) == 0:

@@ -21,6 +21,10 @@ class ClusterDynamics(Dynamics):
 
     gravity_degree: Whole = Field(1, ge=1, le=6, description="Zonal degree: 1 point mass (paper), up to 6 (J2..J6) [-].")
 
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.drag:
+            yield Problem(join(path, "drag"), self.drag, "false (the cluster truth models gravity only)")
+
 
 class Satellite(Strict):
     """One cluster member; velocity defaults to the circular velocity at its position."""
@@ -57,7 +61,7 @@ class PotentialField(Strict):
     constants derived from spacing_m and keep_out_m."""
 
     ridge_length_m: Real | None = Field(None, gt=0, description="Ridge decay length L [m]; left out = (spacing - keep_out)/2.")
-    continuation_ratio: Real = Field(3.0, ge=0, description="Working spacing max(d, anchor distance / ratio); 0 = off [-].")
+    continuation_ratio: Real = Field(1.3, ge=0, description="Working spacing max(d, anchor distance / ratio); 0 = off [-].")
     continuation_anchor: Literal["lead", "farthest"] = Field(
         "lead", description="Distance that sets the working spacing: to the lead, or to the farthest satellite.")
     max_step_m: Real = Field(100e3, gt=0, description="Cap on the distance to the intermediate target [m].")
@@ -90,8 +94,9 @@ class ClusterScenario(ScenarioBase):
     spacing_m: Real = Field(1000.0, gt=0, description="Designed distance between neighbours [m].")
     keep_out_m: Real = Field(200.0, gt=0, description="No two satellites closer than this [m] (paper: 0.2 km); < spacing_m / 2.")
     t_f_s: Real = Field(200.0, gt=0, description="CW transfer time to the intermediate target [s].")
-    replan_s: Real = Field(30.0, gt=0, description="Re-planning interval [s]; a whole multiple of dynamics.step_s.")
-    output_step_s: Real = Field(10.0, gt=0, description="Interval between recorded states [s].")
+    replan_s: Real = Field(30.0, gt=0, description="Re-planning interval [s]; a whole multiple of dynamics.step_s; one history row per plan.")
+    figures: bool = Field(True, description="Write the figures (fields, distances) with the run's histories.")
+    animation_frames: Whole = Field(30, ge=0, le=1000, description="Frames of the ECI animation GIF; 0 = no animation [-].")
     orbit_normal_eci_x: Real = Field(0.0, description="Orbit normal of circular starts, ECI x [-].")
     orbit_normal_eci_y: Real = Field(0.0, description="Orbit normal, ECI y [-].")
     orbit_normal_eci_z: Real = Field(1.0, description="Orbit normal, ECI z [-] (paper: the x-y plane).")
@@ -159,6 +164,9 @@ class ClusterScenario(ScenarioBase):
                 yield Problem(join(p, "pos_x_m"), s.pos_x_m,
                               f"a position {MIN_PERIGEE_ALTITUDE_M:.0f} to {MAX_APOGEE_ALTITUDE_M:.0f} m above the "
                               f"surface (this one is at {alt:.0f} m)")
+        if self.random is not None and self.random.min_separation_m >= self.random.radius_m:
+            yield Problem("random.min_separation_m", self.random.min_separation_m,
+                          f"< random.radius_m ({self.random.radius_m:g} m)")
         if self.failure is not None:
             if self.failure.satellite not in names:
                 yield Problem("failure.satellite", self.failure.satellite, f"the name of a listed chaser ({', '.join(names)})")
