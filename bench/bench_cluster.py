@@ -43,8 +43,8 @@ def table1(repeat: int) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         best, med = _best(lambda: run_scenario("kimmich2009", tmp, animation=False), max(1, repeat // 5))
         print(f"  run_scenario without the GIF          best {best:8.3f} s    median {med:8.3f} s")
-        best, med = _best(lambda: run_scenario("kimmich2009", tmp), 1)
-        print(f"  run_scenario with the GIF             {best:8.3f} s")
+        best, med = _best(lambda: run_scenario("kimmich2009", tmp), 3)
+        print(f"  run_scenario with the GIF (30 frames) {best:8.3f} s")
 
 
 def campaign(n_satellites: int, seeds: int) -> None:
