@@ -76,6 +76,7 @@ def test_random_cluster_settles_through_the_runner(tmp_path):
     ("[dynamics]\ndrag = true\n", "dynamics.drag"),
     ("[sensing]\nrel_pos_sigma_m = -1.0\n", "sensing.rel_pos_sigma_m"),
     ("[failure]\nsatellite = \"lead\"\nt_s = 10.0\n", "failure.satellite"),
+    ("[[satellites]]\nname = \"random2\"\npos_x_m = 6879000.0\npos_y_m = 0.0\n", "satellites.1.name"),
 ])
 def test_bad_cluster_keys_name_the_field(edit, path):
     with pytest.raises(ScenarioError) as exc:

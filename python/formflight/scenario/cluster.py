@@ -152,6 +152,8 @@ class ClusterScenario(ScenarioBase):
             p = join("satellites", i)
             if s.name in names:
                 yield Problem(join(p, "name"), s.name, "a name not used by another satellite")
+            elif self.random is not None and s.name in {f"random{k + 1}" for k in range(self.random.count)}:
+                yield Problem(join(p, "name"), s.name, "a name other than random1..randomN (the [random] chasers' names)")
             names.append(s.name)
             vel = (s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s)
             if any(v is None for v in vel) and any(v is not None for v in vel):
