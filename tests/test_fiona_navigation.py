@@ -93,3 +93,14 @@ def test_reported_covariance_matches_the_actual_errors():
             z.append(h[f"est_err_rel_pos_eci_{c}_m"][k:] / h[f"est_sigma_rel_pos_eci_{c}_m"][k:])
     rms = float(np.sqrt(np.mean(np.concatenate(z) ** 2)))
     assert 0.75 < rms < 1.25, rms
+
+
+def test_history_holds_the_estimated_absolute_states():
+    # The recorded estimates sit within the GPS absolute noise of the truth (3.5 m a
+    # channel), far closer after the filter has converged.
+    r = run_station_keeping(FionaConfig(), FormationSpec("ato", 1000.0), 2, navigation=NavigationConfig())
+    h = r.history
+    k = len(h["t_s"]) // 2
+    for who in ("chief", "deputy"):
+        err = np.sqrt(sum((h[f"est_{who}_pos_eci_{c}_m"][k:] - h[f"{who}_pos_eci_{c}_m"][k:]) ** 2 for c in "xyz"))
+        assert np.sqrt(np.mean(err ** 2)) < 3.5

@@ -28,7 +28,7 @@ use rand_pcg::Pcg64Mcg;
 type State12 = SVector<f64, 12>;
 
 /// Columns of the time history, one row per record tick.
-pub const HISTORY_COLUMNS: [&str; 63] = [
+pub const HISTORY_COLUMNS: [&str; 75] = [
     "t_s", "phase_index",
     "chief_pos_eci_x_m", "chief_pos_eci_y_m", "chief_pos_eci_z_m",
     "chief_vel_eci_x_m_s", "chief_vel_eci_y_m_s", "chief_vel_eci_z_m_s",
@@ -50,6 +50,10 @@ pub const HISTORY_COLUMNS: [&str; 63] = [
     "residual_rel_pos_eci_x_m", "residual_rel_pos_eci_y_m", "residual_rel_pos_eci_z_m",
     "est_sigma_rel_pos_eci_x_m", "est_sigma_rel_pos_eci_y_m", "est_sigma_rel_pos_eci_z_m",
     "est_sigma_rel_vel_eci_x_m_s", "est_sigma_rel_vel_eci_y_m_s", "est_sigma_rel_vel_eci_z_m_s",
+    "est_chief_pos_eci_x_m", "est_chief_pos_eci_y_m", "est_chief_pos_eci_z_m",
+    "est_chief_vel_eci_x_m_s", "est_chief_vel_eci_y_m_s", "est_chief_vel_eci_z_m_s",
+    "est_deputy_pos_eci_x_m", "est_deputy_pos_eci_y_m", "est_deputy_pos_eci_z_m",
+    "est_deputy_vel_eci_x_m_s", "est_deputy_vel_eci_y_m_s", "est_deputy_vel_eci_z_m_s",
 ];
 
 /// Columns of the firing log, one row per firing.
@@ -243,6 +247,7 @@ impl FormationSim {
         let u = self.u_cmd_hill;
         let r = self.ref_hill;
         let nd = self.nav.diagnostics();
+        let (ec, ed) = (self.last_nav.chief_eci, self.last_nav.deputy_eci);
         let row = [
             self.t_s(), self.phase_index as f64,
             c[0], c[1], c[2], c[3], c[4], c[5],
@@ -261,6 +266,8 @@ impl FormationSim {
             nd.rel_pos_residual_m[0], nd.rel_pos_residual_m[1], nd.rel_pos_residual_m[2],
             nd.rel_pos_sigma_eci_m[0], nd.rel_pos_sigma_eci_m[1], nd.rel_pos_sigma_eci_m[2],
             nd.rel_vel_sigma_eci_m_s[0], nd.rel_vel_sigma_eci_m_s[1], nd.rel_vel_sigma_eci_m_s[2],
+            ec[0], ec[1], ec[2], ec[3], ec[4], ec[5],
+            ed[0], ed[1], ed[2], ed[3], ed[4], ed[5],
         ];
         self.history.push(&row);
     }
