@@ -96,11 +96,11 @@ def test_reported_covariance_matches_the_actual_errors():
 
 
 def test_history_holds_the_estimated_absolute_states():
-    # The recorded estimates sit within the GPS absolute noise of the truth (3.5 m a
-    # channel), far closer after the filter has converged.
+    # The recorded estimates are far closer to the truth than one GPS fix (3.5 m a
+    # channel, 6.1 m in 3D): the filter averages fixes through the dynamics (~0.13 m).
     r = run_station_keeping(FionaConfig(), FormationSpec("ato", 1000.0), 2, navigation=NavigationConfig())
     h = r.history
     k = len(h["t_s"]) // 2
     for who in ("chief", "deputy"):
         err = np.sqrt(sum((h[f"est_{who}_pos_eci_{c}_m"][k:] - h[f"{who}_pos_eci_{c}_m"][k:]) ** 2 for c in "xyz"))
-        assert np.sqrt(np.mean(err ** 2)) < 3.5
+        assert np.sqrt(np.mean(err ** 2)) < 0.5
