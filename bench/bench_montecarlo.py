@@ -70,7 +70,7 @@ def per_run_cost(data: dict, repeat: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=24)
-    ap.add_argument("--orbits", type=int, default=40,
+    ap.add_argument("--orbits", type=int, default=None,
                     help="orbits per run; 40 makes a run cost about 0.1-0.2 s, like a 10-orbit station keeping with navigation")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--kind", default=None,
@@ -90,14 +90,17 @@ def main() -> None:
                 pass
     if kind == "propagation":
         data = propagation_case()
-        data["orbits"] = args.orbits
+        data["orbits"] = args.orbits or 40
         data["output_step_s"] = 60.0
         data["integrator"] = args.integrator
         how = "RK4 1 s" if args.integrator == "rk4" else "DOP853 rtol 1e-12, output 60 s"
-        what = f"a {args.orbits}-orbit chief+deputy propagation (J2..J6, {how}) with 7 dispersions"
+        what = f"a {data['orbits']}-orbit chief+deputy propagation (J2..J6, {how}) with 7 dispersions"
     else:
         data = CASES[kind]()
-        what = f"the {kind} case of tests/montecarlo_cases.py"
+        if kind == "station_keeping":
+            # The example: a 10-orbit 1000 m ATO with navigation.
+            data["orbits"] = args.orbits or 10
+        what = f"the {kind} case of tests/montecarlo_cases.py ({data.get('orbits', '-')} orbits)"
     model = validate_scenario(data)
     print(f"machine: {os.cpu_count()} logical cores; campaign: {args.runs} runs of {what}")
     campaign_time(model, 2, 2)  # warm-up: imports, first allocation
@@ -123,17 +126,23 @@ def main() -> None:
     # alike under background load, so p is a steadier figure than the speed-up itself.
     import formflight.propagation as fprop
 
-    inner = fprop._core.propagate
+    # The Rust entry points a campaign run spends its simulation in (GIL released inside).
+    core = fprop._core
+    names = ("propagate", "run_formation")
+    inner = {n: getattr(core, n) for n in names}
     spent = [0.0]
 
-    def timed(*a, **k):
-        t0 = time.perf_counter()
-        try:
-            return inner(*a, **k)
-        finally:
-            spent[0] += time.perf_counter() - t0
+    def timer(fn):
+        def timed(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[0] += time.perf_counter() - t0
+        return timed
 
-    fprop._core.propagate = timed
+    for n in names:
+        setattr(core, n, timer(inner[n]))
     try:
         shares = []
         for _ in range(3):
@@ -141,9 +150,10 @@ def main() -> None:
             wall, _ = campaign_time(model, args.runs, 1)
             shares.append(spent[0] / wall)
     finally:
-        fprop._core.propagate = inner
+        for n in names:
+            setattr(core, n, inner[n])
     p = max(shares)
-    print(f"share of the serial campaign inside the Rust propagation (GIL released): {p:.3f} "
+    print(f"share of the serial campaign inside the Rust simulation (GIL released): {p:.3f} "
           f"(all: {', '.join(f'{x:.3f}' for x in shares)}); Amdahl bound on two free cores "
           f"counting only that part as parallel: {1 / ((1 - p) + p / 2):.2f}x")
     print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())} "

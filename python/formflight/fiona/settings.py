@@ -6,6 +6,7 @@ dict that the Rust core builds its simulation from.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass, field, replace
 
@@ -62,6 +63,14 @@ class FormationSpec:
         if self.reference == "paper":
             return "elliptical"
         return "elliptical" if e >= ATO_ELLIPTICAL_MIN_E else "circular"
+
+
+@functools.lru_cache(maxsize=256)
+def _gain(n: float, q_scale: float, r_scale: float, q_pos_scale: float, q_vel_scale: float) -> np.ndarray:
+    # Solved once per orbit and weights: a campaign's runs share it, and the LAPACK call
+    # would otherwise run (and spin its threads) in every run.
+    q, r = paper_weights(n, q_scale, r_scale, q_pos_scale=q_pos_scale, q_vel_scale=q_vel_scale)
+    return lqr_gain(n, q, r)
 
 
 @dataclass(frozen=True)
@@ -163,9 +172,8 @@ class FionaConfig:
         return 2 * math.pi / self.mean_motion_rad_s
 
     def gain(self) -> np.ndarray:
-        q, r = paper_weights(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale,
-                             q_pos_scale=self.lqr_q_pos_scale, q_vel_scale=self.lqr_q_vel_scale)
-        return lqr_gain(self.mean_motion_rad_s, q, r)
+        return _gain(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale, self.lqr_q_pos_scale,
+                     self.lqr_q_vel_scale).copy()
 
     def core_dict(self, gain: np.ndarray | None = None) -> dict:
         g = self.gravity

@@ -86,7 +86,11 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         if runner.campaign_overrides:
             model = model.model_copy(update=dict(runner.campaign_overrides))
         with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
-            with campaign_run():
+            # Runs are the parallel unit: BLAS/LAPACK inside a run stays on one thread (its
+            # worker threads would otherwise spin on the cores the other runs need).
+            from threadpoolctl import threadpool_limits
+
+            with campaign_run(), threadpool_limits(limits=1):
                 summary = runner.fn(model, Path(tmp), seed)
             record["envelope_t_s"], record["envelope"] = _envelope(runner, model, Path(tmp), envelope_points)
         flat = flatten(summary)

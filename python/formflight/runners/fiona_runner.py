@@ -75,9 +75,13 @@ def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, s
     if r.error:
         raise RuntimeError(r.error)
     out = Path(out_dir)
-    write_table(out / "history.parquet", r.history, metadata={"frames": "eci, hill (chief's: x radial, z normal)"})
-    write_table(out / "firings.parquet", r.firings)
-    _ephemerides(out, r.history)
+    if figures_wanted():
+        write_table(out / "history.parquet", r.history, metadata={"frames": "eci, hill (chief's: x radial, z normal)"})
+        write_table(out / "firings.parquet", r.firings)
+        _ephemerides(out, r.history)
+    else:
+        # A campaign run keeps only its envelope column.
+        write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
     s = r.summary
     return {
         "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
@@ -119,7 +123,7 @@ def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> di
     if figures_wanted():
         write_mission_outputs(r, out_dir)
     else:
-        write_table(Path(out_dir) / "history.parquet", r.history)
+        write_table(Path(out_dir) / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
     _ephemerides(Path(out_dir), r.history)
     report_progress(n + 1, n + 1, "done")
     return r.summary()
