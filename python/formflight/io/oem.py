@@ -4,13 +4,12 @@ directory, written through the ccsds-ndm library: one segment per spacecraft."""
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from datetime import datetime, timedelta, timezone
 from pathlib import Path
 
 import numpy as np
 
+from formflight.io.atomic import atomic_write_text
 from formflight.io.results import read_ephemerides, read_json
 
 
@@ -87,13 +86,4 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None) -> Path:
     t_s, states = read_ephemerides(results_dir)
     text = oem_text(t_s, states, epoch_utc, comment=f"formflight scenario {scenario_name}".strip())
     out = Path(out) if out is not None else results_dir / "ephemeris.oem"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="ascii") as fh:
-            fh.write(text)
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return out
+    return atomic_write_text(out, text, encoding="ascii")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from formflight.io.atomic import atomic_write_json
+from formflight.io.results import write_json
 from formflight.io.tables import write_table
 
 
@@ -16,7 +16,7 @@ def write_mission_outputs(result, out_dir: str | Path) -> dict[str, Path]:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     summary = result.summary()
-    files = {"summary": atomic_write_json(out / "summary.json", summary)}
+    files = {"summary": write_json(out / "summary.json", summary)}
     meta = {"frame_eci": "Earth-centred inertial", "frame_hill": "chief Hill frame: x radial, z orbit normal, y = z x x",
             "scenario": result.spec.name}
     files["history"] = write_table(out / "history.parquet", result.history, metadata=meta)
