@@ -41,7 +41,7 @@ fn flat1<'py, T: numpy::Element + Copy>(py: Python<'py>, rows: &[Vec<T>], n: usi
 /// Run a cluster simulation; returns a dict of numpy arrays and scalars (SI units).
 #[pyfunction]
 #[pyo3(signature = (initial_states, lead, planar, spacing_m, keep_out_m, ridge_length_m, continuation_ratio,
-    continuation_anchor, max_step_m, transfer_time_s, guidance_period_s, duration_s, truth_step_s, target_velocity, mu, radius_m,
+    continuation_anchor, max_step_m, transfer_time_s, max_approach_speed_m_s, guidance_period_s, duration_s, truth_step_s, target_velocity, mu, radius_m,
     zonal, gps_pos_sigma_m, gps_vel_sigma_m_s, rel_pos_sigma_m, sensing_range_m, seed, failure, guard_bound_m))]
 #[allow(clippy::too_many_arguments)]
 fn cluster_run<'py>(
@@ -56,6 +56,7 @@ fn cluster_run<'py>(
     continuation_anchor: &str,
     max_step_m: f64,
     transfer_time_s: f64,
+    max_approach_speed_m_s: Option<f64>,
     guidance_period_s: f64,
     duration_s: f64,
     truth_step_s: f64,
@@ -74,9 +75,10 @@ fn cluster_run<'py>(
     let target_velocity = match target_velocity {
         "comoving" => TargetVelocity::Comoving,
         "circular" => TargetVelocity::Circular,
+        "natural" => TargetVelocity::Natural,
         other => {
             return Err(PyValueError::new_err(format!(
-                "target_velocity = {other:?}: must be \"comoving\" or \"circular\""
+                "target_velocity = {other:?}: must be \"comoving\", \"circular\" or \"natural\""
             )))
         }
     };
@@ -100,6 +102,7 @@ fn cluster_run<'py>(
         continuation_anchor,
         max_step_m,
         transfer_time_s,
+        max_approach_speed_m_s,
         guidance_period_s,
         duration_s,
         truth_step_s,

@@ -37,6 +37,8 @@ class ClusterConfig(BaseModel):
     continuation_anchor ("lead": distance to the lead; "farthest": to the farthest
     trusted satellite);
     max_step_m (cap on the intermediate target). Targeting: transfer_time_s (t_f),
+    max_approach_speed_m_s (v_max: t_f = step / v_max between t_f and half an orbit;
+    None = t_f fixed),
     guidance_period_s (re-planning), target_velocity ("comoving" or the paper's eq. 4
     "circular"). Truth: duration_s, truth_step_s (RK4; divides the guidance period),
     gravity_degree (1 two-body ... 6 J2..J6). Sensors: gps_pos_sigma_m,
@@ -58,10 +60,11 @@ class ClusterConfig(BaseModel):
     continuation_anchor: Literal["lead", "farthest"] = "lead"
     max_step_m: float = Field(100_000.0, gt=0.0, allow_inf_nan=False)
     transfer_time_s: float = Field(200.0, gt=0.0, allow_inf_nan=False)
+    max_approach_speed_m_s: float | None = Field(None, gt=0.0, allow_inf_nan=False)
     guidance_period_s: float = Field(30.0, gt=0.0, allow_inf_nan=False)
     duration_s: float = Field(10_000.0, gt=0.0, allow_inf_nan=False)
     truth_step_s: float = Field(1.0, gt=0.0, allow_inf_nan=False)
-    target_velocity: Literal["comoving", "circular"] = "comoving"
+    target_velocity: Literal["comoving", "circular", "natural"] = "comoving"
     gravity_degree: int = Field(1, ge=1, le=6)
     gps_pos_sigma_m: float = Field(5.0, ge=0.0, allow_inf_nan=False)
     gps_vel_sigma_m_s: float = Field(0.05, ge=0.0, allow_inf_nan=False)

@@ -57,6 +57,7 @@ def cluster_config(sc: ClusterScenario, seed: int = 0) -> ClusterConfig:
         initial_states_eci=states, names=tuple(names), lead=lead, dimensions=sc.dims, spacing_m=sc.spacing_m,
         keep_out_m=sc.keep_out_m, ridge_length_m=fl.ridge_length_m, continuation_ratio=fl.continuation_ratio,
         continuation_anchor=fl.continuation_anchor, max_step_m=fl.max_step_m, transfer_time_s=sc.t_f_s,
+        max_approach_speed_m_s=fl.max_approach_speed_m_s,
         guidance_period_s=sc.replan_s, duration_s=sc.duration_s, truth_step_s=sc.dynamics.step_s,
         target_velocity=fl.target_velocity, gravity_degree=sc.dynamics.gravity_degree,
         gps_pos_sigma_m=se.gps_pos_sigma_m, gps_vel_sigma_m_s=se.gps_vel_sigma_m_s,

@@ -85,7 +85,7 @@ def run_cluster(config: ClusterConfig) -> ClusterResults:
     out = _core.cluster_run(
         config.initial_states_eci, config.lead, config.dimensions == 2, config.spacing_m, config.keep_out_m,
         config.ridge_length_m, config.continuation_ratio, config.continuation_anchor, config.max_step_m, config.transfer_time_s,
-        config.guidance_period_s, config.duration_s, config.truth_step_s, config.target_velocity,
+        config.max_approach_speed_m_s, config.guidance_period_s, config.duration_s, config.truth_step_s, config.target_velocity,
         g.mu, g.radius, list(g.zonal), config.gps_pos_sigma_m, config.gps_vel_sigma_m_s, config.rel_pos_sigma_m,
         config.sensing_range_m, int(config.seed),
         None if f is None else (f.satellite, f.t_s, list(f.dv_hill_m_s)), config.guard_bound_m,

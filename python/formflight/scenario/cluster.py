@@ -65,8 +65,12 @@ class PotentialField(Strict):
     continuation_anchor: Literal["lead", "farthest"] = Field(
         "lead", description="Distance that sets the working spacing: to the lead, or to the farthest satellite.")
     max_step_m: Real = Field(100e3, gt=0, description="Cap on the distance to the intermediate target [m].")
-    target_velocity: Literal["comoving", "circular"] = Field(
-        "comoving", description="Intermediate target velocity: moving with the cluster, or circular at its radius (eq. 4).")
+    max_approach_speed_m_s: Real | None = Field(
+        None, gt=0, description="Approach-speed limit v_max: CW transfer time = step / v_max, between t_f_s and half "
+        "an orbit, and the step ends at the peak's projection on the gradient; left out = t_f_s fixed [m/s].")
+    target_velocity: Literal["comoving", "circular", "natural"] = Field(
+        "comoving", description="Intermediate target velocity: moving with the cluster, circular at its radius (eq. 4), "
+        "or natural (circular far from the lead, blending into comoving as the working spacing shrinks to spacing_m).")
 
 
 class Failure(Strict):

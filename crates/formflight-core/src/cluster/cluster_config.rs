@@ -17,6 +17,9 @@ pub enum TargetVelocity {
     Comoving,
     /// The paper's eq. 4: a circular orbit through the target point, v = sqrt(mu / r).
     Circular,
+    /// A blend, weight 1 - d/s (s the working spacing): the circular velocity of eq. 4
+    /// far from the lead, the comoving one once the cluster has formed (s = d).
+    Natural,
 }
 
 /// Which distance sets the working spacing s = max(d, distance / continuation_ratio).
@@ -61,8 +64,11 @@ pub struct ClusterConfig {
     pub continuation_anchor: ContinuationAnchor,
     /// Cap on the intermediate-target distance [m].
     pub max_step_m: f64,
-    /// CW transfer time t_f [s].
+    /// CW transfer time t_f [s] (the shortest one when an approach-speed limit is set).
     pub transfer_time_s: f64,
+    /// Approach-speed limit [m/s]: t_f = step / v_max, between t_f and half an orbit;
+    /// None = t_f fixed.
+    pub max_approach_speed_m_s: Option<f64>,
     /// Re-planning period [s].
     pub guidance_period_s: f64,
     /// Simulated time [s].
@@ -123,6 +129,9 @@ impl ClusterConfig {
         }
         require_positive("max_step_m", self.max_step_m)?;
         require_positive("transfer_time_s", self.transfer_time_s)?;
+        if let Some(v) = self.max_approach_speed_m_s {
+            require_positive("max_approach_speed_m_s", v)?;
+        }
         require_positive("guidance_period_s", self.guidance_period_s)?;
         require_positive("duration_s", self.duration_s)?;
         require_positive("truth_step_s", self.truth_step_s)?;

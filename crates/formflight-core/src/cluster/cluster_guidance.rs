@@ -34,6 +34,8 @@ pub struct GuidanceParams {
     pub continuation_anchor: ContinuationAnchor,
     pub max_step_m: f64,
     pub transfer_time_s: f64,
+    /// Approach-speed limit v_max [m/s]; None = fixed t_f (see `transfer_time`).
+    pub max_approach_speed_m_s: Option<f64>,
     pub guidance_period_s: f64,
     pub target_velocity: TargetVelocity,
     pub guard_bound_m: Option<f64>,
@@ -53,6 +55,8 @@ pub struct Plan {
     pub working_spacing_m: f64,
     /// Satellites used in the field.
     pub used: usize,
+    /// CW transfer time used [s].
+    pub transfer_time_s: f64,
 }
 
 /// Per-chaser memory: last sensed positions (for relative velocities) and the guard.
@@ -105,7 +109,14 @@ impl ChaserGuidance {
         let d = p.constants.spacing_m;
         if used.is_empty() {
             // Nobody to fly with: hold the orbit.
-            return Ok(Plan { dv_eci: Vec3::zeros(), step_eci: Vec3::zeros(), peak_eci: Vec3::zeros(), working_spacing_m: d, used: 0 });
+            return Ok(Plan {
+                dv_eci: Vec3::zeros(),
+                step_eci: Vec3::zeros(),
+                peak_eci: Vec3::zeros(),
+                working_spacing_m: d,
+                used: 0,
+                transfer_time_s: p.transfer_time_s,
+            });
         }
         let r_far = used.iter().map(|(_, r)| r.norm()).fold(0.0, f64::max);
         let lead_rel = used.iter().find(|(j, _)| *j == p.lead).map(|(_, r)| r.norm());
@@ -144,12 +155,22 @@ impl ChaserGuidance {
         let field = NetField { constants: &p.constants, sources: &sources, scales: Some(&sigmas), weights: Some(&weights), planar: p.planar };
         let g0 = field.gradient(&Vec3::zeros());
         let peak_u = field.ascend(&Vec3::zeros());
-        let peak_m = peak_u.norm() * s;
+        // With an approach-speed limit the step along the gradient ends at the peak's
+        // projection on it (at least STEP_FLOOR of the peak distance): near a ridge the
+        // gradient points across it while the peak lies along it, and a step as long as
+        // the peak distance would overshoot the ridge every cycle (radial ringing that
+        // costs ~10 m/s per cycle in the last kilometres).
+        let peak_m = match (p.max_approach_speed_m_s, g0.norm() > 0.0) {
+            (Some(_), true) => (peak_u.dot(&g0.normalize()) * s).max(STEP_FLOOR * peak_u.norm() * s),
+            _ => peak_u.norm() * s,
+        };
         // Safety cap: the chaser covers about step * period / t_f per cycle; keep that
         // under a quarter of its clearance to the nearest satellite's keep-out sphere, so
         // it cannot cross a neighbour's valley between two plans.
         let r_nn = used.iter().map(|(_, r)| r.norm()).fold(f64::INFINITY, f64::min);
-        let safe = (r_nn - p.constants.keep_out_m).max(0.0) * p.transfer_time_s / (4.0 * p.guidance_period_s);
+        let rc_norm = Vec3::new(gps[0], gps[1], gps[2]).norm();
+        let t_f = transfer_time(peak_m.min(p.max_step_m), p, (p.mu / rc_norm.powi(3)).sqrt());
+        let safe = (r_nn - p.constants.keep_out_m).max(0.0) * t_f / (4.0 * p.guidance_period_s);
         let len = peak_m.min(p.max_step_m).min(safe);
         let step_hill = if g0.norm() > 0.0 { g0.normalize() * len } else { Vec3::zeros() };
         let step_eci = eci_c * step_hill;
@@ -160,9 +181,10 @@ impl ChaserGuidance {
         let vc = Vec3::new(gps[3], gps[4], gps[5]);
         let h = rc.cross(&vc);
         let pt = rc + step_eci;
+        let v_circular = (p.mu / pt.norm()).sqrt() * h.cross(&pt).normalize();
         let vt = match p.target_velocity {
-            TargetVelocity::Circular => (p.mu / pt.norm()).sqrt() * h.cross(&pt).normalize(),
-            TargetVelocity::Comoving => {
+            TargetVelocity::Circular => v_circular,
+            TargetVelocity::Comoving | TargetVelocity::Natural => {
                 let omega = h / rc.norm_squared();
                 // The lead's motion when it is sensed (the cluster then cannot drift off
                 // the lead's orbit as a group), else the mean of the sensed satellites.
@@ -182,18 +204,45 @@ impl ChaserGuidance {
                 if cnt > 0 {
                     mean /= cnt as f64;
                 }
-                vc + omega.cross(&step_eci) + mean
+                let v_comoving = vc + omega.cross(&step_eci) + mean;
+                if p.target_velocity == TargetVelocity::Natural {
+                    // Far out the target drifts as a circular orbit at its radius does
+                    // (no thrust spent holding a radial offset against the gravity
+                    // gradient); the weight falls to 0 as s shrinks to d, where the
+                    // target co-moves with the lead and the formation cannot drift.
+                    let w = 1.0 - d / s;
+                    v_comoving + w * (v_circular - v_comoving)
+                } else {
+                    v_comoving
+                }
             }
         };
         let target = State6::new(pt.x, pt.y, pt.z, vt.x, vt.y, vt.z);
         let rel = rel_state_hill(&target, gps);
         let n = (p.mu / pt.norm().powi(3)).sqrt();
-        let (mut dv1, _dv2) = hcw_two_impulse(&rel, &State6::zeros(), n, p.transfer_time_s)?;
+        let (mut dv1, _dv2) = hcw_two_impulse(&rel, &State6::zeros(), n, t_f)?;
         if p.planar {
             dv1.z = 0.0;
         }
         let dv_eci = eci_from_hill(&target) * dv1;
-        Ok(Plan { dv_eci, step_eci, peak_eci, working_spacing_m: s, used: used.len() })
+        Ok(Plan { dv_eci, step_eci, peak_eci, working_spacing_m: s, used: used.len(), transfer_time_s: t_f })
+    }
+}
+
+/// Shortest step, as a fraction of the peak distance, under an approach-speed limit.
+const STEP_FLOOR: f64 = 0.3;
+
+/// CW transfer time for an intermediate target `len_m` away, at orbit rate `n` [rad/s].
+/// Without an approach-speed limit: the fixed t_f. With v_max: t_f = len / v_max, at
+/// least the configured t_f and at most half an orbit. A far target then gets a long,
+/// slow transfer whose first impulse bends the chaser's natural drift instead of
+/// flying a straight line at hundreds of m/s against the gravity gradient, and the
+/// transfer time shrinks to the configured t_f as the chaser closes in. Half an orbit
+/// keeps the two-impulse solution away from its singularity at a full period.
+pub fn transfer_time(len_m: f64, p: &GuidanceParams, n: f64) -> f64 {
+    match p.max_approach_speed_m_s {
+        None => p.transfer_time_s,
+        Some(v) => (len_m / v).min(std::f64::consts::PI / n).max(p.transfer_time_s),
     }
 }
 
@@ -212,6 +261,7 @@ mod tests {
             continuation_anchor: ContinuationAnchor::Lead,
             max_step_m: 20e3,
             transfer_time_s: 200.0,
+            max_approach_speed_m_s: None,
             guidance_period_s: 30.0,
             target_velocity: TargetVelocity::Comoving,
             guard_bound_m: None,
@@ -272,6 +322,51 @@ mod tests {
         let end = hcw_stm(n, 200.0) * rel_state_hill(&target, &after);
         assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(), "{end}");
         assert!(plan.step_eci.norm() > 0.0);
+    }
+
+    #[test]
+    fn approach_speed_limit_lengthens_the_transfer_and_still_reaches_the_target() {
+        // t_f = step / v_max within [t_f, pi / n]; the first impulse must make the HCW
+        // coast end at the intermediate target after that t_f (STM propagation).
+        let mut p = params();
+        p.max_approach_speed_m_s = Some(20.0);
+        p.target_velocity = TargetVelocity::Natural;
+        let n = (p.mu / 6.878e6f64.powi(3)).sqrt();
+        assert_eq!(transfer_time(1000.0, &p, n), 200.0);
+        assert!((transfer_time(10e3, &p, n) - 500.0).abs() < 1e-12);
+        assert!((transfer_time(1e7, &p, n) - std::f64::consts::PI / n).abs() < 1e-9);
+        p.max_approach_speed_m_s = None;
+        assert_eq!(transfer_time(1e7, &p, n), 200.0);
+        p.max_approach_speed_m_s = Some(20.0);
+        let chaser = circular_state(&Vec3::new(6.878e6, 0.0, 0.0), &Vec3::z(), p.mu).unwrap();
+        // Lead 12 km away along-track: the step (20 km cap, peak projection) needs more
+        // than 200 s at 20 m/s. Two plans, so the lead's sensed motion is known.
+        let mut g = ChaserGuidance::new(1, 2);
+        g.plan(0.0, &chaser, &[(0, Vec3::new(0.0, 12e3, 0.0))], &p).unwrap();
+        let plan = g.plan(30.0, &chaser, &[(0, Vec3::new(0.0, 12e3, 0.0))], &p).unwrap();
+        let len = plan.step_eci.norm();
+        assert!(len > 4000.0, "{len}");
+        assert!((plan.transfer_time_s - len / 20.0).abs() < 1e-9, "{}", plan.transfer_time_s);
+        // Natural target velocity: w = 1 - d/s of the way from comoving to circular. The
+        // lead's sensed ECI offset is fixed, so in the chaser's rotating frame it moves at
+        // -omega x p.
+        let rc = Vec3::new(chaser[0], chaser[1], chaser[2]);
+        let vc = Vec3::new(chaser[3], chaser[4], chaser[5]);
+        let h = rc.cross(&vc);
+        let omega = h / rc.norm_squared();
+        let pt = rc + plan.step_eci;
+        let v_com = vc + omega.cross(&plan.step_eci) - omega.cross(&Vec3::new(0.0, 12e3, 0.0));
+        let v_circ = (p.mu / pt.norm()).sqrt() * h.cross(&pt).normalize();
+        let w = 1.0 - 1000.0 / plan.working_spacing_m;
+        let vt = v_com + w * (v_circ - v_com);
+        let target = State6::new(pt.x, pt.y, pt.z, vt.x, vt.y, vt.z);
+        let mut after = chaser;
+        for k in 0..3 {
+            after[3 + k] += plan.dv_eci[k];
+        }
+        let nt = (p.mu / pt.norm().powi(3)).sqrt();
+        let end = hcw_stm(nt, plan.transfer_time_s) * rel_state_hill(&target, &after);
+        assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * len, "{end}");
     }
 
     #[test]
