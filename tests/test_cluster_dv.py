@@ -10,7 +10,7 @@ import pytest
 import formflight as ff
 from formflight.cluster import ClusterConfig, load_config, run_cluster
 
-# Stated bound: each chaser within 8 Hohmann dVs (measured 6.3 and 7.7, docs/validation.md).
+# Stated bound: each chaser within 8 Hohmann dVs (measured 6.4 and 7.7, docs/validation.md).
 # The fixed-t_f comoving guidance it replaces costs 13.6 and 15.7.
 HOHMANN_FACTOR = 8.0
 # Pinned convergence bound (5 % formation error); measured 6570 s, at most 6630 s over

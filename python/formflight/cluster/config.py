@@ -39,8 +39,8 @@ class ClusterConfig(BaseModel):
     max_step_m (cap on the intermediate target). Targeting: transfer_time_s (t_f),
     max_approach_speed_m_s (v_max: t_f = step / v_max between t_f and half an orbit;
     None = t_f fixed),
-    guidance_period_s (re-planning), target_velocity ("comoving" or the paper's eq. 4
-    "circular"). Truth: duration_s, truth_step_s (RK4; divides the guidance period),
+    guidance_period_s (re-planning), target_velocity ("comoving", the paper's eq. 4
+    "circular", or "natural": circular far out, comoving once formed). Truth: duration_s, truth_step_s (RK4; divides the guidance period),
     gravity_degree (1 two-body ... 6 J2..J6). Sensors: gps_pos_sigma_m,
     gps_vel_sigma_m_s, rel_pos_sigma_m, sensing_range_m (None = unlimited). seed;
     failure (FailureSpec or None); guard_bound_m (ignore a satellite that left this

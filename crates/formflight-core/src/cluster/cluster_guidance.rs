@@ -14,6 +14,9 @@
 //!    Intermediate target: along the gradient at the chaser, at the distance of that
 //!    peak, capped at `max_step_m` (long steps from afar, short ones near the peak) and
 //!    by the clearance to the nearest keep-out sphere.
+//!    Under an approach-speed limit v_max the step ends at the peak's projection on the
+//!    gradient, and the transfer time is t_f = step / v_max, between the configured t_f
+//!    and half an orbit (`transfer_time`).
 //! 4. The chaser's state relative to the intermediate target, in the target's Hill
 //!    frame, is given to the CW two-impulse solution over t_f; the first impulse is applied.
 
