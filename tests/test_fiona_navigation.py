@@ -104,3 +104,32 @@ def test_history_holds_the_estimated_absolute_states():
     for who in ("chief", "deputy"):
         err = np.sqrt(sum((h[f"est_{who}_pos_eci_{c}_m"][k:] - h[f"{who}_pos_eci_{c}_m"][k:]) ** 2 for c in "xyz"))
         assert np.sqrt(np.mean(err ** 2)) < 0.5
+
+
+def test_outages_tied_to_slews():
+    # The slew-tied option: an outage starts with every slew larger than the threshold and
+    # lasts the slew plus the warm start; a threshold no slew reaches gives no outage.
+    base = NavigationConfig(outages=True, warm_start_s=30.0)
+    tied = run_station_keeping(FionaConfig(), FormationSpec("pco", 100.0), 2, settle_orbits=0.0,
+                               navigation=base.replace(slew_threshold_deg=20.0))
+    none = run_station_keeping(FionaConfig(), FormationSpec("pco", 100.0), 2, settle_orbits=0.0,
+                               navigation=base.replace(slew_threshold_deg=179.9))
+    h = tied.history
+    lost = 1 - h["gps_available"]
+    assert 0.0 < lost.mean() < 1.0 and none.history["gps_available"].all()
+    # Each outage spans at least the warm start: count the runs of lost samples (the last
+    # may be cut by the end of the run).
+    starts = np.flatnonzero(np.diff(np.concatenate([[0.0], lost])) > 0)
+    ends = np.flatnonzero(np.diff(np.concatenate([lost, [0.0]])) < 0)
+    whole = ends < len(lost) - 1
+    assert whole.sum() > 10
+    assert np.all((ends - starts + 1)[whole] * 5.0 >= 30.0)
+
+
+def test_drag_on_both_spacecraft_keeps_the_loop_within_its_bound():
+    # Identical ballistic coefficients: the differential drag is second order, the loop
+    # still holds the 1000 m ATO well inside 25 cm, and dV changes by under 10 %.
+    free = run_station_keeping(FionaConfig(), FormationSpec("ato", 1000.0), 5)
+    drag = run_station_keeping(FionaConfig(drag_ballistic_coeff_kg_m2=80.0), FormationSpec("ato", 1000.0), 5)
+    assert drag.error is None and drag.summary["rms_tracking_error_m"] < 0.25
+    assert drag.summary["dv_m_s"] == pytest.approx(free.summary["dv_m_s"], rel=0.10)
