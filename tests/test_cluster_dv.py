@@ -10,12 +10,13 @@ import pytest
 import formflight as ff
 from formflight.cluster import ClusterConfig, load_config, run_cluster
 
-# Stated bound: each chaser within 8 Hohmann dVs (measured 6.4 and 7.7, docs/validation.md).
-# The fixed-t_f comoving guidance it replaces costs 13.6 and 15.7.
-HOHMANN_FACTOR = 8.0
-# Pinned convergence bound (5 % formation error); measured 6570 s, at most 6630 s over
-# noise seeds 0-5.
-CONVERGE_BOUND_S = 7000.0
+# Stated bound: each chaser within 7 Hohmann dVs (measured 4.8 and 6.2 at seed 0, at most
+# 5.0 and 6.6 over noise seeds 0-9 and the 100-run campaign, docs/validation.md). The
+# fixed-t_f comoving guidance it replaces costs 13.6 and 15.7.
+HOHMANN_FACTOR = 7.0
+# Pinned convergence bound (5 % formation error); measured 4620 s, at most 4950 s over
+# noise seeds 0-9 and 5070 s over the 100-run campaign.
+CONVERGE_BOUND_S = 5500.0
 
 
 def _hohmann_m_s(r1_m: float, r2_m: float, mu: float) -> float:

@@ -42,7 +42,8 @@ def test_failure_file_reaches_the_config_as_written():
     assert (cfg.gps_pos_sigma_m, cfg.gps_vel_sigma_m_s, cfg.rel_pos_sigma_m, cfg.sensing_range_m) == (5.0, 0.05, 1.0, None)
     assert cfg.gravity_degree == 1 and cfg.dimensions == 2 and cfg.ridge_length_m is None
     plain = load_config("kimmich2009")
-    assert plain.failure is None and plain.guard_bound_m is None and plain.continuation_ratio == 1.3
+    assert plain.failure is None and plain.guard_bound_m is None and plain.continuation_ratio == 2.0
+    assert (plain.continuation_anchor, plain.max_step_m) == ("lead", 2e5)
 
 
 def test_random_chasers_follow_the_run_seed():
