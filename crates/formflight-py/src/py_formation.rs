@@ -284,6 +284,15 @@ pub fn output_to_py<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py,
     Ok(d)
 }
 
+/// The built settings, navigation and initial states of a call.
+pub fn setup(
+    config: &PyFormationConfig,
+    chief0: &PyReadonlyArray1<f64>,
+    deputy0: &PyReadonlyArray1<f64>,
+) -> PyResult<(FormationConfig, Option<NavSettings>, State6, State6)> {
+    Ok((config.build()?, config.nav_settings()?, state6("chief0", chief0)?, state6("deputy0", deputy0)?))
+}
+
 /// Fly `phases` from chief0 and deputy0 (ECI, (6,)); returns {"history", "firings",
 /// "phases", "error"}. A mid-run failure keeps what was recorded and sets "error".
 #[pyfunction]
@@ -294,10 +303,7 @@ fn run_formation<'py>(
     deputy0: PyReadonlyArray1<f64>,
     phases: Bound<'py, PyList>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = config.build()?;
-    let nav = config.nav_settings()?;
-    let c0 = state6("chief0", &chief0)?;
-    let d0 = state6("deputy0", &deputy0)?;
+    let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
     let ph = parse_phases(&phases)?;
     let out = py.allow_threads(|| fly(make_sim(&cfg, &nav, c0, d0), &ph));
     output_to_py(py, out)

@@ -2,8 +2,8 @@
 //! the planner can start from exactly the state the simulation reaches (after a
 //! separation and its coast, or at a maneuver end for the target formation).
 
-use crate::convert::{state6, state_to_py};
-use crate::py_formation::{make_sim, parse_phases, summary_dict, PyFormationConfig};
+use crate::convert::state_to_py;
+use crate::py_formation::{make_sim, parse_phases, setup, summary_dict, PyFormationConfig};
 use formflight_core::sim::phases::run_phases;
 use numpy::PyReadonlyArray1;
 use pyo3::exceptions::PyValueError;
@@ -21,10 +21,7 @@ fn maneuver_final_states<'py>(
     deputy0: PyReadonlyArray1<f64>,
     phases: Bound<'py, PyList>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = config.build()?;
-    let nav = config.nav_settings()?;
-    let c0 = state6("chief0", &chief0)?;
-    let d0 = state6("deputy0", &deputy0)?;
+    let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
     let ph = parse_phases(&phases)?;
     let res = py.allow_threads(|| -> Result<_, formflight_core::FfError> {
         let mut sim = make_sim(&cfg, &nav, c0, d0)?;

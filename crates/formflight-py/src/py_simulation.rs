@@ -2,7 +2,7 @@
 //! phase at a time, read the states between phases, collect the records at the end.
 
 use crate::convert::{state_to_py, to_py_err};
-use crate::py_formation::{make_sim, parse_phases, summary_dict, PyFormationConfig};
+use crate::py_formation::{make_sim, parse_phases, setup, summary_dict, PyFormationConfig};
 use formflight_core::sim::formation_sim::FormationSim;
 use formflight_core::sim::phases::run_phases_indexed;
 use numpy::{PyArray1, PyReadonlyArray1, ToPyArray};
@@ -20,10 +20,7 @@ pub struct PySimulation {
 impl PySimulation {
     #[new]
     fn new(config: PyFormationConfig, chief0: PyReadonlyArray1<f64>, deputy0: PyReadonlyArray1<f64>) -> PyResult<Self> {
-        let cfg = config.build()?;
-        let nav = config.nav_settings()?;
-        let c0 = crate::convert::state6("chief0", &chief0)?;
-        let d0 = crate::convert::state6("deputy0", &deputy0)?;
+        let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
         let sim = make_sim(&cfg, &nav, c0, d0).map_err(to_py_err)?;
         Ok(PySimulation { sim, phases_flown: 0 })
     }

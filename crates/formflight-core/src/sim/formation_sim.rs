@@ -389,6 +389,25 @@ impl FormationSim {
         (c, eci_state_from_rel_hill_model(&self.cfg.onboard_model, &c, &self.last_nav.rel_hill))
     }
 
+    /// The thruster's totals now, to summarize a segment from.
+    fn mark(&self) -> (f64, f64, f64, usize) {
+        (self.thruster.dv_m_s, self.thruster.mass_kg, self.thruster.on_time_total_s, self.firings.len())
+    }
+
+    /// Summary of the segment that started at tick `start` with totals `mark`.
+    fn summary_since(&self, mark: &(f64, f64, f64, usize), start: i64, rms_m: f64, max_m: f64) -> SegmentSummary {
+        SegmentSummary {
+            start_s: s_from_ticks(start),
+            end_s: self.t_s(),
+            dv_m_s: self.thruster.dv_m_s - mark.0,
+            propellant_kg: mark.1 - self.thruster.mass_kg,
+            on_time_s: self.thruster.on_time_total_s - mark.2,
+            rms_tracking_error_m: rms_m,
+            max_tracking_error_m: max_m,
+            firings: self.firings.len() - mark.3,
+        }
+    }
+
     /// Fly one station-keeping formation.
     pub fn run_station_keeping(&mut self, seg: &FormationSegment, settle_s: f64) -> FfResult<SegmentSummary> {
         if !(seg.duration_s.is_finite() && seg.duration_s > 0.0) {
@@ -414,7 +433,7 @@ impl FormationSim {
         let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
         let window = ticks_from_s("pwm window", self.cfg.pwm.window_start_s().max(1e-6))?;
         let window = if self.cfg.pwm.window_start_s() > 0.0 { window } else { 0 };
-        let summary0 = (self.thruster.dv_m_s, self.thruster.mass_kg, self.thruster.on_time_total_s, self.firings.len());
+        let mark = self.mark();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
         let mut planned: Option<(f64, Vec3)> = None;
         while self.t < end {
@@ -474,16 +493,8 @@ impl FormationSim {
             }
             self.integrate_step()?;
         }
-        Ok(SegmentSummary {
-            start_s: s_from_ticks(start),
-            end_s: self.t_s(),
-            dv_m_s: self.thruster.dv_m_s - summary0.0,
-            propellant_kg: summary0.1 - self.thruster.mass_kg,
-            on_time_s: self.thruster.on_time_total_s - summary0.2,
-            rms_tracking_error_m: if n_err > 0 { (sq / n_err as f64).sqrt() } else { f64::NAN },
-            max_tracking_error_m: max_err,
-            firings: self.firings.len() - summary0.3,
-        })
+        let rms = if n_err > 0 { (sq / n_err as f64).sqrt() } else { f64::NAN };
+        Ok(self.summary_since(&mark, start, rms, max_err))
     }
 
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is
@@ -502,7 +513,7 @@ impl FormationSim {
         }
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
-        let summary0 = (self.thruster.dv_m_s, self.thruster.mass_kg, self.thruster.on_time_total_s, self.firings.len());
+        let mark = self.mark();
         let mut next = 0usize;
         let start_ticks: Vec<i64> = burns.iter().map(|b| (b.start_s * 1e9).round() as i64).collect();
         while self.t < end {
@@ -555,16 +566,7 @@ impl FormationSim {
                 }
             }
         }
-        Ok(SegmentSummary {
-            start_s: s_from_ticks(start),
-            end_s: self.t_s(),
-            dv_m_s: self.thruster.dv_m_s - summary0.0,
-            propellant_kg: summary0.1 - self.thruster.mass_kg,
-            on_time_s: self.thruster.on_time_total_s - summary0.2,
-            rms_tracking_error_m: f64::NAN,
-            max_tracking_error_m: f64::NAN,
-            firings: self.firings.len() - summary0.3,
-        })
+        Ok(self.summary_since(&mark, start, f64::NAN, f64::NAN))
     }
 
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.
