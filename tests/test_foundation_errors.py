@@ -149,3 +149,20 @@ def test_cli_long_run_in_chunks_with_progress_gives_the_same_trajectory(tmp_path
     assert len(cols["t_s"]) == len(ref.t) > 200_000
     np.testing.assert_array_equal(cols["t_s"], ref.t)
     np.testing.assert_array_equal(cols["pos_eci_z_m"], ref.states[:, 2])
+
+
+def test_a_run_that_reaches_the_surface_stops_and_keeps_its_states():
+    # A suborbital arc (perigee 130 km below the surface): the propagation stops at the
+    # step that crosses the floor and hands back every state before it, all above it.
+    g = ff.Gravity.egm2008(2)
+    ra, rp = g.radius + 200e3, g.radius - 130e3
+    # Elements with a sub-surface periapsis are refused for the orbit itself, so the state
+    # is built against a smaller reference radius; it is the same state.
+    x0 = elements_to_state(0.5 * (ra + rp), (ra - rp) / (ra + rp), 0.5, 0.0, 0.0, math.pi,
+                           gravity=ff.Gravity(g.mu, g.radius - 200e3, g.zonal))
+    with pytest.raises(ff.PropagationError, match="below the surface") as info:
+        ff.propagate(x0, 4000.0, step=1.0, gravity=g)
+    part = info.value.partial
+    r = np.linalg.norm(part.states[:, :3], axis=1)
+    assert len(part.t) == len(part.states) > 100 and part.t[-1] < 4000.0
+    assert np.all(r >= g.radius - 30e3) and r[-1] < g.radius - 29e3 + 8e3

@@ -27,6 +27,15 @@ class Propagation:
     evaluations: int
 
 
+class PropagationError(FloatingPointError):
+    """A propagation stopped mid-way (below the surface, or a non-finite state). `partial`
+    is the Propagation computed up to the last good step."""
+
+    def __init__(self, message: str, partial: Propagation):
+        super().__init__(message)
+        self.partial = partial
+
+
 def _settings(integrator, step, rtol, atol, gravity, drag):
     if integrator not in _INTEGRATORS:
         raise ValueError(f"integrator = {integrator!r}: must be one of {', '.join(map(repr, _INTEGRATORS))}")
@@ -51,13 +60,18 @@ def propagate(state0, duration, *, integrator="rk4", step=None, rtol=None, atol=
     integrator: "rk4" (fixed `step`, default 1 s; one row per step) or "dop853"
     (adaptive, `rtol` default 1e-12, `atol` default 1e-6; output every `step`, default 60 s).
     gravity: a Gravity (default EGM2008 J2..J6); drag: a Drag or None.
+    Raises ValueError for bad input, and PropagationError (a FloatingPointError) when the
+    run stops mid-way, with the states computed up to then in its `partial`.
     """
     x0 = float_array("state0", state0, (6,))
     duration = finite_positive("duration", duration)
     step, rtol, atol, gravity, drag_core = _settings(integrator, step, rtol, atol, gravity, drag)
-    t, states, n_eval = _core.propagate(x0, duration, integrator, step, rtol, atol,
-                                        gravity.mu, gravity.radius, list(gravity.zonal), drag_core)
-    return Propagation(t=t, states=states, evaluations=n_eval)
+    t, states, n_eval, error = _core.propagate(x0, duration, integrator, step, rtol, atol,
+                                               gravity.mu, gravity.radius, list(gravity.zonal), drag_core)
+    result = Propagation(t=t, states=states, evaluations=n_eval)
+    if error is not None:
+        raise PropagationError(error, result)
+    return result
 
 
 def propagate_batch(states0, duration, *, integrator="rk4", step=None, rtol=None, atol=None,

@@ -54,6 +54,21 @@ pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
 
 /// Propagate one spacecraft (no thrust) for `duration_s`.
 pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<Trajectory> {
+    match propagate_keeping(x0, duration_s, integ, fm)? {
+        (traj, None) => Ok(traj),
+        (_, Some(e)) => Err(e),
+    }
+}
+
+/// [`propagate`], but a run that stops mid-way (below the surface, non-finite state)
+/// hands back what it computed up to then together with the error. Bad input is still
+/// an `Err`.
+pub fn propagate_keeping(
+    x0: &State6,
+    duration_s: f64,
+    integ: Integrator,
+    fm: &ForceModel,
+) -> FfResult<(Trajectory, Option<FfError>)> {
     validate_state("state0", x0, body_floor(fm))?;
     require_positive("duration", duration_s)?;
     let rhs = ForceRhs::coast(fm);
@@ -65,26 +80,31 @@ pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceMode
             let mut x = *x0;
             states.push(x);
             let floor = body_floor(fm);
+            let mut error = None;
             for w in times.windows(2) {
                 x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
                 if !x.iter().all(|v| v.is_finite()) {
-                    return Err(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
+                    error = Some(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
+                    break;
                 }
                 let r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
                 if r2 < floor * floor {
-                    return Err(FfError::Impact { t_s: w[1], body: "spacecraft".into(), radius_m: r2.sqrt() });
+                    error = Some(FfError::Impact { t_s: w[1], body: "spacecraft".into(), radius_m: r2.sqrt() });
+                    break;
                 }
                 states.push(x);
             }
-            let n = times.len() - 1;
-            Ok(Trajectory { t_s: times, states, evaluations: 4 * n })
+            let n = states.len() - 1;
+            let mut t_s = times;
+            t_s.truncate(states.len());
+            Ok((Trajectory { t_s, states, evaluations: 4 * n }, error))
         }
         Integrator::Dop853 { rtol, atol, output_step_s } => {
             require_positive("step", output_step_s)?;
             let times = output_times(duration_s, output_step_s);
             let (mut states, stats) = dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
             states.insert(0, *x0);
-            Ok(Trajectory { t_s: times, states, evaluations: stats.evaluations })
+            Ok((Trajectory { t_s: times, states, evaluations: stats.evaluations }, None))
         }
     }
 }

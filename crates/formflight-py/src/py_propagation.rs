@@ -44,7 +44,8 @@ pub fn integrator(name: &str, step: Option<f64>, rtol: Option<f64>, atol: Option
     }
 }
 
-/// Propagate one state; returns (t (N,), states (N, 6), evaluations).
+/// Propagate one state; returns (t (N,), states (N, 6), evaluations, error). A run that
+/// stops mid-way returns what it computed and the error's message.
 #[pyfunction]
 #[pyo3(signature = (state0, duration, integrator_name, step, rtol, atol, mu, radius_m, zonal, drag))]
 #[allow(clippy::too_many_arguments)]
@@ -60,14 +61,14 @@ fn propagate<'py>(
     radius_m: f64,
     zonal: Vec<f64>,
     drag: Option<(f64, Option<(f64, f64, f64)>)>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, usize)> {
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, usize, Option<String>)> {
     let x0 = state6("state0", &state0)?;
     let fm = force_model(mu, radius_m, zonal, drag)?;
     let integ = integrator(integrator_name, step, rtol, atol)?;
-    let traj = py
-        .allow_threads(|| propagation::propagate(&x0, duration, integ, &fm))
+    let (traj, error) = py
+        .allow_threads(|| propagation::propagate_keeping(&x0, duration, integ, &fm))
         .map_err(to_py_err)?;
-    Ok((traj.t_s.to_pyarray_bound(py), states_to_py(py, &traj.states), traj.evaluations))
+    Ok((traj.t_s.to_pyarray_bound(py), states_to_py(py, &traj.states), traj.evaluations, error.map(|e| e.to_string())))
 }
 
 /// Propagate many states (N, 6) in parallel; returns the final states (N, 6).
