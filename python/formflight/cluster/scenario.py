@@ -149,15 +149,17 @@ def run_model(sc: ClusterScenario, out_dir: str | Path, seed: int = 0) -> dict:
     summary (the framework's runner function; summary.json and manifest.json are the
     framework's)."""
     from formflight.cluster import plots
+    from formflight.runners import figures_wanted
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     res = run_cluster(cluster_config(sc, seed))
     write_histories(res, out)
-    if sc.figures:
-        plots.write_all(res, out, animation_frames=sc.animation_frames)
-    elif sc.animation_frames > 0:
-        plots.animate_eci(res, out / "eci_animation.gif", frames=sc.animation_frames)
+    if figures_wanted():  # a campaign run keeps its tables only
+        if sc.figures:
+            plots.write_all(res, out, animation_frames=sc.animation_frames)
+        elif sc.animation_frames > 0:
+            plots.animate_eci(res, out / "eci_animation.gif", frames=sc.animation_frames)
     return summarize(res)
 
 

@@ -83,8 +83,6 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         data, record["dispersions"] = apply_values(nominal, draw(mc, rng, nominal))
         model = validate_scenario(data)
         runner = get_runner(model.kind)
-        if runner.campaign_overrides:
-            model = model.model_copy(update=dict(runner.campaign_overrides))
         with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
             # Runs are the parallel unit: BLAS/LAPACK inside a run stays on one thread (its
             # worker threads would otherwise spin on the cores the other runs need).

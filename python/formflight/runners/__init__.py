@@ -32,7 +32,6 @@ class Runner:
     envelope_column: str | Callable[[Any], str] | None = None
     cli_table: bool = True
     printer: Callable[[dict], None] | None = None
-    campaign_overrides: tuple[tuple[str, Any], ...] = ()
 
     def envelope_column_for(self, scenario: Any) -> str | None:
         c = self.envelope_column
@@ -89,19 +88,15 @@ def progress_reporter(callback: Callable[[float, float, str], None]):
 
 def register(kind: str, fn: RunnerFn, *, envelope_file: str | None = None,
              envelope_column: str | Callable[[Any], str] | None = None, cli_table: bool = True,
-             printer: Callable[[dict], None] | None = None,
-             campaign_overrides: dict[str, Any] | None = None) -> None:
+             printer: Callable[[dict], None] | None = None) -> None:
     """Register the runner of `kind`. envelope_file/envelope_column: the time history a
     Monte Carlo campaign keeps per run for its envelope plot (e.g. the tracking error);
     a column of a Parquet file the runner writes, beside a `t_s` column; envelope_column
     may be a function of the scenario returning the column name. cli_table=False: the runner
-    prints its own table, so `formflight run` does not print the flattened summary.
-    campaign_overrides: top-level scenario keys set in every Monte Carlo run, for outputs a
-    campaign throws away (e.g. figures); they must not change the run's figures."""
+    prints its own table, so `formflight run` does not print the flattened summary."""
     if not callable(fn):
         raise ValueError(f"fn = {fn!r}: must be callable as fn(scenario, out_dir, seed)")
-    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table, printer,
-                             tuple((campaign_overrides or {}).items()))
+    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table, printer)
 
 
 def get_runner(kind: str) -> Runner:

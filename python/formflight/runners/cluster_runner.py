@@ -10,5 +10,4 @@ from __future__ import annotations
 from formflight.cluster.scenario import DISTANCES_FILE, run_model
 from formflight.runners import register
 
-register("cluster", run_model, envelope_file=DISTANCES_FILE, envelope_column="min_pair_distance_m",
-         campaign_overrides={"figures": False, "animation_frames": 0})
+register("cluster", run_model, envelope_file=DISTANCES_FILE, envelope_column="min_pair_distance_m")
