@@ -294,18 +294,15 @@ mod tests {
         assert!((k.d2q(1.0) - expected).abs() < 1e-12);
     }
 
-    #[test]
-    fn gradient_and_hessian_match_finite_differences() {
-        let k = consts();
-        let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5), Vec3::new(0.3, -1.1, 0.2)];
-        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
-        let u = Vec3::new(0.1, 0.05, 0.3);
+    /// Gradient and Hessian of `f` at `u` against central differences of its value and
+    /// gradient.
+    fn check_against_finite_differences(f: &NetField, u: &Vec3) {
         let h = 1e-6;
-        let g = f.gradient(&u);
-        let hs = f.hessian(&u);
+        let g = f.gradient(u);
+        let hs = f.hessian(u);
         for c in 0..3 {
-            let mut up = u;
-            let mut um = u;
+            let mut up = *u;
+            let mut um = *u;
             up[c] += h;
             um[c] -= h;
             let fd = (f.value(&up) - f.value(&um)) / (2.0 * h);
@@ -318,27 +315,20 @@ mod tests {
     }
 
     #[test]
+    fn gradient_and_hessian_match_finite_differences() {
+        let k = consts();
+        let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5), Vec3::new(0.3, -1.1, 0.2)];
+        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
+        check_against_finite_differences(&f, &Vec3::new(0.1, 0.05, 0.3));
+    }
+
+    #[test]
     fn scaled_sources_match_finite_differences() {
         let k = consts();
         let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5)];
         let sc = [3.0, 0.4];
         let f = NetField { constants: &k, sources: &src, scales: Some(&sc), weights: Some(&[2.0, 0.5]), planar: false };
-        let u = Vec3::new(0.1, 0.05, 0.3);
-        let h = 1e-6;
-        let g = f.gradient(&u);
-        let hs = f.hessian(&u);
-        for c in 0..3 {
-            let mut up = u;
-            let mut um = u;
-            up[c] += h;
-            um[c] -= h;
-            let fd = (f.value(&up) - f.value(&um)) / (2.0 * h);
-            assert!((fd - g[c]).abs() < 1e-6 * g.norm().max(1.0), "grad {c}: {fd} vs {}", g[c]);
-            let gd = (f.gradient(&up) - f.gradient(&um)) / (2.0 * h);
-            for r in 0..3 {
-                assert!((gd[r] - hs[(r, c)]).abs() < 1e-5 * hs.norm().max(1.0), "H {r}{c}");
-            }
-        }
+        check_against_finite_differences(&f, &Vec3::new(0.1, 0.05, 0.3));
         // One source of scale 3: its peak lies 3 units away.
         let one = [Vec3::zeros()];
         let f1 = NetField { constants: &k, sources: &one, scales: Some(&sc[..1]), weights: None, planar: false };

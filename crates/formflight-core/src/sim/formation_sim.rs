@@ -442,14 +442,13 @@ impl FormationSim {
                 self.navigate();
                 let local_s = s_from_ticks(local);
                 let (c_est, d_est) = self.nav_states();
-                let tracker = match flight_tracker.as_mut() {
+                let tracker: &ReferenceTracker = match flight_tracker.as_mut() {
                     Some(t) => {
                         t.update(local_s, &c_est)?;
                         t
                     }
                     None => flight_tracker.insert(ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &c_est, mu, self.cfg.gnc_period_s)?),
                 };
-                let tracker = tracker.clone();
                 self.ref_hill = tracker.state(&c_est)?;
                 truth_tracker.update(local_s, &self.chief)?;
                 let truth_ref = truth_tracker.state(&self.chief)?;
@@ -466,7 +465,7 @@ impl FormationSim {
                     let horizon = if self.cfg.attitude_prediction { s_from_ticks(window - in_period) } else { 0.0 };
                     if in_period == 0 || self.cfg.attitude_prediction {
                         let (cp, dp) = self.predict(&c_est, &d_est, horizon);
-                        let (u, dir, _xref) = self.command(&tracker, &cp, &dp)?;
+                        let (u, dir, _xref) = self.command(tracker, &cp, &dp)?;
                         self.retarget(&dir);
                         self.u_cmd_hill = u;
                         if in_period == 0 && !self.cfg.attitude_prediction {
@@ -477,7 +476,7 @@ impl FormationSim {
                 }
                 if in_period == window && self.firing.is_none() {
                     let (t_on, u) = if self.cfg.attitude_prediction {
-                        let (u, _dir, _xref) = self.command(&tracker, &c_est, &d_est)?;
+                        let (u, _dir, _xref) = self.command(tracker, &c_est, &d_est)?;
                         self.u_cmd_hill = u;
                         (on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm), u)
                     } else {
