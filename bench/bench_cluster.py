@@ -15,9 +15,14 @@ import tempfile
 import time
 
 import numpy as np
-
-from formflight.cluster import (ClusterConfig, circular_state, load_config, random_starts, run_cluster,
-                                run_scenario)
+from formflight.cluster import (
+    ClusterConfig,
+    circular_state,
+    load_config,
+    random_starts,
+    run_cluster,
+    run_scenario,
+)
 
 
 def _best(f, repeat):

@@ -15,11 +15,15 @@ import os
 import statistics
 import time
 
-import numpy as np
-
 from formflight.fiona.settings import FionaConfig
-from formflight.maneuvers import (MISSION_FORMATIONS, MISSION_RECONFIGURATIONS, formation_start_states,
-                                  plan_mission_maneuvers, plan_reconfiguration, separation_plan)
+from formflight.maneuvers import (
+    MISSION_FORMATIONS,
+    MISSION_RECONFIGURATIONS,
+    formation_start_states,
+    plan_mission_maneuvers,
+    plan_reconfiguration,
+    separation_plan,
+)
 from formflight.maneuvers.transfer import evaluate, transfer_problem
 
 

@@ -24,9 +24,8 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 import formflight as ff
+import numpy as np
 from formflight.elements import elements_to_state
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -77,6 +76,7 @@ def run_orekit():
 
     orekit_jpype.initVM()
     from java.io import File
+    from org.hipparchus.geometry.euclidean.threed import Vector3D
     from org.hipparchus.ode.nonstiff import ClassicalRungeKuttaIntegrator
     from org.orekit.data import DataContext, DirectoryCrawler
     from org.orekit.forces.gravity import HolmesFeatherstoneAttractionModel
@@ -87,7 +87,6 @@ def run_orekit():
     from org.orekit.propagation.numerical import NumericalPropagator
     from org.orekit.time import AbsoluteDate, TimeScalesFactory
     from org.orekit.utils import PVCoordinates
-    from org.hipparchus.geometry.euclidean.threed import Vector3D
 
     sys.path.insert(0, str(ROOT / "validation" / "orekit"))
     from make_reference import write_icgem  # the same ICGEM file as the reference data

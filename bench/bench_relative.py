@@ -9,7 +9,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-
 from formflight import relative as rel
 
 N_LEO = 1.0716e-3

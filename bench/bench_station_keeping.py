@@ -12,9 +12,8 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 import formflight as ff
+import numpy as np
 from formflight.fiona import FionaConfig, FormationSpec, NavigationConfig, run_station_keeping
 
 

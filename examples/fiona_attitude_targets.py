@@ -12,7 +12,6 @@ import sys
 
 import matplotlib.pyplot as plt
 import numpy as np
-
 from _common import out_dir
 from formflight.fiona import FionaConfig, FormationSpec, run_station_keeping
 from formflight.frames import hill_from_eci

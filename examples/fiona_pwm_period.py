@@ -10,10 +10,13 @@ from __future__ import annotations
 import sys
 
 import matplotlib.pyplot as plt
-
 from _common import out_dir
 from formflight.fiona import FionaConfig
-from formflight.fiona.studies import instability_period_s, pwm_period_sweep, sampled_loop_stability_limit_s
+from formflight.fiona.studies import (
+    instability_period_s,
+    pwm_period_sweep,
+    sampled_loop_stability_limit_s,
+)
 
 PERIODS = [20, 40, 65, 100, 130, 150, 155, 160, 180, 200, 240]
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import sys
 
 import matplotlib.pyplot as plt
-
 from _common import out_dir
 from formflight.fiona import FormationSpec
 from formflight.fiona.studies import reference_selection_sweep

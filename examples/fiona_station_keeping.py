@@ -11,8 +11,6 @@ from __future__ import annotations
 import sys
 
 import matplotlib.pyplot as plt
-import numpy as np
-
 from _common import out_dir
 from formflight.fiona import FionaConfig, FormationSpec, NavigationConfig, run_station_keeping
 

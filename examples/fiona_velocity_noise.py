@@ -10,7 +10,6 @@ from __future__ import annotations
 import sys
 
 import matplotlib.pyplot as plt
-
 from _common import out_dir
 from formflight.fiona.studies import crossing, velocity_noise_sweep
 

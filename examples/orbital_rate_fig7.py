@@ -18,10 +18,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import formflight as ff  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-import formflight as ff  # noqa: E402
 from formflight import relative as rel  # noqa: E402
 from formflight.elements import elements_to_state  # noqa: E402
 

@@ -23,8 +23,8 @@ Run:  python examples/reconfiguration_table.py [--seeds 40]
 from __future__ import annotations
 
 import argparse
-import numpy as np
 
+import numpy as np
 from formflight import _core
 from formflight.fiona.settings import FionaConfig
 from formflight.maneuvers import MISSION_RECONFIGURATIONS, plan_mission_maneuvers

@@ -12,5 +12,9 @@ if ! command -v chromium >/dev/null 2>&1; then
     fi
 fi
 python3 -m pip install --quiet -e '.[test]'
+# Hygiene: formatting and lints (the ruff version comes with the test extra).
+cargo fmt --all --check
+cargo clippy --release -p formflight-core --all-targets -- -D warnings
+python3 -m ruff check python tests bench examples scripts
 cargo test --release -p formflight-core
 python3 -m pytest -q

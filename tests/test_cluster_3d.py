@@ -4,7 +4,6 @@ and no two satellites ever closer than the keep-out radius, over 20 seeds each."
 
 import numpy as np
 import pytest
-
 from formflight.cluster import ClusterConfig, circular_state, random_starts, run_cluster
 
 SPACING_M, KEEP_OUT_M = 1000.0, 200.0

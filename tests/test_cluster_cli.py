@@ -3,14 +3,12 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
-from typer.testing import CliRunner
-
 from formflight.cli.main import app
 from formflight.io.results import read_ephemerides, read_json
 from formflight.io.tables import read_table
+from typer.testing import CliRunner
 
 NAMES = ("lead", "chaser1", "chaser2")
 

@@ -4,10 +4,9 @@ transfer between the chaser's and the lead's circular orbits, from vis-viva."""
 import math
 from pathlib import Path
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
 from formflight.cluster import ClusterConfig, load_config, run_cluster
 
 # Stated bound: each chaser within 7 Hohmann dVs (measured 4.8 and 6.2 at seed 0, at most

@@ -1,10 +1,9 @@
 """A chaser that stops maneuvering (Kimmich 2009, conclusion): with the egalitarian field
 the other chaser follows it; with the guard it ignores it and stays with the lead."""
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
 from formflight.cluster import load_config, run_cluster, run_scenario
 
 D = 1000.0

@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from formflight.cluster import field, field_constants, field_peak
 
 D, KO = 1000.0, 200.0

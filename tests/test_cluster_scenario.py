@@ -3,10 +3,9 @@
 
 from __future__ import annotations
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
 from formflight.cluster import cluster_config, load_config
 from formflight.runners import run_scenario
 from formflight.scenario import ScenarioError, load_scenario, loads_scenario

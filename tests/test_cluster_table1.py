@@ -2,10 +2,9 @@
 
 import json
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
 from formflight.cluster import ClusterConfig, load_config, run_cluster, run_scenario
 from formflight.io.tables import read_table
 

@@ -2,10 +2,9 @@
 
 import numpy as np
 import pytest
-from scipy.linalg import solve_continuous_lyapunov
-
 from formflight.fiona import FionaConfig, hcw_a_matrix, lqr_gain, paper_weights
 from formflight.fiona.lqr import hcw_b_matrix
+from scipy.linalg import solve_continuous_lyapunov
 
 N = FionaConfig().mean_motion_rad_s  # 650 km circular-equivalent chief
 

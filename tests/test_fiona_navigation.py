@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from formflight.fiona import FionaConfig, FormationSpec, NavigationConfig, run_station_keeping
 from formflight.fiona.studies import crossing, nees_campaign, velocity_noise_sweep
 

@@ -4,10 +4,13 @@ import math
 
 import numpy as np
 import pytest
-
 from formflight.fiona import FionaConfig, FormationSpec, run_station_keeping
-from formflight.fiona.studies import (instability_period_s, pwm_period_sweep, reference_selection_sweep,
-                                      sampled_loop_stability_limit_s)
+from formflight.fiona.studies import (
+    instability_period_s,
+    pwm_period_sweep,
+    reference_selection_sweep,
+    sampled_loop_stability_limit_s,
+)
 from formflight.frames import hill_from_eci
 
 G0 = 9.80665

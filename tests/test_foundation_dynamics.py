@@ -3,9 +3,8 @@ drag against the closed-form decay rate, and batch against single propagation.""
 
 import math
 
-import numpy as np
-
 import formflight as ff
+import numpy as np
 from formflight.elements import elements_to_state, state_to_elements
 
 G6 = ff.Gravity.egm2008(6)

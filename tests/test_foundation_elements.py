@@ -3,12 +3,16 @@
 import itertools
 import math
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
-from formflight.elements import (elements_to_state, mean_from_true, state_to_elements,
-                                 true_anomaly, true_from_mean)
+from formflight.elements import (
+    elements_to_state,
+    mean_from_true,
+    state_to_elements,
+    true_anomaly,
+    true_from_mean,
+)
 
 G6 = ff.Gravity.egm2008(6)
 MU, RE = G6.mu, G6.radius

@@ -5,10 +5,9 @@ import math
 import subprocess
 import sys
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
 from formflight.elements import elements_to_state, state_to_elements, true_anomaly
 from formflight.frames import eci_from_rel_hill, hill_from_eci, rel_state_hill
 from formflight.io.tables import read_table

@@ -3,9 +3,8 @@ relative velocity checked against a finite difference of propagated relative pos
 
 import math
 
-import numpy as np
-
 import formflight as ff
+import numpy as np
 from formflight.elements import elements_to_state
 from formflight.frames import eci_from_rel_hill, hill_from_eci, rel_state_hill
 

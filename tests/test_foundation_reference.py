@@ -3,9 +3,8 @@ model and constants: EGM2008 J2..J6, 10 orbits from a 650 km, 98 deg orbit."""
 
 from pathlib import Path
 
-import numpy as np
-
 import formflight as ff
+import numpy as np
 from formflight.io.tables import read_table
 
 REF = Path(__file__).resolve().parents[1] / "validation" / "orekit" / "egm2008_zonal6_10orbits.csv"

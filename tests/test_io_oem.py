@@ -3,16 +3,15 @@
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 import pytest
-from typer.testing import CliRunner
-
 from formflight.cli.main import app
 from formflight.io.oem import epoch_string
 from formflight.io.results import read_ephemerides
+from typer.testing import CliRunner
 
 
 def parse_oem_kvn(text: str) -> list[dict]:
@@ -49,7 +48,7 @@ def parse_oem_kvn(text: str) -> list[dict]:
 def seconds_since(epoch0: str, stamp: str) -> float:
     def split(s):
         whole, _, frac = s.partition(".")
-        dt = datetime.strptime(whole, "%Y-%m-%dT%H:%M:%S").replace(tzinfo=timezone.utc)
+        dt = datetime.strptime(whole, "%Y-%m-%dT%H:%M:%S").replace(tzinfo=UTC)
         return dt, int(frac.ljust(9, "0")[:9]) if frac else 0
     d0, n0 = split(epoch0)
     d1, n1 = split(stamp)
@@ -102,7 +101,7 @@ def test_ccsds_ndm_reads_it_back_too(exported):
 
 
 def test_epoch_string_carries_nanoseconds():
-    e = datetime(2010, 1, 1, tzinfo=timezone.utc)
+    e = datetime(2010, 1, 1, tzinfo=UTC)
     assert epoch_string(e, 0.0) == "2010-01-01T00:00:00.000000000"
     assert epoch_string(e, 86399.9999999996) == "2010-01-02T00:00:00.000000000"
     assert epoch_string(e, 61.25) == "2010-01-01T00:01:01.250000000"

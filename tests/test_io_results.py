@@ -11,12 +11,11 @@ import re
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-from typer.testing import CliRunner
-
 from formflight.cli.main import app
 from formflight.io.results import read_ephemerides, read_json, write_json
 from formflight.runners import get_runner, register, registered_kinds, run_scenario
 from formflight.scenario import load_scenario, validate_scenario
+from typer.testing import CliRunner
 
 UNIT = re.compile(r"^(t_s|[a-z0-9_]+_(pos|vel)_(eci|hill)_[xyz]_(m|m_s)|[a-z0-9_]+_(range|radius)_m)$")
 
@@ -80,7 +79,12 @@ def test_two_body_physics_in_the_files(two_body_run):
     # The second deputy against Kepler's equation (a second method): advance its mean
     # anomaly by n t from its initial elements and compare the final position.
     from formflight import Gravity
-    from formflight.elements import elements_to_state, mean_from_true, state_to_elements, true_from_mean
+    from formflight.elements import (
+        elements_to_state,
+        mean_from_true,
+        state_to_elements,
+        true_from_mean,
+    )
 
     g = Gravity.point_mass()
     el = state_to_elements(st["ato"][0], gravity=g)

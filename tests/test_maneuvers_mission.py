@@ -2,10 +2,14 @@
 
 import numpy as np
 import pytest
-
 from formflight import _core
 from formflight.fiona.settings import FionaConfig
-from formflight.maneuvers import POSITION_TOLERANCE_M, VELOCITY_TOLERANCE_M_S, MissionManeuvers, plan_mission_maneuvers
+from formflight.maneuvers import (
+    POSITION_TOLERANCE_M,
+    VELOCITY_TOLERANCE_M_S,
+    MissionManeuvers,
+    plan_mission_maneuvers,
+)
 from formflight.maneuvers.transfer import planning_core_dict
 
 CFG = FionaConfig()

@@ -5,11 +5,17 @@ import math
 
 import numpy as np
 import pytest
-
 from formflight import relative as rel
 from formflight.fiona.settings import FionaConfig, FormationSpec
-from formflight.maneuvers import (MISSION_FORMATIONS, Burn, ManeuverPlan, default_duration_s, formation_start_states,
-                                  plan_reconfiguration, transfer_problem)
+from formflight.maneuvers import (
+    MISSION_FORMATIONS,
+    Burn,
+    ManeuverPlan,
+    default_duration_s,
+    formation_start_states,
+    plan_reconfiguration,
+    transfer_problem,
+)
 from formflight.maneuvers.baseline import optimal_impulse_times
 from formflight.maneuvers.transfer import _burn_accels, finite_burn_solution, impulsive_solution
 

@@ -6,11 +6,17 @@ import json
 
 import numpy as np
 import pytest
-
 from formflight import _core
 from formflight.fiona.settings import FionaConfig
-from formflight.maneuvers import (MISSION_FORMATIONS, MISSION_RECONFIGURATIONS, POSITION_TOLERANCE_M,
-                                  VELOCITY_TOLERANCE_M_S, ManeuverPlan, formation_start_states, plan_reconfiguration)
+from formflight.maneuvers import (
+    MISSION_FORMATIONS,
+    MISSION_RECONFIGURATIONS,
+    POSITION_TOLERANCE_M,
+    VELOCITY_TOLERANCE_M_S,
+    ManeuverPlan,
+    formation_start_states,
+    plan_reconfiguration,
+)
 from formflight.maneuvers.transfer import planning_core_dict
 
 CFG = FionaConfig()

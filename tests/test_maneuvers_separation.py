@@ -4,12 +4,17 @@ import math
 
 import numpy as np
 import pytest
-
 from formflight import _core
 from formflight import relative as rel
 from formflight.fiona.settings import FionaConfig
-from formflight.maneuvers import (POSITION_TOLERANCE_M, VELOCITY_TOLERANCE_M_S, SeparationPlan, plan_separation,
-                                  separation_impulses, separation_plan)
+from formflight.maneuvers import (
+    POSITION_TOLERANCE_M,
+    VELOCITY_TOLERANCE_M_S,
+    SeparationPlan,
+    plan_separation,
+    separation_impulses,
+    separation_plan,
+)
 from formflight.maneuvers.transfer import planning_core_dict
 
 CFG = FionaConfig()

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from formflight.fiona import FionaConfig
 
 ROOT = Path(__file__).resolve().parents[1]

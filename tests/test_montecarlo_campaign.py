@@ -8,7 +8,6 @@ import math
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
-
 from formflight.io.results import read_json
 from formflight.montecarlo import CampaignMismatch, execute_run, read_runs, run_campaign, run_seeds
 from formflight.scenario import validate_scenario

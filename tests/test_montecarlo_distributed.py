@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from formflight.io.results import read_json
 from formflight.montecarlo import read_runs, run_campaign
 from formflight.scenario import validate_scenario
@@ -100,7 +99,6 @@ def test_killing_a_worker_mid_campaign_loses_no_run(cluster, reference, tmp_path
         wait_workers(address, 3)
         # Warm the victim up (imports, first run) so that it takes its share from the start.
         from distributed import Client
-
         from formflight.montecarlo import execute_run
 
         mc = model.montecarlo
@@ -159,9 +157,8 @@ def test_interrupted_local_campaign_resumes_to_the_same_figures(reference, tmp_p
 
 
 def test_cli_local_cluster_matches_the_reference(reference, tmp_path):
-    from typer.testing import CliRunner
-
     from formflight.cli.main import app
+    from typer.testing import CliRunner
 
     model, ref = reference
     toml_path = tmp_path / "c.toml"
@@ -174,9 +171,8 @@ def test_cli_local_cluster_matches_the_reference(reference, tmp_path):
 
 
 def test_cli_rejects_two_executors(tmp_path):
-    from typer.testing import CliRunner
-
     from formflight.cli.main import app
+    from typer.testing import CliRunner
 
     res = CliRunner().invoke(app, ["mc", "propagation_demo", "--out", str(tmp_path), "--threads", "2",
                                    "--scheduler", "tcp://127.0.0.1:1"])

@@ -4,10 +4,9 @@
 import importlib.util
 from pathlib import Path
 
+import formflight as ff
 import numpy as np
 import pytest
-
-import formflight as ff
 from formflight import frames
 from formflight import relative as rel
 from formflight.elements import elements_to_state, mean_from_true, true_anomaly, true_from_mean
@@ -22,7 +21,8 @@ def _d4(f, t, h):
 def test_circular_references_satisfy_hcw(formation):
     # Scaled units n = 1, d = 1: residual of x' = A x below 1e-9.
     t = np.linspace(0.0, 7.0, 50)
-    f = lambda tt: rel.circular_reference(formation, 1.0, 1.0, tt, alpha_rad=0.6)
+    def f(tt):
+        return rel.circular_reference(formation, 1.0, 1.0, tt, alpha_rad=0.6)
     resid = _d4(f, t, 1e-3) - f(t) @ rel.hcw_system_matrix(1.0).T
     assert np.abs(resid).max() < 1e-9
 

@@ -2,14 +2,13 @@
 composition, finite-burn matrix, batches, input errors) and Yamanaka-Ankersen (reduction
 to HCW at e = 0, agreement with nonlinear two-body propagation of both spacecraft)."""
 
+import formflight as ff
 import numpy as np
 import pytest
-from scipy.linalg import expm
-
-import formflight as ff
 from formflight import frames
 from formflight import relative as rel
 from formflight.elements import elements_to_state
+from scipy.linalg import expm
 
 N_LEO = 1.0716e-3  # mean motion of a 650 km circular orbit [rad/s]
 POINT_MASS = ff.Gravity.point_mass()

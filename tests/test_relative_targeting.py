@@ -1,14 +1,13 @@
 """Two-impulse targeting (HCW, Kimmich's deltaV in 3D) and the eq. 28 two-thrust solve,
 in the linear model and in the nonlinear J2..J6 propagation."""
 
+import formflight as ff
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
-
-import formflight as ff
 from formflight import frames
 from formflight import relative as rel
 from formflight.elements import elements_to_state
+from scipy.integrate import solve_ivp
 
 N_LEO = 1.0716e-3
 

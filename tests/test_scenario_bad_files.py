@@ -8,9 +8,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
-
 from formflight.cli.main import app
+from typer.testing import CliRunner
 
 BAD = sorted((Path(__file__).parent / "data" / "bad_scenarios").glob("*.toml"))
 

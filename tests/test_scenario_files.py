@@ -4,16 +4,23 @@ from __future__ import annotations
 
 import json
 import math
+import tomllib
 from pathlib import Path
 
 import jsonschema
 import numpy as np
 import pytest
-import tomllib
-
-from formflight.scenario import (FormationPhase, MissionScenario, ReconfigurationPhase, SeparationPhase,
-                                 StationKeepingScenario, builtin_names, json_schema, load_scenario,
-                                 validate_scenario)
+from formflight.scenario import (
+    FormationPhase,
+    MissionScenario,
+    ReconfigurationPhase,
+    SeparationPhase,
+    StationKeepingScenario,
+    builtin_names,
+    json_schema,
+    load_scenario,
+    validate_scenario,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
@@ -162,9 +169,8 @@ def test_cluster_circular_starts_are_circular():
 
 
 def test_schema_command_prints_the_json_schema():
-    from typer.testing import CliRunner
-
     from formflight.cli.main import app
+    from typer.testing import CliRunner
 
     res = CliRunner().invoke(app, ["schema"])
     assert res.exit_code == 0

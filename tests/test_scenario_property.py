@@ -8,13 +8,19 @@ import math
 import typing
 
 import numpy as np
+from formflight.runners import run_scenario
+from formflight.scenario import (
+    ClusterScenario,
+    MissionScenario,
+    PropagationScenario,
+    ScenarioError,
+    StationKeepingScenario,
+    get_path,
+    validate_scenario,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pydantic import BaseModel
-
-from formflight.runners import run_scenario
-from formflight.scenario import (ClusterScenario, MissionScenario, PropagationScenario, ScenarioError,
-                                 StationKeepingScenario, get_path, validate_scenario)
 
 numbers = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True, width=64),
@@ -175,10 +181,9 @@ def test_validate_command_on_generated_files(tmp_path_factory, data):
     # `path: value V: allowed: ...` line per problem, and never shows a traceback.
     import re
 
-    from typer.testing import CliRunner
-
     from formflight.cli.main import app
     from toml_writer import to_toml
+    from typer.testing import CliRunner
 
     path = tmp_path_factory.mktemp("gen") / "s.toml"
     path.write_text(to_toml(data), encoding="utf-8")

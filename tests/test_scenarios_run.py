@@ -5,7 +5,6 @@ import math
 from pathlib import Path
 
 import pytest
-
 from formflight.runners import run_scenario
 from formflight.scenario import load_scenario
 

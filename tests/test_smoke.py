@@ -1,6 +1,5 @@
-import numpy as np
-
 import formflight as ff
+import numpy as np
 
 
 def test_circular_orbit_radius_stays_constant_with_point_mass():

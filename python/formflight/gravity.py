@@ -38,7 +38,7 @@ class Gravity:
         object.__setattr__(self, "zonal", zs)
 
     @classmethod
-    def egm2008(cls, degree: int = 6) -> "Gravity":
+    def egm2008(cls, degree: int = 6) -> Gravity:
         """EGM2008 truncated at zonal degree `degree` (1 = point mass, 6 = J2..J6)."""
         if not isinstance(degree, int) or not 1 <= degree <= 6:
             raise ValueError(f"degree = {degree!r}: must be an integer from 1 (point mass) to 6 (J2..J6)")
@@ -46,7 +46,7 @@ class Gravity:
         return cls(_EGM2008_GM, _EGM2008_RADIUS, zonal[: degree - 1])
 
     @classmethod
-    def point_mass(cls) -> "Gravity":
+    def point_mass(cls) -> Gravity:
         return cls(_EGM2008_GM, _EGM2008_RADIUS, ())
 
 

@@ -117,12 +117,15 @@ fn main() {
     let integ = Integrator::Rk4 { step_s: 1.0 };
     let x0a: [f64; 6] = x0.as_slice().try_into().expect("6");
 
-    let (t_yard, x_yard) = best_of(|| yardstick_rk4(mu, re, black_box(&j), black_box(&x0a), 1.0, n));
-    let (t_final, x_final) = best_of(|| propagate_final(black_box(&x0), duration, integ, &fm).expect("ok"));
+    let (t_yard, x_yard) =
+        best_of(|| yardstick_rk4(mu, re, black_box(&j), black_box(&x0a), 1.0, n));
+    let (t_final, x_final) =
+        best_of(|| propagate_final(black_box(&x0), duration, integ, &fm).expect("ok"));
     let (t_hist, traj) = best_of(|| propagate(black_box(&x0), duration, integ, &fm).expect("ok"));
 
     let diff = |x: &State6| {
-        ((x[0] - x_yard[0]).powi(2) + (x[1] - x_yard[1]).powi(2) + (x[2] - x_yard[2]).powi(2)).sqrt()
+        ((x[0] - x_yard[0]).powi(2) + (x[1] - x_yard[1]).powi(2) + (x[2] - x_yard[2]).powi(2))
+            .sqrt()
     };
     let x_hist = traj.states.last().copied().expect("states");
     println!("RK4 1 s, EGM2008 J2..J6, 650 km x 98 deg, {n} steps (10 orbits), {evals} force evaluations");
@@ -136,8 +139,17 @@ fn main() {
         ("formflight-core propagate_final", t_final),
         ("formflight-core propagate (history)", t_hist),
     ] {
-        println!("{:<38} {:>10.3} {:>16.3e} {:>8.3}", name, 1e3 * t, evals as f64 / t, t / t_yard);
+        println!(
+            "{:<38} {:>10.3} {:>16.3e} {:>8.3}",
+            name,
+            1e3 * t,
+            evals as f64 / t,
+            t / t_yard
+        );
     }
-    println!("final position difference core vs yardstick: {:.3e} m (final), {:.3e} m (history)", diff(&x_final), diff(&x_hist));
+    println!(
+        "final position difference core vs yardstick: {:.3e} m (final), {:.3e} m (history)",
+        diff(&x_final),
+        diff(&x_hist)
+    );
 }
-

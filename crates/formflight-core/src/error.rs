@@ -13,7 +13,11 @@ pub enum FfError {
     },
     /// A spacecraft went below the surface during the run; what was recorded before is kept.
     #[error("{body} below the surface at t = {t_s} s: |r| = {radius_m:.1} m")]
-    Impact { t_s: f64, body: String, radius_m: f64 },
+    Impact {
+        t_s: f64,
+        body: String,
+        radius_m: f64,
+    },
     /// The integration produced a non-finite state; what was recorded before is kept.
     #[error("numerical blow-up at t = {t_s} s: state {state}")]
     NumericalBlowup { t_s: f64, state: String },
@@ -36,7 +40,11 @@ pub fn require_positive(field: &str, value: f64) -> FfResult<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(FfError::invalid(field, value, "must be a finite number > 0"))
+        Err(FfError::invalid(
+            field,
+            value,
+            "must be a finite number > 0",
+        ))
     }
 }
 
@@ -45,7 +53,11 @@ pub fn require_non_negative(field: &str, value: f64) -> FfResult<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(FfError::invalid(field, value, "must be a finite number >= 0"))
+        Err(FfError::invalid(
+            field,
+            value,
+            "must be a finite number >= 0",
+        ))
     }
 }
 

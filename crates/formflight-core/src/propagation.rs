@@ -12,7 +12,11 @@ pub enum Integrator {
     /// Fixed-step RK4, `step_s` [s].
     Rk4 { step_s: f64 },
     /// Adaptive DOP853 with relative/absolute tolerances; output every `output_step_s`.
-    Dop853 { rtol: f64, atol: f64, output_step_s: f64 },
+    Dop853 {
+        rtol: f64,
+        atol: f64,
+        output_step_s: f64,
+    },
 }
 
 /// A propagated trajectory: times [s] and ECI states [m, m/s].
@@ -53,7 +57,12 @@ pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
 }
 
 /// Propagate one spacecraft (no thrust) for `duration_s`.
-pub fn propagate(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<Trajectory> {
+pub fn propagate(
+    x0: &State6,
+    duration_s: f64,
+    integ: Integrator,
+    fm: &ForceModel,
+) -> FfResult<Trajectory> {
     match propagate_keeping(x0, duration_s, integ, fm)? {
         (traj, None) => Ok(traj),
         (_, Some(e)) => Err(e),
@@ -84,12 +93,19 @@ pub fn propagate_keeping(
             for w in times.windows(2) {
                 x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
                 if !x.iter().all(|v| v.is_finite()) {
-                    error = Some(FfError::NumericalBlowup { t_s: w[1], state: format!("{:?}", x.as_slice()) });
+                    error = Some(FfError::NumericalBlowup {
+                        t_s: w[1],
+                        state: format!("{:?}", x.as_slice()),
+                    });
                     break;
                 }
                 let r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
                 if r2 < floor * floor {
-                    error = Some(FfError::Impact { t_s: w[1], body: "spacecraft".into(), radius_m: r2.sqrt() });
+                    error = Some(FfError::Impact {
+                        t_s: w[1],
+                        body: "spacecraft".into(),
+                        radius_m: r2.sqrt(),
+                    });
                     break;
                 }
                 states.push(x);
@@ -97,14 +113,33 @@ pub fn propagate_keeping(
             let n = states.len() - 1;
             let mut t_s = times;
             t_s.truncate(states.len());
-            Ok((Trajectory { t_s, states, evaluations: 4 * n }, error))
+            Ok((
+                Trajectory {
+                    t_s,
+                    states,
+                    evaluations: 4 * n,
+                },
+                error,
+            ))
         }
-        Integrator::Dop853 { rtol, atol, output_step_s } => {
+        Integrator::Dop853 {
+            rtol,
+            atol,
+            output_step_s,
+        } => {
             require_positive("step", output_step_s)?;
             let times = output_times(duration_s, output_step_s);
-            let (mut states, stats) = dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
+            let (mut states, stats) =
+                dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
             states.insert(0, *x0);
-            Ok((Trajectory { t_s: times, states, evaluations: stats.evaluations }, None))
+            Ok((
+                Trajectory {
+                    t_s: times,
+                    states,
+                    evaluations: stats.evaluations,
+                },
+                None,
+            ))
         }
     }
 }
@@ -120,7 +155,11 @@ pub fn propagate_batch_final(
         .enumerate()
         .map(|(k, x0)| {
             propagate_final(x0, duration_s, integ, fm).map_err(|e| match e {
-                FfError::InvalidInput { field, value, allowed } => FfError::InvalidInput {
+                FfError::InvalidInput {
+                    field,
+                    value,
+                    allowed,
+                } => FfError::InvalidInput {
                     field: format!("states0[{k}].{field}"),
                     value,
                     allowed,
@@ -132,7 +171,12 @@ pub fn propagate_batch_final(
 }
 
 /// Final state of one spacecraft without storing the history.
-pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &ForceModel) -> FfResult<State6> {
+pub fn propagate_final(
+    x0: &State6,
+    duration_s: f64,
+    integ: Integrator,
+    fm: &ForceModel,
+) -> FfResult<State6> {
     validate_state("state0", x0, body_floor(fm))?;
     require_positive("duration", duration_s)?;
     let rhs = ForceRhs::coast(fm);
@@ -145,11 +189,18 @@ pub fn propagate_final(x0: &State6, duration_s: f64, integ: Integrator, fm: &For
             let mut x = *x0;
             for k in 0..n {
                 let t0 = k as f64 * step_s;
-                let t1 = if k + 1 == n { duration_s } else { (k + 1) as f64 * step_s };
+                let t1 = if k + 1 == n {
+                    duration_s
+                } else {
+                    (k + 1) as f64 * step_s
+                };
                 x = rk4_step(&rhs, t0, &x, t1 - t0);
             }
             if !x.iter().all(|v| v.is_finite()) {
-                return Err(FfError::NumericalBlowup { t_s: duration_s, state: format!("{:?}", x.as_slice()) });
+                return Err(FfError::NumericalBlowup {
+                    t_s: duration_s,
+                    state: format!("{:?}", x.as_slice()),
+                });
             }
             Ok(x)
         }
@@ -187,10 +238,21 @@ mod tests {
     #[test]
     fn two_body_invariants_conserved_by_dop853_over_10_orbits() {
         let g = Gravity::point_mass();
-        let el = KeplerElements { a_m: g.radius_m + 2000e3, e: 0.1, inc: 1.1, raan: 1.0, argp: 2.0, nu: 0.5 };
+        let el = KeplerElements {
+            a_m: g.radius_m + 2000e3,
+            e: 0.1,
+            inc: 1.1,
+            raan: 1.0,
+            argp: 2.0,
+            nu: 0.5,
+        };
         let x0 = el.to_cartesian(g.mu);
         let fm = ForceModel::new(g.clone(), None);
-        let integ = Integrator::Dop853 { rtol: 1e-12, atol: 1e-6, output_step_s: 60.0 };
+        let integ = Integrator::Dop853 {
+            rtol: 1e-12,
+            atol: 1e-6,
+            output_step_s: 60.0,
+        };
         let traj = propagate(&x0, 10.0 * el.period_s(g.mu), integ, &fm).unwrap();
         let inv = |x: &State6| {
             let r = Vec3::new(x[0], x[1], x[2]);
@@ -212,7 +274,11 @@ mod tests {
         let fm = ForceModel::new(g, None);
         let t = 10.0 * period;
         let rk = propagate_final(&x0, t, Integrator::Rk4 { step_s: 1.0 }, &fm).unwrap();
-        let dp = Integrator::Dop853 { rtol: 1e-13, atol: 1e-9, output_step_s: t };
+        let dp = Integrator::Dop853 {
+            rtol: 1e-13,
+            atol: 1e-9,
+            output_step_s: t,
+        };
         let reference = propagate_final(&x0, t, dp, &fm).unwrap();
         let err = (rk.fixed_rows::<3>(0) - reference.fixed_rows::<3>(0)).norm();
         assert!(err < 1e-3, "{err}");
@@ -243,12 +309,21 @@ mod tests {
         };
         let rk = Integrator::Rk4 { step_s: 1.0 };
         assert_eq!(field(propagate(&x0, 0.0, rk, &fm).unwrap_err()), "duration");
-        assert_eq!(field(propagate(&x0, 10.0, Integrator::Rk4 { step_s: -1.0 }, &fm).unwrap_err()), "step");
+        assert_eq!(
+            field(propagate(&x0, 10.0, Integrator::Rk4 { step_s: -1.0 }, &fm).unwrap_err()),
+            "step"
+        );
         let mut bad = x0;
         bad[4] = f64::NAN;
-        assert_eq!(field(propagate(&bad, 10.0, rk, &fm).unwrap_err()), "state0[4]");
+        assert_eq!(
+            field(propagate(&bad, 10.0, rk, &fm).unwrap_err()),
+            "state0[4]"
+        );
         let inside = State6::new(6.0e6, 0.0, 0.0, 0.0, 7.5e3, 0.0);
-        assert_eq!(field(propagate(&inside, 10.0, rk, &fm).unwrap_err()), "state0");
+        assert_eq!(
+            field(propagate(&inside, 10.0, rk, &fm).unwrap_err()),
+            "state0"
+        );
         let e = propagate_batch_final(&[x0, inside], 10.0, rk, &fm).unwrap_err();
         assert_eq!(field(e), "states0[1].state0");
     }

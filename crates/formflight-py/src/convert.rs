@@ -1,7 +1,9 @@
 //! Conversions between numpy arrays and core types, with shape checks that name the argument.
 
 use formflight_core::{FfError, State6};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyFloatingPointError, PyValueError};
 use pyo3::prelude::*;
 
@@ -9,12 +11,16 @@ use pyo3::prelude::*;
 pub fn to_py_err(e: FfError) -> PyErr {
     match e {
         FfError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
-        FfError::NumericalBlowup { .. } | FfError::Impact { .. } => PyFloatingPointError::new_err(e.to_string()),
+        FfError::NumericalBlowup { .. } | FfError::Impact { .. } => {
+            PyFloatingPointError::new_err(e.to_string())
+        }
     }
 }
 
 pub fn state6(name: &str, a: &PyReadonlyArray1<f64>) -> PyResult<State6> {
-    let s = a.as_slice().map_err(|_| PyValueError::new_err(format!("{name}: array must be contiguous")))?;
+    let s = a
+        .as_slice()
+        .map_err(|_| PyValueError::new_err(format!("{name}: array must be contiguous")))?;
     if s.len() != 6 {
         return Err(PyValueError::new_err(format!(
             "{name}: shape ({},) is not allowed; expected shape (6,) [m, m/s]",

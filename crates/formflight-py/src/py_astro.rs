@@ -21,14 +21,24 @@ fn elements_to_state<'py>(
     mu: f64,
     min_radius_m: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let el = KeplerElements { a_m, e, inc, raan, argp, nu };
+    let el = KeplerElements {
+        a_m,
+        e,
+        inc,
+        raan,
+        argp,
+        nu,
+    };
     el.validate(min_radius_m).map_err(to_py_err)?;
     Ok(state_to_py(py, &el.to_cartesian(mu)))
 }
 
 /// ECI state (6,) -> (a_m, e, inc, raan, argp, nu).
 #[pyfunction]
-fn state_to_elements(state: PyReadonlyArray1<f64>, mu: f64) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
+fn state_to_elements(
+    state: PyReadonlyArray1<f64>,
+    mu: f64,
+) -> PyResult<(f64, f64, f64, f64, f64, f64)> {
     let s = state6("state", &state)?;
     let el = KeplerElements::from_cartesian(&s, mu).map_err(to_py_err)?;
     Ok((el.a_m, el.e, el.inc, el.raan, el.argp, el.nu))
@@ -64,11 +74,16 @@ fn mean_from_true(nu: f64, e: f64) -> f64 {
 
 /// Rotation hill_from_eci (3, 3) of a chief state (6,).
 #[pyfunction]
-fn hill_from_eci<'py>(py: Python<'py>, chief: PyReadonlyArray1<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn hill_from_eci<'py>(
+    py: Python<'py>,
+    chief: PyReadonlyArray1<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let c = state6("chief", &chief)?;
     frames::validate_chief("chief", &c).map_err(to_py_err)?;
     let m = frames::hill_from_eci(&c);
-    let rows: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| m[(i, j)]).collect()).collect();
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|i| (0..3).map(|j| m[(i, j)]).collect())
+        .collect();
     Ok(PyArray2::from_vec2_bound(py, &rows).expect("3x3"))
 }
 
@@ -89,7 +104,11 @@ fn rel_states_hill<'py>(
             c.len()
         )));
     }
-    let out: Vec<_> = c.iter().zip(&d).map(|(c, d)| frames::rel_state_hill(c, d)).collect();
+    let out: Vec<_> = c
+        .iter()
+        .zip(&d)
+        .map(|(c, d)| frames::rel_state_hill(c, d))
+        .collect();
     Ok(states_to_py(py, &out))
 }
 
@@ -110,13 +129,21 @@ fn eci_states_from_rel_hill<'py>(
             c.len()
         )));
     }
-    let out: Vec<_> = c.iter().zip(&r).map(|(c, r)| frames::eci_state_from_rel_hill(c, r)).collect();
+    let out: Vec<_> = c
+        .iter()
+        .zip(&r)
+        .map(|(c, r)| frames::eci_state_from_rel_hill(c, r))
+        .collect();
     Ok(states_to_py(py, &out))
 }
 
 fn validate_chiefs(chiefs: &[formflight_core::State6]) -> PyResult<()> {
     for (k, c) in chiefs.iter().enumerate() {
-        let field = if chiefs.len() == 1 { "chief".to_string() } else { format!("chief[{k}]") };
+        let field = if chiefs.len() == 1 {
+            "chief".to_string()
+        } else {
+            format!("chief[{k}]")
+        };
         frames::validate_chief(&field, c).map_err(to_py_err)?;
     }
     Ok(())

@@ -2,16 +2,23 @@
 
 use crate::convert::{states6, states_to_py, to_py_err};
 use formflight_core::cluster::{
-    random_starts, run_cluster, ClusterConfig, ContinuationAnchor, FailureConfig, FieldConstants, NetField, TargetVelocity,
+    random_starts, run_cluster, ClusterConfig, ContinuationAnchor, FailureConfig, FieldConstants,
+    NetField, TargetVelocity,
 };
 use formflight_core::dynamics::Gravity;
 use formflight_core::{State6, Vec3};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods, ToPyArray};
+use numpy::{
+    PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods, ToPyArray,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-fn constants(spacing_m: f64, keep_out_m: f64, ridge_length_m: Option<f64>) -> PyResult<FieldConstants> {
+fn constants(
+    spacing_m: f64,
+    keep_out_m: f64,
+    ridge_length_m: Option<f64>,
+) -> PyResult<FieldConstants> {
     match ridge_length_m {
         None => FieldConstants::from_spacing(spacing_m, keep_out_m),
         Some(l) => FieldConstants::with_ridge_length(spacing_m, keep_out_m, l),
@@ -22,20 +29,35 @@ fn constants(spacing_m: f64, keep_out_m: f64, ridge_length_m: Option<f64>) -> Py
 fn vec3s(name: &str, a: &PyReadonlyArray2<f64>) -> PyResult<Vec<Vec3>> {
     let shape = a.shape();
     if shape.len() != 2 || shape[1] != 3 {
-        return Err(PyValueError::new_err(format!("{name}: shape {shape:?} is not allowed; expected (N, 3) [m]")));
+        return Err(PyValueError::new_err(format!(
+            "{name}: shape {shape:?} is not allowed; expected (N, 3) [m]"
+        )));
     }
     let arr = a.as_array();
-    Ok((0..shape[0]).map(|i| Vec3::new(arr[(i, 0)], arr[(i, 1)], arr[(i, 2)])).collect())
+    Ok((0..shape[0])
+        .map(|i| Vec3::new(arr[(i, 0)], arr[(i, 1)], arr[(i, 2)]))
+        .collect())
 }
 
 fn flat3<'py>(py: Python<'py>, rows: &[Vec<Vec3>], n: usize) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().flat_map(|v| [v.x, v.y, v.z])).collect();
-    Ok(PyArray1::from_vec_bound(py, flat).reshape([rows.len(), n, 3])?.into_any())
+    let flat: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| r.iter().flat_map(|v| [v.x, v.y, v.z]))
+        .collect();
+    Ok(PyArray1::from_vec_bound(py, flat)
+        .reshape([rows.len(), n, 3])?
+        .into_any())
 }
 
-fn flat1<'py, T: numpy::Element + Copy>(py: Python<'py>, rows: &[Vec<T>], n: usize) -> PyResult<Bound<'py, PyAny>> {
+fn flat1<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    rows: &[Vec<T>],
+    n: usize,
+) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<T> = rows.iter().flat_map(|r| r.iter().copied()).collect();
-    Ok(PyArray1::from_vec_bound(py, flat).reshape([rows.len(), n])?.into_any())
+    Ok(PyArray1::from_vec_bound(py, flat)
+        .reshape([rows.len(), n])?
+        .into_any())
 }
 
 /// Run a cluster simulation; returns a dict of numpy arrays and scalars (SI units).
@@ -113,21 +135,36 @@ fn cluster_run<'py>(
         rel_pos_sigma_m,
         sensing_range_m,
         seed,
-        failure: failure.map(|(satellite, t_s, dv)| FailureConfig { satellite, t_s, dv_hill_m_s: Vec3::from(dv) }),
+        failure: failure.map(|(satellite, t_s, dv)| FailureConfig {
+            satellite,
+            t_s,
+            dv_hill_m_s: Vec3::from(dv),
+        }),
         guard_bound_m,
     };
     let res = py.allow_threads(|| run_cluster(&cfg)).map_err(to_py_err)?;
     let n = cfg.initial_states_eci.len();
     let d = PyDict::new_bound(py);
     d.set_item("t_s", res.t_s.to_pyarray_bound(py))?;
-    let flat: Vec<f64> = res.states.iter().flat_map(|r| r.iter().flat_map(|s| s.iter().copied())).collect();
-    d.set_item("states", PyArray1::from_vec_bound(py, flat).reshape([res.t_s.len(), n, 6])?)?;
+    let flat: Vec<f64> = res
+        .states
+        .iter()
+        .flat_map(|r| r.iter().flat_map(|s| s.iter().copied()))
+        .collect();
+    d.set_item(
+        "states",
+        PyArray1::from_vec_bound(py, flat).reshape([res.t_s.len(), n, 6])?,
+    )?;
     d.set_item("dv_eci_m_s", flat3(py, &res.dv_eci, n)?)?;
     d.set_item("dv_cum_m_s", flat1(py, &res.dv_cum_m_s, n)?)?;
     d.set_item("step_eci_m", flat3(py, &res.step_eci, n)?)?;
     d.set_item("peak_eci_m", flat3(py, &res.peak_eci, n)?)?;
     d.set_item("working_spacing_m", flat1(py, &res.working_spacing_m, n)?)?;
-    let ign: Vec<Vec<i64>> = res.ignored_count.iter().map(|r| r.iter().map(|&v| v as i64).collect()).collect();
+    let ign: Vec<Vec<i64>> = res
+        .ignored_count
+        .iter()
+        .map(|r| r.iter().map(|&v| v as i64).collect())
+        .collect();
     d.set_item("ignored_count", flat1(py, &ign, n)?)?;
     d.set_item("min_distance_m", res.min_distance_m)?;
     d.set_item("min_distance_t_s", res.min_distance_t_s)?;
@@ -174,7 +211,13 @@ fn cluster_field<'py>(
     formflight_core::error::require_positive("working_spacing_m", s).map_err(to_py_err)?;
     let pts = vec3s("points", &points)?;
     let src: Vec<Vec3> = vec3s("sources", &sources)?.iter().map(|p| p / s).collect();
-    let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
+    let f = NetField {
+        constants: &k,
+        sources: &src,
+        scales: None,
+        weights: None,
+        planar: false,
+    };
     let vals: Vec<f64> = pts.iter().map(|p| f.value(&(p / s))).collect();
     let grads: Vec<Vec<Vec3>> = vec![pts.iter().map(|p| f.gradient(&(p / s)) / s).collect()];
     let g = flat3(py, &grads, pts.len())?.call_method1("reshape", ((pts.len(), 3),))?;
@@ -198,12 +241,23 @@ fn cluster_field_peak<'py>(
     let k = constants(spacing_m, keep_out_m, ridge_length_m)?;
     let s = working_spacing_m.unwrap_or(spacing_m);
     formflight_core::error::require_positive("working_spacing_m", s).map_err(to_py_err)?;
-    let st = start.as_slice().map_err(|_| PyValueError::new_err("start: array must be contiguous"))?;
+    let st = start
+        .as_slice()
+        .map_err(|_| PyValueError::new_err("start: array must be contiguous"))?;
     if st.len() != 3 {
-        return Err(PyValueError::new_err(format!("start: shape ({},) is not allowed; expected (3,) [m]", st.len())));
+        return Err(PyValueError::new_err(format!(
+            "start: shape ({},) is not allowed; expected (3,) [m]",
+            st.len()
+        )));
     }
     let src: Vec<Vec3> = vec3s("sources", &sources)?.iter().map(|p| p / s).collect();
-    let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar };
+    let f = NetField {
+        constants: &k,
+        sources: &src,
+        scales: None,
+        weights: None,
+        planar,
+    };
     let p = f.ascend(&(Vec3::new(st[0], st[1], st[2]) / s)) * s;
     Ok(PyArray1::from_slice_bound(py, p.as_slice()))
 }
@@ -223,7 +277,8 @@ fn cluster_random_starts<'py>(
     seed: u64,
 ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
     let l = crate::convert::state6("lead", &lead)?;
-    let s: Vec<State6> = random_starts(&l, count, radius_m, min_separation_m, planar, mu, seed).map_err(to_py_err)?;
+    let s: Vec<State6> = random_starts(&l, count, radius_m, min_separation_m, planar, mu, seed)
+        .map_err(to_py_err)?;
     Ok(states_to_py(py, &s))
 }
 

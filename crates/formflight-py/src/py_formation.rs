@@ -13,7 +13,9 @@ use formflight_core::nav::gps::GpsNoise;
 use formflight_core::nav::outages::OutageSettings;
 use formflight_core::nav::{ControlState, GpsEkfNavigation, NavSettings};
 use formflight_core::relative::references::Formation;
-use formflight_core::sim::formation_config::{FormationConfig, FormationSegment, PlannedBurn, SegmentSummary};
+use formflight_core::sim::formation_config::{
+    FormationConfig, FormationSegment, PlannedBurn, SegmentSummary,
+};
 use formflight_core::sim::formation_sim::FormationSim;
 use formflight_core::sim::phases::{evaluate_maneuvers, run_phases, Phase};
 use formflight_core::{FfError, State6, Vec3};
@@ -86,10 +88,19 @@ impl PyNavConfig {
             "gps" => ControlState::Gps,
             "hybrid" => ControlState::Hybrid,
             "ekf" => ControlState::Ekf,
-            other => return Err(PyValueError::new_err(format!("navigation.control_state = {other:?}: must be \"gps\", \"hybrid\" or \"ekf\""))),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "navigation.control_state = {other:?}: must be \"gps\", \"hybrid\" or \"ekf\""
+                )))
+            }
         };
         Ok(NavSettings {
-            noise: GpsNoise { abs_pos_m: self.abs_pos_sigma_m, abs_vel_m_s: self.abs_vel_sigma_m_s, rel_pos_m: self.rel_pos_sigma_m, rel_vel_m_s: self.rel_vel_sigma_m_s },
+            noise: GpsNoise {
+                abs_pos_m: self.abs_pos_sigma_m,
+                abs_vel_m_s: self.abs_vel_sigma_m_s,
+                rel_pos_m: self.rel_pos_sigma_m,
+                rel_vel_m_s: self.rel_vel_sigma_m_s,
+            },
             outages: OutageSettings {
                 enabled: self.outages,
                 count_min: self.outage_count_min,
@@ -100,7 +111,12 @@ impl PyNavConfig {
                 orbit_period_s: self.orbit_period_s,
                 slew_threshold_rad: self.slew_threshold_rad,
             },
-            tuning: EkfTuning { chief_accel_psd: self.chief_accel_psd, deputy_accel_psd: self.deputy_accel_psd, burn_error_sigma: self.burn_error_sigma, r_scale: self.r_scale },
+            tuning: EkfTuning {
+                chief_accel_psd: self.chief_accel_psd,
+                deputy_accel_psd: self.deputy_accel_psd,
+                burn_error_sigma: self.burn_error_sigma,
+                r_scale: self.r_scale,
+            },
             control_state,
             init_pos_sigma_m: self.init_pos_sigma_m,
             init_vel_sigma_m_s: self.init_vel_sigma_m_s,
@@ -112,11 +128,23 @@ impl PyNavConfig {
 }
 
 /// A simulation with the navigation the config asks for (perfect when none).
-pub fn make_sim(cfg: &FormationConfig, nav: &Option<NavSettings>, c0: State6, d0: State6) -> Result<FormationSim, FfError> {
+pub fn make_sim(
+    cfg: &FormationConfig,
+    nav: &Option<NavSettings>,
+    c0: State6,
+    d0: State6,
+) -> Result<FormationSim, FfError> {
     match nav {
         None => FormationSim::new(cfg.clone(), c0, d0),
         Some(ns) => {
-            let n = GpsEkfNavigation::new(ns.clone(), cfg.onboard_model.clone(), &c0, &d0, cfg.seed, cfg.run)?;
+            let n = GpsEkfNavigation::new(
+                ns.clone(),
+                cfg.onboard_model.clone(),
+                &c0,
+                &d0,
+                cfg.seed,
+                cfg.run,
+            )?;
             FormationSim::with_navigator(cfg.clone(), c0, d0, Box::new(n))
         }
     }
@@ -136,7 +164,11 @@ impl PyFormationConfig {
             step_s: self.step_s,
             gnc_period_s: self.gnc_period_s,
             prediction_step_s: self.prediction_step_s,
-            pwm: PwmSettings { period_s: self.pwm_period_s, thrust_window_s: self.thrust_window_s, min_on_time_s: self.min_on_time_s },
+            pwm: PwmSettings {
+                period_s: self.pwm_period_s,
+                thrust_window_s: self.thrust_window_s,
+                min_on_time_s: self.min_on_time_s,
+            },
             thruster: ThrusterSettings {
                 thrust_n: self.thrust_n,
                 isp_s: self.isp_s,
@@ -157,7 +189,9 @@ impl PyFormationConfig {
 
 fn get<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str, ctx: &str) -> PyResult<T> {
     match d.get_item(key)? {
-        Some(v) => v.extract::<T>().map_err(|e| PyValueError::new_err(format!("{ctx}.{key}: {e}"))),
+        Some(v) => v
+            .extract::<T>()
+            .map_err(|e| PyValueError::new_err(format!("{ctx}.{key}: {e}"))),
         None => Err(PyValueError::new_err(format!("{ctx}.{key}: missing"))),
     }
 }
@@ -255,10 +289,20 @@ pub struct RunOutput {
 
 pub fn fly(sim: Result<FormationSim, FfError>, phases: &[Phase]) -> RunOutput {
     match sim {
-        Err(e) => RunOutput { history: Default::default(), firings: Default::default(), summaries: vec![], error: Some(e) },
+        Err(e) => RunOutput {
+            history: Default::default(),
+            firings: Default::default(),
+            summaries: vec![],
+            error: Some(e),
+        },
         Ok(mut sim) => {
             let (summaries, error) = run_phases(&mut sim, phases);
-            RunOutput { history: sim.history.clone().into_map(), firings: sim.firings.clone().into_map(), summaries, error }
+            RunOutput {
+                history: sim.history.clone().into_map(),
+                firings: sim.firings.clone().into_map(),
+                summaries,
+                error,
+            }
         }
     }
 }
@@ -290,7 +334,12 @@ pub fn setup(
     chief0: &PyReadonlyArray1<f64>,
     deputy0: &PyReadonlyArray1<f64>,
 ) -> PyResult<(FormationConfig, Option<NavSettings>, State6, State6)> {
-    Ok((config.build()?, config.nav_settings()?, state6("chief0", chief0)?, state6("deputy0", deputy0)?))
+    Ok((
+        config.build()?,
+        config.nav_settings()?,
+        state6("chief0", chief0)?,
+        state6("deputy0", deputy0)?,
+    ))
 }
 
 /// Fly `phases` from chief0 and deputy0 (ECI, (6,)); returns {"history", "firings",
@@ -320,15 +369,28 @@ fn evaluate_maneuver_batch<'py>(
     deputy0: PyReadonlyArray1<f64>,
     candidates: Bound<'py, PyList>,
     duration_s: f64,
-) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray1<f64>>, Vec<Option<String>>)> {
+) -> PyResult<(
+    Bound<'py, numpy::PyArray2<f64>>,
+    Bound<'py, numpy::PyArray1<f64>>,
+    Vec<Option<String>>,
+)> {
     let cfg = config.build()?;
     let c0 = state6("chief0", &chief0)?;
     let d0 = state6("deputy0", &deputy0)?;
     let mut cands = Vec::with_capacity(candidates.len());
     for (k, c) in candidates.iter().enumerate() {
-        cands.push(parse_burns(c.downcast::<PyList>()?, &format!("candidates[{k}]"))?);
+        cands.push(parse_burns(
+            c.downcast::<PyList>()?,
+            &format!("candidates[{k}]"),
+        )?);
     }
-    let res = py.allow_threads(|| evaluate_maneuvers(|| FormationSim::new(cfg.clone(), c0, d0), &cands, duration_s));
+    let res = py.allow_threads(|| {
+        evaluate_maneuvers(
+            || FormationSim::new(cfg.clone(), c0, d0),
+            &cands,
+            duration_s,
+        )
+    });
     let mut states = Vec::with_capacity(res.len());
     let mut dvs = Vec::with_capacity(res.len());
     let mut errs = Vec::with_capacity(res.len());
@@ -353,16 +415,41 @@ fn evaluate_maneuver_batch<'py>(
 /// Each item is (config, chief0, deputy0, phases); returns one output dict per run.
 #[pyfunction]
 #[pyo3(signature = (runs, threads=None))]
-fn run_formation_batch<'py>(py: Python<'py>, runs: Bound<'py, PyList>, threads: Option<usize>) -> PyResult<Bound<'py, PyList>> {
+fn run_formation_batch<'py>(
+    py: Python<'py>,
+    runs: Bound<'py, PyList>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyList>> {
     let mut items = Vec::with_capacity(runs.len());
     for (k, r) in runs.iter().enumerate() {
-        let (cfg, c0, d0, ph): (PyFormationConfig, PyReadonlyArray1<f64>, PyReadonlyArray1<f64>, Bound<'py, PyList>) =
-            r.extract().map_err(|e| PyValueError::new_err(format!("runs[{k}]: {e}")))?;
-        items.push((cfg.build()?, cfg.nav_settings()?, state6("chief0", &c0)?, state6("deputy0", &d0)?, parse_phases(&ph)?));
+        let (cfg, c0, d0, ph): (
+            PyFormationConfig,
+            PyReadonlyArray1<f64>,
+            PyReadonlyArray1<f64>,
+            Bound<'py, PyList>,
+        ) = r
+            .extract()
+            .map_err(|e| PyValueError::new_err(format!("runs[{k}]: {e}")))?;
+        items.push((
+            cfg.build()?,
+            cfg.nav_settings()?,
+            state6("chief0", &c0)?,
+            state6("deputy0", &d0)?,
+            parse_phases(&ph)?,
+        ));
     }
-    let work = || -> Vec<RunOutput> { items.par_iter().map(|(c, n, c0, d0, ph)| fly(make_sim(c, n, *c0, *d0), ph)).collect() };
+    let work = || -> Vec<RunOutput> {
+        items
+            .par_iter()
+            .map(|(c, n, c0, d0, ph)| fly(make_sim(c, n, *c0, *d0), ph))
+            .collect()
+    };
     let outs = py.allow_threads(|| match threads {
-        Some(n) if n > 0 => rayon::ThreadPoolBuilder::new().num_threads(n).build().map(|p| p.install(work)).map_err(|e| e.to_string()),
+        Some(n) if n > 0 => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(|p| p.install(work))
+            .map_err(|e| e.to_string()),
         _ => Ok(work()),
     });
     let outs = outs.map_err(|e| PyValueError::new_err(format!("threads: {e}")))?;
@@ -391,10 +478,23 @@ fn formation_reference_state<'py>(
     let model = match reference {
         "circular" => ReferenceModel::Circular,
         "elliptical" => ReferenceModel::Elliptical,
-        other => return Err(PyValueError::new_err(format!("reference = {other:?}: must be \"circular\" or \"elliptical\""))),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "reference = {other:?}: must be \"circular\" or \"elliptical\""
+            )))
+        }
     };
     let c = state6("chief", &chief)?;
-    let tr = formflight_core::guidance::ReferenceTracker::new(f, model, separation_m, phase_rad, &c, mu, 5.0).map_err(to_py_err)?;
+    let tr = formflight_core::guidance::ReferenceTracker::new(
+        f,
+        model,
+        separation_m,
+        phase_rad,
+        &c,
+        mu,
+        5.0,
+    )
+    .map_err(to_py_err)?;
     let x = tr.state(&c).map_err(to_py_err)?;
     Ok(crate::convert::state_to_py(py, &x))
 }

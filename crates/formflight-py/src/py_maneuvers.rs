@@ -29,7 +29,14 @@ fn maneuver_final_states<'py>(
         if let Some(e) = err {
             return Err(e);
         }
-        Ok((sim.t_s(), sim.chief, sim.deputy, sim.rel_hill(), sim.thruster.mass_kg, summaries))
+        Ok((
+            sim.t_s(),
+            sim.chief,
+            sim.deputy,
+            sim.rel_hill(),
+            sim.thruster.mass_kg,
+            summaries,
+        ))
     });
     let (t, c, d, rel, mass, summaries) = res.map_err(|e| PyValueError::new_err(e.to_string()))?;
     let out = PyDict::new_bound(py);

@@ -22,7 +22,11 @@ pub fn force_model(
         Some((b, atm)) => {
             let atmosphere = match atm {
                 None => Atmosphere::Vallado,
-                Some((rho0, h0_m, scale_m)) => Atmosphere::Exponential { rho0, h0_m, scale_m },
+                Some((rho0, h0_m, scale_m)) => Atmosphere::Exponential {
+                    rho0,
+                    h0_m,
+                    scale_m,
+                },
             };
             Some(Drag::new(b, atmosphere, radius_m).map_err(to_py_err)?)
         }
@@ -30,9 +34,16 @@ pub fn force_model(
     Ok(ForceModel::new(g, d))
 }
 
-pub fn integrator(name: &str, step: Option<f64>, rtol: Option<f64>, atol: Option<f64>) -> PyResult<Integrator> {
+pub fn integrator(
+    name: &str,
+    step: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+) -> PyResult<Integrator> {
     match name {
-        "rk4" => Ok(Integrator::Rk4 { step_s: step.unwrap_or(1.0) }),
+        "rk4" => Ok(Integrator::Rk4 {
+            step_s: step.unwrap_or(1.0),
+        }),
         "dop853" => Ok(Integrator::Dop853 {
             rtol: rtol.unwrap_or(1e-12),
             atol: atol.unwrap_or(1e-6),
@@ -61,14 +72,24 @@ fn propagate<'py>(
     radius_m: f64,
     zonal: Vec<f64>,
     drag: Option<(f64, Option<(f64, f64, f64)>)>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, usize, Option<String>)> {
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    usize,
+    Option<String>,
+)> {
     let x0 = state6("state0", &state0)?;
     let fm = force_model(mu, radius_m, zonal, drag)?;
     let integ = integrator(integrator_name, step, rtol, atol)?;
     let (traj, error) = py
         .allow_threads(|| propagation::propagate_keeping(&x0, duration, integ, &fm))
         .map_err(to_py_err)?;
-    Ok((traj.t_s.to_pyarray_bound(py), states_to_py(py, &traj.states), traj.evaluations, error.map(|e| e.to_string())))
+    Ok((
+        traj.t_s.to_pyarray_bound(py),
+        states_to_py(py, &traj.states),
+        traj.evaluations,
+        error.map(|e| e.to_string()),
+    ))
 }
 
 /// Propagate many states (N, 6) in parallel; returns the final states (N, 6).
@@ -95,8 +116,14 @@ fn propagate_batch<'py>(
     let out = py.allow_threads(|| match threads {
         None | Some(0) => propagation::propagate_batch_final(&x0s, duration, integ, &fm),
         Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
-            Ok(pool) => pool.install(|| propagation::propagate_batch_final(&x0s, duration, integ, &fm)),
-            Err(e) => Err(formflight_core::FfError::invalid("threads", n, &format!("thread pool failed: {e}"))),
+            Ok(pool) => {
+                pool.install(|| propagation::propagate_batch_final(&x0s, duration, integ, &fm))
+            }
+            Err(e) => Err(formflight_core::FfError::invalid(
+                "threads",
+                n,
+                &format!("thread pool failed: {e}"),
+            )),
         },
     });
     Ok(states_to_py(py, &out.map_err(to_py_err)?))

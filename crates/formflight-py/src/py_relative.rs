@@ -9,15 +9,23 @@ use formflight_core::relative::reconfiguration::{self, Thrust};
 use formflight_core::relative::references::{self, Formation};
 use formflight_core::relative::{orbital_rate, two_impulse, yamanaka_ankersen as ya, Mat6, Mat63};
 use formflight_core::{FfError, FfResult, State6, Vec3};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, ToPyArray,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 fn at_row(e: FfError, k: usize) -> FfError {
     match e {
-        FfError::InvalidInput { field, value, allowed } => {
-            FfError::InvalidInput { field: format!("{field} (row {k})"), value, allowed }
-        }
+        FfError::InvalidInput {
+            field,
+            value,
+            allowed,
+        } => FfError::InvalidInput {
+            field: format!("{field} (row {k})"),
+            value,
+            allowed,
+        },
         other => other,
     }
 }
@@ -47,7 +55,9 @@ fn mat_to_py<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &nalgebra::SMatrix<f64, R, C>,
 ) -> Bound<'py, PyArray2<f64>> {
-    let rows: Vec<Vec<f64>> = (0..R).map(|i| (0..C).map(|j| m[(i, j)]).collect()).collect();
+    let rows: Vec<Vec<f64>> = (0..R)
+        .map(|i| (0..C).map(|j| m[(i, j)]).collect())
+        .collect();
     PyArray2::from_vec2_bound(py, &rows).expect("fixed-size rows")
 }
 
@@ -87,7 +97,11 @@ fn relative_hcw_input_matrix(py: Python<'_>) -> Bound<'_, PyArray2<f64>> {
 
 /// HCW STMs (N, 6, 6) at times t (N,) [s].
 #[pyfunction]
-fn relative_hcw_stm<'py>(py: Python<'py>, n: f64, t: PyReadonlyArray1<f64>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+fn relative_hcw_stm<'py>(
+    py: Python<'py>,
+    n: f64,
+    t: PyReadonlyArray1<f64>,
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
     formflight_core::error::require_positive("n", n).map_err(to_py_err)?;
     let ts = vec1("t", &t)?;
     let ms: Vec<Mat6> = ts.iter().map(|&t| cw::hcw_stm(n, t)).collect();
@@ -103,7 +117,10 @@ fn relative_hcw_burn_input_matrix<'py>(
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     formflight_core::error::require_positive("n", n).map_err(to_py_err)?;
     let ds = vec1("duration", &duration)?;
-    let ms: Vec<Mat63> = ds.iter().map(|&d| cw::hcw_burn_input_matrix(n, d)).collect();
+    let ms: Vec<Mat63> = ds
+        .iter()
+        .map(|&d| cw::hcw_burn_input_matrix(n, d))
+        .collect();
     mats_to_py(py, &ms)
 }
 
@@ -204,7 +221,10 @@ fn relative_elliptical_reference<'py>(
         .iter()
         .zip(&rates)
         .enumerate()
-        .map(|(k, (&v, &w))| references::elliptical_reference_checked(f, d_m, alpha_rad, e, v, w).map_err(|e| at_row(e, k)))
+        .map(|(k, (&v, &w))| {
+            references::elliptical_reference_checked(f, d_m, alpha_rad, e, v, w)
+                .map_err(|e| at_row(e, k))
+        })
         .collect::<FfResult<_>>()
         .map_err(to_py_err)?;
     Ok(states_to_py(py, &out))
@@ -228,7 +248,9 @@ fn relative_elliptical_reference_from_chief<'py>(
         .iter()
         .zip(&rates)
         .enumerate()
-        .map(|(k, (c, &w))| references::elliptical_reference_from_chief(f, d_m, c, mu, w).map_err(|e| at_row(e, k)))
+        .map(|(k, (c, &w))| {
+            references::elliptical_reference_from_chief(f, d_m, c, mu, w).map_err(|e| at_row(e, k))
+        })
         .collect::<FfResult<_>>()
         .map_err(to_py_err)?;
     Ok(states_to_py(py, &out))
@@ -245,7 +267,8 @@ fn relative_backward_difference_rates<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let ts = vec1("t", &t)?;
     let nus = vec1("nu", &nu)?;
-    let out = orbital_rate::backward_difference_rates(&ts, &nus, interval_s, rate0).map_err(to_py_err)?;
+    let out =
+        orbital_rate::backward_difference_rates(&ts, &nus, interval_s, rate0).map_err(to_py_err)?;
     Ok(out.to_pyarray_bound(py))
 }
 
@@ -301,7 +324,9 @@ fn relative_hcw_two_impulse<'py>(
     n: f64,
     tf_s: PyReadonlyArray1<f64>,
 ) -> PyResult<Impulses<'py>> {
-    two_impulse_batch(py, &rel0, &rel_target, &tf_s, |a, b, tf| two_impulse::hcw_two_impulse(a, b, n, tf))
+    two_impulse_batch(py, &rel0, &rel_target, &tf_s, |a, b, tf| {
+        two_impulse::hcw_two_impulse(a, b, n, tf)
+    })
 }
 
 /// Yamanaka-Ankersen two-impulse targeting on rows (N, 6), (N, 6), (N,).
@@ -324,8 +349,14 @@ fn relative_ya_two_impulse<'py>(
 
 fn thrust_pair(starts: (f64, f64), durations: (f64, f64)) -> [Thrust; 2] {
     [
-        Thrust { start_s: starts.0, duration_s: durations.0 },
-        Thrust { start_s: starts.1, duration_s: durations.1 },
+        Thrust {
+            start_s: starts.0,
+            duration_s: durations.0,
+        },
+        Thrust {
+            start_s: starts.1,
+            duration_s: durations.1,
+        },
     ]
 }
 
@@ -347,7 +378,8 @@ fn relative_solve_two_thrusts<'py>(
     let mut u1 = Vec::with_capacity(a.len());
     let mut u2 = Vec::with_capacity(a.len());
     for k in 0..a.len() {
-        let (p, q) = reconfiguration::solve_two_thrusts(&a[k], &b[k], n, t_end_s, th).map_err(|e| to_py_err(at_row(e, k)))?;
+        let (p, q) = reconfiguration::solve_two_thrusts(&a[k], &b[k], n, t_end_s, th)
+            .map_err(|e| to_py_err(at_row(e, k)))?;
         u1.push(p);
         u2.push(q);
     }
@@ -389,7 +421,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(relative_true_anomaly_after, m)?)?;
     m.add_function(wrap_pyfunction!(relative_circular_reference, m)?)?;
     m.add_function(wrap_pyfunction!(relative_elliptical_reference, m)?)?;
-    m.add_function(wrap_pyfunction!(relative_elliptical_reference_from_chief, m)?)?;
+    m.add_function(wrap_pyfunction!(
+        relative_elliptical_reference_from_chief,
+        m
+    )?)?;
     m.add_function(wrap_pyfunction!(relative_backward_difference_rates, m)?)?;
     m.add_function(wrap_pyfunction!(relative_eq17_rates_of_states, m)?)?;
     m.add_function(wrap_pyfunction!(relative_hcw_two_impulse, m)?)?;

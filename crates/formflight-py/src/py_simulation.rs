@@ -19,15 +19,26 @@ pub struct PySimulation {
 #[pymethods]
 impl PySimulation {
     #[new]
-    fn new(config: PyFormationConfig, chief0: PyReadonlyArray1<f64>, deputy0: PyReadonlyArray1<f64>) -> PyResult<Self> {
+    fn new(
+        config: PyFormationConfig,
+        chief0: PyReadonlyArray1<f64>,
+        deputy0: PyReadonlyArray1<f64>,
+    ) -> PyResult<Self> {
         let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
         let sim = make_sim(&cfg, &nav, c0, d0).map_err(to_py_err)?;
-        Ok(PySimulation { sim, phases_flown: 0 })
+        Ok(PySimulation {
+            sim,
+            phases_flown: 0,
+        })
     }
 
     /// Fly one phase dict (see run_formation); returns its summary. The GIL is released.
     /// A failure mid-phase raises and keeps everything recorded so far.
-    fn run_phase<'py>(&mut self, py: Python<'py>, phase: Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+    fn run_phase<'py>(
+        &mut self,
+        py: Python<'py>,
+        phase: Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let list = PyList::new_bound(py, [phase]);
         let ph = parse_phases(&list)?;
         let k = self.phases_flown;
@@ -62,9 +73,15 @@ impl PySimulation {
 
     /// The flight software's estimates of the chief and deputy ECI states at the last
     /// navigation update: (chief (6,), deputy (6,)). Truth under perfect navigation.
-    fn estimate<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn estimate<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let e = self.sim.nav_estimate();
-        (state_to_py(py, &e.chief_eci), state_to_py(py, &e.deputy_eci))
+        (
+            state_to_py(py, &e.chief_eci),
+            state_to_py(py, &e.deputy_eci),
+        )
     }
 
     /// Deputy mass [kg] and the dV delivered so far [m/s].

@@ -11,7 +11,6 @@ from formflight.cli.propagate_cmd import propagate_cmd
 from formflight.cli.scenario_cmds import export_oem_cmd, run_cmd, schema_cmd, validate_cmd
 
 
-
 class _OneLineErrorsApp(typer.Typer):
     """A Typer app whose every failure is one line on stderr and a non-zero exit code.
 

@@ -26,7 +26,7 @@ def propagate_cmd(
     from rich.console import Console
     from rich.table import Table
 
-    from formflight import Gravity, propagate
+    from formflight import Gravity
     from formflight.cli.main import fail
     from formflight.elements import elements_to_state
 

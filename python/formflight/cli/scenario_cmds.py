@@ -56,12 +56,9 @@ def run_cmd(
 ) -> None:
     """Run a scenario and write its results (Parquet histories, summary.json, manifest.json)."""
     from rich.console import Console
-
-    from formflight.runners import run_scenario
-
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from formflight.runners import progress_reporter
+    from formflight.runners import progress_reporter, run_scenario
 
     model = _load(scenario)
     console = Console(stderr=True)

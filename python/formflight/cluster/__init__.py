@@ -2,8 +2,14 @@
 Clohessy-Wiltshire two-impulse targeting for N satellites, in 2D or 3D."""
 
 from formflight.cluster.config import ClusterConfig, FailureSpec, circular_state
-from formflight.cluster.simulate import (ClusterResults, field, field_constants, field_peak, random_starts,
-                                         run_cluster)
+from formflight.cluster.simulate import (
+                                         ClusterResults,
+                                         field,
+                                         field_constants,
+                                         field_peak,
+                                         random_starts,
+                                         run_cluster,
+)
 
 __all__ = ["ClusterConfig", "ClusterResults", "FailureSpec", "circular_state", "field",
            "field_constants", "field_peak", "random_starts", "run_cluster"]

@@ -70,7 +70,7 @@ class NavigationConfig:
         if self.control_state not in CONTROL_STATES:
             raise ValueError(f"navigation.control_state = {self.control_state!r}: must be one of {', '.join(map(repr, CONTROL_STATES))}")
 
-    def replace(self, **kw) -> "NavigationConfig":
+    def replace(self, **kw) -> NavigationConfig:
         return replace(self, **kw)
 
     def core_dict(self, orbit_period_s: float, horizon_s: float) -> dict:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -146,7 +146,7 @@ class FionaConfig:
             if not isinstance(v, int) or v < 0:
                 raise ValueError(f"{name} = {v!r}: must be a whole number >= 0")
 
-    def replace(self, **kw) -> "FionaConfig":
+    def replace(self, **kw) -> FionaConfig:
         return replace(self, **kw)
 
     @property

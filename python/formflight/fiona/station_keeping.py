@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from formflight import _core
-from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.navigation import NavigationConfig
+from formflight.fiona.settings import FionaConfig, FormationSpec
 
 
 @dataclass
@@ -52,7 +52,7 @@ def formation_phase(formation: FormationSpec, e: float, duration_s: float, settl
 
 def run_station_keeping(config: FionaConfig | None = None, formation: FormationSpec | None = None,
                         orbits: int = 50, *, settle_orbits: float = 1.0, gain=None,
-                        navigation: "NavigationConfig | None" = None,
+                        navigation: NavigationConfig | None = None,
                         initial_rel_hill=None) -> StationKeepingResult:
     """Fly `orbits` whole orbits of station keeping, starting on the reference.
 

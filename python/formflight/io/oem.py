@@ -4,7 +4,7 @@ directory, written through the ccsds-ndm library: one segment per spacecraft."""
 from __future__ import annotations
 
 import math
-from datetime import datetime, timedelta, timezone
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +19,7 @@ def _parse_epoch(epoch_utc: str) -> datetime:
         dt = datetime.fromisoformat(text)
     except ValueError:
         raise ValueError(f"epoch_utc = {epoch_utc!r}: must be ISO 8601, YYYY-MM-DDThh:mm:ss[.fff]") from None
-    return dt.replace(tzinfo=timezone.utc) if dt.tzinfo is None else dt.astimezone(timezone.utc)
+    return dt.replace(tzinfo=UTC) if dt.tzinfo is None else dt.astimezone(UTC)
 
 
 def epoch_string(epoch: datetime, t_s: float) -> str:
@@ -42,9 +42,18 @@ def oem_text(t_s: np.ndarray, states: dict[str, np.ndarray], epoch_utc: str, ori
     """OEM KVN text: states [m, m/s] in formflight's ECI frame become km and km/s."""
     from ccsds_ndm.mapping import NDMFileFormats
     from ccsds_ndm.models import ndmxml2
-    from ccsds_ndm.models.ndmxml2.ndmxml_2_0_0_common_2_0 import (NdmHeader, PositionType, StateVectorAccType,
-                                                                 VelocityType)
-    from ccsds_ndm.models.ndmxml2.ndmxml_2_0_0_oem_2_0 import OemBody, OemData, OemMetadata, OemSegment
+    from ccsds_ndm.models.ndmxml2.ndmxml_2_0_0_common_2_0 import (
+        NdmHeader,
+        PositionType,
+        StateVectorAccType,
+        VelocityType,
+    )
+    from ccsds_ndm.models.ndmxml2.ndmxml_2_0_0_oem_2_0 import (
+        OemBody,
+        OemData,
+        OemMetadata,
+        OemSegment,
+    )
     from ccsds_ndm.ndm_io import NdmIo
 
     epoch = _parse_epoch(epoch_utc)
@@ -64,7 +73,7 @@ def oem_text(t_s: np.ndarray, states: dict[str, np.ndarray], epoch_utc: str, ori
                            ref_frame="EME2000", time_system="UTC", start_time=times[0], stop_time=times[-1],
                            comment=["Inertial frame of the simulation (J2000-like, no precession or nutation)."])
         segments.append(OemSegment(metadata=meta, data=OemData(state_vector=vectors)))
-    now = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%S")
+    now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%S")
     header = NdmHeader(creation_date=now, originator=originator, comment=[comment] if comment else [])
     oem = ndmxml2.Oem(header=header, body=OemBody(segment=segments))
     return NdmIo().to_string(oem, NDMFileFormats.KVN)

@@ -21,7 +21,12 @@ import numpy as np
 from scipy.optimize import minimize
 
 from formflight.maneuvers.plans import Burn, ManeuverPlan
-from formflight.maneuvers.transfer import TransferProblem, burns_as_core, evaluate, impulsive_solution
+from formflight.maneuvers.transfer import (
+    TransferProblem,
+    burns_as_core,
+    evaluate,
+    impulsive_solution,
+)
 
 # Grid over the window for the impulse times [fraction of the duration].
 _GRID_POINTS = 40

@@ -29,8 +29,13 @@ from formflight import _core
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 from formflight.maneuvers.plans import ManeuverPlan
-from formflight.maneuvers.reconfiguration import (MISSION_FORMATIONS, PLAN_METHODS, default_duration_s,
-                                                  plan_reconfiguration, states_after_formation)
+from formflight.maneuvers.reconfiguration import (
+    MISSION_FORMATIONS,
+    PLAN_METHODS,
+    default_duration_s,
+    plan_reconfiguration,
+    states_after_formation,
+)
 from formflight.maneuvers.separation import SeparationPlan, separation_plan
 from formflight.maneuvers.transfer import planning_core_dict
 
@@ -63,7 +68,7 @@ class MissionManeuvers:
                     formation_durations_s=[float(d) for d in self.formation_durations_s])
 
     @classmethod
-    def from_dict(cls, d: dict) -> "MissionManeuvers":
+    def from_dict(cls, d: dict) -> MissionManeuvers:
         return cls(separation=SeparationPlan.from_dict(d["separation"]),
                    reconfigurations=[ManeuverPlan.from_dict(p) for p in d["reconfigurations"]],
                    formations=[FormationSpec(**f) for f in d["formations"]],
@@ -75,7 +80,7 @@ class MissionManeuvers:
         return p
 
     @classmethod
-    def load(cls, path) -> "MissionManeuvers":
+    def load(cls, path) -> MissionManeuvers:
         return cls.from_dict(json.loads(Path(path).read_text()))
 
 

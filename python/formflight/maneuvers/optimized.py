@@ -29,9 +29,19 @@ import numpy as np
 from scipy.optimize import minimize
 
 from formflight.maneuvers.baseline import centred_burns, impulse_time_grid, optimal_impulse_times
-from formflight.maneuvers.plans import POSITION_TOLERANCE_M, VELOCITY_TOLERANCE_M_S, Burn, ManeuverPlan
-from formflight.maneuvers.transfer import (TransferProblem, burns_as_core, evaluate, finite_burn_solution,
-                                           impulsive_solution)
+from formflight.maneuvers.plans import (
+    POSITION_TOLERANCE_M,
+    VELOCITY_TOLERANCE_M_S,
+    Burn,
+    ManeuverPlan,
+)
+from formflight.maneuvers.transfer import (
+    TransferProblem,
+    burns_as_core,
+    evaluate,
+    finite_burn_solution,
+    impulsive_solution,
+)
 
 # Least margin of the burns from the window edges [s].
 _EDGE_S = 2.0

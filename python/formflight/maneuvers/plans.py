@@ -50,7 +50,7 @@ class Burn:
                     direction_hill=[float(v) for v in self.direction_hill])
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Burn":
+    def from_dict(cls, d: dict) -> Burn:
         return cls(start_s=float(d["start_s"]), duration_s=float(d["duration_s"]),
                    direction_hill=tuple(float(v) for v in d["direction_hill"]))
 
@@ -112,7 +112,7 @@ class ManeuverPlan:
         e = self.predicted_error_hill if error_hill is None else np.asarray(error_hill, dtype=float)
         return bool(np.all(np.abs(e[:3]) <= POSITION_TOLERANCE_M) and np.all(np.abs(e[3:]) <= VELOCITY_TOLERANCE_M_S))
 
-    def for_mass(self, mass_kg: float) -> "ManeuverPlan":
+    def for_mass(self, mass_kg: float) -> ManeuverPlan:
         """The plan for a deputy of `mass_kg` [kg]: each on-time scaled by the mass ratio
         (the same delta-v from the same constant thrust), about the same burn centre,
         kept inside the window and in order. A plan made for a 7 kg deputy but flown at
@@ -158,7 +158,7 @@ class ManeuverPlan:
         )
 
     @classmethod
-    def from_dict(cls, d: dict) -> "ManeuverPlan":
+    def from_dict(cls, d: dict) -> ManeuverPlan:
         for key in ("method", "duration_s", "burns", "target", "target_rel_hill", "predicted_error_hill", "predicted_dv_m_s"):
             if key not in d:
                 raise ValueError(f"maneuver plan: missing key {key!r}")
@@ -173,7 +173,7 @@ class ManeuverPlan:
         return json.dumps(self.to_dict(), indent=2)
 
     @classmethod
-    def from_json(cls, text: str) -> "ManeuverPlan":
+    def from_json(cls, text: str) -> ManeuverPlan:
         return cls.from_dict(json.loads(text))
 
     def save(self, path) -> Path:
@@ -182,7 +182,7 @@ class ManeuverPlan:
         return p
 
     @classmethod
-    def load(cls, path) -> "ManeuverPlan":
+    def load(cls, path) -> ManeuverPlan:
         return cls.from_json(Path(path).read_text())
 
 

@@ -25,8 +25,12 @@ from formflight import _core
 from formflight._checks import finite_non_negative, finite_positive, float_array
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.maneuvers.plans import ManeuverPlan
-from formflight.maneuvers.reconfiguration import (MISSION_FORMATIONS, PLAN_METHODS, default_duration_s,
-                                                  plan_reconfiguration)
+from formflight.maneuvers.reconfiguration import (
+    MISSION_FORMATIONS,
+    PLAN_METHODS,
+    default_duration_s,
+    plan_reconfiguration,
+)
 from formflight.maneuvers.transfer import planning_core_dict
 
 
@@ -53,7 +57,7 @@ class SeparationPlan:
                     coast_s=float(self.coast_s), stop=self.stop.to_dict())
 
     @classmethod
-    def from_dict(cls, d: dict) -> "SeparationPlan":
+    def from_dict(cls, d: dict) -> SeparationPlan:
         return cls(dv_chief_hill_m_s=float_array("dv_chief_hill_m_s", d["dv_chief_hill_m_s"], (3,)),
                    dv_deputy_hill_m_s=float_array("dv_deputy_hill_m_s", d["dv_deputy_hill_m_s"], (3,)),
                    coast_s=float(d["coast_s"]), stop=ManeuverPlan.from_dict(d["stop"]))

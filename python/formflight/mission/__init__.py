@@ -2,7 +2,13 @@
 one simulation, summarized per orbit as in Table 1 of Eyer et al. (2010)."""
 
 from formflight.mission.runner import MissionResult, run_mission
-from formflight.mission.spec import FormationPhase, MissionSpec, ReconfigurationPhase, SeparationPhase, canx45_mission
+from formflight.mission.spec import (
+           FormationPhase,
+           MissionSpec,
+           ReconfigurationPhase,
+           SeparationPhase,
+           canx45_mission,
+)
 
 __all__ = ["FormationPhase", "MissionResult", "MissionSpec", "ReconfigurationPhase", "SeparationPhase",
            "canx45_mission", "run_mission"]

@@ -13,7 +13,12 @@ from formflight import _core
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
-from formflight.mission.spec import FormationPhase, MissionSpec, ReconfigurationPhase, SeparationPhase
+from formflight.mission.spec import (
+    FormationPhase,
+    MissionSpec,
+    ReconfigurationPhase,
+    SeparationPhase,
+)
 
 G0 = 9.80665
 

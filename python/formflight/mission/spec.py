@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from formflight._checks import finite_non_negative, finite_positive
 from formflight.fiona.settings import FormationSpec

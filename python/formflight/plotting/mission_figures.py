@@ -58,7 +58,7 @@ def attitude_targets(history, phases, period_s, record_s, path: Path) -> Path:
     n = int(round(period_s / record_s))
     shown = 0
     for kind in ("ATO", "PCO"):
-        for k, p, m in _phase_masks(history, phases):
+        for _k, p, m in _phase_masks(history, phases):
             if p["kind"] == "formation" and kind in p["name"]:
                 ii = np.flatnonzero(m)[n:2 * n]
                 if len(ii) == 0:

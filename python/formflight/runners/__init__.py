@@ -17,9 +17,10 @@ import contextlib
 import contextvars
 import importlib
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 RunnerFn = Callable[[Any, Path, int], dict]
 

@@ -4,7 +4,6 @@ report)."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +11,6 @@ import numpy as np
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
 from formflight.fiona.station_keeping import run_station_keeping
-from formflight.frames import eci_from_rel_hill
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec

@@ -4,14 +4,25 @@
 from __future__ import annotations
 
 import math
-from typing import Iterator, Literal
+from collections.abc import Iterator
+from typing import Literal
 
 import numpy as np
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
-from formflight.scenario.common import (EARTH_MU_M3_S2, EARTH_RADIUS_M, MAX_APOGEE_ALTITUDE_M,
-                                        MIN_PERIGEE_ALTITUDE_M, Dynamics, Problem, Real, Strict, Whole, join)
+from formflight.scenario.common import (
+    EARTH_MU_M3_S2,
+    EARTH_RADIUS_M,
+    MAX_APOGEE_ALTITUDE_M,
+    MIN_PERIGEE_ALTITUDE_M,
+    Dynamics,
+    Problem,
+    Real,
+    Strict,
+    Whole,
+    join,
+)
 
 _NAME = r"^[A-Za-z][A-Za-z0-9_]{0,31}$"
 

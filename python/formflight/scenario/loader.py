@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any, Iterator, Union
+from typing import Annotated, Any
 
 from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
@@ -16,7 +17,7 @@ from formflight.scenario.common import Problem, Strict, join
 from formflight.scenario.propagation import PropagationScenario
 from formflight.scenario.station_keeping import MissionScenario, StationKeepingScenario
 
-Scenario = Annotated[Union[PropagationScenario, StationKeepingScenario, MissionScenario, ClusterScenario],
+Scenario = Annotated[PropagationScenario | StationKeepingScenario | MissionScenario | ClusterScenario,
                      Field(discriminator="kind")]
 KINDS = ("propagation", "station_keeping", "mission", "cluster")
 _ADAPTER: TypeAdapter = TypeAdapter(Scenario)

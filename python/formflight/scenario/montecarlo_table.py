@@ -8,7 +8,8 @@ gets from the campaign's root seed."""
 
 from __future__ import annotations
 
-from typing import Iterator, Literal
+from collections.abc import Iterator
+from typing import Literal
 
 from pydantic import Field
 

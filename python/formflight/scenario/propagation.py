@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
-from typing import Iterator, Literal
+from collections.abc import Iterator
+from typing import Literal
 
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
-from formflight.scenario.common import ChiefOrbit, Dynamics, Problem, Real, RelativeState, Whole, join
+from formflight.scenario.common import (
+    ChiefOrbit,
+    Dynamics,
+    Problem,
+    Real,
+    RelativeState,
+    Whole,
+    join,
+)
 
 
 class DeputyStart(RelativeState):

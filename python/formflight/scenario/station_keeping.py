@@ -4,12 +4,22 @@ of Eyer et al. (2010) as defaults."""
 from __future__ import annotations
 
 import math
-from typing import Annotated, Iterator, Literal, Union
+from collections.abc import Iterator
+from typing import Annotated, Literal
 
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
-from formflight.scenario.common import ChiefOrbit, Dynamics, Problem, Real, RelativeState, Strict, Whole, join
+from formflight.scenario.common import (
+    ChiefOrbit,
+    Dynamics,
+    Problem,
+    Real,
+    RelativeState,
+    Strict,
+    Whole,
+    join,
+)
 
 # Rocket equation: the propellant that gives 14.22 m/s (section 2.2) to a 7 kg deputy at Isp 35 s.
 CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * 9.80665)))
@@ -224,7 +234,7 @@ class ReconfigurationPhase(Strict):
     midcourse_correction: bool = Field(True, description="Re-plan once halfway between the burns (optimized plans).")
 
 
-Phase = Annotated[Union[SeparationPhase, FormationPhase, ReconfigurationPhase], Field(discriminator="kind")]
+Phase = Annotated[SeparationPhase | FormationPhase | ReconfigurationPhase, Field(discriminator="kind")]
 
 
 def _default_phases() -> list:

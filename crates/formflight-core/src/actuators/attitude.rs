@@ -18,8 +18,16 @@ pub struct SlewModel {
 impl SlewModel {
     pub fn new(rate_rad_s: f64, axis_eci: Vec3) -> FfResult<Self> {
         require_positive("slew_rate", rate_rad_s)?;
-        let a = if axis_eci.norm() > 0.0 { axis_eci.normalize() } else { Vec3::x() };
-        Ok(SlewModel { rate_rad_s, axis_eci: a, target_eci: a })
+        let a = if axis_eci.norm() > 0.0 {
+            axis_eci.normalize()
+        } else {
+            Vec3::x()
+        };
+        Ok(SlewModel {
+            rate_rad_s,
+            axis_eci: a,
+            target_eci: a,
+        })
     }
 
     pub fn set_target(&mut self, target_eci: &Vec3) {

@@ -60,7 +60,11 @@ mod tests {
 
     #[test]
     fn impulse_matches_command_and_clips() {
-        let p = PwmSettings { period_s: 65.0, thrust_window_s: 15.0, min_on_time_s: 0.02 };
+        let p = PwmSettings {
+            period_s: 65.0,
+            thrust_window_s: 15.0,
+            min_on_time_s: 0.02,
+        };
         let umax = 0.005 / 7.0;
         let u = 1e-5;
         let t = on_time_s(u, umax, &p);

@@ -30,7 +30,11 @@ impl ThrusterSettings {
         require_positive("wet_mass_kg", self.wet_mass_kg)?;
         require_non_negative("propellant_kg", self.propellant_kg)?;
         if self.propellant_kg >= self.wet_mass_kg {
-            return Err(FfError::invalid("propellant_kg", self.propellant_kg, "must be less than wet_mass_kg"));
+            return Err(FfError::invalid(
+                "propellant_kg",
+                self.propellant_kg,
+                "must be less than wet_mass_kg",
+            ));
         }
         require_non_negative("magnitude_sigma", self.magnitude_sigma)?;
         require_non_negative("direction_sigma_rad", self.direction_sigma_rad)?;
@@ -66,7 +70,12 @@ impl Thruster {
     pub fn new(settings: ThrusterSettings) -> FfResult<Self> {
         settings.validate()?;
         let m = settings.wet_mass_kg;
-        Ok(Thruster { settings, mass_kg: m, dv_m_s: 0.0, on_time_total_s: 0.0 })
+        Ok(Thruster {
+            settings,
+            mass_kg: m,
+            dv_m_s: 0.0,
+            on_time_total_s: 0.0,
+        })
     }
 
     /// Propellant left [kg].
@@ -90,7 +99,10 @@ impl Thruster {
         let a = s.direction_sigma_rad * z1;
         let b = s.direction_sigma_rad * z2;
         let dir = (axis_eci + a * e1 + b * e2).normalize();
-        Firing { magnitude_factor: mag.max(0.0), direction_eci: dir }
+        Firing {
+            magnitude_factor: mag.max(0.0),
+            direction_eci: dir,
+        }
     }
 
     /// Firing time available before the propellant runs out [s].
@@ -115,7 +127,11 @@ impl Thruster {
 
 /// Two unit vectors perpendicular to `a` and to each other.
 pub fn perpendicular_basis(a: &Vec3) -> (Vec3, Vec3) {
-    let helper = if a.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
     let e1 = a.cross(&helper).normalize();
     let e2 = a.cross(&e1);
     (e1, e2)

@@ -68,7 +68,11 @@ impl KeplerElements {
             ));
         }
         if self.a_m <= 0.0 {
-            return Err(FfError::invalid("a_m", self.a_m, "must be > 0 for an elliptic orbit"));
+            return Err(FfError::invalid(
+                "a_m",
+                self.a_m,
+                "must be > 0 for an elliptic orbit",
+            ));
         }
         let rp = self.a_m * (1.0 - self.e);
         if rp < min_radius_m {
@@ -118,7 +122,11 @@ impl KeplerElements {
         let v = Vec3::new(state[3], state[4], state[5]);
         let rn = r.norm();
         if rn == 0.0 {
-            return Err(FfError::invalid("state", "|r| = 0", "position must be non-zero"));
+            return Err(FfError::invalid(
+                "state",
+                "|r| = 0",
+                "position must be non-zero",
+            ));
         }
         let h = r.cross(&v);
         let hn = h.norm();
@@ -146,9 +154,17 @@ impl KeplerElements {
         let node_n = node.norm();
         let equatorial = node_n <= hn * EQUATORIAL_I_RAD.sin();
         let circular = e < CIRCULAR_E;
-        let raan = if equatorial { 0.0 } else { wrap_two_pi(node.y.atan2(node.x)) };
+        let raan = if equatorial {
+            0.0
+        } else {
+            wrap_two_pi(node.y.atan2(node.x))
+        };
         // Reference direction in the orbit plane from which angles are measured.
-        let n_hat = if equatorial { Vec3::new(1.0, 0.0, 0.0) } else { node / node_n };
+        let n_hat = if equatorial {
+            Vec3::new(1.0, 0.0, 0.0)
+        } else {
+            node / node_n
+        };
         let h_hat = h / hn;
         let m_hat = h_hat.cross(&n_hat);
         let angle_from_ref = |w: &Vec3| wrap_two_pi(w.dot(&m_hat).atan2(w.dot(&n_hat)));
@@ -160,7 +176,14 @@ impl KeplerElements {
             (argp, wrap_two_pi(u - argp))
         };
         // A retrograde equatorial orbit measures angles about -z, so h_hat handles the sense.
-        Ok(KeplerElements { a_m: a, e, inc, raan, argp, nu })
+        Ok(KeplerElements {
+            a_m: a,
+            e,
+            inc,
+            raan,
+            argp,
+            nu,
+        })
     }
 }
 
@@ -238,7 +261,11 @@ pub fn true_anomaly_of_state(state: &State6, mu: f64) -> FfResult<f64> {
     let rn = r.norm();
     let h = r.cross(&v).norm();
     if rn == 0.0 || h == 0.0 {
-        return Err(FfError::invalid("state", "degenerate", "needs |r| > 0 and r x v != 0"));
+        return Err(FfError::invalid(
+            "state",
+            "degenerate",
+            "needs |r| > 0 and r x v != 0",
+        ));
     }
     let p = h * h / mu;
     let ecos = p / rn - 1.0;
@@ -265,7 +292,14 @@ mod tests {
     fn round_trip_through_cartesian() {
         for &e in &[0.0, 1e-9, 1e-4, 0.3, 0.8] {
             for &inc in &[0.0, 1e-9, 0.7, PI / 2.0, 2.8, PI] {
-                let el = KeplerElements { a_m: 3.0e7, e, inc, raan: 1.2, argp: 4.0, nu: 2.2 };
+                let el = KeplerElements {
+                    a_m: 3.0e7,
+                    e,
+                    inc,
+                    raan: 1.2,
+                    argp: 4.0,
+                    nu: 2.2,
+                };
                 let x = el.to_cartesian(MU);
                 let back = KeplerElements::from_cartesian(&x, MU).unwrap();
                 assert!((back.a_m / el.a_m - 1.0).abs() < 1e-9);
@@ -282,17 +316,37 @@ mod tests {
     fn rejects_non_elliptic() {
         let x = State6::new(7e6, 0.0, 0.0, 0.0, 12e3, 0.0);
         assert!(KeplerElements::from_cartesian(&x, MU).is_err());
-        let el = KeplerElements { a_m: 7e6, e: 1.0, inc: 0.1, raan: 0.0, argp: 0.0, nu: 0.0 };
-        assert!(matches!(el.validate(6.4e6), Err(FfError::InvalidInput { field, .. }) if field == "e"));
+        let el = KeplerElements {
+            a_m: 7e6,
+            e: 1.0,
+            inc: 0.1,
+            raan: 0.0,
+            argp: 0.0,
+            nu: 0.0,
+        };
+        assert!(
+            matches!(el.validate(6.4e6), Err(FfError::InvalidInput { field, .. }) if field == "e")
+        );
         assert!(eccentric_from_mean(0.3, 1.2).is_err());
     }
 
     #[test]
     fn true_anomaly_of_state_and_circular_convention() {
-        let el = KeplerElements { a_m: 8e6, e: 0.2, inc: 0.5, raan: 0.1, argp: 1.0, nu: 3.5 };
+        let el = KeplerElements {
+            a_m: 8e6,
+            e: 0.2,
+            inc: 0.5,
+            raan: 0.1,
+            argp: 1.0,
+            nu: 3.5,
+        };
         let nu = true_anomaly_of_state(&el.to_cartesian(MU), MU).unwrap();
         assert!(wrap_pi(nu - 3.5).abs() < 1e-12);
-        let circ = KeplerElements { e: 0.0, argp: 0.0, ..el };
+        let circ = KeplerElements {
+            e: 0.0,
+            argp: 0.0,
+            ..el
+        };
         let nu = true_anomaly_of_state(&circ.to_cartesian(MU), MU).unwrap();
         assert!(wrap_pi(nu - 3.5).abs() < 1e-12);
     }

@@ -96,7 +96,11 @@ impl ClusterConfig {
     pub fn validate(&self) -> FfResult<(FieldConstants, usize)> {
         let n = self.initial_states_eci.len();
         if n < 2 {
-            return Err(FfError::invalid("initial_states_eci", format!("{n} satellites"), "need at least 2 (a lead and a chaser)"));
+            return Err(FfError::invalid(
+                "initial_states_eci",
+                format!("{n} satellites"),
+                "need at least 2 (a lead and a chaser)",
+            ));
         }
         for (i, s) in self.initial_states_eci.iter().enumerate() {
             require_finite(&format!("initial_states_eci[{i}]"), s.as_slice())?;
@@ -105,12 +109,19 @@ impl ClusterConfig {
                 return Err(FfError::invalid(
                     &format!("initial_states_eci[{i}]"),
                     format!("|r| = {r} m"),
-                    &format!("must be above the reference radius {} m", self.gravity.radius_m),
+                    &format!(
+                        "must be above the reference radius {} m",
+                        self.gravity.radius_m
+                    ),
                 ));
             }
         }
         if self.lead >= n {
-            return Err(FfError::invalid("lead", self.lead, &format!("must be a satellite index 0..{}", n - 1)));
+            return Err(FfError::invalid(
+                "lead",
+                self.lead,
+                &format!("must be a satellite index 0..{}", n - 1),
+            ));
         }
         let consts = match self.ridge_length_m {
             None => FieldConstants::from_spacing(self.spacing_m, self.keep_out_m)?,
@@ -121,11 +132,18 @@ impl ClusterConfig {
             return Err(FfError::invalid(
                 "continuation_ratio",
                 self.continuation_ratio,
-                &format!("must be below the field's reach, {:.3} spacings, or the anchor would repel", consts.reach()),
+                &format!(
+                    "must be below the field's reach, {:.3} spacings, or the anchor would repel",
+                    consts.reach()
+                ),
             ));
         }
         if self.continuation_ratio > 0.0 && self.continuation_ratio < 1.0 {
-            return Err(FfError::invalid("continuation_ratio", self.continuation_ratio, "must be 0 (off) or >= 1"));
+            return Err(FfError::invalid(
+                "continuation_ratio",
+                self.continuation_ratio,
+                "must be 0 (off) or >= 1",
+            ));
         }
         require_positive("max_step_m", self.max_step_m)?;
         require_positive("transfer_time_s", self.transfer_time_s)?;
@@ -140,7 +158,10 @@ impl ClusterConfig {
             return Err(FfError::invalid(
                 "truth_step_s",
                 self.truth_step_s,
-                &format!("must divide guidance_period_s = {} s a whole number of times", self.guidance_period_s),
+                &format!(
+                    "must divide guidance_period_s = {} s a whole number of times",
+                    self.guidance_period_s
+                ),
             ));
         }
         require_non_negative("gps_pos_sigma_m", self.gps_pos_sigma_m)?;
@@ -154,7 +175,11 @@ impl ClusterConfig {
                 return Err(FfError::invalid(
                     "failure.satellite",
                     f.satellite,
-                    &format!("must be a chaser index 0..{} other than the lead {}", n - 1, self.lead),
+                    &format!(
+                        "must be a chaser index 0..{} other than the lead {}",
+                        n - 1,
+                        self.lead
+                    ),
                 ));
             }
             require_non_negative("failure.t_s", f.t_s)?;
@@ -172,7 +197,11 @@ impl ClusterConfig {
 pub fn circular_state(r: &Vec3, normal: &Vec3, mu: f64) -> FfResult<State6> {
     let dir = normal.cross(r);
     if dir.norm() < 1e-12 * r.norm() * normal.norm() || r.norm() == 0.0 {
-        return Err(FfError::invalid("position", format!("{r:?}"), "must not be parallel to the orbit normal"));
+        return Err(FfError::invalid(
+            "position",
+            format!("{r:?}"),
+            "must not be parallel to the orbit normal",
+        ));
     }
     let v = (mu / r.norm()).sqrt() * dir.normalize();
     Ok(State6::new(r.x, r.y, r.z, v.x, v.y, v.z))
@@ -211,7 +240,11 @@ pub fn random_starts(
                 &format!("too large to place {count} satellites {min_separation_m} m apart within {radius_m} m"),
             ));
         }
-        let mut p = Vec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0));
+        let mut p = Vec3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        );
         if planar {
             p.z = 0.0;
         }
@@ -251,7 +284,10 @@ mod tests {
                 assert!((ra - Vec3::new(b[0], b[1], b[2])).norm() >= 5e3);
             }
         }
-        assert_eq!(s, random_starts(&lead, 12, 50e3, 5e3, false, mu, 3).unwrap());
+        assert_eq!(
+            s,
+            random_starts(&lead, 12, 50e3, 5e3, false, mu, 3).unwrap()
+        );
         assert!(random_starts(&lead, 50, 10e3, 9e3, false, mu, 3).is_err());
     }
 }

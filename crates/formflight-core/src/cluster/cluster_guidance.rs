@@ -82,9 +82,19 @@ impl ChaserGuidance {
     }
 
     /// Plan at time `t_s` from the GPS state and the sensed (index, ECI relative position).
-    pub fn plan(&mut self, t_s: f64, gps: &State6, sensed: &[(usize, Vec3)], p: &GuidanceParams) -> FfResult<Plan> {
+    pub fn plan(
+        &mut self,
+        t_s: f64,
+        gps: &State6,
+        sensed: &[(usize, Vec3)],
+        p: &GuidanceParams,
+    ) -> FfResult<Plan> {
         self.update_guard(sensed, p);
-        let used: Vec<(usize, Vec3)> = sensed.iter().copied().filter(|(j, _)| !self.ignored[*j]).collect();
+        let used: Vec<(usize, Vec3)> = sensed
+            .iter()
+            .copied()
+            .filter(|(j, _)| !self.ignored[*j])
+            .collect();
         let plan = self.plan_with(t_s, gps, &used, p);
         for (j, r) in sensed {
             self.prev[*j] = Some((t_s, *r));
@@ -94,7 +104,9 @@ impl ChaserGuidance {
 
     fn update_guard(&mut self, sensed: &[(usize, Vec3)], p: &GuidanceParams) {
         let Some(bound) = p.guard_bound_m else { return };
-        let Some(lead_rel) = sensed.iter().find(|(j, _)| *j == p.lead).map(|(_, r)| *r) else { return };
+        let Some(lead_rel) = sensed.iter().find(|(j, _)| *j == p.lead).map(|(_, r)| *r) else {
+            return;
+        };
         for (j, r) in sensed {
             if *j == p.lead {
                 continue;
@@ -108,7 +120,13 @@ impl ChaserGuidance {
         }
     }
 
-    fn plan_with(&self, t_s: f64, gps: &State6, used: &[(usize, Vec3)], p: &GuidanceParams) -> FfResult<Plan> {
+    fn plan_with(
+        &self,
+        t_s: f64,
+        gps: &State6,
+        used: &[(usize, Vec3)],
+        p: &GuidanceParams,
+    ) -> FfResult<Plan> {
         let d = p.constants.spacing_m;
         if used.is_empty() {
             // Nobody to fly with: hold the orbit.
@@ -122,7 +140,10 @@ impl ChaserGuidance {
             });
         }
         let r_far = used.iter().map(|(_, r)| r.norm()).fold(0.0, f64::max);
-        let lead_rel = used.iter().find(|(j, _)| *j == p.lead).map(|(_, r)| r.norm());
+        let lead_rel = used
+            .iter()
+            .find(|(j, _)| *j == p.lead)
+            .map(|(_, r)| r.norm());
         let scaled = |j: usize| match (p.continuation_anchor, lead_rel) {
             (ContinuationAnchor::Lead, Some(_)) => j == p.lead,
             _ => true,
@@ -131,15 +152,28 @@ impl ChaserGuidance {
             (ContinuationAnchor::Lead, Some(r)) => r,
             _ => r_far,
         };
-        let s = if p.continuation_ratio > 0.0 { d.max(r_anchor / p.continuation_ratio) } else { d };
-        let sigmas: Vec<f64> = used.iter().map(|(j, _)| if scaled(*j) { 1.0 } else { d / s }).collect();
+        let s = if p.continuation_ratio > 0.0 {
+            d.max(r_anchor / p.continuation_ratio)
+        } else {
+            d
+        };
+        let sigmas: Vec<f64> = used
+            .iter()
+            .map(|(j, _)| if scaled(*j) { 1.0 } else { d / s })
+            .collect();
         // A stretched field alone among unstretched ones is weighted by (s / d)^2: its
         // gradient (which falls as 1/s) then outweighs a neighbour's designed field, so a
         // chaser paired with another far from the lead is still drawn to the lead rather
         // than held by its partner (weight 1 once s = d).
         let weights: Vec<f64> = used
             .iter()
-            .map(|(j, _)| if scaled(*j) && sigmas.iter().any(|&x| x < 1.0) { (s / d).powi(2) } else { 1.0 })
+            .map(|(j, _)| {
+                if scaled(*j) && sigmas.iter().any(|&x| x < 1.0) {
+                    (s / d).powi(2)
+                } else {
+                    1.0
+                }
+            })
             .collect();
 
         // Field in the chaser's Hill axes (z = orbit normal), in working spacings.
@@ -155,7 +189,13 @@ impl ChaserGuidance {
                 u
             })
             .collect();
-        let field = NetField { constants: &p.constants, sources: &sources, scales: Some(&sigmas), weights: Some(&weights), planar: p.planar };
+        let field = NetField {
+            constants: &p.constants,
+            sources: &sources,
+            scales: Some(&sigmas),
+            weights: Some(&weights),
+            planar: p.planar,
+        };
         let g0 = field.gradient(&Vec3::zeros());
         let peak_u = field.ascend(&Vec3::zeros());
         // With an approach-speed limit the step along the gradient ends at the peak's
@@ -164,18 +204,27 @@ impl ChaserGuidance {
         // the peak distance would overshoot the ridge every cycle (radial ringing that
         // costs ~10 m/s per cycle in the last kilometres).
         let peak_m = match (p.max_approach_speed_m_s, g0.norm() > 0.0) {
-            (Some(_), true) => (peak_u.dot(&g0.normalize()) * s).max(STEP_FLOOR * peak_u.norm() * s),
+            (Some(_), true) => {
+                (peak_u.dot(&g0.normalize()) * s).max(STEP_FLOOR * peak_u.norm() * s)
+            }
             _ => peak_u.norm() * s,
         };
         // Safety cap: the chaser covers about step * period / t_f per cycle; keep that
         // under a quarter of its clearance to the nearest satellite's keep-out sphere, so
         // it cannot cross a neighbour's valley between two plans.
-        let r_nn = used.iter().map(|(_, r)| r.norm()).fold(f64::INFINITY, f64::min);
+        let r_nn = used
+            .iter()
+            .map(|(_, r)| r.norm())
+            .fold(f64::INFINITY, f64::min);
         let rc_norm = Vec3::new(gps[0], gps[1], gps[2]).norm();
         let t_f = transfer_time(peak_m.min(p.max_step_m), p, (p.mu / rc_norm.powi(3)).sqrt());
         let safe = (r_nn - p.constants.keep_out_m).max(0.0) * t_f / (4.0 * p.guidance_period_s);
         let len = peak_m.min(p.max_step_m).min(safe);
-        let step_hill = if g0.norm() > 0.0 { g0.normalize() * len } else { Vec3::zeros() };
+        let step_hill = if g0.norm() > 0.0 {
+            g0.normalize() * len
+        } else {
+            Vec3::zeros()
+        };
         let step_eci = eci_c * step_hill;
         let peak_eci = eci_c * (peak_u * s);
 
@@ -191,7 +240,9 @@ impl ChaserGuidance {
                 let omega = h / rc.norm_squared();
                 // The lead's motion when it is sensed (the cluster then cannot drift off
                 // the lead's orbit as a group), else the mean of the sensed satellites.
-                let lead_only = used.iter().any(|(j, _)| *j == p.lead && self.prev[*j].is_some());
+                let lead_only = used
+                    .iter()
+                    .any(|(j, _)| *j == p.lead && self.prev[*j].is_some());
                 let mut mean = Vec3::zeros();
                 let mut cnt = 0usize;
                 for (j, r) in used.iter().filter(|(j, _)| !lead_only || *j == p.lead) {
@@ -228,7 +279,14 @@ impl ChaserGuidance {
             dv1.z = 0.0;
         }
         let dv_eci = eci_from_hill(&target) * dv1;
-        Ok(Plan { dv_eci, step_eci, peak_eci, working_spacing_m: s, used: used.len(), transfer_time_s: t_f })
+        Ok(Plan {
+            dv_eci,
+            step_eci,
+            peak_eci,
+            working_spacing_m: s,
+            used: used.len(),
+            transfer_time_s: t_f,
+        })
     }
 }
 
@@ -245,7 +303,9 @@ const STEP_FLOOR: f64 = 0.3;
 pub fn transfer_time(len_m: f64, p: &GuidanceParams, n: f64) -> f64 {
     match p.max_approach_speed_m_s {
         None => p.transfer_time_s,
-        Some(v) => (len_m / v).min(std::f64::consts::PI / n).max(p.transfer_time_s),
+        Some(v) => (len_m / v)
+            .min(std::f64::consts::PI / n)
+            .max(p.transfer_time_s),
     }
 }
 
@@ -283,7 +343,8 @@ mod tests {
         let mut g = ChaserGuidance::new(1, 2);
         let plan = g.plan(0.0, &chaser, &sensed, &p).unwrap();
         let pt = Vec3::new(chaser[0], chaser[1], chaser[2]) + plan.step_eci;
-        let h = Vec3::new(chaser[0], chaser[1], chaser[2]).cross(&Vec3::new(chaser[3], chaser[4], chaser[5]));
+        let h = Vec3::new(chaser[0], chaser[1], chaser[2])
+            .cross(&Vec3::new(chaser[3], chaser[4], chaser[5]));
         let omega = h / Vec3::new(chaser[0], chaser[1], chaser[2]).norm_squared();
         let vt = Vec3::new(chaser[3], chaser[4], chaser[5]) + omega.cross(&plan.step_eci);
         let target = State6::new(pt.x, pt.y, pt.z, vt.x, vt.y, vt.z);
@@ -294,12 +355,19 @@ mod tests {
         let rel = rel_state_hill(&target, &after);
         let n = (mu / pt.norm().powi(3)).sqrt();
         let end = hcw_stm(n, 200.0) * rel;
-        assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(), "{end}");
+        assert!(
+            Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(),
+            "{end}"
+        );
         // The step points toward the far satellite (5 km away, spacing 1 km) and is as
         // long as the distance to the peak, which lies one working spacing from it.
         let s = plan.working_spacing_m;
         assert!((s - 5000.0 / 2.0).abs() < 1e-9);
-        assert!((plan.peak_eci.norm() - (5000.0 - s)).abs() < 1e-6 * s, "{}", plan.peak_eci.norm());
+        assert!(
+            (plan.peak_eci.norm() - (5000.0 - s)).abs() < 1e-6 * s,
+            "{}",
+            plan.peak_eci.norm()
+        );
         assert!((plan.step_eci.norm() - plan.peak_eci.norm()).abs() < 1e-6);
     }
 
@@ -311,7 +379,9 @@ mod tests {
         p.target_velocity = TargetVelocity::Circular;
         let chaser = circular_state(&Vec3::new(6.978e6, 0.0, 0.0), &Vec3::z(), p.mu).unwrap();
         let sensed = vec![(0usize, Vec3::new(-4000.0, 1500.0, 0.0))];
-        let plan = ChaserGuidance::new(1, 2).plan(0.0, &chaser, &sensed, &p).unwrap();
+        let plan = ChaserGuidance::new(1, 2)
+            .plan(0.0, &chaser, &sensed, &p)
+            .unwrap();
         let rc = Vec3::new(chaser[0], chaser[1], chaser[2]);
         let h = rc.cross(&Vec3::new(chaser[3], chaser[4], chaser[5]));
         let pt = rc + plan.step_eci;
@@ -323,7 +393,10 @@ mod tests {
         }
         let n = (p.mu / pt.norm().powi(3)).sqrt();
         let end = hcw_stm(n, 200.0) * rel_state_hill(&target, &after);
-        assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(), "{end}");
+        assert!(
+            Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * plan.step_eci.norm(),
+            "{end}"
+        );
         assert!(plan.step_eci.norm() > 0.0);
     }
 
@@ -345,11 +418,18 @@ mod tests {
         // Lead 12 km away along-track: the step (20 km cap, peak projection) needs more
         // than 200 s at 20 m/s. Two plans, so the lead's sensed motion is known.
         let mut g = ChaserGuidance::new(1, 2);
-        g.plan(0.0, &chaser, &[(0, Vec3::new(0.0, 12e3, 0.0))], &p).unwrap();
-        let plan = g.plan(30.0, &chaser, &[(0, Vec3::new(0.0, 12e3, 0.0))], &p).unwrap();
+        g.plan(0.0, &chaser, &[(0, Vec3::new(0.0, 12e3, 0.0))], &p)
+            .unwrap();
+        let plan = g
+            .plan(30.0, &chaser, &[(0, Vec3::new(0.0, 12e3, 0.0))], &p)
+            .unwrap();
         let len = plan.step_eci.norm();
         assert!(len > 4000.0, "{len}");
-        assert!((plan.transfer_time_s - len / 20.0).abs() < 1e-9, "{}", plan.transfer_time_s);
+        assert!(
+            (plan.transfer_time_s - len / 20.0).abs() < 1e-9,
+            "{}",
+            plan.transfer_time_s
+        );
         // Natural target velocity: w = 1 - d/s of the way from comoving to circular. The
         // lead's sensed ECI offset is fixed, so in the chaser's rotating frame it moves at
         // -omega x p.
@@ -369,7 +449,10 @@ mod tests {
         }
         let nt = (p.mu / pt.norm().powi(3)).sqrt();
         let end = hcw_stm(nt, plan.transfer_time_s) * rel_state_hill(&target, &after);
-        assert!(Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * len, "{end}");
+        assert!(
+            Vec3::new(end[0], end[1], end[2]).norm() < 1e-6 * len,
+            "{end}"
+        );
     }
 
     #[test]
@@ -379,9 +462,22 @@ mod tests {
         let chaser = circular_state(&Vec3::new(6.878e6, 0.0, 0.0), &Vec3::z(), p.mu).unwrap();
         let mut g = ChaserGuidance::new(1, 3);
         let lead = Vec3::new(0.0, 1000.0, 0.0);
-        g.plan(0.0, &chaser, &[(0, lead), (2, Vec3::new(866.0, 500.0, 0.0))], &p).unwrap();
+        g.plan(
+            0.0,
+            &chaser,
+            &[(0, lead), (2, Vec3::new(866.0, 500.0, 0.0))],
+            &p,
+        )
+        .unwrap();
         assert!(!g.ignored[2]);
-        let plan = g.plan(30.0, &chaser, &[(0, lead), (2, Vec3::new(3000.0, 3000.0, 0.0))], &p).unwrap();
+        let plan = g
+            .plan(
+                30.0,
+                &chaser,
+                &[(0, lead), (2, Vec3::new(3000.0, 3000.0, 0.0))],
+                &p,
+            )
+            .unwrap();
         assert!(g.ignored[2]);
         assert_eq!(plan.used, 1);
     }

@@ -56,10 +56,19 @@ pub struct GpsSensor {
 }
 
 impl GpsSensor {
-    pub fn new(pos_sigma_m: f64, vel_sigma_m_s: f64, seed: u64, satellite: usize) -> FfResult<Self> {
+    pub fn new(
+        pos_sigma_m: f64,
+        vel_sigma_m_s: f64,
+        seed: u64,
+        satellite: usize,
+    ) -> FfResult<Self> {
         require_non_negative("gps_pos_sigma_m", pos_sigma_m)?;
         require_non_negative("gps_vel_sigma_m_s", vel_sigma_m_s)?;
-        Ok(GpsSensor { pos_sigma_m, vel_sigma_m_s, rng: stream(seed, satellite, COMPONENT_GPS) })
+        Ok(GpsSensor {
+            pos_sigma_m,
+            vel_sigma_m_s,
+            rng: stream(seed, satellite, COMPONENT_GPS),
+        })
     }
 
     pub fn measure(&mut self, truth: &State6) -> State6 {
@@ -92,7 +101,11 @@ impl RelativePositionSensor {
         if let Some(r) = range_m {
             require_positive("sensing_range_m", r)?;
         }
-        Ok(RelativePositionSensor { sigma_m, range_m, rng: stream(seed, satellite, COMPONENT_RELATIVE) })
+        Ok(RelativePositionSensor {
+            sigma_m,
+            range_m,
+            rng: stream(seed, satellite, COMPONENT_RELATIVE),
+        })
     }
 
     /// Sensed ECI position of `other` relative to `own`; None when beyond range.
@@ -121,7 +134,10 @@ mod tests {
         let (ma, mb, mc) = (a.measure(&s), b.measure(&s), c.measure(&s));
         assert_eq!(ma, mb);
         assert_ne!(ma, mc);
-        assert_ne!(stream_seed(42, 1, COMPONENT_GPS), stream_seed(42, 1, COMPONENT_RELATIVE));
+        assert_ne!(
+            stream_seed(42, 1, COMPONENT_GPS),
+            stream_seed(42, 1, COMPONENT_RELATIVE)
+        );
     }
 
     #[test]
@@ -152,8 +168,12 @@ mod tests {
     fn range_limit_hides_far_satellites() {
         let mut sensor = RelativePositionSensor::new(0.0, Some(1000.0), 1, 0).unwrap();
         let own = State6::zeros();
-        assert!(sensor.measure(&own, &State6::new(999.0, 0.0, 0.0, 0.0, 0.0, 0.0)).is_some());
-        assert!(sensor.measure(&own, &State6::new(0.0, 1001.0, 0.0, 0.0, 0.0, 0.0)).is_none());
+        assert!(sensor
+            .measure(&own, &State6::new(999.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+            .is_some());
+        assert!(sensor
+            .measure(&own, &State6::new(0.0, 1001.0, 0.0, 0.0, 0.0, 0.0))
+            .is_none());
         assert!(RelativePositionSensor::new(-1.0, None, 1, 0).is_err());
         assert!(RelativePositionSensor::new(1.0, Some(0.0), 1, 0).is_err());
     }

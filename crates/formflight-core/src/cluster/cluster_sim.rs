@@ -81,11 +81,23 @@ pub fn run_cluster(cfg: &ClusterConfig) -> FfResult<ClusterResults> {
     let mut rel = Vec::with_capacity(n);
     let mut guid = Vec::with_capacity(n);
     for i in 0..n {
-        gps.push(GpsSensor::new(cfg.gps_pos_sigma_m, cfg.gps_vel_sigma_m_s, cfg.seed, i)?);
-        rel.push(RelativePositionSensor::new(cfg.rel_pos_sigma_m, cfg.sensing_range_m, cfg.seed, i)?);
+        gps.push(GpsSensor::new(
+            cfg.gps_pos_sigma_m,
+            cfg.gps_vel_sigma_m_s,
+            cfg.seed,
+            i,
+        )?);
+        rel.push(RelativePositionSensor::new(
+            cfg.rel_pos_sigma_m,
+            cfg.sensing_range_m,
+            cfg.seed,
+            i,
+        )?);
         guid.push(ChaserGuidance::new(i, n));
     }
-    let n_cycles = (cfg.duration_s / cfg.guidance_period_s - 1e-9).ceil().max(1.0) as usize;
+    let n_cycles = (cfg.duration_s / cfg.guidance_period_s - 1e-9)
+        .ceil()
+        .max(1.0) as usize;
     let h = cfg.truth_step_s;
     let mut x = cfg.initial_states_eci.clone();
     let mut out = ClusterResults::default();
@@ -174,7 +186,10 @@ pub fn run_cluster(cfg: &ClusterConfig) -> FfResult<ClusterResults> {
             }
             for (i, s) in x.iter().enumerate() {
                 if !s.iter().all(|v| v.is_finite()) {
-                    out.error = Some(FfError::NumericalBlowup { t_s: ts + h, state: format!("satellite {i}: {s:?}") });
+                    out.error = Some(FfError::NumericalBlowup {
+                        t_s: ts + h,
+                        state: format!("satellite {i}: {s:?}"),
+                    });
                 } else if pos(s).norm() <= cfg.gravity.radius_m {
                     out.error = Some(FfError::invalid(
                         &format!("satellite {i} at t = {} s", ts + h),
@@ -199,7 +214,9 @@ mod tests {
 
     fn table1(planar: bool) -> ClusterConfig {
         let g = Gravity::point_mass();
-        let mk = |x_km: f64, y_km: f64| circular_state(&Vec3::new(x_km * 1e3, y_km * 1e3, 0.0), &Vec3::z(), g.mu).unwrap();
+        let mk = |x_km: f64, y_km: f64| {
+            circular_state(&Vec3::new(x_km * 1e3, y_km * 1e3, 0.0), &Vec3::z(), g.mu).unwrap()
+        };
         ClusterConfig {
             initial_states_eci: vec![mk(6678.0, 0.0), mk(6970.0, 20.0), mk(6480.0, 50.0)],
             lead: 0,
@@ -239,7 +256,11 @@ mod tests {
         for d in [d01, d02, d12] {
             assert!((d / 1000.0 - 1.0).abs() < 0.1, "sides {d01} {d02} {d12}");
         }
-        assert!(r.min_distance_m > 200.0, "min distance {}", r.min_distance_m);
+        assert!(
+            r.min_distance_m > 200.0,
+            "min distance {}",
+            r.min_distance_m
+        );
         // The lead never maneuvers; its orbit stays circular (two-body, RK4 1 s).
         assert_eq!(*r.dv_cum_m_s.last().unwrap().first().unwrap(), 0.0);
     }

@@ -7,6 +7,8 @@ pub mod cluster_sensors;
 pub mod cluster_sim;
 pub mod potential_field;
 
-pub use cluster_config::{circular_state, random_starts, ClusterConfig, ContinuationAnchor, FailureConfig, TargetVelocity};
+pub use cluster_config::{
+    circular_state, random_starts, ClusterConfig, ContinuationAnchor, FailureConfig, TargetVelocity,
+};
 pub use cluster_sim::{run_cluster, ClusterResults};
 pub use potential_field::{FieldConstants, NetField};

@@ -21,11 +21,13 @@
 //!   which is 2.81 spacings for lambda = 1/4 and must exceed 2, so that two satellites
 //!   one spacing from a third on opposite sides still draw together (Table 1 starts the
 //!   chasers on opposite sides of the lead); lambda = 0.2 would give rho_2 = 1.9.
+//!
 //! The keep-out radius r_ko must satisfy d > 2 r_ko (the peak lies at least twice the
 //! keep-out radius from each satellite, the paper's condition on its peak); the field is
 //! negative (the avoided area) out to 0.84 d, well beyond r_ko, and the guidance caps its
 //! steps with the clearance to the keep-out spheres.
-//! farther out the r^-6 valley wins and the field repels, which is why the paper's
+//!
+//! Farther out the r^-6 valley wins and the field repels, which is why the paper's
 //! constants (L = 2 km, peak at a fraction of a km) give no usable gradient from its
 //! starting distances of 200-500 km. The guidance therefore scales the field with a
 //! working spacing s tied to the distance of the lead (or of the farthest sensed
@@ -66,23 +68,40 @@ impl FieldConstants {
     }
 
     /// Constants with an explicit ridge length L (must exceed d / 7 for a peak at d).
-    pub fn with_ridge_length(spacing_m: f64, keep_out_m: f64, ridge_length_m: f64) -> FfResult<Self> {
+    pub fn with_ridge_length(
+        spacing_m: f64,
+        keep_out_m: f64,
+        ridge_length_m: f64,
+    ) -> FfResult<Self> {
         require_positive("spacing_m", spacing_m)?;
         require_positive("keep_out_m", keep_out_m)?;
         require_positive("ridge_length_m", ridge_length_m)?;
         if keep_out_m >= spacing_m {
-            return Err(FfError::invalid("keep_out_m", keep_out_m, &format!("must be less than spacing_m = {spacing_m}")));
+            return Err(FfError::invalid(
+                "keep_out_m",
+                keep_out_m,
+                &format!("must be less than spacing_m = {spacing_m}"),
+            ));
         }
         let lambda = ridge_length_m / spacing_m;
         if lambda <= 1.0 / 7.0 * 1.0001 {
             return Err(FfError::invalid(
                 "ridge_length_m",
                 ridge_length_m,
-                &format!("must exceed spacing_m / 7 = {} m, else the field has no peak at the spacing", spacing_m / 7.0),
+                &format!(
+                    "must exceed spacing_m / 7 = {} m, else the field has no peak at the spacing",
+                    spacing_m / 7.0
+                ),
             ));
         }
         let c = (-1.0 / lambda).exp() / (6.0 * lambda);
-        Ok(FieldConstants { spacing_m, keep_out_m, ridge_length_m, lambda, c })
+        Ok(FieldConstants {
+            spacing_m,
+            keep_out_m,
+            ridge_length_m,
+            lambda,
+            c,
+        })
     }
 
     /// Valley constant a [m^6] and ridge height k (= 1) at the designed spacing, eqs. 2-3.
@@ -114,7 +133,8 @@ impl FieldConstants {
         // q'(rho) > 0 (valley wins, repulsive) iff
         // g(rho) = ln(6c) - 7 ln rho + rho/lambda + ln lambda > 0; g(1) = 0 and g < 0 just
         // beyond 1, so bracket the next sign change.
-        let g = |rho: f64| (6.0 * self.c).ln() - 7.0 * rho.ln() + rho / self.lambda + self.lambda.ln();
+        let g =
+            |rho: f64| (6.0 * self.c).ln() - 7.0 * rho.ln() + rho / self.lambda + self.lambda.ln();
         let (mut lo, mut hi) = (1.0 + 1e-6, 2.0);
         while g(hi) < 0.0 && hi < 1e6 {
             lo = hi;
@@ -196,7 +216,8 @@ impl<'a> NetField<'a> {
             let e = d / r;
             let ee = e * e.transpose();
             let t = self.constants.dq(r / sg) / (sg * r);
-            h += self.weight(j) * (self.constants.d2q(r / sg) / (sg * sg) * ee + t * (Mat3::identity() - ee));
+            h += self.weight(j)
+                * (self.constants.d2q(r / sg) / (sg * sg) * ee + t * (Mat3::identity() - ee));
         }
         if self.planar {
             for k in 0..3 {
@@ -226,7 +247,11 @@ impl<'a> NetField<'a> {
             // convex direction, such as along the ring of one satellite's peak, gets a
             // small curvature instead), so every step climbs.
             let eig = h.symmetric_eigen();
-            let scale = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-12);
+            let scale = eig
+                .eigenvalues
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+                .max(1e-12);
             let mut p = Vec3::zeros();
             for k in 0..3 {
                 let e = eig.eigenvectors.column(k).into_owned();
@@ -284,7 +309,13 @@ mod tests {
         }
         assert!((arg - 1.0).abs() < 2e-5, "grid peak at {arg}");
         let src = [Vec3::zeros()];
-        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
+        let f = NetField {
+            constants: &k,
+            sources: &src,
+            scales: None,
+            weights: None,
+            planar: false,
+        };
         for start in [Vec3::new(0.6, 0.1, 0.0), Vec3::new(1.8, -0.4, 0.3)] {
             let p = f.ascend(&start);
             assert!((p.norm() - 1.0).abs() < 1e-8, "ascent peak at {}", p.norm());
@@ -306,10 +337,17 @@ mod tests {
             up[c] += h;
             um[c] -= h;
             let fd = (f.value(&up) - f.value(&um)) / (2.0 * h);
-            assert!((fd - g[c]).abs() < 1e-6 * g.norm().max(1.0), "grad {c}: {fd} vs {}", g[c]);
+            assert!(
+                (fd - g[c]).abs() < 1e-6 * g.norm().max(1.0),
+                "grad {c}: {fd} vs {}",
+                g[c]
+            );
             let gd = (f.gradient(&up) - f.gradient(&um)) / (2.0 * h);
             for r in 0..3 {
-                assert!((gd[r] - hs[(r, c)]).abs() < 1e-5 * hs.norm().max(1.0), "H {r}{c}");
+                assert!(
+                    (gd[r] - hs[(r, c)]).abs() < 1e-5 * hs.norm().max(1.0),
+                    "H {r}{c}"
+                );
             }
         }
     }
@@ -317,8 +355,18 @@ mod tests {
     #[test]
     fn gradient_and_hessian_match_finite_differences() {
         let k = consts();
-        let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5), Vec3::new(0.3, -1.1, 0.2)];
-        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: false };
+        let src = [
+            Vec3::new(1.0, 0.2, -0.1),
+            Vec3::new(-0.4, 0.9, 0.5),
+            Vec3::new(0.3, -1.1, 0.2),
+        ];
+        let f = NetField {
+            constants: &k,
+            sources: &src,
+            scales: None,
+            weights: None,
+            planar: false,
+        };
         check_against_finite_differences(&f, &Vec3::new(0.1, 0.05, 0.3));
     }
 
@@ -327,11 +375,23 @@ mod tests {
         let k = consts();
         let src = [Vec3::new(1.0, 0.2, -0.1), Vec3::new(-0.4, 0.9, 0.5)];
         let sc = [3.0, 0.4];
-        let f = NetField { constants: &k, sources: &src, scales: Some(&sc), weights: Some(&[2.0, 0.5]), planar: false };
+        let f = NetField {
+            constants: &k,
+            sources: &src,
+            scales: Some(&sc),
+            weights: Some(&[2.0, 0.5]),
+            planar: false,
+        };
         check_against_finite_differences(&f, &Vec3::new(0.1, 0.05, 0.3));
         // One source of scale 3: its peak lies 3 units away.
         let one = [Vec3::zeros()];
-        let f1 = NetField { constants: &k, sources: &one, scales: Some(&sc[..1]), weights: None, planar: false };
+        let f1 = NetField {
+            constants: &k,
+            sources: &one,
+            scales: Some(&sc[..1]),
+            weights: None,
+            planar: false,
+        };
         assert!((f1.ascend(&Vec3::new(1.0, 1.0, 0.0)).norm() - 3.0).abs() < 1e-8);
     }
 
@@ -339,7 +399,10 @@ mod tests {
     fn reach_is_the_far_root() {
         let k = consts();
         let r2 = k.reach();
-        assert!(k.dq(r2 * 0.999) < 0.0 && k.dq(r2 * 1.001) > 0.0, "reach {r2}");
+        assert!(
+            k.dq(r2 * 0.999) < 0.0 && k.dq(r2 * 1.001) > 0.0,
+            "reach {r2}"
+        );
         assert!(r2 > 2.0, "reach {r2}");
         assert!((r2 - 2.81).abs() < 0.01, "reach {r2}");
     }
@@ -350,9 +413,18 @@ mod tests {
         // spacing from both (apex of the equilateral triangle).
         let k = consts();
         let src = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)];
-        let f = NetField { constants: &k, sources: &src, scales: None, weights: None, planar: true };
+        let f = NetField {
+            constants: &k,
+            sources: &src,
+            scales: None,
+            weights: None,
+            planar: true,
+        };
         let p = f.ascend(&Vec3::new(0.3, 0.6, 0.0));
-        assert!((p - Vec3::new(0.5, 0.75f64.sqrt(), 0.0)).norm() < 1e-8, "{p}");
+        assert!(
+            (p - Vec3::new(0.5, 0.75f64.sqrt(), 0.0)).norm() < 1e-8,
+            "{p}"
+        );
     }
 
     #[test]

@@ -19,10 +19,16 @@ impl Lqr {
     /// Gain from 18 numbers in row-major order (3 rows of 6).
     pub fn from_row_major(k: &[f64]) -> FfResult<Self> {
         if k.len() != 18 {
-            return Err(crate::FfError::invalid("lqr_gain", format!("{} values", k.len()), "must have 18 values (3x6, row-major)"));
+            return Err(crate::FfError::invalid(
+                "lqr_gain",
+                format!("{} values", k.len()),
+                "must have 18 values (3x6, row-major)",
+            ));
         }
         require_finite("lqr_gain", k)?;
-        Ok(Lqr { k: Gain::from_row_slice(k) })
+        Ok(Lqr {
+            k: Gain::from_row_slice(k),
+        })
     }
 
     /// Commanded acceleration in the Hill frame [m/s^2].

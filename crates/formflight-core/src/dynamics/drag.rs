@@ -55,10 +55,16 @@ impl Atmosphere {
     /// Density at geometric altitude `h_m` [kg/m^3].
     pub fn density(&self, h_m: f64) -> f64 {
         match self {
-            Atmosphere::Exponential { rho0, h0_m, scale_m } => rho0 * (-(h_m - h0_m) / scale_m).exp(),
+            Atmosphere::Exponential {
+                rho0,
+                h0_m,
+                scale_m,
+            } => rho0 * (-(h_m - h0_m) / scale_m).exp(),
             Atmosphere::Vallado => {
                 let h_km = h_m.max(0.0) / 1000.0;
-                let idx = VALLADO_TABLE.partition_point(|row| row.0 <= h_km).saturating_sub(1);
+                let idx = VALLADO_TABLE
+                    .partition_point(|row| row.0 <= h_km)
+                    .saturating_sub(1);
                 let (h0, rho0, hs) = VALLADO_TABLE[idx];
                 rho0 * (-(h_km - h0) / hs).exp()
             }
@@ -78,10 +84,19 @@ pub struct Drag {
 }
 
 impl Drag {
-    pub fn new(ballistic_coeff_kg_m2: f64, atmosphere: Atmosphere, body_radius_m: f64) -> FfResult<Self> {
+    pub fn new(
+        ballistic_coeff_kg_m2: f64,
+        atmosphere: Atmosphere,
+        body_radius_m: f64,
+    ) -> FfResult<Self> {
         require_positive("ballistic_coeff_kg_m2", ballistic_coeff_kg_m2)?;
         require_positive("body_radius_m", body_radius_m)?;
-        if let Atmosphere::Exponential { rho0, h0_m, scale_m } = &atmosphere {
+        if let Atmosphere::Exponential {
+            rho0,
+            h0_m,
+            scale_m,
+        } = &atmosphere
+        {
             require_non_negative("rho0_kg_m3", *rho0)?;
             require_positive("scale_height_m", *scale_m)?;
             if !h0_m.is_finite() {

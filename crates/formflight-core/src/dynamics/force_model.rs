@@ -47,7 +47,10 @@ pub struct ForceRhs<'a> {
 impl<'a> ForceRhs<'a> {
     /// Natural motion, no added acceleration.
     pub fn coast(model: &'a ForceModel) -> Self {
-        ForceRhs { model, u_eci: Vec3::zeros() }
+        ForceRhs {
+            model,
+            u_eci: Vec3::zeros(),
+        }
     }
 }
 

@@ -34,10 +34,17 @@ impl Gravity {
             return Err(FfError::invalid(
                 "zonal",
                 format!("{} coefficients", zonal.len()),
-                &format!("at most {} coefficients (J2..J{MAX_ZONAL_DEGREE})", MAX_ZONAL_DEGREE - 1),
+                &format!(
+                    "at most {} coefficients (J2..J{MAX_ZONAL_DEGREE})",
+                    MAX_ZONAL_DEGREE - 1
+                ),
             ));
         }
-        Ok(Gravity { mu, radius_m, zonal })
+        Ok(Gravity {
+            mu,
+            radius_m,
+            zonal,
+        })
     }
 
     /// EGM2008 constants truncated to zonal degree `degree` (1 = point mass, 6 = J2..J6).
@@ -47,15 +54,27 @@ impl Gravity {
             return Err(FfError::invalid(
                 "degree",
                 degree,
-                &format!("must be 1 (point mass) to {} (J2..J{})", all.len() + 1, all.len() + 1),
+                &format!(
+                    "must be 1 (point mass) to {} (J2..J{})",
+                    all.len() + 1,
+                    all.len() + 1
+                ),
             ));
         }
-        Gravity::new(EGM2008_GM_M3_S2, EGM2008_RADIUS_M, all[..degree - 1].to_vec())
+        Gravity::new(
+            EGM2008_GM_M3_S2,
+            EGM2008_RADIUS_M,
+            all[..degree - 1].to_vec(),
+        )
     }
 
     /// Point-mass gravity with the EGM2008 GM and radius.
     pub fn point_mass() -> Self {
-        Gravity { mu: EGM2008_GM_M3_S2, radius_m: EGM2008_RADIUS_M, zonal: vec![] }
+        Gravity {
+            mu: EGM2008_GM_M3_S2,
+            radius_m: EGM2008_RADIUS_M,
+            zonal: vec![],
+        }
     }
 
     /// Gravitational acceleration at ECI position r [m/s^2].
@@ -66,7 +85,11 @@ impl Gravity {
         let k = self.mu * inv_r * inv_r;
         let u = r.z * inv_r;
         let q = self.radius_m * inv_r;
-        let (radial, polar) = if self.zonal.is_empty() { (0.0, 0.0) } else { zonal_sums(&self.zonal, u, q) };
+        let (radial, polar) = if self.zonal.is_empty() {
+            (0.0, 0.0)
+        } else {
+            zonal_sums(&self.zonal, u, q)
+        };
         // a = -mu r / |r|^3 + (mu/r^2) (radial r_hat - polar z_hat)
         let c = k * inv_r * (radial - 1.0);
         Vec3::new(c * r.x, c * r.y, c * r.z - k * polar)
@@ -208,7 +231,10 @@ mod tests {
         ] {
             let a = g.accel(&r) - pm.accel(&r);
             let b = j2_closed_form(&g, &r);
-            assert!((a - b).norm() <= 1e-13 * b.norm().max(1e-30) + 1e-18, "{a} vs {b}");
+            assert!(
+                (a - b).norm() <= 1e-13 * b.norm().max(1e-30) + 1e-18,
+                "{a} vs {b}"
+            );
         }
     }
 
@@ -224,7 +250,11 @@ mod tests {
             rp[c] += h;
             rm[c] -= h;
             let grad = -(g.potential(&rp) - g.potential(&rm)) / (2.0 * h);
-            assert!((grad - a[c]).abs() < 1e-9 * a.norm(), "{c}: {grad} vs {}", a[c]);
+            assert!(
+                (grad - a[c]).abs() < 1e-9 * a.norm(),
+                "{c}: {grad} vs {}",
+                a[c]
+            );
         }
     }
 
@@ -258,15 +288,18 @@ mod tests {
     #[test]
     fn written_out_degrees_and_recursion_tail_match_plain_recursion() {
         // Degrees 2..12 with made-up coefficients: the head (2..6) and the tail (7..12).
-        let zonal: Vec<f64> =
-            (2..=12).map(|n| if n % 2 == 0 { 1e-3 } else { -1e-3 } / (n * n * n) as f64).collect();
+        let zonal: Vec<f64> = (2..=12)
+            .map(|n| if n % 2 == 0 { 1e-3 } else { -1e-3 } / (n * n * n) as f64)
+            .collect();
         for len in [1, 3, 5, 6, 11] {
             for u in [-1.0, -0.71, -0.2, 0.0, 0.33, 0.9, 1.0] {
                 let (r1, p1) = zonal_sums(&zonal[..len], u, 0.93);
                 let (r2, p2) = sums_by_recursion(&zonal[..len], u, 0.93);
                 let scale = r2.abs().max(p2.abs());
-                assert!((r1 - r2).abs() <= 1e-13 * scale && (p1 - p2).abs() <= 1e-13 * scale,
-                        "len {len}, u {u}: ({r1}, {p1}) vs ({r2}, {p2})");
+                assert!(
+                    (r1 - r2).abs() <= 1e-13 * scale && (p1 - p2).abs() <= 1e-13 * scale,
+                    "len {len}, u {u}: ({r1}, {p1}) vs ({r2}, {p2})"
+                );
             }
         }
     }
@@ -275,12 +308,19 @@ mod tests {
     fn jacobian_matches_point_mass_closed_form() {
         // Point mass: d a / d r = -mu / r^3 (I - 3 r_hat r_hat^T).
         let g = Gravity::point_mass();
-        for r in [Vec3::new(7.0e6, 1.0e5, 2.0e6), Vec3::new(-3.0e6, 5.5e6, -4.0e6), Vec3::new(4.2e7, 0.0, 1.0)] {
+        for r in [
+            Vec3::new(7.0e6, 1.0e5, 2.0e6),
+            Vec3::new(-3.0e6, 5.5e6, -4.0e6),
+            Vec3::new(4.2e7, 0.0, 1.0),
+        ] {
             let rn = r.norm();
             let rh = r / rn;
             let exact = -g.mu / rn.powi(3) * (crate::Mat3::identity() - 3.0 * rh * rh.transpose());
             let num = g.accel_jacobian(&r);
-            assert!((num - exact).norm() < 1e-9 * exact.norm(), "{num} vs {exact}");
+            assert!(
+                (num - exact).norm() < 1e-9 * exact.norm(),
+                "{num} vs {exact}"
+            );
         }
         // With J2..J6 it stays symmetric (a gradient field) to the same accuracy.
         let g6 = Gravity::egm2008(6).unwrap();

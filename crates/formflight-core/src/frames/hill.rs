@@ -22,7 +22,10 @@ pub fn validate_chief(field: &str, chief: &State6) -> FfResult<()> {
     let r = Vec3::new(chief[0], chief[1], chief[2]);
     let v = Vec3::new(chief[3], chief[4], chief[5]);
     let h = r.cross(&v).norm();
-    if r.norm() == 0.0 || !(h > 1e-12 * r.norm() * v.norm()) {
+    // Written so that a NaN norm also fails the test.
+    if r.norm() == 0.0
+        || h.partial_cmp(&(1e-12 * r.norm() * v.norm())) != Some(std::cmp::Ordering::Greater)
+    {
         return Err(FfError::invalid(
             field,
             format!("{:?}", chief.as_slice()),
@@ -58,8 +61,16 @@ pub fn hill_angular_velocity(chief: &State6) -> Vec3 {
 pub fn rel_state_hill(chief: &State6, deputy: &State6) -> RelState {
     let c = hill_from_eci(chief);
     let w = hill_angular_velocity(chief);
-    let dr = Vec3::new(deputy[0] - chief[0], deputy[1] - chief[1], deputy[2] - chief[2]);
-    let dv = Vec3::new(deputy[3] - chief[3], deputy[4] - chief[4], deputy[5] - chief[5]);
+    let dr = Vec3::new(
+        deputy[0] - chief[0],
+        deputy[1] - chief[1],
+        deputy[2] - chief[2],
+    );
+    let dv = Vec3::new(
+        deputy[3] - chief[3],
+        deputy[4] - chief[4],
+        deputy[5] - chief[5],
+    );
     let rho = c * dr;
     let rho_dot = c * dv - w.cross(&rho);
     State6::new(rho.x, rho.y, rho.z, rho_dot.x, rho_dot.y, rho_dot.z)
@@ -93,14 +104,28 @@ mod tests {
     #[test]
     fn round_trip_and_deputy_behind() {
         let a = 6378136.3 + 650e3;
-        let el = KeplerElements { a_m: a, e: 0.0, inc: 1.7, raan: 0.4, argp: 0.0, nu: 1.3 };
+        let el = KeplerElements {
+            a_m: a,
+            e: 0.0,
+            inc: 1.7,
+            raan: 0.4,
+            argp: 0.0,
+            nu: 1.3,
+        };
         let chief = el.to_cartesian(MU);
         let theta = 1000.0 / a;
-        let deputy = KeplerElements { nu: 1.3 - theta, ..el }.to_cartesian(MU);
+        let deputy = KeplerElements {
+            nu: 1.3 - theta,
+            ..el
+        }
+        .to_cartesian(MU);
         let rel = rel_state_hill(&chief, &deputy);
         assert!((rel[0] - a * (theta.cos() - 1.0)).abs() < 1e-6, "{rel}");
         assert!((rel[1] + a * theta.sin()).abs() < 1e-6, "{rel}");
-        assert!(rel[2].abs() < 1e-6 && rel.fixed_rows::<3>(3).norm() < 1e-9, "{rel}");
+        assert!(
+            rel[2].abs() < 1e-6 && rel.fixed_rows::<3>(3).norm() < 1e-9,
+            "{rel}"
+        );
         let rel2 = RelState::new(120.0, -3000.0, 45.0, 0.2, -0.1, 0.05);
         let dep = eci_state_from_rel_hill(&chief, &rel2);
         let back = rel_state_hill(&chief, &dep);

@@ -50,7 +50,11 @@ fn argument_of_latitude(x: &State6) -> f64 {
     let v = Vec3::new(x[3], x[4], x[5]);
     let h = r.cross(&v);
     let node = Vec3::z().cross(&h);
-    let n_hat = if node.norm() > 1e-9 * h.norm() { node.normalize() } else { Vec3::x() };
+    let n_hat = if node.norm() > 1e-9 * h.norm() {
+        node.normalize()
+    } else {
+        Vec3::x()
+    };
     let m_hat = h.normalize().cross(&n_hat);
     r.dot(&m_hat).atan2(r.dot(&n_hat))
 }
@@ -66,7 +70,11 @@ impl ReferenceTracker {
         rate_interval_s: f64,
     ) -> FfResult<Self> {
         if !(d_m.is_finite() && d_m > 0.0) {
-            return Err(FfError::invalid("separation_m", d_m, "must be a finite distance > 0 m"));
+            return Err(FfError::invalid(
+                "separation_m",
+                d_m,
+                "must be a finite distance > 0 m",
+            ));
         }
         if !alpha_rad.is_finite() {
             return Err(FfError::invalid("phase", alpha_rad, "must be finite"));
@@ -96,7 +104,11 @@ impl ReferenceTracker {
             let nu = kepler::true_anomaly_of_state(chief, self.mu)?;
             let est = self.rate.update(t_s, nu);
             // The first difference needs two samples; until then use the osculating rate.
-            self.nu_dot = if est.is_finite() && est > 0.0 { est } else { osculating_rate(chief) };
+            self.nu_dot = if est.is_finite() && est > 0.0 {
+                est
+            } else {
+                osculating_rate(chief)
+            };
         }
         Ok(())
     }
@@ -107,13 +119,22 @@ impl ReferenceTracker {
         match self.model {
             ReferenceModel::Circular => {
                 let w = osculating_rate(chief);
-                let phase = self.alpha_rad + self.phase_gain_rad + wrap_pi(argument_of_latitude(chief) - self.last_arg_lat);
+                let phase = self.alpha_rad
+                    + self.phase_gain_rad
+                    + wrap_pi(argument_of_latitude(chief) - self.last_arg_lat);
                 Ok(circular_reference(self.formation, self.d_m, phase, w, 0.0))
             }
             ReferenceModel::Elliptical => {
                 let el = kepler::KeplerElements::from_cartesian(chief, self.mu)?;
                 let nu = kepler::true_anomaly_of_state(chief, self.mu)?;
-                Ok(elliptical_reference_phased(self.formation, self.d_m, self.alpha_rad + std::f64::consts::FRAC_PI_2, el.e, nu, self.nu_dot))
+                Ok(elliptical_reference_phased(
+                    self.formation,
+                    self.d_m,
+                    self.alpha_rad + std::f64::consts::FRAC_PI_2,
+                    el.e,
+                    nu,
+                    self.nu_dot,
+                ))
             }
         }
     }

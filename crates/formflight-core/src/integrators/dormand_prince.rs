@@ -35,10 +35,18 @@ where
     F: Rhs<N> + ?Sized,
 {
     if !(rtol > 0.0 && rtol.is_finite()) {
-        return Err(FfError::invalid("rtol", rtol, "must be a finite number > 0"));
+        return Err(FfError::invalid(
+            "rtol",
+            rtol,
+            "must be a finite number > 0",
+        ));
     }
     if !(atol > 0.0 && atol.is_finite()) {
-        return Err(FfError::invalid("atol", atol, "must be a finite number > 0"));
+        return Err(FfError::invalid(
+            "atol",
+            atol,
+            "must be a finite number > 0",
+        ));
     }
     let mut stats = Dop853Stats::default();
     let mut out = Vec::with_capacity(t_out.len());
@@ -46,11 +54,19 @@ where
     let mut x = *x0;
     let mut k0 = f.eval(t, &x);
     stats.evaluations += 1;
-    let mut h = if h0 > 0.0 { h0 } else { initial_step(&x, &k0, rtol, atol) };
+    let mut h = if h0 > 0.0 {
+        h0
+    } else {
+        initial_step(&x, &k0, rtol, atol)
+    };
     let mut k: [SVector<f64, N>; 13] = [SVector::<f64, N>::zeros(); 13];
     for &t_target in t_out {
         if t_target < t {
-            return Err(FfError::invalid("t_out", t_target, "output times must be ascending and >= t0"));
+            return Err(FfError::invalid(
+                "t_out",
+                t_target,
+                "output times must be ascending and >= t0",
+            ));
         }
         while t < t_target {
             let last = t + h >= t_target;
@@ -91,9 +107,16 @@ where
                 e3 += (s3 / sc).powi(2);
             }
             let denom = e5 + 0.01 * e3;
-            let err = if denom > 0.0 { h_try.abs() * e5 / (denom * N as f64).sqrt() } else { 0.0 };
+            let err = if denom > 0.0 {
+                h_try.abs() * e5 / (denom * N as f64).sqrt()
+            } else {
+                0.0
+            };
             if !err.is_finite() || !x_new.iter().all(|v| v.is_finite()) {
-                return Err(FfError::NumericalBlowup { t_s: t, state: format!("{:?}", x.as_slice()) });
+                return Err(FfError::NumericalBlowup {
+                    t_s: t,
+                    state: format!("{:?}", x.as_slice()),
+                });
             }
             if err <= 1.0 {
                 t = if last { t_target } else { t + h_try };
@@ -114,7 +137,10 @@ where
                 stats.rejected += 1;
                 h = h_try * (SAFETY * err.powf(-1.0 / 8.0)).max(MIN_FACTOR);
                 if h < 1e-12 * t.abs().max(1.0) {
-                    return Err(FfError::NumericalBlowup { t_s: t, state: "step size underflow".into() });
+                    return Err(FfError::NumericalBlowup {
+                        t_s: t,
+                        state: "step size underflow".into(),
+                    });
                 }
             }
         }
@@ -124,7 +150,12 @@ where
 }
 
 /// Starting step from the scales of x and x' (Hairer's simple heuristic).
-fn initial_step<const N: usize>(x: &SVector<f64, N>, dx: &SVector<f64, N>, rtol: f64, atol: f64) -> f64 {
+fn initial_step<const N: usize>(
+    x: &SVector<f64, N>,
+    dx: &SVector<f64, N>,
+    rtol: f64,
+    atol: f64,
+) -> f64 {
     let mut d0 = 0.0;
     let mut d1 = 0.0;
     for i in 0..N {
@@ -148,8 +179,16 @@ mod tests {
     #[test]
     fn oscillator_to_tolerance() {
         let f = |_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -x[0]);
-        let (xs, stats) =
-            dop853_integrate(&f, 0.0, &Vector2::new(1.0, 0.0), &[5.0, 50.0], 1e-12, 1e-12, 0.0).unwrap();
+        let (xs, stats) = dop853_integrate(
+            &f,
+            0.0,
+            &Vector2::new(1.0, 0.0),
+            &[5.0, 50.0],
+            1e-12,
+            1e-12,
+            0.0,
+        )
+        .unwrap();
         assert!((xs[0][0] - 5f64.cos()).abs() < 1e-10);
         assert!((xs[1][0] - 50f64.cos()).abs() < 1e-9);
         assert!(stats.accepted > 10);
@@ -163,7 +202,8 @@ mod tests {
         let run = |h: f64| {
             let n = (4.0 / h).round() as usize;
             let times: Vec<f64> = (1..=n).map(|k| k as f64 * h).collect();
-            let (xs, _) = dop853_integrate(&f, 0.0, &Vector2::new(1.0, 0.0), &times, 1.0, 1.0, h).unwrap();
+            let (xs, _) =
+                dop853_integrate(&f, 0.0, &Vector2::new(1.0, 0.0), &times, 1.0, 1.0, h).unwrap();
             (xs[n - 1][0] - 4f64.cos()).abs()
         };
         let ratio = run(0.4) / run(0.2);

@@ -56,7 +56,11 @@ where
 {
     let mut t = t0;
     let mut xs = *x;
-    let mut cuts: Vec<f64> = events.iter().copied().filter(|&e| e > t0 && e < t1).collect();
+    let mut cuts: Vec<f64> = events
+        .iter()
+        .copied()
+        .filter(|&e| e > t0 && e < t1)
+        .collect();
     cuts.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
     cuts.push(t1);
     for &end in &cuts {
@@ -66,7 +70,11 @@ where
         }
         // Callers validate h_max (`require_positive`); a non-positive or NaN value here
         // takes one step per interval rather than looping without end.
-        let n = if h_max > 0.0 { (span / h_max).ceil().max(1.0) as usize } else { 1 };
+        let n = if h_max > 0.0 {
+            (span / h_max).ceil().max(1.0) as usize
+        } else {
+            1
+        };
         let h = span / n as f64;
         let mid = t + 0.5 * span;
         let g = |tt: f64, xx: &SVector<f64, N>| f(tt, xx, mid);

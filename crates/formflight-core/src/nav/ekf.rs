@@ -9,9 +9,9 @@
 //! noises are independent), each with the Joseph form
 //! P+ = (I - k h) P (I - k h)^T + k r k^T, expanded to O(n^2) for a scalar channel.
 
+use super::navigator::KnownBurn;
 use crate::dynamics::ForceModel;
 use crate::integrators::rk4_advance;
-use super::navigator::KnownBurn;
 use crate::{State6, Vec3};
 use nalgebra::{SMatrix, SVector};
 
@@ -43,12 +43,21 @@ pub struct FormationEkf {
 }
 
 fn split(x: &Vec12) -> (State6, State6) {
-    (State6::from_iterator(x.iter().take(6).copied()), State6::from_iterator(x.iter().skip(6).copied()))
+    (
+        State6::from_iterator(x.iter().take(6).copied()),
+        State6::from_iterator(x.iter().skip(6).copied()),
+    )
 }
 
 impl FormationEkf {
     pub fn new(x0: Vec12, p0: Mat12, tuning: EkfTuning, model: ForceModel, step_s: f64) -> Self {
-        FormationEkf { x: x0, p: p0, tuning, model, step_s }
+        FormationEkf {
+            x: x0,
+            p: p0,
+            tuning,
+            model,
+            step_s,
+        }
     }
 
     pub fn model(&self) -> &ForceModel {
@@ -64,9 +73,13 @@ impl FormationEkf {
     }
 
     fn transition(&self, s: &State6, dt: f64) -> Mat6 {
-        let g = self.model.gravity.accel_jacobian(&Vec3::new(s[0], s[1], s[2]));
+        let g = self
+            .model
+            .gravity
+            .accel_jacobian(&Vec3::new(s[0], s[1], s[2]));
         let mut a = Mat6::zeros();
-        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&nalgebra::Matrix3::identity());
+        a.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&nalgebra::Matrix3::identity());
         a.fixed_view_mut::<3, 3>(3, 0).copy_from(&g);
         Mat6::identity() + a * dt + a * a * (0.5 * dt * dt)
     }
@@ -138,7 +151,9 @@ impl FormationEkf {
         let ndd = fd * pdd * fd.transpose() + qd;
         self.p.fixed_view_mut::<6, 6>(0, 0).copy_from(&ncc);
         self.p.fixed_view_mut::<6, 6>(0, 6).copy_from(&ncd);
-        self.p.fixed_view_mut::<6, 6>(6, 0).copy_from(&ncd.transpose());
+        self.p
+            .fixed_view_mut::<6, 6>(6, 0)
+            .copy_from(&ncd.transpose());
         self.p.fixed_view_mut::<6, 6>(6, 6).copy_from(&ndd);
     }
 
@@ -151,7 +166,11 @@ impl FormationEkf {
             }
             // h has one or two non-zero entries: +1 on a state, or (+1 deputy, -1 chief).
             // Relative channel k (0..2 position, 3..5 velocity) reads deputy[k] - chief[k].
-            let (i_pos, i_neg) = if ch < 12 { (ch, None) } else { (6 + ch - 12, Some(ch - 12)) };
+            let (i_pos, i_neg) = if ch < 12 {
+                (ch, None)
+            } else {
+                (6 + ch - 12, Some(ch - 12))
+            };
             let hx = self.x[i_pos] - i_neg.map_or(0.0, |j| self.x[j]);
             // ph = P h^T
             let mut ph = Vec12::zeros();
@@ -160,7 +179,7 @@ impl FormationEkf {
             }
             let hph = ph[i_pos] - i_neg.map_or(0.0, |j| ph[j]);
             let s = hph + r[ch];
-            if !(s > 0.0) {
+            if s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 continue;
             }
             let k = ph / s;
@@ -193,7 +212,9 @@ mod tests {
         let mut p = Mat12::identity();
         for i in 0..12 {
             for j in 0..12 {
-                p[(i, j)] += 0.1 * ((i * 7 + j * 3) % 5) as f64 / 5.0 * if i == j { 1.0 } else { 0.0 } + 0.01 * ((i + j) % 3) as f64;
+                p[(i, j)] += 0.1 * ((i * 7 + j * 3) % 5) as f64 / 5.0
+                    * if i == j { 1.0 } else { 0.0 }
+                    + 0.01 * ((i + j) % 3) as f64;
             }
         }
         p = p * p.transpose();
@@ -205,8 +226,19 @@ mod tests {
         let k = p * h.transpose() / s;
         let a = Mat12::identity() - k * h;
         let full = a * p * a.transpose() + k * Matrix1::new(r) * k.transpose();
-        let tuning = EkfTuning { chief_accel_psd: 0.0, deputy_accel_psd: 0.0, burn_error_sigma: 0.0, r_scale: 1.0 };
-        let mut f = FormationEkf::new(Vec12::zeros(), p, tuning, ForceModel::new(crate::dynamics::Gravity::point_mass(), None), 1.0);
+        let tuning = EkfTuning {
+            chief_accel_psd: 0.0,
+            deputy_accel_psd: 0.0,
+            burn_error_sigma: 0.0,
+            r_scale: 1.0,
+        };
+        let mut f = FormationEkf::new(
+            Vec12::zeros(),
+            p,
+            tuning,
+            ForceModel::new(crate::dynamics::Gravity::point_mass(), None),
+            1.0,
+        );
         let mut z = [0.0; 18];
         let mut rr = [0.0; 18];
         z[12] = 1.0;

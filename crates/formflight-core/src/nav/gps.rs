@@ -72,7 +72,12 @@ impl GpsMeasurement {
 }
 
 /// Draw a noisy measurement of the true states.
-pub fn measure<R: Rng>(chief: &State6, deputy: &State6, noise: &GpsNoise, rng: &mut R) -> GpsMeasurement {
+pub fn measure<R: Rng>(
+    chief: &State6,
+    deputy: &State6,
+    noise: &GpsNoise,
+    rng: &mut R,
+) -> GpsMeasurement {
     let mut n = || -> f64 { StandardNormal.sample(rng) };
     let mut c = *chief;
     let mut d = *deputy;
@@ -88,5 +93,10 @@ pub fn measure<R: Rng>(chief: &State6, deputy: &State6, noise: &GpsNoise, rng: &
         rp[k] = deputy[k] - chief[k] + noise.rel_pos_m * n();
         rv[k] = deputy[3 + k] - chief[3 + k] + noise.rel_vel_m_s * n();
     }
-    GpsMeasurement { chief: c, deputy: d, rel_pos: rp, rel_vel: rv }
+    GpsMeasurement {
+        chief: c,
+        deputy: d,
+        rel_pos: rp,
+        rel_vel: rv,
+    }
 }

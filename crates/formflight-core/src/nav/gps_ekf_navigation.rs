@@ -3,6 +3,7 @@
 //! - `Gps`: relative position and velocity from GPS (the EKF carries outages);
 //! - `Hybrid` (eq. 27): relative position from GPS, relative velocity from the EKF;
 //! - `Ekf`: both from the EKF.
+//!
 //! The Hill rotation always uses the EKF chief state. During an outage every mode falls
 //! back to the EKF, which only propagates.
 
@@ -57,7 +58,11 @@ impl NavSettings {
         crate::error::require_positive("ekf.r_scale", self.tuning.r_scale)?;
         for (k, &(a, b)) in self.scheduled_outages.iter().enumerate() {
             if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a) {
-                return Err(crate::FfError::invalid(&format!("scheduled_outages[{k}]"), format!("({a}, {b})"), "must be (start_s, end_s) with 0 <= start_s < end_s"));
+                return Err(crate::FfError::invalid(
+                    &format!("scheduled_outages[{k}]"),
+                    format!("({a}, {b})"),
+                    "must be (start_s, end_s) with 0 <= start_s < end_s",
+                ));
             }
         }
         Ok(())
@@ -93,11 +98,20 @@ pub struct GpsEkfNavigation {
 }
 
 /// Estimate drawn around the truth with the initial sigmas, and the matching P0.
-fn initial_estimate(s: &NavSettings, chief: &State6, deputy: &State6, rng: &mut Pcg64Mcg) -> (Vec12, Mat12) {
+fn initial_estimate(
+    s: &NavSettings,
+    chief: &State6,
+    deputy: &State6,
+    rng: &mut Pcg64Mcg,
+) -> (Vec12, Mat12) {
     let mut x0 = Vec12::zeros();
     let mut p0 = Mat12::zeros();
     for k in 0..6 {
-        let sig = if k < 3 { s.init_pos_sigma_m } else { s.init_vel_sigma_m_s };
+        let sig = if k < 3 {
+            s.init_pos_sigma_m
+        } else {
+            s.init_vel_sigma_m_s
+        };
         let e1: f64 = StandardNormal.sample(rng);
         let e2: f64 = StandardNormal.sample(rng);
         x0[k] = chief[k] + sig * e1;
@@ -109,7 +123,14 @@ fn initial_estimate(s: &NavSettings, chief: &State6, deputy: &State6, rng: &mut 
 }
 
 impl GpsEkfNavigation {
-    pub fn new(settings: NavSettings, model: ForceModel, chief0: &State6, deputy0: &State6, seed: u64, run: u64) -> FfResult<Self> {
+    pub fn new(
+        settings: NavSettings,
+        model: ForceModel,
+        chief0: &State6,
+        deputy0: &State6,
+        seed: u64,
+        run: u64,
+    ) -> FfResult<Self> {
         settings.validate()?;
         let mut init_rng = stream(seed, run, Component::InitialDispersion as u64 + 100);
         let (x0, p0) = initial_estimate(&settings, chief0, deputy0, &mut init_rng);
@@ -141,12 +162,21 @@ impl GpsEkfNavigation {
 }
 
 impl Navigator for GpsEkfNavigation {
-    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[KnownBurn]) -> NavEstimate {
+    fn update(
+        &mut self,
+        t_s: f64,
+        chief: &State6,
+        deputy: &State6,
+        burns: &[KnownBurn],
+    ) -> NavEstimate {
         let dt = t_s - self.last_t_s;
         self.ekf.time_update(dt, burns);
         self.last_t_s = t_s;
         let available = self.outages.available(t_s);
-        let mut d = NavDiagnostics { gps_available: available, ..Default::default() };
+        let mut d = NavDiagnostics {
+            gps_available: available,
+            ..Default::default()
+        };
         self.last_gps = None;
         if available {
             let m = measure(chief, deputy, &self.settings.noise, &mut self.rng);
@@ -184,16 +214,25 @@ impl Navigator for GpsEkfNavigation {
             (mode, Some(m)) => {
                 let c = hill_from_eci(&c_est);
                 let rho = c * m.rel_pos;
-                let a = self.ekf.model().accel(&Vec3::new(c_est[0], c_est[1], c_est[2]), &Vec3::new(c_est[3], c_est[4], c_est[5]));
+                let a = self.ekf.model().accel(
+                    &Vec3::new(c_est[0], c_est[1], c_est[2]),
+                    &Vec3::new(c_est[3], c_est[4], c_est[5]),
+                );
                 let w = hill_angular_velocity_perturbed(&c_est, &a);
                 let v_gps = c * m.rel_vel - w.cross(&rho);
                 match mode {
-                    ControlState::Gps => State6::new(rho.x, rho.y, rho.z, v_gps.x, v_gps.y, v_gps.z),
+                    ControlState::Gps => {
+                        State6::new(rho.x, rho.y, rho.z, v_gps.x, v_gps.y, v_gps.z)
+                    }
                     _ => State6::new(rho.x, rho.y, rho.z, ekf_rel[3], ekf_rel[4], ekf_rel[5]),
                 }
             }
         };
-        NavEstimate { chief_eci: c_est, deputy_eci: d_est, rel_hill: rel }
+        NavEstimate {
+            chief_eci: c_est,
+            deputy_eci: d_est,
+            rel_hill: rel,
+        }
     }
 
     fn reset(&mut self, t_s: f64, chief: &State6, deputy: &State6) {
@@ -206,7 +245,8 @@ impl Navigator for GpsEkfNavigation {
     fn notify_slew(&mut self, t_s: f64, angle_rad: f64, rate_rad_s: f64) {
         let s = &self.settings.outages;
         if s.enabled && s.slew_threshold_rad > 0.0 && angle_rad > s.slew_threshold_rad {
-            self.outages.push(t_s, t_s + angle_rad / rate_rad_s + s.warm_start_s);
+            self.outages
+                .push(t_s, t_s + angle_rad / rate_rad_s + s.warm_start_s);
         }
     }
 

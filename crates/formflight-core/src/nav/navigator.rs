@@ -33,7 +33,13 @@ pub trait Navigator: Send {
     /// Advance to GNC tick `t_s` with the truth states and the thrust acceleration the
     /// deputy applied since the last tick (known to the flight software), as
     /// [`KnownBurn`] parts.
-    fn update(&mut self, t_s: f64, chief: &State6, deputy: &State6, burns: &[KnownBurn]) -> NavEstimate;
+    fn update(
+        &mut self,
+        t_s: f64,
+        chief: &State6,
+        deputy: &State6,
+        burns: &[KnownBurn],
+    ) -> NavEstimate;
 
     /// The truth states were set anew (a study that starts the deputy on its reference):
     /// re-initialize the estimate around them.
@@ -44,7 +50,10 @@ pub trait Navigator: Send {
 
     /// Diagnostics of the last update.
     fn diagnostics(&self) -> NavDiagnostics {
-        NavDiagnostics { gps_available: true, ..Default::default() }
+        NavDiagnostics {
+            gps_available: true,
+            ..Default::default()
+        }
     }
 }
 
@@ -55,11 +64,21 @@ pub struct PerfectNavigation {
 }
 
 impl Navigator for PerfectNavigation {
-    fn update(&mut self, _t_s: f64, chief: &State6, deputy: &State6, _burns: &[KnownBurn]) -> NavEstimate {
+    fn update(
+        &mut self,
+        _t_s: f64,
+        chief: &State6,
+        deputy: &State6,
+        _burns: &[KnownBurn],
+    ) -> NavEstimate {
         NavEstimate {
             chief_eci: *chief,
             deputy_eci: *deputy,
-            rel_hill: crate::frames::hill_perturbed::rel_state_hill_model(&self.model, chief, deputy),
+            rel_hill: crate::frames::hill_perturbed::rel_state_hill_model(
+                &self.model,
+                chief,
+                deputy,
+            ),
         }
     }
 }

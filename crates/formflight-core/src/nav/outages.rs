@@ -34,12 +34,20 @@ impl OutageSettings {
             return Ok(());
         }
         if self.count_min > self.count_max {
-            return Err(FfError::invalid("outages.count_min", self.count_min, &format!("must not exceed count_max = {}", self.count_max)));
+            return Err(FfError::invalid(
+                "outages.count_min",
+                self.count_min,
+                &format!("must not exceed count_max = {}", self.count_max),
+            ));
         }
         require_positive("outages.duration_min_s", self.duration_min_s)?;
         require_positive("outages.duration_max_s", self.duration_max_s)?;
         if self.duration_min_s > self.duration_max_s {
-            return Err(FfError::invalid("outages.duration_min_s", self.duration_min_s, &format!("must not exceed duration_max_s = {}", self.duration_max_s)));
+            return Err(FfError::invalid(
+                "outages.duration_min_s",
+                self.duration_min_s,
+                &format!("must not exceed duration_max_s = {}", self.duration_max_s),
+            ));
         }
         require_non_negative("outages.warm_start_s", self.warm_start_s)?;
         require_positive("outages.orbit_period_s", self.orbit_period_s)?;
@@ -71,13 +79,17 @@ impl OutageTimeline {
                 }
             }
         }
-        let mut tl = OutageTimeline { intervals: iv, cursor: 0 };
+        let mut tl = OutageTimeline {
+            intervals: iv,
+            cursor: 0,
+        };
         tl.normalize();
         tl
     }
 
     fn normalize(&mut self) {
-        self.intervals.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+        self.intervals
+            .sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
         let mut merged: Vec<(f64, f64)> = Vec::with_capacity(self.intervals.len());
         for &(a, b) in &self.intervals {
             match merged.last_mut() {
@@ -121,7 +133,11 @@ impl OutageTimeline {
 
     /// Fraction of [0, horizon) without data.
     pub fn outage_fraction(&self, horizon_s: f64) -> f64 {
-        let total: f64 = self.intervals.iter().map(|&(a, b)| (b.min(horizon_s) - a.max(0.0)).max(0.0)).sum();
+        let total: f64 = self
+            .intervals
+            .iter()
+            .map(|&(a, b)| (b.min(horizon_s) - a.max(0.0)).max(0.0))
+            .sum();
         total / horizon_s
     }
 }

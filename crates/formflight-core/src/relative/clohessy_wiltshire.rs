@@ -79,7 +79,12 @@ pub fn hcw_burn_input_matrix(n: f64, duration_s: f64) -> Mat63 {
 /// and lasts `burn_duration_s` (0 = an impulse [m/s] at `burn_start_s`): the state at t_s
 /// is `hcw_stm(n, t_s) x0 + R u` with u [m/s^2] (or [m/s] for an impulse).
 /// A burn not yet started contributes nothing; one under way counts up to t_s.
-pub fn hcw_forced_response(n: f64, t_s: f64, burn_start_s: f64, burn_duration_s: f64) -> FfResult<Mat63> {
+pub fn hcw_forced_response(
+    n: f64,
+    t_s: f64,
+    burn_start_s: f64,
+    burn_duration_s: f64,
+) -> FfResult<Mat63> {
     require_positive("n", n)?;
     require_finite("t_s", &[t_s])?;
     require_finite("burn_start_s", &[burn_start_s])?;
@@ -160,7 +165,10 @@ mod tests {
                 let e = (a * t).exp();
                 worst = worst.max(rel_err(&hcw_stm(n, t), &e));
             }
-            assert!(worst < 1e-12, "n = {n}: worst relative difference {worst:e}");
+            assert!(
+                worst < 1e-12,
+                "n = {n}: worst relative difference {worst:e}"
+            );
         }
     }
 
@@ -182,8 +190,10 @@ mod tests {
         let n = 1.1e-3;
         for &t in &[1.0, 60.0, 900.0, 5000.0] {
             let mut m = nalgebra::SMatrix::<f64, 9, 9>::zeros();
-            m.fixed_view_mut::<6, 6>(0, 0).copy_from(&hcw_system_matrix(n));
-            m.fixed_view_mut::<6, 3>(0, 6).copy_from(&hcw_input_matrix());
+            m.fixed_view_mut::<6, 6>(0, 0)
+                .copy_from(&hcw_system_matrix(n));
+            m.fixed_view_mut::<6, 3>(0, 6)
+                .copy_from(&hcw_input_matrix());
             let e = (m * t).exp();
             let g_ref: Mat63 = e.fixed_view::<6, 3>(0, 6).into();
             let g = hcw_burn_input_matrix(n, t);
@@ -212,14 +222,23 @@ mod tests {
         // Where the direct forms are still accurate (|x| >= 0.1) they must agree.
         for &x in &[0.499999f64, -0.3, 0.1] {
             let direct = x - x.sin();
-            assert!((theta_minus_sin(x) - direct).abs() / direct.abs() < 1e-13, "x = {x}");
+            assert!(
+                (theta_minus_sin(x) - direct).abs() / direct.abs() < 1e-13,
+                "x = {x}"
+            );
         }
         // For small x, the first three Taylor terms.
         for &x in &[1e-3f64, -1e-5, 1e-8] {
             let want = x * x * x / 6.0 - x.powi(5) / 120.0 + x.powi(7) / 5040.0;
-            assert!((theta_minus_sin(x) - want).abs() <= 1e-15 * want.abs(), "x = {x}");
+            assert!(
+                (theta_minus_sin(x) - want).abs() <= 1e-15 * want.abs(),
+                "x = {x}"
+            );
             let want_c = 0.5 * x * x - x.powi(4) / 24.0 + x.powi(6) / 720.0;
-            assert!((one_minus_cos(x) - want_c).abs() <= 1e-15 * want_c, "x = {x}");
+            assert!(
+                (one_minus_cos(x) - want_c).abs() <= 1e-15 * want_c,
+                "x = {x}"
+            );
         }
     }
 

@@ -9,7 +9,9 @@
 //! that drives the reference; the two differ by the perturbation-driven rate of the
 //! osculating periapsis, which grows as 1/e.
 
-use crate::astro::kepler::{true_anomaly_of_state, true_anomaly_rate_kepler, wrap_pi, KeplerElements};
+use crate::astro::kepler::{
+    true_anomaly_of_state, true_anomaly_rate_kepler, wrap_pi, KeplerElements,
+};
 use crate::error::{require_finite, require_positive, FfError, FfResult};
 use crate::State6;
 
@@ -35,7 +37,13 @@ impl TrueAnomalyRateEstimator {
     pub fn with_initial_rate(interval_s: f64, rate0: f64) -> FfResult<Self> {
         require_positive("interval_s", interval_s)?;
         require_finite("rate0", &[rate0])?;
-        Ok(TrueAnomalyRateEstimator { interval_s, last: None, last_fed_t: f64::NEG_INFINITY, rate: rate0, ready: false })
+        Ok(TrueAnomalyRateEstimator {
+            interval_s,
+            last: None,
+            last_fed_t: f64::NEG_INFINITY,
+            rate: rate0,
+            ready: false,
+        })
     }
 
     /// Feed the true anomaly `nu` [rad] at time `t_s` [s]; returns the current estimate
@@ -92,7 +100,12 @@ impl TrueAnomalyRateEstimator {
 
 /// Run a fresh estimator over samples (t [s], nu [rad]); one estimate per sample, the
 /// first ones seeded with `rate0` [rad/s].
-pub fn backward_difference_rates(t_s: &[f64], nu: &[f64], interval_s: f64, rate0: f64) -> FfResult<Vec<f64>> {
+pub fn backward_difference_rates(
+    t_s: &[f64],
+    nu: &[f64],
+    interval_s: f64,
+    rate0: f64,
+) -> FfResult<Vec<f64>> {
     if t_s.len() != nu.len() {
         return Err(FfError::invalid(
             "nu",
@@ -106,9 +119,15 @@ pub fn backward_difference_rates(t_s: &[f64], nu: &[f64], interval_s: f64, rate0
         .enumerate()
         .map(|(k, (&t, &v))| {
             est.try_update(t, v).map_err(|e| match e {
-                FfError::InvalidInput { field, value, allowed } => {
-                    FfError::InvalidInput { field: format!("{field}[{k}]"), value, allowed }
-                }
+                FfError::InvalidInput {
+                    field,
+                    value,
+                    allowed,
+                } => FfError::InvalidInput {
+                    field: format!("{field}[{k}]"),
+                    value,
+                    allowed,
+                },
                 other => other,
             })
         })
@@ -151,7 +170,10 @@ mod tests {
             let jerk = rate_at(mid + 1.0) - 2.0 * rate_at(mid) + rate_at(mid - 1.0);
             let predicted = jerk * dt * dt / 24.0;
             let err = r - rate_at(mid);
-            assert!((err - predicted).abs() < 2e-12, "t = {t}: {err:e} vs {predicted:e}");
+            assert!(
+                (err - predicted).abs() < 2e-12,
+                "t = {t}: {err:e} vs {predicted:e}"
+            );
         }
         assert!(crossed, "the test must cross the 2 pi wrap");
     }

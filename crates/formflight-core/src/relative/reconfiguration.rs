@@ -32,7 +32,10 @@ fn validate(thrusts: &[Thrust; 2], t_end_s: f64) -> FfResult<()> {
         if end > t_end_s * (1.0 + 1e-12) {
             return Err(FfError::invalid(
                 &format!("thrusts[{k}]"),
-                format!("start {} s + duration {} s = {end} s", th.start_s, th.duration_s),
+                format!(
+                    "start {} s + duration {} s = {end} s",
+                    th.start_s, th.duration_s
+                ),
                 &format!("must end by t_end_s = {t_end_s} s"),
             ));
         }
@@ -45,7 +48,14 @@ pub fn thrust_input_matrices(n: f64, t_end_s: f64, thrusts: &[Thrust; 2]) -> FfR
     require_positive("n", n)?;
     require_positive("t_end_s", t_end_s)?;
     validate(thrusts, t_end_s)?;
-    let b = |th: &Thrust| hcw_forced_response(n, t_end_s, th.start_s, th.duration_s.min(t_end_s - th.start_s));
+    let b = |th: &Thrust| {
+        hcw_forced_response(
+            n,
+            t_end_s,
+            th.start_s,
+            th.duration_s.min(t_end_s - th.start_s),
+        )
+    };
     Ok([b(&thrusts[0])?, b(&thrusts[1])?])
 }
 
@@ -96,7 +106,13 @@ pub fn solve_two_thrusts(
 
 /// State at `t_s` [s] under HCW from `x0` with the two thrusts applied (u as in
 /// [`solve_two_thrusts`]); thrusts still to come or under way count as far as t_s.
-pub fn hcw_state_with_thrusts(x0: &State6, n: f64, t_s: f64, thrusts: &[Thrust; 2], u: &[Vec3; 2]) -> FfResult<State6> {
+pub fn hcw_state_with_thrusts(
+    x0: &State6,
+    n: f64,
+    t_s: f64,
+    thrusts: &[Thrust; 2],
+    u: &[Vec3; 2],
+) -> FfResult<State6> {
     require_positive("n", n)?;
     let mut x = hcw_stm(n, t_s) * x0;
     for (th, ui) in thrusts.iter().zip(u) {
@@ -135,8 +151,12 @@ mod tests {
         };
         // Impulses: integrate to each impulse time and add it.
         let mut t = 0.0;
-        let mut imp: Vec<(f64, Vec3)> =
-            thrusts.iter().zip(u).filter(|(th, _)| th.duration_s == 0.0).map(|(th, ui)| (th.start_s, *ui)).collect();
+        let mut imp: Vec<(f64, Vec3)> = thrusts
+            .iter()
+            .zip(u)
+            .filter(|(th, _)| th.duration_s == 0.0)
+            .map(|(th, ui)| (th.start_s, *ui))
+            .collect();
         imp.sort_by(|p, q| p.0.partial_cmp(&q.0).unwrap());
         for (ti, dv) in imp {
             x = rk4_advance(&f, t, &x, ti, 1.0, &events);
@@ -154,12 +174,29 @@ mod tests {
         let xt = State6::new(50.0, 0.0, 100.0, 0.0, -0.11, 0.11);
         let t_end = 4000.0;
         for durations in [(0.0, 0.0), (40.0, 25.0), (0.0, 60.0)] {
-            let th = [Thrust { start_s: 300.0, duration_s: durations.0 }, Thrust { start_s: 2900.0, duration_s: durations.1 }];
+            let th = [
+                Thrust {
+                    start_s: 300.0,
+                    duration_s: durations.0,
+                },
+                Thrust {
+                    start_s: 2900.0,
+                    duration_s: durations.1,
+                },
+            ];
             let (u1, u2) = solve_two_thrusts(&x0, &xt, N, t_end, th).unwrap();
             let lin = hcw_state_with_thrusts(&x0, N, t_end, &th, &[u1, u2]).unwrap();
-            assert!((lin - xt).abs().max() < 1e-9, "{durations:?}: {:?}", lin - xt);
+            assert!(
+                (lin - xt).abs().max() < 1e-9,
+                "{durations:?}: {:?}",
+                lin - xt
+            );
             let rk = rk4_truth(&x0, t_end, &th, &[u1, u2]);
-            assert!((rk - xt).fixed_rows::<3>(0).norm() < 1e-6, "{durations:?}: RK4 {:?}", rk - xt);
+            assert!(
+                (rk - xt).fixed_rows::<3>(0).norm() < 1e-6,
+                "{durations:?}: RK4 {:?}",
+                rk - xt
+            );
         }
     }
 
@@ -167,11 +204,41 @@ mod tests {
     fn degenerate_burn_times_are_errors() {
         let x0 = State6::new(0.0, 1000.0, 0.0, 0.0, 0.0, 0.0);
         let xt = State6::zeros();
-        let same = [Thrust { start_s: 300.0, duration_s: 0.0 }, Thrust { start_s: 300.0, duration_s: 0.0 }];
+        let same = [
+            Thrust {
+                start_s: 300.0,
+                duration_s: 0.0,
+            },
+            Thrust {
+                start_s: 300.0,
+                duration_s: 0.0,
+            },
+        ];
         assert!(solve_two_thrusts(&x0, &xt, N, 4000.0, same).is_err());
-        let late = [Thrust { start_s: 300.0, duration_s: 0.0 }, Thrust { start_s: 3990.0, duration_s: 20.0 }];
-        assert!(solve_two_thrusts(&x0, &xt, N, 4000.0, late).unwrap_err().to_string().contains("thrusts[1]"));
-        let neg = [Thrust { start_s: -1.0, duration_s: 0.0 }, Thrust { start_s: 30.0, duration_s: 0.0 }];
+        let late = [
+            Thrust {
+                start_s: 300.0,
+                duration_s: 0.0,
+            },
+            Thrust {
+                start_s: 3990.0,
+                duration_s: 20.0,
+            },
+        ];
+        assert!(solve_two_thrusts(&x0, &xt, N, 4000.0, late)
+            .unwrap_err()
+            .to_string()
+            .contains("thrusts[1]"));
+        let neg = [
+            Thrust {
+                start_s: -1.0,
+                duration_s: 0.0,
+            },
+            Thrust {
+                start_s: 30.0,
+                duration_s: 0.0,
+            },
+        ];
         assert!(solve_two_thrusts(&x0, &xt, N, 4000.0, neg).is_err());
     }
 }

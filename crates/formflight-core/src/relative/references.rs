@@ -43,13 +43,24 @@ impl Formation {
         match name.to_ascii_lowercase().as_str() {
             "ato" => Ok(Formation::Ato),
             "pco" => Ok(Formation::Pco),
-            _ => Err(crate::FfError::invalid("formation", format!("{name:?}"), "must be \"ato\" or \"pco\"")),
+            _ => Err(crate::FfError::invalid(
+                "formation",
+                format!("{name:?}"),
+                "must be \"ato\" or \"pco\"",
+            )),
         }
     }
 }
 
 /// Circular reference (eqs. 9-11) with velocity for any constants c1, c2, c3 [m].
-pub fn circular_reference_constants(c1: f64, c2: f64, c3: f64, alpha_rad: f64, n: f64, t_s: f64) -> State6 {
+pub fn circular_reference_constants(
+    c1: f64,
+    c2: f64,
+    c3: f64,
+    alpha_rad: f64,
+    n: f64,
+    t_s: f64,
+) -> State6 {
     let (s, c) = (n * t_s + alpha_rad).sin_cos();
     State6::new(
         0.5 * c1 * s,
@@ -64,7 +75,13 @@ pub fn circular_reference_constants(c1: f64, c2: f64, c3: f64, alpha_rad: f64, n
 /// Eqs. 9-11 with velocity; ATO: c1 = c2 = 0, c3 = d; PCO: c1 = c2 = d, c3 = 0.
 /// `d_m` [m], `alpha_rad` phase [rad], `n` chief mean motion [rad/s], `t_s` since the
 /// reference epoch [s]. Returns the Hill-frame relative state [m, m/s].
-pub fn circular_reference(formation: Formation, d_m: f64, alpha_rad: f64, n: f64, t_s: f64) -> State6 {
+pub fn circular_reference(
+    formation: Formation,
+    d_m: f64,
+    alpha_rad: f64,
+    n: f64,
+    t_s: f64,
+) -> State6 {
     match formation {
         Formation::Ato => circular_reference_constants(0.0, 0.0, d_m, alpha_rad, n, t_s),
         Formation::Pco => circular_reference_constants(d_m, d_m, 0.0, alpha_rad, n, t_s),
@@ -72,7 +89,13 @@ pub fn circular_reference(formation: Formation, d_m: f64, alpha_rad: f64, n: f64
 }
 
 /// [`circular_reference`] with its inputs checked.
-pub fn circular_reference_checked(formation: Formation, d_m: f64, alpha_rad: f64, n: f64, t_s: f64) -> FfResult<State6> {
+pub fn circular_reference_checked(
+    formation: Formation,
+    d_m: f64,
+    alpha_rad: f64,
+    n: f64,
+    t_s: f64,
+) -> FfResult<State6> {
     require_finite("d_m", &[d_m])?;
     require_finite("alpha_rad", &[alpha_rad])?;
     require_positive("n", n)?;
@@ -94,10 +117,22 @@ impl LawdenConstants {
     /// Constants that tend to `circular_reference(formation, d, alpha, n, nu / n)` as e -> 0.
     pub fn for_formation(formation: Formation, d_m: f64, alpha_rad: f64) -> Self {
         match formation {
-            Formation::Ato => LawdenConstants { d0: d_m, d1: 0.0, d2: 0.0, a: 0.0, b: 0.0 },
+            Formation::Ato => LawdenConstants {
+                d0: d_m,
+                d1: 0.0,
+                d2: 0.0,
+                a: 0.0,
+                b: 0.0,
+            },
             Formation::Pco => {
                 let (sa, ca) = alpha_rad.sin_cos();
-                LawdenConstants { d0: 0.0, d1: -0.5 * d_m * ca, d2: -0.5 * d_m * sa, a: d_m * sa, b: d_m * ca }
+                LawdenConstants {
+                    d0: 0.0,
+                    d1: -0.5 * d_m * ca,
+                    d2: -0.5 * d_m * sa,
+                    a: d_m * sa,
+                    b: d_m * ca,
+                }
             }
         }
     }
@@ -125,12 +160,25 @@ impl LawdenConstants {
 /// Hill frame, for chief eccentricity `e`, true anomaly `nu` [rad] and its rate `nu_dot`
 /// [rad/s]. ATO: d2 = d (x = z = 0, y = d / (1 + e cos nu)); PCO: d1 = -d/2, d3 = d.
 /// As e -> 0 this is the circular reference with phase alpha = pi/2 and n t = nu.
-pub fn elliptical_reference(formation: Formation, d_m: f64, e: f64, nu: f64, nu_dot: f64) -> State6 {
+pub fn elliptical_reference(
+    formation: Formation,
+    d_m: f64,
+    e: f64,
+    nu: f64,
+    nu_dot: f64,
+) -> State6 {
     LawdenConstants::for_formation(formation, d_m, FRAC_PI_2).state(e, nu, nu_dot)
 }
 
 /// Elliptical reference that tends to the circular one of phase `alpha_rad` as e -> 0.
-pub fn elliptical_reference_phased(formation: Formation, d_m: f64, alpha_rad: f64, e: f64, nu: f64, nu_dot: f64) -> State6 {
+pub fn elliptical_reference_phased(
+    formation: Formation,
+    d_m: f64,
+    alpha_rad: f64,
+    e: f64,
+    nu: f64,
+    nu_dot: f64,
+) -> State6 {
     LawdenConstants::for_formation(formation, d_m, alpha_rad).state(e, nu, nu_dot)
 }
 
@@ -148,13 +196,21 @@ pub fn elliptical_reference_checked(
     validate_eccentricity(e)?;
     require_finite("nu", &[nu])?;
     require_finite("nu_dot", &[nu_dot])?;
-    Ok(elliptical_reference_phased(formation, d_m, alpha_rad, e, nu, nu_dot))
+    Ok(elliptical_reference_phased(
+        formation, d_m, alpha_rad, e, nu, nu_dot,
+    ))
 }
 
 /// Elliptical reference driven by the chief's ECI state: e is the osculating
 /// eccentricity and nu the true anomaly of eqs. 15-16; `nu_dot` [rad/s] comes from the
 /// caller (e.g. a [`super::orbital_rate::TrueAnomalyRateEstimator`]).
-pub fn elliptical_reference_from_chief(formation: Formation, d_m: f64, chief: &State6, mu: f64, nu_dot: f64) -> FfResult<State6> {
+pub fn elliptical_reference_from_chief(
+    formation: Formation,
+    d_m: f64,
+    chief: &State6,
+    mu: f64,
+    nu_dot: f64,
+) -> FfResult<State6> {
     let el = KeplerElements::from_cartesian(chief, mu)?;
     let nu = true_anomaly_of_state(chief, mu)?;
     elliptical_reference_checked(formation, d_m, FRAC_PI_2, el.e, nu, nu_dot)

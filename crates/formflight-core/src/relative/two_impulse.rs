@@ -24,7 +24,12 @@ const SINGULAR_RCOND: f64 = 1e-10;
 
 /// Impulses (dv1 at t = 0, dv2 at t = tf) [m/s, Hill frame] taking `rel0` to `rel_target`
 /// in `tf_s` [s] under HCW with chief mean motion `n` [rad/s].
-pub fn hcw_two_impulse(rel0: &State6, rel_target: &State6, n: f64, tf_s: f64) -> FfResult<(Vec3, Vec3)> {
+pub fn hcw_two_impulse(
+    rel0: &State6,
+    rel_target: &State6,
+    n: f64,
+    tf_s: f64,
+) -> FfResult<(Vec3, Vec3)> {
     require_positive("n", n)?;
     require_positive("tf_s", tf_s)?;
     two_impulse_from_stm(&hcw_stm(n, tf_s), rel0, rel_target).map_err(|e| with_time(e, tf_s, n))
@@ -65,24 +70,43 @@ fn with_time(e: FfError, tf_s: f64, n: f64) -> FfError {
 
 /// Two impulses from a given STM of the coast (any linear model with decoupled in-plane
 /// x, y and out-of-plane z motion, as HCW and Yamanaka-Ankersen).
-pub fn two_impulse_from_stm(phi: &Mat6, rel0: &State6, rel_target: &State6) -> FfResult<(Vec3, Vec3)> {
+pub fn two_impulse_from_stm(
+    phi: &Mat6,
+    rel0: &State6,
+    rel_target: &State6,
+) -> FfResult<(Vec3, Vec3)> {
     require_finite("rel0", rel0.as_slice())?;
     require_finite("rel_target", rel_target.as_slice())?;
     require_finite("stm", phi.as_slice())?;
     let (v_in0, v_in_f) = in_plane(phi, rel0, rel_target)?;
     let (vz0, vz_f) = out_of_plane(phi, rel0, rel_target)?;
     let dv1 = Vec3::new(v_in0.x - rel0[3], v_in0.y - rel0[4], vz0 - rel0[5]);
-    let dv2 = Vec3::new(rel_target[3] - v_in_f.x, rel_target[4] - v_in_f.y, rel_target[5] - vz_f);
+    let dv2 = Vec3::new(
+        rel_target[3] - v_in_f.x,
+        rel_target[4] - v_in_f.y,
+        rel_target[5] - vz_f,
+    );
     Ok((dv1, dv2))
 }
 
 /// Velocity after the first impulse and velocity on arrival, in-plane block.
 fn in_plane(phi: &Mat6, x0: &State6, xt: &State6) -> FfResult<(Vector2<f64>, Vector2<f64>)> {
-    let blk = |r: usize, c: usize| Matrix2::new(phi[(r, c)], phi[(r, c + 1)], phi[(r + 1, c)], phi[(r + 1, c + 1)]);
+    let blk = |r: usize, c: usize| {
+        Matrix2::new(
+            phi[(r, c)],
+            phi[(r, c + 1)],
+            phi[(r + 1, c)],
+            phi[(r + 1, c + 1)],
+        )
+    };
     let (prr, prv, pvr, pvv) = (blk(0, 0), blk(0, 3), blk(3, 0), blk(3, 3));
     // |det| / (|M|_F^2 / 2) is 1 for a multiple of a rotation and 0 for a singular block.
     let scale = 0.5 * prv.norm_squared();
-    let rcond = if scale > 0.0 { prv.determinant().abs() / scale } else { 0.0 };
+    let rcond = if scale > 0.0 {
+        prv.determinant().abs() / scale
+    } else {
+        0.0
+    };
     if rcond.is_nan() || rcond <= SINGULAR_RCOND {
         return Err(FfError::invalid(
             "stm",
@@ -92,9 +116,9 @@ fn in_plane(phi: &Mat6, x0: &State6, xt: &State6) -> FfResult<(Vector2<f64>, Vec
     }
     let r0 = Vector2::new(x0[0], x0[1]);
     let rt = Vector2::new(xt[0], xt[1]);
-    let inv = prv.try_inverse().ok_or_else(|| {
-        FfError::invalid("stm", "singular in-plane block", "must be invertible")
-    })?;
+    let inv = prv
+        .try_inverse()
+        .ok_or_else(|| FfError::invalid("stm", "singular in-plane block", "must be invertible"))?;
     let v0p = inv * (rt - prr * r0);
     let vf = pvr * r0 + pvv * v0p;
     Ok((v0p, vf))
@@ -161,7 +185,10 @@ mod tests {
             let xf = arrive(n, tf, &x0, &dv1, &dv2);
             let pos_err = (xf - xt).fixed_rows::<3>(0).norm();
             let vel_err = (xf - xt).fixed_rows::<3>(3).norm();
-            assert!(pos_err < 1e-9 && vel_err < 1e-12, "tf = {tf}: {pos_err:e} m {vel_err:e} m/s");
+            assert!(
+                pos_err < 1e-9 && vel_err < 1e-12,
+                "tf = {tf}: {pos_err:e} m {vel_err:e} m/s"
+            );
         }
     }
 
@@ -172,7 +199,12 @@ mod tests {
         let tf: f64 = 1200.0;
         let a = n * tf;
         let prr = Matrix2::new(4.0 - 3.0 * a.cos(), 0.0, 6.0 * (a.sin() - a), 1.0);
-        let prv = Matrix2::new(a.sin(), 2.0 - 2.0 * a.cos(), 2.0 * a.cos() - 2.0, 4.0 * a.sin() - 3.0 * a) / n;
+        let prv = Matrix2::new(
+            a.sin(),
+            2.0 - 2.0 * a.cos(),
+            2.0 * a.cos() - 2.0,
+            4.0 * a.sin() - 3.0 * a,
+        ) / n;
         let dr0 = Vector2::new(0.3e3, -1.2e3);
         let dv0 = Vector2::new(0.4, -0.1);
         let want = -(prv.try_inverse().unwrap() * prr) * dr0 - dv0;

@@ -25,7 +25,11 @@ pub fn validate_eccentricity(e: f64) -> FfResult<f64> {
     if e.is_finite() && (0.0..1.0).contains(&e) {
         Ok(e)
     } else {
-        Err(FfError::invalid("e", e, "must satisfy 0 <= e < 1 (elliptic chief orbit)"))
+        Err(FfError::invalid(
+            "e",
+            e,
+            "must satisfy 0 <= e < 1 (elliptic chief orbit)",
+        ))
     }
 }
 
@@ -159,7 +163,9 @@ pub fn ya_stm(e: f64, nu0: f64, a_m: f64, mu: f64, dt_s: f64) -> FfResult<Mat6> 
 
 /// YA STM between true anomalies `nu0` and `nu` reached after `dt_s` (J = k^2 dt).
 pub fn ya_stm_between(e: f64, nu0: f64, nu: f64, k2: f64, dt_s: f64) -> Mat6 {
-    from_transformed(e, nu, k2) * ya_stm_transformed(e, nu0, nu, k2 * dt_s) * to_transformed(e, nu0, k2)
+    from_transformed(e, nu, k2)
+        * ya_stm_transformed(e, nu0, nu, k2 * dt_s)
+        * to_transformed(e, nu0, k2)
 }
 
 /// Time-varying system matrix A(t) of the linearized equations above (Keplerian chief at
@@ -227,13 +233,18 @@ mod tests {
         };
         let phi = |nu: f64| ya_stm_transformed(e, nu0, nu, jf(nu));
         for &nu in &[1.0, 2.7, 5.0] {
-            let d1 = (phi(nu - 2.0 * h) - 8.0 * phi(nu - h) + 8.0 * phi(nu + h) - phi(nu + 2.0 * h)) / (12.0 * h);
+            let d1 = (phi(nu - 2.0 * h) - 8.0 * phi(nu - h) + 8.0 * phi(nu + h)
+                - phi(nu + 2.0 * h))
+                / (12.0 * h);
             let rho = 1.0 + e * nu.cos();
             let m = phi(nu);
             // First rows (positions) differentiate to the derivative rows.
             for c in 0..6 {
                 for r in 0..3 {
-                    assert!((d1[(r, c)] - m[(r + 3, c)]).abs() < 1e-8, "nu {nu} r {r} c {c}");
+                    assert!(
+                        (d1[(r, c)] - m[(r + 3, c)]).abs() < 1e-8,
+                        "nu {nu} r {r} c {c}"
+                    );
                 }
                 // Second derivative rows: x~'' and y~'' from the derivative rows.
                 let xpp = d1[(3, c)];
@@ -289,19 +300,33 @@ mod tests {
         use crate::frames::{eci_state_from_rel_hill, rel_state_hill};
         use crate::propagation::{propagate_final, Integrator};
         let (a, e, nu0) = (7.5e6, 0.1, 0.4);
-        let el = KeplerElements { a_m: a, e, inc: 0.9, raan: 0.3, argp: 0.5, nu: nu0 };
+        let el = KeplerElements {
+            a_m: a,
+            e,
+            inc: 0.9,
+            raan: 0.3,
+            argp: 0.5,
+            nu: nu0,
+        };
         let fm = ForceModel::new(Gravity::point_mass(), None);
         let chief0 = el.to_cartesian(fm.gravity.mu);
         let dir = nalgebra::Vector3::new(0.3, 0.9, 0.3).normalize() * d;
         let rel0 = State6::new(dir.x, dir.y, dir.z, 0.0, 0.0, 0.0);
         let dep0 = eci_state_from_rel_hill(&chief0, &rel0);
         let period = std::f64::consts::TAU * (a.powi(3) / fm.gravity.mu).sqrt();
-        let integ = Integrator::Dop853 { rtol: 1e-13, atol: 1e-9, output_step_s: period };
+        let integ = Integrator::Dop853 {
+            rtol: 1e-13,
+            atol: 1e-9,
+            output_step_s: period,
+        };
         let c = propagate_final(&chief0, period, integ, &fm).unwrap();
         let dd = propagate_final(&dep0, period, integ, &fm).unwrap();
         let truth = rel_state_hill(&c, &dd);
         let pred = ya_stm(e, nu0, a, fm.gravity.mu, period).unwrap() * rel0;
-        ((truth - pred).fixed_rows::<3>(0).norm(), truth.fixed_rows::<3>(0).norm())
+        (
+            (truth - pred).fixed_rows::<3>(0).norm(),
+            truth.fixed_rows::<3>(0).norm(),
+        )
     }
 
     #[test]

@@ -43,7 +43,11 @@ impl FormationConfig {
         self.pwm.validate()?;
         self.thruster.validate()?;
         if self.pwm.window_start_s() < 0.0 {
-            return Err(FfError::invalid("thrust_window_s", self.pwm.thrust_window_s, "must not exceed the PWM period"));
+            return Err(FfError::invalid(
+                "thrust_window_s",
+                self.pwm.thrust_window_s,
+                "must not exceed the PWM period",
+            ));
         }
         Ok(())
     }

@@ -29,38 +29,94 @@ type State12 = SVector<f64, 12>;
 
 /// Columns of the time history, one row per record tick.
 pub const HISTORY_COLUMNS: [&str; 75] = [
-    "t_s", "phase_index",
-    "chief_pos_eci_x_m", "chief_pos_eci_y_m", "chief_pos_eci_z_m",
-    "chief_vel_eci_x_m_s", "chief_vel_eci_y_m_s", "chief_vel_eci_z_m_s",
-    "deputy_pos_eci_x_m", "deputy_pos_eci_y_m", "deputy_pos_eci_z_m",
-    "deputy_vel_eci_x_m_s", "deputy_vel_eci_y_m_s", "deputy_vel_eci_z_m_s",
-    "rel_pos_hill_x_m", "rel_pos_hill_y_m", "rel_pos_hill_z_m",
-    "rel_vel_hill_x_m_s", "rel_vel_hill_y_m_s", "rel_vel_hill_z_m_s",
-    "ref_pos_hill_x_m", "ref_pos_hill_y_m", "ref_pos_hill_z_m",
-    "ref_vel_hill_x_m_s", "ref_vel_hill_y_m_s", "ref_vel_hill_z_m_s",
-    "est_rel_pos_hill_x_m", "est_rel_pos_hill_y_m", "est_rel_pos_hill_z_m",
-    "est_rel_vel_hill_x_m_s", "est_rel_vel_hill_y_m_s", "est_rel_vel_hill_z_m_s",
-    "u_cmd_hill_x_m_s2", "u_cmd_hill_y_m_s2", "u_cmd_hill_z_m_s2",
-    "axis_eci_x", "axis_eci_y", "axis_eci_z",
-    "target_eci_x", "target_eci_y", "target_eci_z",
-    "tracking_error_m", "dv_m_s", "mass_kg", "thrusting",
-    "gps_available", "nees", "est_rel_pos_sigma_m",
-    "est_err_rel_pos_eci_x_m", "est_err_rel_pos_eci_y_m", "est_err_rel_pos_eci_z_m",
-    "est_err_rel_vel_eci_x_m_s", "est_err_rel_vel_eci_y_m_s", "est_err_rel_vel_eci_z_m_s",
-    "residual_rel_pos_eci_x_m", "residual_rel_pos_eci_y_m", "residual_rel_pos_eci_z_m",
-    "est_sigma_rel_pos_eci_x_m", "est_sigma_rel_pos_eci_y_m", "est_sigma_rel_pos_eci_z_m",
-    "est_sigma_rel_vel_eci_x_m_s", "est_sigma_rel_vel_eci_y_m_s", "est_sigma_rel_vel_eci_z_m_s",
-    "est_chief_pos_eci_x_m", "est_chief_pos_eci_y_m", "est_chief_pos_eci_z_m",
-    "est_chief_vel_eci_x_m_s", "est_chief_vel_eci_y_m_s", "est_chief_vel_eci_z_m_s",
-    "est_deputy_pos_eci_x_m", "est_deputy_pos_eci_y_m", "est_deputy_pos_eci_z_m",
-    "est_deputy_vel_eci_x_m_s", "est_deputy_vel_eci_y_m_s", "est_deputy_vel_eci_z_m_s",
+    "t_s",
+    "phase_index",
+    "chief_pos_eci_x_m",
+    "chief_pos_eci_y_m",
+    "chief_pos_eci_z_m",
+    "chief_vel_eci_x_m_s",
+    "chief_vel_eci_y_m_s",
+    "chief_vel_eci_z_m_s",
+    "deputy_pos_eci_x_m",
+    "deputy_pos_eci_y_m",
+    "deputy_pos_eci_z_m",
+    "deputy_vel_eci_x_m_s",
+    "deputy_vel_eci_y_m_s",
+    "deputy_vel_eci_z_m_s",
+    "rel_pos_hill_x_m",
+    "rel_pos_hill_y_m",
+    "rel_pos_hill_z_m",
+    "rel_vel_hill_x_m_s",
+    "rel_vel_hill_y_m_s",
+    "rel_vel_hill_z_m_s",
+    "ref_pos_hill_x_m",
+    "ref_pos_hill_y_m",
+    "ref_pos_hill_z_m",
+    "ref_vel_hill_x_m_s",
+    "ref_vel_hill_y_m_s",
+    "ref_vel_hill_z_m_s",
+    "est_rel_pos_hill_x_m",
+    "est_rel_pos_hill_y_m",
+    "est_rel_pos_hill_z_m",
+    "est_rel_vel_hill_x_m_s",
+    "est_rel_vel_hill_y_m_s",
+    "est_rel_vel_hill_z_m_s",
+    "u_cmd_hill_x_m_s2",
+    "u_cmd_hill_y_m_s2",
+    "u_cmd_hill_z_m_s2",
+    "axis_eci_x",
+    "axis_eci_y",
+    "axis_eci_z",
+    "target_eci_x",
+    "target_eci_y",
+    "target_eci_z",
+    "tracking_error_m",
+    "dv_m_s",
+    "mass_kg",
+    "thrusting",
+    "gps_available",
+    "nees",
+    "est_rel_pos_sigma_m",
+    "est_err_rel_pos_eci_x_m",
+    "est_err_rel_pos_eci_y_m",
+    "est_err_rel_pos_eci_z_m",
+    "est_err_rel_vel_eci_x_m_s",
+    "est_err_rel_vel_eci_y_m_s",
+    "est_err_rel_vel_eci_z_m_s",
+    "residual_rel_pos_eci_x_m",
+    "residual_rel_pos_eci_y_m",
+    "residual_rel_pos_eci_z_m",
+    "est_sigma_rel_pos_eci_x_m",
+    "est_sigma_rel_pos_eci_y_m",
+    "est_sigma_rel_pos_eci_z_m",
+    "est_sigma_rel_vel_eci_x_m_s",
+    "est_sigma_rel_vel_eci_y_m_s",
+    "est_sigma_rel_vel_eci_z_m_s",
+    "est_chief_pos_eci_x_m",
+    "est_chief_pos_eci_y_m",
+    "est_chief_pos_eci_z_m",
+    "est_chief_vel_eci_x_m_s",
+    "est_chief_vel_eci_y_m_s",
+    "est_chief_vel_eci_z_m_s",
+    "est_deputy_pos_eci_x_m",
+    "est_deputy_pos_eci_y_m",
+    "est_deputy_pos_eci_z_m",
+    "est_deputy_vel_eci_x_m_s",
+    "est_deputy_vel_eci_y_m_s",
+    "est_deputy_vel_eci_z_m_s",
 ];
 
 /// Columns of the firing log, one row per firing.
 pub const FIRING_COLUMNS: [&str; 9] = [
-    "t_start_s", "on_time_s", "phase_index",
-    "dir_eci_x", "dir_eci_y", "dir_eci_z",
-    "cmd_hill_x_m_s2", "cmd_hill_y_m_s2", "cmd_hill_z_m_s2",
+    "t_start_s",
+    "on_time_s",
+    "phase_index",
+    "dir_eci_x",
+    "dir_eci_y",
+    "dir_eci_z",
+    "cmd_hill_x_m_s2",
+    "cmd_hill_y_m_s2",
+    "cmd_hill_z_m_s2",
 ];
 
 #[derive(Debug, Clone, Copy)]
@@ -126,28 +182,58 @@ pub struct FormationSim {
 
 impl FormationSim {
     pub fn new(cfg: FormationConfig, chief0: State6, deputy0: State6) -> FfResult<Self> {
-        let nav = PerfectNavigation { model: cfg.onboard_model.clone() };
+        let nav = PerfectNavigation {
+            model: cfg.onboard_model.clone(),
+        };
         Self::with_navigator(cfg, chief0, deputy0, Box::new(nav))
     }
 
-    pub fn with_navigator(cfg: FormationConfig, chief0: State6, deputy0: State6, mut nav: Box<dyn Navigator>) -> FfResult<Self> {
+    pub fn with_navigator(
+        cfg: FormationConfig,
+        chief0: State6,
+        deputy0: State6,
+        mut nav: Box<dyn Navigator>,
+    ) -> FfResult<Self> {
         cfg.validate()?;
-        crate::propagation::validate_state("chief0", &chief0, cfg.truth_model.gravity.radius_m - 30e3)?;
-        crate::propagation::validate_state("deputy0", &deputy0, cfg.truth_model.gravity.radius_m - 30e3)?;
+        crate::propagation::validate_state(
+            "chief0",
+            &chief0,
+            cfg.truth_model.gravity.radius_m - 30e3,
+        )?;
+        crate::propagation::validate_state(
+            "deputy0",
+            &deputy0,
+            cfg.truth_model.gravity.radius_m - 30e3,
+        )?;
         let step = ticks_from_s("step_s", cfg.step_s)?;
         let gnc = RateGroup::new("gnc_period_s", cfg.gnc_period_s)?;
         let pwm = RateGroup::new("pwm_period_s", cfg.pwm.period_s)?;
         let record = RateGroup::new("record_period_s", cfg.record_period_s)?;
-        for (name, g) in [("gnc_period_s", gnc), ("pwm_period_s", pwm), ("record_period_s", record)] {
+        for (name, g) in [
+            ("gnc_period_s", gnc),
+            ("pwm_period_s", pwm),
+            ("record_period_s", record),
+        ] {
             if g.period % step != 0 {
-                return Err(FfError::invalid(name, s_from_ticks(g.period), &format!("must be a whole multiple of step_s = {}", cfg.step_s)));
+                return Err(FfError::invalid(
+                    name,
+                    s_from_ticks(g.period),
+                    &format!("must be a whole multiple of step_s = {}", cfg.step_s),
+                ));
             }
         }
         super::ticks::require_multiple("pwm_period_s", pwm, gnc)?;
         super::ticks::require_multiple("record_period_s", record, gnc)?;
-        let ws = ticks_from_s("thrust window start (pwm_period_s - thrust_window_s)", cfg.pwm.window_start_s().max(1e-6))?;
+        let ws = ticks_from_s(
+            "thrust window start (pwm_period_s - thrust_window_s)",
+            cfg.pwm.window_start_s().max(1e-6),
+        )?;
         if cfg.pwm.window_start_s() > 0.0 && ws % gnc.period != 0 {
-            return Err(FfError::invalid("thrust_window_s", cfg.pwm.thrust_window_s, "pwm_period_s - thrust_window_s must be a whole multiple of gnc_period_s"));
+            return Err(FfError::invalid(
+                "thrust_window_s",
+                cfg.pwm.thrust_window_s,
+                "pwm_period_s - thrust_window_s must be a whole multiple of gnc_period_s",
+            ));
         }
         let thruster = Thruster::new(cfg.thruster.clone())?;
         let r = rel_state_hill_model(&cfg.truth_model, &chief0, &deputy0);
@@ -225,9 +311,15 @@ impl FormationSim {
         // Parts of one firing in consecutive steps merge into one part per interval.
         let mut burns: Vec<KnownBurn> = Vec::with_capacity(self.pending_burns.len());
         for b in self.pending_burns.drain(..) {
-            let b = KnownBurn { start_s: b.start_s - self.last_nav_t_s, ..b };
+            let b = KnownBurn {
+                start_s: b.start_s - self.last_nav_t_s,
+                ..b
+            };
             match burns.last_mut() {
-                Some(l) if (l.start_s + l.duration_s - b.start_s).abs() < 1e-9 && (l.accel_eci - b.accel_eci).norm() <= 1e-3 * l.accel_eci.norm() => {
+                Some(l)
+                    if (l.start_s + l.duration_s - b.start_s).abs() < 1e-9
+                        && (l.accel_eci - b.accel_eci).norm() <= 1e-3 * l.accel_eci.norm() =>
+                {
                     l.duration_s += b.duration_s;
                 }
                 _ => burns.push(b),
@@ -249,25 +341,81 @@ impl FormationSim {
         let nd = self.nav.diagnostics();
         let (ec, ed) = (self.last_nav.chief_eci, self.last_nav.deputy_eci);
         let row = [
-            self.t_s(), self.phase_index as f64,
-            c[0], c[1], c[2], c[3], c[4], c[5],
-            d[0], d[1], d[2], d[3], d[4], d[5],
-            rel[0], rel[1], rel[2], rel[3], rel[4], rel[5],
-            r[0], r[1], r[2], r[3], r[4], r[5],
-            e[0], e[1], e[2], e[3], e[4], e[5],
-            u[0], u[1], u[2],
-            a[0], a[1], a[2],
-            g[0], g[1], g[2],
-            self.tracking_error_m, self.thruster.dv_m_s, self.thruster.mass_kg,
+            self.t_s(),
+            self.phase_index as f64,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+            c[5],
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            d[4],
+            d[5],
+            rel[0],
+            rel[1],
+            rel[2],
+            rel[3],
+            rel[4],
+            rel[5],
+            r[0],
+            r[1],
+            r[2],
+            r[3],
+            r[4],
+            r[5],
+            e[0],
+            e[1],
+            e[2],
+            e[3],
+            e[4],
+            e[5],
+            u[0],
+            u[1],
+            u[2],
+            a[0],
+            a[1],
+            a[2],
+            g[0],
+            g[1],
+            g[2],
+            self.tracking_error_m,
+            self.thruster.dv_m_s,
+            self.thruster.mass_kg,
             if self.firing.is_some() { 1.0 } else { 0.0 },
-            if nd.gps_available { 1.0 } else { 0.0 }, nd.nees, nd.rel_pos_sigma_m,
-            nd.rel_pos_error_m[0], nd.rel_pos_error_m[1], nd.rel_pos_error_m[2],
-            nd.rel_vel_error_m_s[0], nd.rel_vel_error_m_s[1], nd.rel_vel_error_m_s[2],
-            nd.rel_pos_residual_m[0], nd.rel_pos_residual_m[1], nd.rel_pos_residual_m[2],
-            nd.rel_pos_sigma_eci_m[0], nd.rel_pos_sigma_eci_m[1], nd.rel_pos_sigma_eci_m[2],
-            nd.rel_vel_sigma_eci_m_s[0], nd.rel_vel_sigma_eci_m_s[1], nd.rel_vel_sigma_eci_m_s[2],
-            ec[0], ec[1], ec[2], ec[3], ec[4], ec[5],
-            ed[0], ed[1], ed[2], ed[3], ed[4], ed[5],
+            if nd.gps_available { 1.0 } else { 0.0 },
+            nd.nees,
+            nd.rel_pos_sigma_m,
+            nd.rel_pos_error_m[0],
+            nd.rel_pos_error_m[1],
+            nd.rel_pos_error_m[2],
+            nd.rel_vel_error_m_s[0],
+            nd.rel_vel_error_m_s[1],
+            nd.rel_vel_error_m_s[2],
+            nd.rel_pos_residual_m[0],
+            nd.rel_pos_residual_m[1],
+            nd.rel_pos_residual_m[2],
+            nd.rel_pos_sigma_eci_m[0],
+            nd.rel_pos_sigma_eci_m[1],
+            nd.rel_pos_sigma_eci_m[2],
+            nd.rel_vel_sigma_eci_m_s[0],
+            nd.rel_vel_sigma_eci_m_s[1],
+            nd.rel_vel_sigma_eci_m_s[2],
+            ec[0],
+            ec[1],
+            ec[2],
+            ec[3],
+            ec[4],
+            ec[5],
+            ed[0],
+            ed[1],
+            ed[2],
+            ed[3],
+            ed[4],
+            ed[5],
         ];
         self.history.push(&row);
     }
@@ -275,16 +423,35 @@ impl FormationSim {
     /// Start a firing now for `on_time` along the current axis (with errors), limited by
     /// the propellant left.
     fn start_firing(&mut self, on_time: f64, cmd_hill: &Vec3) {
-        let f = self.thruster.draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
+        let f = self
+            .thruster
+            .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
         let dur = on_time.min(self.thruster.burn_time_left_s(f.magnitude_factor));
         if dur <= 0.0 {
             return;
         }
         let t = self.t_s();
         let nominal = self.slew.axis_eci;
-        self.firing = Some(ActiveFiring { start_s: t, end_s: t + dur, magnitude_factor: f.magnitude_factor, direction_eci: f.direction_eci, direction_hill: None, nominal_dir_eci: nominal });
+        self.firing = Some(ActiveFiring {
+            start_s: t,
+            end_s: t + dur,
+            magnitude_factor: f.magnitude_factor,
+            direction_eci: f.direction_eci,
+            direction_hill: None,
+            nominal_dir_eci: nominal,
+        });
         let dvec = f.direction_eci;
-        self.firings.push(&[t, dur, self.phase_index as f64, dvec[0], dvec[1], dvec[2], cmd_hill[0], cmd_hill[1], cmd_hill[2]]);
+        self.firings.push(&[
+            t,
+            dur,
+            self.phase_index as f64,
+            dvec[0],
+            dvec[1],
+            dvec[2],
+            cmd_hill[0],
+            cmd_hill[1],
+            cmd_hill[2],
+        ]);
     }
 
     /// Integrate one truth step, splitting at thruster switching times.
@@ -297,7 +464,8 @@ impl FormationSim {
         if let Some(fi) = &self.firing {
             on_start = fi.start_s;
             on_end = fi.end_s;
-            accel_on = fi.direction_eci * (self.cfg.thruster.thrust_n * fi.magnitude_factor / self.thruster.mass_kg);
+            accel_on = fi.direction_eci
+                * (self.cfg.thruster.thrust_n * fi.magnitude_factor / self.thruster.mass_kg);
         }
         let mut x = State12::zeros();
         x.fixed_rows_mut::<6>(0).copy_from(&self.chief);
@@ -319,11 +487,26 @@ impl FormationSim {
                 continue;
             }
             let mid = 0.5 * (a + b);
-            let u = if mid > on_start && mid < on_end { accel_on } else { zero };
-            x = rk4_step(&PairRhs { model: tm, u_deputy: u }, a, &x, b - a);
+            let u = if mid > on_start && mid < on_end {
+                accel_on
+            } else {
+                zero
+            };
+            x = rk4_step(
+                &PairRhs {
+                    model: tm,
+                    u_deputy: u,
+                },
+                a,
+                &x,
+                b - a,
+            );
         }
         if !x.iter().all(|v| v.is_finite()) {
-            return Err(FfError::NumericalBlowup { t_s: t0, state: format!("{:?}", self.deputy.as_slice()) });
+            return Err(FfError::NumericalBlowup {
+                t_s: t0,
+                state: format!("{:?}", self.deputy.as_slice()),
+            });
         }
         self.chief = x.fixed_rows::<6>(0).into_owned();
         self.deputy = x.fixed_rows::<6>(6).into_owned();
@@ -331,16 +514,26 @@ impl FormationSim {
         for (body, s) in [("chief", &self.chief), ("deputy", &self.deputy)] {
             let r = Vec3::new(s[0], s[1], s[2]).norm();
             if r < floor {
-                return Err(FfError::Impact { t_s: t1, body: body.into(), radius_m: r });
+                return Err(FfError::Impact {
+                    t_s: t1,
+                    body: body.into(),
+                    radius_m: r,
+                });
             }
         }
         if let Some(fi) = self.firing {
             let a = on_start.max(t0);
             let b = on_end.min(t1);
             if b > a {
-                let nominal = fi.nominal_dir_eci * (self.cfg.thruster.thrust_n / self.thruster.mass_kg);
+                let nominal =
+                    fi.nominal_dir_eci * (self.cfg.thruster.thrust_n / self.thruster.mass_kg);
                 self.thruster.consume(b - a, fi.magnitude_factor);
-                self.pending_burns.push(KnownBurn { start_s: a, duration_s: b - a, accel_eci: nominal, firing_duration_s: fi.end_s - fi.start_s });
+                self.pending_burns.push(KnownBurn {
+                    start_s: a,
+                    duration_s: b - a,
+                    accel_eci: nominal,
+                    firing_duration_s: fi.end_s - fi.start_s,
+                });
             }
             if on_end <= t1 {
                 self.firing = None;
@@ -348,7 +541,11 @@ impl FormationSim {
         }
         if self.firing.is_none() {
             // The axis is free to slew after a firing that ends inside the step.
-            let free = if on_end > t0 && on_end < t1 { t1 - on_end } else { t1 - t0 };
+            let free = if on_end > t0 && on_end < t1 {
+                t1 - on_end
+            } else {
+                t1 - t0
+            };
             self.slew.advance(free);
         }
         self.t += self.step;
@@ -374,11 +571,20 @@ impl FormationSim {
     }
 
     /// Command and its ECI direction for estimated states (chief, deputy).
-    fn command(&self, tracker: &ReferenceTracker, chief: &State6, deputy: &State6) -> FfResult<(Vec3, Vec3, State6)> {
+    fn command(
+        &self,
+        tracker: &ReferenceTracker,
+        chief: &State6,
+        deputy: &State6,
+    ) -> FfResult<(Vec3, Vec3, State6)> {
         let rel = rel_state_hill_model(&self.cfg.onboard_model, chief, deputy);
         let xref = tracker.state(chief)?;
         let u = self.cfg.lqr.command(&rel, &xref);
-        let dir = if u.norm() > 0.0 { eci_from_hill(chief) * u.normalize() } else { self.slew.target_eci };
+        let dir = if u.norm() > 0.0 {
+            eci_from_hill(chief) * u.normalize()
+        } else {
+            self.slew.target_eci
+        };
         Ok((u, dir, xref))
     }
 
@@ -386,16 +592,30 @@ impl FormationSim {
     /// estimated chief as the Hill-frame origin.
     fn nav_states(&self) -> (State6, State6) {
         let c = self.last_nav.chief_eci;
-        (c, eci_state_from_rel_hill_model(&self.cfg.onboard_model, &c, &self.last_nav.rel_hill))
+        (
+            c,
+            eci_state_from_rel_hill_model(&self.cfg.onboard_model, &c, &self.last_nav.rel_hill),
+        )
     }
 
     /// The thruster's totals now, to summarize a segment from.
     fn mark(&self) -> (f64, f64, f64, usize) {
-        (self.thruster.dv_m_s, self.thruster.mass_kg, self.thruster.on_time_total_s, self.firings.len())
+        (
+            self.thruster.dv_m_s,
+            self.thruster.mass_kg,
+            self.thruster.on_time_total_s,
+            self.firings.len(),
+        )
     }
 
     /// Summary of the segment that started at tick `start` with totals `mark`.
-    fn summary_since(&self, mark: &(f64, f64, f64, usize), start: i64, rms_m: f64, max_m: f64) -> SegmentSummary {
+    fn summary_since(
+        &self,
+        mark: &(f64, f64, f64, usize),
+        start: i64,
+        rms_m: f64,
+        max_m: f64,
+    ) -> SegmentSummary {
         SegmentSummary {
             start_s: s_from_ticks(start),
             end_s: self.t_s(),
@@ -409,12 +629,28 @@ impl FormationSim {
     }
 
     /// Fly one station-keeping formation.
-    pub fn run_station_keeping(&mut self, seg: &FormationSegment, settle_s: f64) -> FfResult<SegmentSummary> {
+    pub fn run_station_keeping(
+        &mut self,
+        seg: &FormationSegment,
+        settle_s: f64,
+    ) -> FfResult<SegmentSummary> {
         if !(seg.duration_s.is_finite() && seg.duration_s > 0.0) {
-            return Err(FfError::invalid("duration_s", seg.duration_s, "must be a finite duration > 0 s"));
+            return Err(FfError::invalid(
+                "duration_s",
+                seg.duration_s,
+                "must be a finite duration > 0 s",
+            ));
         }
         let mu = self.cfg.truth_model.gravity.mu;
-        let truth_tracker0 = ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &self.chief, mu, self.cfg.gnc_period_s)?;
+        let truth_tracker0 = ReferenceTracker::new(
+            seg.formation,
+            seg.reference,
+            seg.d_m,
+            seg.alpha_rad,
+            &self.chief,
+            mu,
+            self.cfg.gnc_period_s,
+        )?;
         if seg.start_on_reference {
             let x0 = truth_tracker0.state(&self.chief)?;
             self.deputy = eci_state_from_rel_hill_model(&self.cfg.truth_model, &self.chief, &x0);
@@ -432,7 +668,11 @@ impl FormationSim {
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
         let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
         let window = ticks_from_s("pwm window", self.cfg.pwm.window_start_s().max(1e-6))?;
-        let window = if self.cfg.pwm.window_start_s() > 0.0 { window } else { 0 };
+        let window = if self.cfg.pwm.window_start_s() > 0.0 {
+            window
+        } else {
+            0
+        };
         let mark = self.mark();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
         let mut planned: Option<(f64, Vec3)> = None;
@@ -447,13 +687,22 @@ impl FormationSim {
                         t.update(local_s, &c_est)?;
                         t
                     }
-                    None => flight_tracker.insert(ReferenceTracker::new(seg.formation, seg.reference, seg.d_m, seg.alpha_rad, &c_est, mu, self.cfg.gnc_period_s)?),
+                    None => flight_tracker.insert(ReferenceTracker::new(
+                        seg.formation,
+                        seg.reference,
+                        seg.d_m,
+                        seg.alpha_rad,
+                        &c_est,
+                        mu,
+                        self.cfg.gnc_period_s,
+                    )?),
                 };
                 self.ref_hill = tracker.state(&c_est)?;
                 truth_tracker.update(local_s, &self.chief)?;
                 let truth_ref = truth_tracker.state(&self.chief)?;
                 let rel = self.rel_hill();
-                self.tracking_error_m = (rel.fixed_rows::<3>(0) - truth_ref.fixed_rows::<3>(0)).norm();
+                self.tracking_error_m =
+                    (rel.fixed_rows::<3>(0) - truth_ref.fixed_rows::<3>(0)).norm();
                 if local_s >= settle_s {
                     sq += self.tracking_error_m.powi(2);
                     n_err += 1;
@@ -462,14 +711,19 @@ impl FormationSim {
                 let in_period = local - pwm.period_start(local);
                 if in_period < window && self.firing.is_none() {
                     // Plan (period start) or re-target (while slewing).
-                    let horizon = if self.cfg.attitude_prediction { s_from_ticks(window - in_period) } else { 0.0 };
+                    let horizon = if self.cfg.attitude_prediction {
+                        s_from_ticks(window - in_period)
+                    } else {
+                        0.0
+                    };
                     if in_period == 0 || self.cfg.attitude_prediction {
                         let (cp, dp) = self.predict(&c_est, &d_est, horizon);
                         let (u, dir, _xref) = self.command(tracker, &cp, &dp)?;
                         self.retarget(&dir);
                         self.u_cmd_hill = u;
                         if in_period == 0 && !self.cfg.attitude_prediction {
-                            let t_on = on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm);
+                            let t_on =
+                                on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm);
                             planned = Some((t_on, u));
                         }
                     }
@@ -478,7 +732,10 @@ impl FormationSim {
                     let (t_on, u) = if self.cfg.attitude_prediction {
                         let (u, _dir, _xref) = self.command(tracker, &c_est, &d_est)?;
                         self.u_cmd_hill = u;
-                        (on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm), u)
+                        (
+                            on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm),
+                            u,
+                        )
                     } else {
                         planned.take().unwrap_or((0.0, Vec3::zeros()))
                     };
@@ -492,29 +749,53 @@ impl FormationSim {
             }
             self.integrate_step()?;
         }
-        let rms = if n_err > 0 { (sq / n_err as f64).sqrt() } else { f64::NAN };
+        let rms = if n_err > 0 {
+            (sq / n_err as f64).sqrt()
+        } else {
+            f64::NAN
+        };
         Ok(self.summary_since(&mark, start, rms, max_err))
     }
 
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is
     /// re-targeted at each GNC tick to the next burn's Hill direction, also during a burn.
-    pub fn run_maneuver(&mut self, burns: &[PlannedBurn], duration_s: f64) -> FfResult<SegmentSummary> {
+    pub fn run_maneuver(
+        &mut self,
+        burns: &[PlannedBurn],
+        duration_s: f64,
+    ) -> FfResult<SegmentSummary> {
         if !(duration_s.is_finite() && duration_s > 0.0) {
-            return Err(FfError::invalid("duration_s", duration_s, "must be a finite duration > 0 s"));
+            return Err(FfError::invalid(
+                "duration_s",
+                duration_s,
+                "must be a finite duration > 0 s",
+            ));
         }
         for (k, b) in burns.iter().enumerate() {
-            if !(b.start_s >= 0.0 && b.duration_s >= 0.0 && b.start_s + b.duration_s <= duration_s) {
-                return Err(FfError::invalid(&format!("burns[{k}]"), format!("start {} s, on-time {} s", b.start_s, b.duration_s), &format!("must start at >= 0 s and end by the maneuver end ({duration_s} s)")));
+            if !(b.start_s >= 0.0 && b.duration_s >= 0.0 && b.start_s + b.duration_s <= duration_s)
+            {
+                return Err(FfError::invalid(
+                    &format!("burns[{k}]"),
+                    format!("start {} s, on-time {} s", b.start_s, b.duration_s),
+                    &format!("must start at >= 0 s and end by the maneuver end ({duration_s} s)"),
+                ));
             }
             if !(b.direction_hill.norm() > 0.0 && b.direction_hill.iter().all(|v| v.is_finite())) {
-                return Err(FfError::invalid(&format!("burns[{k}].direction_hill"), format!("{:?}", b.direction_hill.as_slice()), "must be a finite non-zero vector"));
+                return Err(FfError::invalid(
+                    &format!("burns[{k}].direction_hill"),
+                    format!("{:?}", b.direction_hill.as_slice()),
+                    "must be a finite non-zero vector",
+                ));
             }
         }
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
         let mark = self.mark();
         let mut next = 0usize;
-        let start_ticks: Vec<i64> = burns.iter().map(|b| (b.start_s * 1e9).round() as i64).collect();
+        let start_ticks: Vec<i64> = burns
+            .iter()
+            .map(|b| (b.start_s * 1e9).round() as i64)
+            .collect();
         while self.t < end {
             let local = self.t - start;
             if self.gnc.fires(local) {
@@ -531,13 +812,21 @@ impl FormationSim {
                 }
             }
             // Burns start exactly at their time, which need not be a step boundary.
-            while next < burns.len() && start_ticks[next] < local + self.step && self.firing.is_none() {
+            while next < burns.len()
+                && start_ticks[next] < local + self.step
+                && self.firing.is_none()
+            {
                 let b = burns[next];
                 if b.duration_s > 0.0 {
                     let c_est = self.last_nav.chief_eci;
-                    self.slew.set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
-                    let f = self.thruster.draw_firing(&self.slew.target_eci, &mut self.thrust_rng);
-                    let dur = b.duration_s.min(self.thruster.burn_time_left_s(f.magnitude_factor));
+                    self.slew
+                        .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
+                    let f = self
+                        .thruster
+                        .draw_firing(&self.slew.target_eci, &mut self.thrust_rng);
+                    let dur = b
+                        .duration_s
+                        .min(self.thruster.burn_time_left_s(f.magnitude_factor));
                     let ts = s_from_ticks(start) + b.start_s;
                     // The attitude loop holds the planned Hill direction (with the firing's
                     // errors) in the frame it pointed with, so the held direction does not
@@ -546,10 +835,27 @@ impl FormationSim {
                     let dir_hill = crate::frames::hill_from_eci(&c_est) * f.direction_eci;
                     let dir_eci = eci_from_hill(&self.chief) * dir_hill;
                     let nominal = self.slew.axis_eci;
-                    self.firing = Some(ActiveFiring { start_s: ts, end_s: ts + dur, magnitude_factor: f.magnitude_factor, direction_eci: dir_eci, direction_hill: Some(dir_hill), nominal_dir_eci: nominal });
+                    self.firing = Some(ActiveFiring {
+                        start_s: ts,
+                        end_s: ts + dur,
+                        magnitude_factor: f.magnitude_factor,
+                        direction_eci: dir_eci,
+                        direction_hill: Some(dir_hill),
+                        nominal_dir_eci: nominal,
+                    });
                     let d = dir_eci;
                     let h = b.direction_hill;
-                    self.firings.push(&[ts, dur, self.phase_index as f64, d[0], d[1], d[2], h[0], h[1], h[2]]);
+                    self.firings.push(&[
+                        ts,
+                        dur,
+                        self.phase_index as f64,
+                        d[0],
+                        d[1],
+                        d[2],
+                        h[0],
+                        h[1],
+                        h[2],
+                    ]);
                 }
                 next += 1;
             }
@@ -590,8 +896,19 @@ mod tests {
             step_s: 1.0,
             gnc_period_s: 5.0,
             prediction_step_s: 25.0,
-            pwm: PwmSettings { period_s: 65.0, thrust_window_s: 15.0, min_on_time_s: 0.0 },
-            thruster: ThrusterSettings { thrust_n: 0.005, isp_s: 35.0, wet_mass_kg: 7.0, propellant_kg: 0.28, magnitude_sigma: 0.0, direction_sigma_rad: 0.0 },
+            pwm: PwmSettings {
+                period_s: 65.0,
+                thrust_window_s: 15.0,
+                min_on_time_s: 0.0,
+            },
+            thruster: ThrusterSettings {
+                thrust_n: 0.005,
+                isp_s: 35.0,
+                wet_mass_kg: 7.0,
+                propellant_kg: 0.28,
+                magnitude_sigma: 0.0,
+                direction_sigma_rad: 0.0,
+            },
             slew_rate_rad_s: 0.05,
             attitude_prediction: true,
             lqr: Lqr::from_row_major(&[0.0; 18]).unwrap(),
@@ -609,13 +926,23 @@ mod tests {
         // Perigee 100 km below the floor: a = R + 50 km, e such that rp = R - 130 km.
         let ra = g.radius_m + 200e3;
         let rp = g.radius_m - 130e3;
-        let el = KeplerElements { a_m: 0.5 * (ra + rp), e: (ra - rp) / (ra + rp), inc: 0.5, raan: 0.0, argp: 0.0, nu: std::f64::consts::PI };
+        let el = KeplerElements {
+            a_m: 0.5 * (ra + rp),
+            e: (ra - rp) / (ra + rp),
+            inc: 0.5,
+            raan: 0.0,
+            argp: 0.0,
+            nu: std::f64::consts::PI,
+        };
         let c0 = el.to_cartesian(g.mu);
         let mut sim = FormationSim::new(config(), c0, c0).unwrap();
         let err = sim.coast(4000.0).unwrap_err();
         match err {
             FfError::Impact { t_s, radius_m, .. } => {
-                assert!(radius_m < g.radius_m - 30e3 && t_s > 100.0 && t_s < 4000.0, "{t_s} {radius_m}");
+                assert!(
+                    radius_m < g.radius_m - 30e3 && t_s > 100.0 && t_s < 4000.0,
+                    "{t_s} {radius_m}"
+                );
                 assert!(sim.history.len() as f64 >= (t_s / 5.0).floor());
             }
             other => panic!("expected an impact, got {other:?}"),

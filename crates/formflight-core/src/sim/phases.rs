@@ -10,35 +10,60 @@ use rayon::prelude::*;
 #[derive(Debug, Clone)]
 pub enum Phase {
     /// Instantaneous velocity changes of both spacecraft in the chief's Hill frame [m/s].
-    Separation { dv_chief_hill: Vec3, dv_deputy_hill: Vec3 },
+    Separation {
+        dv_chief_hill: Vec3,
+        dv_deputy_hill: Vec3,
+    },
     /// Free drift [s].
     Coast { duration_s: f64 },
     /// Station keeping; tracking statistics start `settle_s` after the phase start.
-    StationKeeping { segment: FormationSegment, settle_s: f64 },
+    StationKeeping {
+        segment: FormationSegment,
+        settle_s: f64,
+    },
     /// Planned burns, then coast to the end of `duration_s`.
-    Maneuver { burns: Vec<PlannedBurn>, duration_s: f64 },
+    Maneuver {
+        burns: Vec<PlannedBurn>,
+        duration_s: f64,
+    },
 }
 
 /// Fly every phase in order. On an error the summaries so far and the error are
 /// returned together, and the records stay in `sim`.
-pub fn run_phases(sim: &mut FormationSim, phases: &[Phase]) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
+pub fn run_phases(
+    sim: &mut FormationSim,
+    phases: &[Phase],
+) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
     run_phases_indexed(sim, phases, 0)
 }
 
 /// [`run_phases`] with the recorded phase index of the first phase set to `first_index`
 /// (a sequencer that flies one phase at a time).
-pub fn run_phases_indexed(sim: &mut FormationSim, phases: &[Phase], first_index: usize) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
+pub fn run_phases_indexed(
+    sim: &mut FormationSim,
+    phases: &[Phase],
+    first_index: usize,
+) -> (Vec<SegmentSummary>, Option<crate::FfError>) {
     let mut out = Vec::with_capacity(phases.len());
     for (k, p) in phases.iter().enumerate() {
         sim.set_phase_index(first_index + k);
         let r = match p {
-            Phase::Separation { dv_chief_hill, dv_deputy_hill } => {
+            Phase::Separation {
+                dv_chief_hill,
+                dv_deputy_hill,
+            } => {
                 let t = sim.t_s();
                 sim.apply_impulses_hill(dv_chief_hill, dv_deputy_hill);
-                Ok(SegmentSummary { start_s: t, end_s: t, ..Default::default() })
+                Ok(SegmentSummary {
+                    start_s: t,
+                    end_s: t,
+                    ..Default::default()
+                })
             }
             Phase::Coast { duration_s } => sim.coast(*duration_s),
-            Phase::StationKeeping { segment, settle_s } => sim.run_station_keeping(segment, *settle_s),
+            Phase::StationKeeping { segment, settle_s } => {
+                sim.run_station_keeping(segment, *settle_s)
+            }
             Phase::Maneuver { burns, duration_s } => sim.run_maneuver(burns, *duration_s),
         };
         match r {
@@ -51,7 +76,11 @@ pub fn run_phases_indexed(sim: &mut FormationSim, phases: &[Phase], first_index:
 
 /// Final relative states (chief Hill frame) of many candidate maneuvers flown from the
 /// same initial states, in parallel. `make_sim` builds a fresh simulation per candidate.
-pub fn evaluate_maneuvers<F>(make_sim: F, candidates: &[Vec<PlannedBurn>], duration_s: f64) -> Vec<FfResult<(crate::State6, f64)>>
+pub fn evaluate_maneuvers<F>(
+    make_sim: F,
+    candidates: &[Vec<PlannedBurn>],
+    duration_s: f64,
+) -> Vec<FfResult<(crate::State6, f64)>>
 where
     F: Fn() -> FfResult<FormationSim> + Sync,
 {

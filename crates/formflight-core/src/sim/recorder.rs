@@ -10,7 +10,10 @@ pub struct Recorder {
 
 impl Recorder {
     pub fn new(names: &[&'static str]) -> Self {
-        Recorder { names: names.to_vec(), columns: vec![Vec::new(); names.len()] }
+        Recorder {
+            names: names.to_vec(),
+            columns: vec![Vec::new(); names.len()],
+        }
     }
 
     /// Append one row; `values` must follow the column order given to `new`.
@@ -34,10 +37,17 @@ impl Recorder {
     }
 
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| *n == name).map(|k| self.columns[k].as_slice())
+        self.names
+            .iter()
+            .position(|n| *n == name)
+            .map(|k| self.columns[k].as_slice())
     }
 
     pub fn into_map(self) -> BTreeMap<String, Vec<f64>> {
-        self.names.into_iter().map(String::from).zip(self.columns).collect()
+        self.names
+            .into_iter()
+            .map(String::from)
+            .zip(self.columns)
+            .collect()
     }
 }

@@ -27,7 +27,8 @@ fn splitmix(mut z: u64) -> u64 {
 
 /// Generator for one component of one run.
 pub fn stream(seed: u64, run: u64, component: u64) -> Pcg64Mcg {
-    let s = splitmix(splitmix(splitmix(seed) ^ run.wrapping_mul(0xD6E8_FEB8_6659_FD93)) ^ component);
+    let s =
+        splitmix(splitmix(splitmix(seed) ^ run.wrapping_mul(0xD6E8_FEB8_6659_FD93)) ^ component);
     Pcg64Mcg::seed_from_u64(s)
 }
 
@@ -38,9 +39,18 @@ mod tests {
 
     #[test]
     fn streams_are_reproducible_and_distinct() {
-        let a: Vec<f64> = (0..4).map(|_| 0.0).scan(stream(7, 0, 1), |r, _| Some(r.gen::<f64>())).collect();
-        let b: Vec<f64> = (0..4).map(|_| 0.0).scan(stream(7, 0, 1), |r, _| Some(r.gen::<f64>())).collect();
-        let c: Vec<f64> = (0..4).map(|_| 0.0).scan(stream(7, 0, 2), |r, _| Some(r.gen::<f64>())).collect();
+        let a: Vec<f64> = (0..4)
+            .map(|_| 0.0)
+            .scan(stream(7, 0, 1), |r, _| Some(r.gen::<f64>()))
+            .collect();
+        let b: Vec<f64> = (0..4)
+            .map(|_| 0.0)
+            .scan(stream(7, 0, 1), |r, _| Some(r.gen::<f64>()))
+            .collect();
+        let c: Vec<f64> = (0..4)
+            .map(|_| 0.0)
+            .scan(stream(7, 0, 2), |r, _| Some(r.gen::<f64>()))
+            .collect();
         assert_eq!(a, b);
         assert_ne!(a, c);
     }

@@ -11,11 +11,19 @@ pub const TICKS_PER_S: i64 = 1_000_000_000;
 /// Convert seconds to ticks, rejecting values that are not a whole number of microseconds.
 pub fn ticks_from_s(field: &str, s: f64) -> FfResult<i64> {
     if !s.is_finite() || s <= 0.0 || s > 1e9 {
-        return Err(FfError::invalid(field, s, "must be a finite number of seconds in (0, 1e9]"));
+        return Err(FfError::invalid(
+            field,
+            s,
+            "must be a finite number of seconds in (0, 1e9]",
+        ));
     }
     let us = (s * 1e6).round();
     if ((s * 1e6) - us).abs() > 1e-6 {
-        return Err(FfError::invalid(field, s, "must be a whole number of microseconds"));
+        return Err(FfError::invalid(
+            field,
+            s,
+            "must be a whole number of microseconds",
+        ));
     }
     Ok(us as i64 * 1000)
 }
@@ -32,7 +40,9 @@ pub struct RateGroup {
 
 impl RateGroup {
     pub fn new(field: &str, period_s: f64) -> FfResult<Self> {
-        Ok(RateGroup { period: ticks_from_s(field, period_s)? })
+        Ok(RateGroup {
+            period: ticks_from_s(field, period_s)?,
+        })
     }
 
     #[inline]
@@ -53,7 +63,10 @@ pub fn require_multiple(field: &str, slow: RateGroup, fast: RateGroup) -> FfResu
         return Err(FfError::invalid(
             field,
             s_from_ticks(slow.period),
-            &format!("must be a whole multiple of {} s", s_from_ticks(fast.period)),
+            &format!(
+                "must be a whole multiple of {} s",
+                s_from_ticks(fast.period)
+            ),
         ));
     }
     Ok(())
