@@ -87,13 +87,13 @@ def run_cli(*args, cwd=None):
 
 
 @pytest.mark.parametrize("args, word", [
-    (["propagate", "--e", "1.5"], "e = 1.5"),
+    (["propagate", "--e", "1.5"], "--e = 1.5"),
     (["propagate", "--e", "abc"], "--e"),
-    (["propagate", "--altitude-m", "-7000000"], "a_m"),
-    (["propagate", "--step-s", "0"], "step"),
-    (["propagate", "--orbits", "-1"], "duration"),
-    (["propagate", "--degree", "9"], "degree"),
-    (["propagate", "--integrator", "euler"], "integrator"),
+    (["propagate", "--altitude-m", "-7000000"], "--altitude-m"),
+    (["propagate", "--step-s", "0"], "--step-s"),
+    (["propagate", "--orbits", "-1"], "--orbits"),
+    (["propagate", "--degree", "9"], "--degree"),
+    (["propagate", "--integrator", "euler"], "--integrator"),
     (["propagate", "--out", "trajectory.txt"], "--out"),
     (["propagate", "--no-such-flag"], "--no-such-flag"),
     (["no-such-command"], "no-such-command"),

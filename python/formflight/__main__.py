@@ -1,5 +1,7 @@
 """`python -m formflight` runs the command line."""
 
-from formflight.cli.main import app
+import sys
 
-app()
+from formflight.cli.main import entry_point
+
+sys.exit(entry_point())

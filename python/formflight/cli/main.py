@@ -6,46 +6,17 @@ import sys
 
 import typer
 
+from formflight.cli.builtin_cmds import list_cmd, show_cmd
+from formflight.cli.errors import OneLineErrorsTyper, fail, one_line
 from formflight.cli.mc_cmd import mc_cmd
 from formflight.cli.propagate_cmd import propagate_cmd
 from formflight.cli.scenario_cmds import export_oem_cmd, run_cmd, schema_cmd, validate_cmd
 
-
-class _OneLineErrorsApp(typer.Typer):
-    """A Typer app whose every failure is one line on stderr and a non-zero exit code.
-
-    Click's usage errors (unknown option, unparsable value) would print a usage block
-    and a framed box; errors raised by a command would print a traceback.
-    """
-
-    def __call__(self, *args, **kwargs):
-        try:  # typer >= 0.20 carries its own copy of click
-            from typer._click import exceptions as click_exc
-        except ImportError:  # pragma: no cover - older typer on the click package
-            from click import exceptions as click_exc
-
-        kwargs.setdefault("standalone_mode", False)
-        try:
-            rc = super().__call__(*args, **kwargs)
-        except click_exc.NoArgsIsHelpError as exc:
-            typer.echo(exc.format_message())
-            sys.exit(0)
-        except click_exc.ClickException as exc:
-            msg = " ".join(exc.format_message().split())
-            typer.echo(f"error: {msg}", err=True)
-            sys.exit(exc.exit_code or 2)
-        except click_exc.Abort:
-            typer.echo("error: aborted", err=True)
-            sys.exit(130)
-        except (ValueError, FloatingPointError, OSError) as exc:
-            msg = " ".join(str(exc).split())
-            typer.echo(f"error: {msg}", err=True)
-            sys.exit(1)
-        sys.exit(rc if isinstance(rc, int) else 0)
-
-
-app = _OneLineErrorsApp(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                        help="formflight: formation-flying GNC simulator.")
+# rich_markup_mode=None: help texts are printed as written, so the units in brackets
+# ([m], [deg], [s]) and table names ([montecarlo]) are not taken for markup.
+app = OneLineErrorsTyper(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                         rich_markup_mode=None, context_settings={"help_option_names": ["-h", "--help"]},
+                         help="formflight: formation-flying GNC simulator.")
 
 
 def _version(value: bool) -> None:
@@ -62,6 +33,8 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
     """formflight: formation-flying GNC simulator."""
 
 
+app.command("list")(list_cmd)
+app.command("show")(show_cmd)
 app.command("propagate")(propagate_cmd)
 app.command("run")(run_cmd)
 app.command("validate")(validate_cmd)
@@ -70,11 +43,23 @@ app.command("export-oem")(export_oem_cmd)
 app.command("mc")(mc_cmd)
 
 
-def fail(message: str, code: int = 2) -> None:
-    """One-line error on stderr and a non-zero exit, never a traceback."""
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code)
+def entry_point(argv: list[str] | None = None) -> int:
+    """The installed `formflight` command: every failure is one line on stderr.
 
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments after the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0 on success, 2 for any error, 130 when interrupted.
+    """
+    return one_line(app, sys.argv[1:] if argv is None else list(argv))
+
+
+__all__ = ["app", "entry_point", "fail"]
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(app())
+    sys.exit(entry_point())

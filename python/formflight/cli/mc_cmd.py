@@ -8,7 +8,7 @@ import typer
 
 
 def mc_cmd(
-    scenario: str = typer.Argument(..., help="Scenario file (.toml) or built-in name; its [montecarlo] table sets the dispersions."),
+    scenario: str = typer.Argument(..., help="Scenario file (.toml) or built-in name (see `formflight list`); its [montecarlo] table sets the dispersions."),
     runs: int = typer.Option(None, "--runs", min=1, help="Number of runs (default: montecarlo.runs)."),
     out: Path = typer.Option(..., "--out", help="Campaign directory; rerunning into it resumes the campaign."),
     threads: int = typer.Option(None, "--threads", min=1, help="Local worker threads (default: all cores)."),
@@ -16,12 +16,15 @@ def mc_cmd(
     local_cluster: int = typer.Option(None, "--local-cluster", min=1, help="Start a Dask cluster of K worker processes here."),
     seed: int = typer.Option(None, "--seed", min=0, help="Root seed (default: montecarlo.root_seed)."),
     retry_failed: bool = typer.Option(False, "--retry-failed", help="On resume, rerun the runs that failed too."),
+    scheduler_timeout_s: float = typer.Option(30.0, "--scheduler-timeout-s", min=0.1,
+                                              help="How long to wait for the --scheduler to answer [s]."),
 ) -> None:
     """Run (or resume) a campaign; writes runs/, campaign.parquet, statistics.json, plots/ and manifest.json."""
     import os
 
     from formflight.cli.scenario_cmds import _fail, _load
     from formflight.montecarlo import CampaignMismatch, run_campaign
+    from formflight.montecarlo.campaign import SchedulerUnreachable
     from formflight.scenario import MonteCarlo
 
     chosen = [o for o, v in (("--threads", threads), ("--scheduler", scheduler), ("--local-cluster", local_cluster))
@@ -36,13 +39,16 @@ def mc_cmd(
         mc = mc.model_copy(update={"root_seed": seed})
     model = model.model_copy(update={"montecarlo": mc})
     n_threads = threads if threads is not None else (os.cpu_count() or 1)
+    if scheduler is not None:
+        typer.echo(f"connecting to the Dask scheduler at {scheduler} (timeout {scheduler_timeout_s:g} s)", err=True)
     try:
         res = run_campaign(model, out, runs=runs, threads=n_threads, scheduler=scheduler,
-                           local_cluster=local_cluster, retry_failed=retry_failed, progress=True)
+                           local_cluster=local_cluster, retry_failed=retry_failed, progress=True,
+                           scheduler_timeout_s=scheduler_timeout_s)
     except KeyboardInterrupt:
         _fail(f"interrupted: the finished runs are in {out}/runs; run the same command again to resume", 130)
         return
-    except (CampaignMismatch, ValueError) as exc:
+    except (CampaignMismatch, SchedulerUnreachable, ValueError) as exc:
         _fail(f"error: {exc}", 2)
         return
     typer.echo(f"{res.completed} of {res.runs} runs ({res.failed} failed, {res.executed} run now) "

@@ -27,9 +27,22 @@ def propagate_cmd(
     from rich.table import Table
 
     from formflight import Gravity
-    from formflight.cli.main import fail
+    from formflight.cli.errors import fail
     from formflight.elements import elements_to_state
 
+    # Checked here so that the messages name the flags, not the library's arguments.
+    for flag, value in (("--orbits", orbits), ("--step-s", step_s)):
+        if not (math.isfinite(value) and value > 0):
+            fail(f"{flag} = {value!r}: allowed: a finite number > 0")
+    if not 0.0 <= e < 1.0:
+        fail(f"--e = {e!r}: allowed: 0 <= e < 1 (closed orbits)")
+    if integrator not in ("rk4", "dop853"):
+        fail(f"--integrator = {integrator!r}: allowed: rk4 or dop853")
+    if not 1 <= degree <= 6:
+        fail(f"--degree = {degree!r}: allowed: a whole number from 1 to 6")
+    if not (math.isfinite(altitude_m) and (6378136.3 + altitude_m) * (1.0 - e) > 6378136.3):
+        fail(f"--altitude-m = {altitude_m!r}: allowed: an orbit whose perigee (with --e = {e!r}) is above "
+             "the equatorial radius 6378136.3 m")
     try:
         grav = Gravity.egm2008(degree)
         a = grav.radius + altitude_m

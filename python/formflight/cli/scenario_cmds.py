@@ -9,8 +9,9 @@ import typer
 
 
 def _fail(message: str, code: int = 2) -> None:
-    typer.echo(message, err=True)
-    raise typer.Exit(code)
+    from formflight.cli.errors import fail
+
+    fail(message, code)
 
 
 def _load(scenario: str):
@@ -24,7 +25,7 @@ def _load(scenario: str):
         raise typer.Exit(2) from None
 
 
-def validate_cmd(file: str = typer.Argument(..., help="Scenario file (.toml) or built-in name.")) -> None:
+def validate_cmd(file: str = typer.Argument(..., metavar="FILE", help="Scenario file (.toml) or built-in name.")) -> None:
     """Check a scenario file: exit 0, or exit 2 with one line per problem
     (`path.to.field: value V: allowed: ...`)."""
     try:
@@ -50,17 +51,22 @@ def schema_cmd(out: Path = typer.Option(None, "--out", help="Write the schema to
 
 
 def run_cmd(
-    scenario: str = typer.Argument(..., help="Scenario file (.toml) or built-in name (see `formflight validate`)."),
-    out: Path = typer.Option(..., "--out", help="Results directory (created)."),
+    scenario: str = typer.Argument(..., metavar="SCENARIO",
+                                   help="Scenario file (.toml) or built-in name (see `formflight list`)."),
+    out: Path = typer.Option(..., "--out", help="Results directory (created; must be empty unless --force)."),
     seed: int = typer.Option(0, "--seed", min=0, help="Seed of every random draw of the run."),
+    force: bool = typer.Option(False, "--force", help="Run into a non-empty --out, removing the files a "
+                               "previous run listed in its manifest.json."),
 ) -> None:
     """Run a scenario and write its results (Parquet histories, summary.json, manifest.json)."""
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from formflight.cli.out_dir import prepare_out_dir
     from formflight.runners import progress_reporter, run_scenario
 
     model = _load(scenario)
+    prepare_out_dir(out, force=force)
     console = Console(stderr=True)
     try:
         with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), console=console,
@@ -76,7 +82,7 @@ def run_cmd(
         _fail(f"error: {exc}", 2)
         return
     except (FloatingPointError, RuntimeError, ArithmeticError) as exc:
-        _fail(f"error: the run stopped: {exc}", 1)
+        _fail(f"error: the run stopped: {exc}", 2)
         return
     from formflight.runners import get_runner
 

@@ -210,16 +210,21 @@ def _check_resume(out_dir: Path, nominal: dict, root_seed: int) -> None:
             "allowed: the same scenario and seed (to resume) or an empty directory")
 
 
+class SchedulerUnreachable(RuntimeError):
+    """No Dask scheduler answered at the address given."""
+
+
 def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None, threads: int = 1,
                  scheduler: str | None = None, local_cluster: int | None = None, retry_failed: bool = False,
                  progress: bool = False, on_record: Callable[[dict], None] | None = None,
-                 finalize: bool = True) -> CampaignResult:
+                 finalize: bool = True, scheduler_timeout_s: float = 30.0) -> CampaignResult:
     """Run (or resume) the campaign of `scenario` into `out_dir`.
 
     runs: number of runs (default: the scenario's montecarlo.runs). threads: local worker
     threads (1 = serial in this thread). scheduler: address of a running Dask scheduler
     ("tcp://host:port"); local_cluster: start a Dask LocalCluster with that many worker
-    processes. Runs already in out_dir/runs are kept (and failed ones too, unless
+    processes; scheduler_timeout_s: how long to wait for the scheduler to answer [s].
+    Runs already in out_dir/runs are kept (and failed ones too, unless
     retry_failed); only the missing ones are computed."""
     model = validate_scenario(scenario) if isinstance(scenario, dict) else scenario
     mc = model.montecarlo or MonteCarlo()
@@ -265,7 +270,7 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
     try:
         with bar:
             if scheduler is not None or local_cluster is not None:
-                _run_dask(todo, args, accept, scheduler, local_cluster)
+                _run_dask(todo, args, accept, scheduler, local_cluster, scheduler_timeout_s)
             elif threads == 1:
                 for i in todo:
                     accept(execute_run(nominal, i, mc.root_seed, mc.envelope_points))
@@ -308,8 +313,12 @@ def _run_threads(todo: list[int], args: tuple, accept: Callable[[dict], None], t
 
 
 def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], scheduler: str | None,
-              local_cluster: int | None) -> None:
-    from distributed import Client, LocalCluster, as_completed
+              local_cluster: int | None, timeout_s: float = 30.0) -> None:
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise RuntimeError("--scheduler / --local-cluster: Dask is not installed; allowed: "
+                           "pip install 'formflight[dask]', or --threads") from None
 
     nominal, root_seed, points = args
     cluster = None
@@ -318,7 +327,13 @@ def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], sche
                                dashboard_address=":0", host="127.0.0.1")
         client = Client(cluster)
     else:
-        client = Client(scheduler, timeout=30)
+        try:
+            client = Client(scheduler, timeout=timeout_s)
+        except (OSError, TimeoutError) as exc:
+            raise SchedulerUnreachable(
+                f"--scheduler = {scheduler!r}: no Dask scheduler answered within {timeout_s:g} s "
+                f"({type(exc).__name__}); allowed: the address of a running scheduler "
+                "(`dask scheduler` prints it), or --threads / --local-cluster") from None
     try:
         import uuid
 

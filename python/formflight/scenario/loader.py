@@ -16,11 +16,14 @@ from formflight.scenario.cluster import ClusterScenario
 from formflight.scenario.common import Problem, Strict, join
 from formflight.scenario.propagation import PropagationScenario
 from formflight.scenario.station_keeping import MissionScenario, StationKeepingScenario
+from formflight.scenario.suggest import did_you_mean
 
 Scenario = Annotated[PropagationScenario | StationKeepingScenario | MissionScenario | ClusterScenario,
                      Field(discriminator="kind")]
 KINDS = ("propagation", "station_keeping", "mission", "cluster")
 _ADAPTER: TypeAdapter = TypeAdapter(Scenario)
+_MODELS = {"propagation": PropagationScenario, "station_keeping": StationKeepingScenario,
+           "mission": MissionScenario, "cluster": ClusterScenario}
 BUILTIN_PACKAGE = "formflight.scenarios_builtin"
 
 
@@ -173,6 +176,8 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
                             f"one of {(err.get('ctx') or {}).get('expected_tags')}")
             if err["type"] == "missing":
                 p = Problem(p.path, None, p.allowed)
+            if err["type"] == "extra_forbidden":
+                p = Problem(p.path, p.value, p.allowed + did_you_mean(_MODELS.get(data.get("kind")), p.path))
             if p.line() not in seen:
                 seen.add(p.line())
                 problems.append(p)
