@@ -17,7 +17,7 @@ from formflight.runners import get_runner, register, registered_kinds, run_scena
 from formflight.scenario import load_scenario, validate_scenario
 from typer.testing import CliRunner
 
-UNIT = re.compile(r"^(t_s|[a-z0-9_]+_(pos|vel)_(eci|hill)_[xyz]_(m|m_s)|[a-z0-9_]+_(range|radius)_m)$")
+UNIT = re.compile(r"^(t_s|epoch_utc|epoch_tai_s|[a-z0-9_]+_(pos|vel)_(eci|hill)_[xyz]_(m|m_s)|[a-z0-9_]+_(range|radius)_m)$")
 
 TWO_BODY = {
     "kind": "propagation", "name": "two-body", "orbits": 2, "integrator": "rk4", "output_step_s": 10.0,

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
+
+from formflight.io.atomic import atomic_path
+from formflight.io.schema import arrow_table
 
 
 def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None) -> Path:
@@ -17,28 +18,17 @@ def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: M
     lengths = {k: len(v) for k, v in columns.items()}
     if len(set(lengths.values())) > 1:
         raise ValueError(f"columns: lengths {lengths} differ; every column needs the same length")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         if path.suffix == ".parquet":
-            import pyarrow as pa
             import pyarrow.parquet as pq
 
-            table = pa.table({k: np.asarray(v) for k, v in columns.items()})
-            if metadata:
-                table = table.replace_schema_metadata({**(table.schema.metadata or {}), **{k: str(v) for k, v in metadata.items()}})
-            pq.write_table(table, tmp)
+            pq.write_table(arrow_table(columns, metadata), tmp)
         elif path.suffix == ".csv":
             names = list(columns)
             data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names]) if names else np.zeros((0, 0))
             np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
         else:
             raise ValueError(f"path = {str(path)!r}: the file must end in .parquet or .csv")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 

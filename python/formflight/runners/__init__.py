@@ -125,8 +125,11 @@ def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
     stale = out / "manifest.json"
     if stale.exists():
         stale.unlink()  # the directory is complete again only when this run finishes
+    from formflight.io.schema import result_epoch
+
     t0 = time.perf_counter()
-    summary = runner.fn(scenario, out, seed)
+    with result_epoch(getattr(scenario, "epoch_utc", None)):
+        summary = runner.fn(scenario, out, seed)
     wall = time.perf_counter() - t0
     summary = dict(summary)
     summary.setdefault("scenario", scenario.name or scenario.kind)

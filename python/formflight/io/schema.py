@@ -1,0 +1,125 @@
+"""Arrow schema of result tables: `t_s` first, then the absolute epoch (`epoch_utc`
+timestamp and `epoch_tai_s`), real dtypes (bool flags, whole-number counters), and per-field
+`unit` and `frame` metadata read from the unit- and frame-suffixed column names."""
+
+from __future__ import annotations
+
+import contextlib
+import contextvars
+import re
+from collections.abc import Iterator, Mapping
+
+import numpy as np
+
+# The scenario epoch of the results being written (set around a run by `run_scenario`).
+_EPOCH: contextvars.ContextVar = contextvars.ContextVar("formflight_result_epoch", default=None)
+
+# Column-name suffix -> unit (longest first, so `_m_s2` wins over `_m_s` and `_m`).
+_UNITS = (("_m_s2", "m/s^2"), ("_j_kg", "J/kg"), ("_m_s", "m/s"), ("_kg", "kg"), ("_deg", "deg"),
+          ("_rad", "rad"), ("_m", "m"), ("_s", "s"), ("_n", "N"))
+_FRAMES = {"eci": "eci", "hill": "hill"}
+FRAME_TEXT = {
+    "eci": "Earth-centred inertial frame of the simulation",
+    "hill": "chief's Hill frame: x radial (outward), z along the orbital angular momentum, y = z x x; "
+            "velocities as seen in the rotating frame",
+}
+# Flags recorded as 0.0/1.0 by the core, and counters recorded as floats.
+_BOOL = re.compile(r"^(gps_available|thrusting|.*_(available|active|violated))$")
+_INT = re.compile(r"^(phase_index|phase_row|run|firings|.*_(count|index))$")
+EPOCH_UTC = "epoch_utc"
+EPOCH_TAI = "epoch_tai_s"
+
+
+@contextlib.contextmanager
+def result_epoch(epoch_utc) -> Iterator[None]:
+    """Inside: tables with a `t_s` column get absolute epoch columns for `epoch_utc`."""
+    token = _EPOCH.set(epoch_utc)
+    try:
+        yield
+    finally:
+        _EPOCH.reset(token)
+
+
+def unit_of(name: str, dtype_kind: str = "f") -> str:
+    """The unit of a column from its name suffix (``"1"`` for a dimensionless number)."""
+    if name == EPOCH_UTC:
+        return "UTC"
+    for suffix, unit in _UNITS:
+        if name.endswith(suffix):
+            return unit
+    return "1"
+
+
+def frame_of(name: str) -> str | None:
+    """The frame of a column (``eci`` or ``hill``) from a ``_eci_``/``_hill_`` part of its name."""
+    for token in name.split("_"):
+        if token in _FRAMES:
+            return _FRAMES[token]
+    return None
+
+
+def _typed(name: str, values: np.ndarray) -> np.ndarray:
+    v = np.asarray(values)
+    if v.dtype.kind == "f" and v.size and np.all(np.isfinite(v)):
+        if _BOOL.match(name) and np.all((v == 0.0) | (v == 1.0)):
+            return v.astype(bool)
+        if _INT.match(name) and np.all(v == np.round(v)) and np.all(np.abs(v) < 2**53):
+            return v.astype(np.int64)
+    return v
+
+
+def arrow_table(columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None,
+                epoch_utc=None):
+    """A pyarrow Table of `columns` with `t_s` first, epoch columns when an epoch is known
+    (argument or `result_epoch`), real dtypes and per-field metadata.
+
+    Parameters
+    ----------
+    columns : mapping of str to array (N,)
+        Unit- and frame-suffixed column names to values of one length.
+    metadata : mapping of str to str, optional
+        File-level key/values added to the schema metadata.
+    epoch_utc : str or datetime, optional
+        The epoch of ``t_s = 0``; default: the one set by `result_epoch`, if any.
+
+    Returns
+    -------
+    pyarrow.Table
+    """
+    import pyarrow as pa
+
+    from formflight.io.epochs import tai_seconds, utc_datetime64
+
+    epoch = epoch_utc if epoch_utc is not None else _EPOCH.get()
+    names = list(columns)
+    if "t_s" in names:
+        names.remove("t_s")
+        names.insert(0, "t_s")
+    arrays, fields = [], []
+
+    def add(name: str, values: np.ndarray, extra: dict[str, str] | None = None) -> None:
+        arr = pa.array(values)
+        meta = {"unit": unit_of(name)}
+        frame = frame_of(name)
+        if frame is not None:
+            meta["frame"] = frame
+        meta.update(extra or {})
+        arrays.append(arr)
+        fields.append(pa.field(name, arr.type, metadata=meta))
+
+    for name in names:
+        add(name, _typed(name, columns[name]))
+        if name == "t_s" and epoch is not None:
+            t = np.asarray(columns["t_s"], dtype=float)
+            add(EPOCH_UTC, pa.array(utc_datetime64(epoch, t), type=pa.timestamp("ns", tz="UTC")),
+                {"description": "UTC label of the sample: scenario epoch + t_s"})
+            add(EPOCH_TAI, tai_seconds(epoch, t), {"unit": "s", "time_scale": "TAI",
+                                                   "description": "seconds of TAI since 1958-01-01T00:00:00 TAI"})
+    file_meta = {k: str(v) for k, v in (metadata or {}).items()}
+    if epoch is not None:
+        file_meta.setdefault("epoch_utc", str(epoch))
+        file_meta.setdefault("time_scale", "UTC")
+    used = {f.metadata[b"frame"].decode() for f in fields if f.metadata and b"frame" in f.metadata}
+    for fr in sorted(used):
+        file_meta.setdefault(f"frame.{fr}", FRAME_TEXT[fr])
+    return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=file_meta or None))
