@@ -62,16 +62,18 @@ def test_run_writes_histories_figures_and_manifest(cli_run):
 
 
 def test_run_results_export_as_oem(cli_run):
-    # Every satellite's ephemeris, read back by the independent KVN reader, to 1 mm.
+    # Every satellite's ephemeris in its own file, read back by the independent KVN reader,
+    # to 1 mm at the samples (a segment starts at each impulse with the velocity after it,
+    # so compare positions).
     from test_io_oem import parse_oem_kvn
 
     res = CliRunner().invoke(app, ["export-oem", str(cli_run)])
     assert res.exit_code == 0, res.output
-    segs = parse_oem_kvn((cli_run / "ephemeris.oem").read_text())
-    assert [s["meta"]["OBJECT_NAME"] for s in segs] == [n.upper() for n in NAMES]
     _, eph = read_ephemerides(cli_run)
-    for seg, n in zip(segs, NAMES):
-        got = np.array(seg["states"]) * 1000.0  # km -> m
+    for n in NAMES:
+        segs = parse_oem_kvn((cli_run / f"ephemeris_{n}.oem").read_text())
+        assert {s["meta"]["OBJECT_NAME"] for s in segs} == {n.upper()}
+        got = np.vstack([np.array(s["states"])[1 if i else 0:] for i, s in enumerate(segs)]) * 1000.0
         assert got.shape == eph[n].shape and np.max(np.abs(got[:, :3] - eph[n][:, :3])) < 1e-3
 
 

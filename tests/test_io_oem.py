@@ -1,17 +1,27 @@
-"""CCSDS OEM export: written through ccsds-ndm, read back by an independent KVN parser
-(below, written from CCSDS 502.0-B-2 section 5) and by ccsds-ndm, compared to 1 mm."""
+"""CCSDS OEM export: one file per spacecraft, read back by two independent readers (the
+`oem` package, which enforces one object per file, and ccsds-ndm) and by a minimal KVN
+parser written from CCSDS 502.0-B-2 section 5, for every result kind, to 1 mm; a new
+segment at each impulse, whose velocity jump matches the impulses the guidance table
+records; Hermite interpolation between kept samples checked against the dropped ones."""
 
 from __future__ import annotations
 
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+import oem
 import pytest
+from astropy.time import Time, TimeDelta
+from ccsds_ndm.ndm_io import NdmIo
 from formflight.cli.main import app
-from formflight.io.oem import epoch_string
-from formflight.io.results import read_ephemerides
+from formflight.io.atomic import current_umask
+from formflight.io.epochs import tai_seconds, utc_iso
+from formflight.io.results import read_ephemerides, read_json
+from formflight.io.tables import read_table
 from typer.testing import CliRunner
+
+ROOT = Path(__file__).resolve().parents[1]
+EPOCH = "2010-06-01T12:00:00"
 
 
 def parse_oem_kvn(text: str) -> list[dict]:
@@ -45,66 +55,191 @@ def parse_oem_kvn(text: str) -> list[dict]:
     return segments
 
 
-def seconds_since(epoch0: str, stamp: str) -> float:
-    def split(s):
-        whole, _, frac = s.partition(".")
-        dt = datetime.strptime(whole, "%Y-%m-%dT%H:%M:%S").replace(tzinfo=UTC)
-        return dt, int(frac.ljust(9, "0")[:9]) if frac else 0
-    d0, n0 = split(epoch0)
-    d1, n1 = split(stamp)
-    return (d1 - d0).total_seconds() + (n1 - n0) * 1e-9
+def mission_text() -> str:
+    text = (ROOT / "scenarios" / "canx45.toml").read_text()
+    head = text[: text.index("[[phases]]")].replace('mode = "hybrid"', 'mode = "perfect"')
+    return head.replace('epoch_utc = "2010-01-01T00:00:00"', f'epoch_utc = "{EPOCH}"') + (
+        '[[phases]]\nkind = "separation"\nname = "Separation"\ndv_each_m_s = 0.08\nalong_track_m_s = 0.026\n'
+        'coast_orbits = 1.0\ntransfer_orbits = 1.0\noptimize = false\n\n'
+        '[[phases]]\nkind = "formation"\nname = "ATO"\norbits = 1\n[phases.formation]\nkind = "ato"\n'
+        'separation_m = 1000.0\n')
 
 
-@pytest.fixture(scope="module")
-def exported(tmp_path_factory):
-    out = tmp_path_factory.mktemp("oem")
-    scen = out / "s.toml"
-    scen.write_text('schema_version = 1\nkind = "propagation"\nname = "oem"\nepoch_utc = "2010-06-01T12:00:00"\n'
-                    'orbits = 1\nintegrator = "dop853"\noutput_step_s = 7.3\n'
-                    '[[deputies]]\nname = "deputy"\nrel_pos_hill_y_m = -500.0\nrel_pos_hill_x_m = 12.5\n')
+def scenario_text(kind: str) -> str:
+    if kind == "propagation":
+        return (f'schema_version = 1\nkind = "propagation"\nname = "oem"\nepoch_utc = "{EPOCH}"\n'
+                'orbits = 1\nintegrator = "dop853"\noutput_step_s = 7.3\n'
+                '[[deputies]]\nname = "deputy"\nrel_pos_hill_y_m = -500.0\nrel_pos_hill_x_m = 12.5\n')
+    if kind == "station_keeping":
+        text = (ROOT / "scenarios" / "sk_pco100.toml").read_text()
+        return text.replace("orbits = 50", "orbits = 2").replace("schema_version = 1",
+                                                                  f'schema_version = 1\nepoch_utc = "{EPOCH}"', 1)
+    if kind == "mission":
+        return mission_text()
+    text = (ROOT / "scenarios" / "kimmich2009.toml").read_text()
+    return text.replace("schema_version = 1", f'schema_version = 1\nepoch_utc = "{EPOCH}"', 1)
+
+
+KINDS = ("propagation", "station_keeping", "mission", "cluster")
+
+
+@pytest.fixture(scope="module", params=KINDS)
+def exported(request, tmp_path_factory):
+    kind = request.param
+    out = tmp_path_factory.mktemp(f"oem_{kind}")
+    (out / "s.toml").write_text(scenario_text(kind))
     run_dir = out / "run"
-    res = CliRunner().invoke(app, ["run", str(scen), "--out", str(run_dir)])
+    res = CliRunner().invoke(app, ["run", str(out / "s.toml"), "--out", str(run_dir)])
     assert res.exit_code == 0, res.stdout + res.stderr
+    assert read_json(run_dir / "manifest.json")["scenario"]["epoch_utc"] == EPOCH
     res = CliRunner().invoke(app, ["export-oem", str(run_dir)])
     assert res.exit_code == 0, res.stdout + res.stderr
-    return run_dir, (run_dir / "ephemeris.oem").read_text()
+    return kind, run_dir
 
 
-def test_independent_reader_gets_states_back_to_a_millimetre(exported):
-    run_dir, text = exported
+def expected_segments(run_dir: Path, name: str) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(t_s, states) of each segment, built from the Parquet ephemeris and, for the cluster,
+    the impulses of guidance.parquet (written separately from the ephemeris)."""
     t, states = read_ephemerides(run_dir)
-    segs = parse_oem_kvn(text)
-    assert [s["meta"]["OBJECT_NAME"] for s in segs] == ["CHIEF", "DEPUTY"]
-    for seg, name in zip(segs, ("chief", "deputy")):
-        assert seg["meta"]["CENTER_NAME"] == "EARTH" and seg["meta"]["TIME_SYSTEM"] == "UTC"
-        got = np.array(seg["states"]) * 1000.0  # km -> m
-        truth = states[name]
-        assert got.shape == truth.shape
-        assert np.max(np.abs(got[:, :3] - truth[:, :3])) < 1e-3
-        assert np.max(np.abs(got[:, 3:] - truth[:, 3:])) < 1e-6
-        dt = np.array([seconds_since("2010-06-01T12:00:00", e) for e in seg["epochs"]])
-        # A 1 mm position budget at 7.5 km/s needs the epochs right to ~0.1 us.
-        assert np.max(np.abs(dt - t)) < 1e-7
+    x = states[name]
+    dv = np.zeros((len(t), 3))
+    if (run_dir / "guidance.parquet").is_file():
+        g = read_table(run_dir / "guidance.parquet")
+        if f"{name}_dv_eci_x_m_s" in g:
+            dv = np.column_stack([g[f"{name}_dv_eci_{a}_m_s"] for a in "xyz"])
+    cuts = [k for k in range(len(t) - 1) if np.any(dv[k] != 0)]
+    segs = []
+    if not cuts or cuts[0] > 0:
+        end = cuts[0] if cuts else len(t) - 1
+        segs.append((t[:end + 1], x[:end + 1].copy()))
+    for i, c in enumerate(cuts):
+        end = cuts[i + 1] if i + 1 < len(cuts) else len(t) - 1
+        seg = x[c:end + 1].copy()
+        seg[0, 3:] += dv[c]  # the state just after the impulse
+        segs.append((t[c:end + 1], seg))
+    return segs
 
 
-def test_ccsds_ndm_reads_it_back_too(exported):
-    from ccsds_ndm.ndm_io import NdmIo
+def test_one_file_per_spacecraft_read_by_oem_and_ccsds_ndm_to_a_millimetre(exported):
+    kind, run_dir = exported
+    _, states = read_ephemerides(run_dir)
+    t0 = Time(EPOCH, scale="utc")
+    for name in states:
+        path = run_dir / f"ephemeris_{name}.oem"
+        want = expected_segments(run_dir, name)
+        # Reader 1: the `oem` package (refuses more than one object per file).
+        segs = list(oem.OrbitEphemerisMessage.open(path))
+        assert len(segs) == len(want), (kind, name)
+        for seg, (tw, xw) in zip(segs, want):
+            assert seg.metadata["OBJECT_NAME"] == name.upper() and seg.metadata["TIME_SYSTEM"] == "UTC"
+            assert seg.metadata["INTERPOLATION"] == "HERMITE"
+            sv = list(seg.states)
+            pos = np.array([s.position for s in sv]) * 1000.0
+            vel = np.array([s.velocity for s in sv]) * 1000.0
+            assert np.max(np.abs(pos - xw[:, :3])) < 1e-3
+            assert np.max(np.abs(vel - xw[:, 3:])) < 1e-6
+            dt = np.array([(s.epoch - t0).to_value("s") for s in sv])
+            assert np.max(np.abs(dt - tw)) < 1e-6  # astropy's own UTC arithmetic
+        # Reader 2: ccsds-ndm.
+        msg = NdmIo().from_path(path)
+        got = [np.array([[v.x.value, v.y.value, v.z.value, v.x_dot.value, v.y_dot.value, v.z_dot.value]
+                         for v in s.data.state_vector]) * 1000.0 for s in msg.body.segment]
+        assert len(got) == len(want)
+        for g, (_, xw) in zip(got, want):
+            assert np.max(np.abs(g[:, :3] - xw[:, :3])) < 1e-3 and np.max(np.abs(g[:, 3:] - xw[:, 3:])) < 1e-6
+        # Reader 3: the KVN parser above.
+        kvn = parse_oem_kvn(path.read_text())
+        assert {s["meta"]["OBJECT_NAME"] for s in kvn} == {name.upper()}
+        assert path.stat().st_mode & 0o777 == 0o666 & ~current_umask()
 
-    run_dir, text = exported
+
+# Impulses are flown by the cluster kind only (the other kinds fly finite burns).
+@pytest.mark.parametrize("exported", ["cluster"], indirect=True)
+def test_cluster_oem_breaks_at_every_impulse(exported):
+    kind, run_dir = exported
+    g = read_table(run_dir / "guidance.parquet")
+    t = g["t_s"]
+    for name in ("chaser1", "chaser2"):
+        dv = np.column_stack([g[f"{name}_dv_eci_{a}_m_s"] for a in "xyz"])
+        impulse_t = t[:-1][np.any(dv[:-1] != 0, axis=1)]
+        assert len(impulse_t) > 100
+        segs = list(oem.OrbitEphemerisMessage.open(run_dir / f"ephemeris_{name}.oem"))
+        starts = [(s.span[0] - Time(EPOCH, scale="utc")).to_value("s") for s in segs]
+        # Segment k + 1 starts at impulse k (the first impulse is at t = 0, before any coast).
+        assert np.allclose(starts[1:] if impulse_t[0] > 0 else starts, impulse_t, atol=1e-6)
+        for a, b in zip(segs[:-1], segs[1:]):
+            end, beg = list(a.states)[-1], list(b.states)[0]
+            assert abs((end.epoch - beg.epoch).to_value("s")) < 1e-6
+            assert np.max(np.abs(end.position - beg.position)) * 1000.0 < 1e-3
+            k = int(np.argmin(np.abs(t - (beg.epoch - Time(EPOCH, scale="utc")).to_value("s"))))
+            assert np.allclose((beg.velocity - end.velocity) * 1000.0, dv[k], atol=1e-9)
+    # The lead never maneuvers: one segment.
+    assert len(list(oem.OrbitEphemerisMessage.open(run_dir / "ephemeris_lead.oem"))) == 1
+
+
+def test_hermite_interpolation_between_kept_samples_matches_the_dropped_ones(tmp_path):
+    run_dir = tmp_path / "run"
+    (tmp_path / "s.toml").write_text(scenario_text("propagation"))
+    assert CliRunner().invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
+    res = CliRunner().invoke(app, ["export-oem", str(run_dir), "--spacecraft", "chief", "--step-s", "14.6",
+                                   "--out", str(tmp_path / "chief.oem")])
+    assert res.exit_code == 0, res.stdout + res.stderr
+    msg = oem.OrbitEphemerisMessage.open(tmp_path / "chief.oem")
     t, states = read_ephemerides(run_dir)
-    oem = NdmIo().from_string(text)
-    segs = oem.body.segment
-    assert len(segs) == 2
-    sv = segs[1].data.state_vector
-    got = np.array([[v.x.value, v.y.value, v.z.value] for v in sv]) * 1000.0
-    assert np.max(np.abs(got - states["deputy"][:, :3])) < 1e-3
+    kept = list(list(msg)[0].states)
+    assert len(kept) == (len(t) - 1) // 2 + 1 + ((len(t) - 1) % 2)
+    dropped = np.arange(1, len(t) - 1, 2)
+    epochs = Time(EPOCH, scale="utc") + TimeDelta(t[dropped], format="sec")
+    err = [np.linalg.norm(msg(e).position * 1000.0 - states["chief"][k, :3]) for e, k in zip(epochs, dropped)]
+    assert 1e-7 < max(err) < 1e-3  # an interpolation, not the samples themselves
 
 
-def test_epoch_string_carries_nanoseconds():
-    e = datetime(2010, 1, 1, tzinfo=UTC)
-    assert epoch_string(e, 0.0) == "2010-01-01T00:00:00.000000000"
-    assert epoch_string(e, 86399.9999999996) == "2010-01-02T00:00:00.000000000"
-    assert epoch_string(e, 61.25) == "2010-01-01T00:01:01.250000000"
+def test_window_and_one_spacecraft(tmp_path):
+    run_dir = tmp_path / "run"
+    (tmp_path / "s.toml").write_text(scenario_text("propagation"))
+    assert CliRunner().invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
+    res = CliRunner().invoke(app, ["export-oem", str(run_dir), "--spacecraft", "deputy", "--start", "73",
+                                   "--stop", "2010-06-01T12:10:00", "--out", str(tmp_path / "w")])
+    assert res.exit_code == 0, res.stdout + res.stderr
+    assert [p.name for p in (tmp_path / "w").iterdir()] == ["ephemeris_deputy.oem"]
+    seg = list(oem.OrbitEphemerisMessage.open(tmp_path / "w" / "ephemeris_deputy.oem"))[0]
+    t, _ = read_ephemerides(run_dir)
+    inside = t[(t >= 73 - 1e-9) & (t <= 600 + 1e-9)]
+    sv = list(seg.states)
+    assert len(sv) == len(inside)
+    assert abs((sv[0].epoch - Time(EPOCH, scale="utc")).to_value("s") - inside[0]) < 1e-6
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--spacecraft", "nobody"], "--spacecraft"),
+    (["--step-s", "5"], "--step-s"),
+    (["--start", "yesterday"], "--start"),
+    (["--start", "600", "--stop", "10"], "--stop"),
+    (["--degree", "4"], "--degree"),
+    (["--out", "x.oem"], "--out"),
+])
+def test_bad_export_options_name_the_flag(args, word, tmp_path):
+    run_dir = tmp_path / "run"
+    (tmp_path / "s.toml").write_text(scenario_text("propagation"))
+    assert CliRunner().invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
+    res = CliRunner().invoke(app, ["export-oem", str(run_dir), *args])
+    assert res.exit_code == 2
+    assert word in res.stderr and "Traceback" not in res.stderr
+
+
+def test_utc_labels_carry_nanoseconds_and_tai_matches_erfa():
+    import erfa
+
+    assert utc_iso("2010-01-01T00:00:00", [0.0, 86399.9999999996, 61.25]) == [
+        "2010-01-01T00:00:00.000000000", "2010-01-02T00:00:00.000000000", "2010-01-01T00:01:01.250000000"]
+    for epoch, (y, m, d) in (("2010-06-01T12:00:00", (2010, 6, 1)), ("2017-03-04T00:00:00Z", (2017, 3, 4)),
+                             ("1999-01-01T00:00:00", (1999, 1, 1))):
+        dat = erfa.dat(y, m, d, 0.5)
+        # erfa: UTC -> TAI as two-part Julian dates; TAI seconds since 1958-01-01 TAI.
+        jd1, jd2 = erfa.dtf2d("UTC", y, m, d, int(epoch[11:13]), 0, 0.0)
+        tai1, tai2 = erfa.utctai(jd1, jd2)
+        want = ((tai1 - 2436204.5) + tai2) * 86400.0
+        assert tai_seconds(epoch, np.array([0.0]))[0] == pytest.approx(want, abs=1e-5), (epoch, dat)
 
 
 def test_export_of_a_non_results_dir_fails_cleanly(tmp_path: Path):

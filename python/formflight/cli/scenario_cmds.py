@@ -109,18 +109,32 @@ def _print_summary(summary: dict) -> None:
 
 
 def export_oem_cmd(
-    dir: Path = typer.Argument(..., help="Results directory written by `formflight run`."),
-    out: Path = typer.Option(None, "--out", help="OEM file (default DIR/ephemeris.oem)."),
+    dir: Path = typer.Argument(..., metavar="DIR", help="Results directory written by `formflight run`."),
+    out: Path = typer.Option(None, "--out", help="Directory for ephemeris_<name>.oem (default DIR), or one "
+                             ".oem file with --spacecraft."),
+    spacecraft: str = typer.Option(None, "--spacecraft", help="Export only this spacecraft (default: each one)."),
+    step_s: float = typer.Option(None, "--step-s", help="Output spacing, a whole multiple of the results' "
+                                 "sampling [s] (default: every sample)."),
+    start: str = typer.Option(None, "--start", help="Start of the window: seconds since the epoch [s] or an "
+                              "ISO 8601 UTC time."),
+    stop: str = typer.Option(None, "--stop", help="End of the window: seconds since the epoch [s] or an "
+                             "ISO 8601 UTC time."),
+    degree: int = typer.Option(5, "--degree", help="Hermite INTERPOLATION_DEGREE written in the files (odd) [-]."),
 ) -> None:
-    """Write the chief's and deputies' ECI ephemerides as a CCSDS OEM (KVN)."""
+    """Write each spacecraft's ECI ephemeris as a CCSDS OEM (KVN): one file per spacecraft,
+    a new segment at every impulsive velocity change."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
     from formflight.io.oem import export_oem
 
-    try:
-        path = export_oem(dir, out)
-    except ValueError as exc:
-        _fail(f"error: {exc}", 2)
-        return
-    typer.echo(f"wrote {path}")
+    with Progress(TextColumn("OEM states"), BarColumn(), MofNCompleteColumn(), console=Console(stderr=True),
+                  transient=True) as bar:
+        task = bar.add_task("oem", total=None)
+        paths = export_oem(dir, out, spacecraft=spacecraft, step_s=step_s, start=start, stop=stop, degree=degree,
+                           progress=lambda done, total: bar.update(task, completed=done, total=total))
+    for path in paths:
+        typer.echo(f"wrote {path}")
 
 
 __all__ = ["validate_cmd", "schema_cmd", "run_cmd", "export_oem_cmd"]

@@ -121,7 +121,9 @@ def write_histories(res: ClusterResults, out_dir: Path) -> list[Path]:
 
     names = res.names
     t = res.t_s
-    ephem = write_ephemerides(out_dir, t, {nm: res.states[:, i] for i, nm in enumerate(names)})
+    # Row k holds each state before that row's impulses (dv_eci_m_s[k]).
+    ephem = write_ephemerides(out_dir, t, {nm: res.states[:, i] for i, nm in enumerate(names)},
+                              {nm: res.dv_eci_m_s[:, i] for i, nm in enumerate(names)})
     dist = {"t_s": t}
     D = res.pairwise_distances()
     for i in range(len(names)):

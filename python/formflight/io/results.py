@@ -61,24 +61,59 @@ def state_columns(prefix: str, frame: str, states: np.ndarray) -> dict[str, np.n
     return cols
 
 
-def write_ephemerides(out_dir: str | Path, t_s: np.ndarray, states_eci: Mapping[str, np.ndarray]) -> Path:
-    """ECI ephemerides of named spacecraft in `ephemeris.parquet` (what export-oem reads):
-    columns t_s and `{name}_pos_eci_x_m` ... `{name}_vel_eci_z_m_s`."""
+def write_ephemerides(out_dir: str | Path, t_s: np.ndarray, states_eci: Mapping[str, np.ndarray],
+                      impulses_eci: Mapping[str, np.ndarray] | None = None) -> Path:
+    """ECI ephemerides of named spacecraft in `ephemeris.parquet` (what export-oem reads).
+
+    Parameters
+    ----------
+    out_dir : path
+        The results directory.
+    t_s : array (N,)
+        Sample times since the scenario epoch [s].
+    states_eci : mapping of name to array (N, 6)
+        ECI states [m, m/s]; at a row with an impulse, the state just before it.
+    impulses_eci : mapping of name to array (N, 3), optional
+        Impulsive velocity changes applied just after each row's state [m/s] (zero rows
+        elsewhere); export-oem starts a new OEM segment at each.
+
+    Returns
+    -------
+    Path
+        The file written: columns t_s, `{name}_pos_eci_x_m` ... `{name}_vel_eci_z_m_s` and,
+        for spacecraft with impulses, `{name}_dv_eci_x_m_s` ... `{name}_dv_eci_z_m_s`.
+    """
     cols: dict[str, np.ndarray] = {"t_s": np.asarray(t_s, dtype=float)}
     for name, st in states_eci.items():
         cols.update(state_columns(name, "eci", st))
+        dv = (impulses_eci or {}).get(name)
+        if dv is not None:
+            dv = np.asarray(dv, dtype=float)
+            for k, ax in enumerate(_AXES):
+                cols[f"{name}_dv_eci_{ax}_m_s"] = dv[:, k]
     return write_table(Path(out_dir) / EPHEMERIS_FILE, cols, metadata={"spacecraft": ",".join(states_eci)})
 
 
 def read_ephemerides(out_dir: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """(t_s, {name: ECI states (N, 6)}) from a results directory."""
+    t, states, _ = read_ephemerides_with_impulses(out_dir)
+    return t, states
+
+
+def read_ephemerides_with_impulses(out_dir: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray],
+                                                                 dict[str, np.ndarray]]:
+    """(t_s, {name: ECI states (N, 6)}, {name: impulses after each row (N, 3)}) of a results
+    directory; spacecraft without recorded impulses get zeros."""
     cols = read_table(Path(out_dir) / EPHEMERIS_FILE)
     names = [c[: -len("_pos_eci_x_m")] for c in cols if c.endswith("_pos_eci_x_m")]
-    out = {}
-    for n in names:
-        out[n] = np.column_stack([cols[f"{n}_pos_eci_{a}_m"] for a in _AXES] +
-                                 [cols[f"{n}_vel_eci_{a}_m_s"] for a in _AXES])
-    return np.asarray(cols["t_s"], dtype=float), out
+    n = len(cols["t_s"])
+    states, impulses = {}, {}
+    for nm in names:
+        states[nm] = np.column_stack([cols[f"{nm}_pos_eci_{a}_m"] for a in _AXES] +
+                                     [cols[f"{nm}_vel_eci_{a}_m_s"] for a in _AXES])
+        impulses[nm] = (np.column_stack([cols[f"{nm}_dv_eci_{a}_m_s"] for a in _AXES])
+                        if f"{nm}_dv_eci_x_m_s" in cols else np.zeros((n, 3)))
+    return np.asarray(cols["t_s"], dtype=float), states, impulses
 
 
 def write_manifest(out_dir: str | Path, *, scenario: Mapping[str, Any], seed: int, wall_time_s: float,
