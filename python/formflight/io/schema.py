@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import json
 import re
 from collections.abc import Iterator, Mapping
 
@@ -119,7 +120,13 @@ def arrow_table(columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] |
     if epoch is not None:
         file_meta.setdefault("epoch_utc", str(epoch))
         file_meta.setdefault("time_scale", "UTC")
-    used = {f.metadata[b"frame"].decode() for f in fields if f.metadata and b"frame" in f.metadata}
+    # The same per-column units and frames as file-level JSON too: readers that drop field
+    # metadata (polars, pandas) still see them (`read_parquet_metadata(path)["units"]`).
+    file_meta["units"] = json.dumps({f.name: f.metadata[b"unit"].decode() for f in fields})
+    frames = {f.name: f.metadata[b"frame"].decode() for f in fields if b"frame" in f.metadata}
+    if frames:
+        file_meta["frames_of_columns"] = json.dumps(frames)
+    used = set(frames.values())
     for fr in sorted(used):
         file_meta.setdefault(f"frame.{fr}", FRAME_TEXT[fr])
     return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=file_meta or None))
