@@ -33,6 +33,8 @@ def typename(ann):
     s = s.replace("Annotated[int, BeforeValidator(func=<function _whole at", "int").split(" at 0x")[
         0
     ]
+    if s.startswith("list[Annotated["):
+        return "table array (the mission phases below)"
     if "Literal" in s:
         return "one of " + ", ".join(repr(a) for a in typing.get_args(ann))
     if "_whole" in s or s.startswith("Annotated[int"):
@@ -43,6 +45,7 @@ def typename(ann):
         "bool": "true/false",
         "str": "string",
         "float | None": "number (optional)",
+        "str | None": "string (optional)",
     }.get(s, s)
 
 

@@ -136,6 +136,12 @@ def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
     summary.setdefault("seed", seed)
     summary.setdefault("wall_time_s", wall)
     write_json(out / "summary.json", summary)
-    write_manifest(out, scenario=scenario.model_dump(mode="json"), seed=seed, wall_time_s=wall,
-                   extra={"kind": scenario.kind})
+    extra: dict[str, Any] = {"kind": scenario.kind}
+    if getattr(scenario, "chief", None) is not None:
+        # The orbit the run started from, whatever gave it (elements, TLE, state, file).
+        from formflight import Gravity
+        from formflight.runners.chief_start import chief_start
+
+        extra["chief_start"] = chief_start(scenario, Gravity.egm2008(scenario.dynamics.gravity_degree)).manifest()
+    write_manifest(out, scenario=scenario.model_dump(mode="json"), seed=seed, wall_time_s=wall, extra=extra)
     return summary

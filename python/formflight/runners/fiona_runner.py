@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from formflight import Gravity
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
 from formflight.fiona.station_keeping import run_station_keeping
@@ -15,6 +16,7 @@ from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec
 from formflight.runners import figures_wanted, register, report_progress
+from formflight.runners.chief_start import chief_start
 from formflight.scenario import station_keeping as sk
 
 _CHIEF = [f"chief_{q}_eci_{a}_{u}" for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"]
@@ -23,8 +25,9 @@ _DEPUTY = [c.replace("chief_", "deputy_") for c in _CHIEF]
 
 def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaConfig:
     """The FIONA settings a station-keeping or mission scenario describes."""
-    o, d, t, g, a = sc.chief, sc.dynamics, sc.thruster, sc.gnc, sc.attitude
-    altitude = o.semi_major_axis_m() - 6378136.3
+    d, t, g, a = sc.dynamics, sc.thruster, sc.gnc, sc.attitude
+    o = chief_start(sc, Gravity.egm2008(d.gravity_degree))
+    altitude = o.a_m - 6378136.3
     q_pos, q_vel = sc.lqr.q_pos_scale, sc.lqr.q_vel_scale
     return FionaConfig(
         altitude_m=altitude, e=o.e, inc_deg=o.inc_deg, raan_deg=o.raan_deg, argp_deg=o.argp_deg, nu_deg=o.nu_deg,
@@ -83,7 +86,7 @@ def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, s
     s = r.summary
     return {
         "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
-        "reference": sc.formation.resolved_reference(sc.chief.e), "orbits": sc.orbits,
+        "reference": sc.formation.resolved_reference(cfg.e), "orbits": sc.orbits,
         "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
         "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
         "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],

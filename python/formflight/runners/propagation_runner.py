@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 
 from formflight import Drag, Gravity, propagate
-from formflight.elements import elements_to_state
 from formflight.frames import eci_from_rel_hill, rel_state_hill
 from formflight.io.results import state_columns, write_ephemerides
 from formflight.io.tables import write_table
 from formflight.runners import register
+from formflight.runners.chief_start import chief_start
 from formflight.scenario.propagation import PropagationScenario
 
 RELATIVE_FILE = "relative.parquet"
@@ -51,10 +51,8 @@ def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag):
 def run_propagation(sc: PropagationScenario, out_dir: Path, seed: int) -> dict:
     gravity = Gravity.egm2008(sc.dynamics.gravity_degree)
     drag = Drag(sc.dynamics.ballistic_coeff_kg_m2) if sc.dynamics.drag else None
-    o = sc.chief
-    a = o.semi_major_axis_m()
-    chief0 = elements_to_state(a, o.e, math.radians(o.inc_deg), math.radians(o.raan_deg),
-                               math.radians(o.argp_deg), math.radians(o.nu_deg), gravity=gravity)
+    start = chief_start(sc, gravity)
+    a, chief0 = start.a_m, start.state_eci
     duration = sc.orbits * 2 * math.pi * math.sqrt(a**3 / gravity.mu)
     t, chief = _trajectory(chief0, duration, sc, gravity, drag)
     ephem = {"chief": chief}

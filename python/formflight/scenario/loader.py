@@ -12,6 +12,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
+from formflight.scenario.chief_sources import source_problems
 from formflight.scenario.cluster import ClusterScenario
 from formflight.scenario.common import Problem, Strict, join
 from formflight.scenario.propagation import PropagationScenario
@@ -189,6 +190,7 @@ def cross_field_problems(model: BaseModel) -> Iterator[Problem]:
     """Checks across keys of a scenario whose keys are each valid on their own."""
     yield from _walk(model, "")
     yield from dispersion_problems(model)
+    yield from source_problems(model)
 
 
 def builtin_names() -> list[str]:

@@ -8,8 +8,8 @@ from typing import Literal
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
+from formflight.scenario.chief_sources import Chief, default_chief
 from formflight.scenario.common import (
-    ChiefOrbit,
     Dynamics,
     Problem,
     Real,
@@ -29,7 +29,7 @@ class PropagationScenario(ScenarioBase):
     """Propagate the chief (and deputies) for a whole number of chief orbits."""
 
     kind: Literal["propagation"] = Field("propagation", description="Scenario kind (selects the model and the runner).")
-    chief: ChiefOrbit = Field(default_factory=ChiefOrbit)
+    chief: Chief = Field(default_factory=default_chief)
     dynamics: Dynamics = Field(default_factory=Dynamics)
     deputies: list[DeputyStart] = Field(default_factory=list, max_length=100)
     orbits: Whole = Field(1, ge=1, le=10_000, description="Chief orbital periods to propagate [-].")

@@ -10,8 +10,8 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
+from formflight.scenario.chief_sources import Chief, default_chief
 from formflight.scenario.common import (
-    ChiefOrbit,
     Dynamics,
     Problem,
     Real,
@@ -147,7 +147,7 @@ class Navigation(Strict):
 class SpacecraftScenario(ScenarioBase):
     """Settings shared by station keeping and the mission."""
 
-    chief: ChiefOrbit = Field(default_factory=ChiefOrbit)
+    chief: Chief = Field(default_factory=default_chief)
     dynamics: Dynamics = Field(default_factory=Dynamics)
     deputy: Deputy = Field(default_factory=Deputy)
     thruster: Thruster = Field(default_factory=Thruster)

@@ -1,0 +1,49 @@
+"""The chief's initial state and osculating elements, whatever the scenario gives: elements,
+a TLE, a GCRF state or a CCSDS file (see formflight.scenario.chief_sources)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from formflight.elements import elements_to_state, state_to_elements
+from formflight.gravity import Gravity
+from formflight.scenario.chief_sources import source_of, source_state_gcrf
+
+
+@dataclass(frozen=True)
+class ChiefStart:
+    """State (6,) [m, m/s] in the simulation's inertial frame and its osculating elements."""
+
+    state_eci: np.ndarray
+    a_m: float
+    e: float
+    inc_deg: float
+    raan_deg: float
+    argp_deg: float
+    nu_deg: float
+    source: str
+
+    def manifest(self) -> dict[str, Any]:
+        return {"source": self.source, "a_m": self.a_m, "altitude_m": self.a_m - 6378136.3, "e": self.e,
+                "inc_deg": self.inc_deg, "raan_deg": self.raan_deg, "argp_deg": self.argp_deg,
+                "nu_deg": self.nu_deg, "state_eci": [float(v) for v in self.state_eci]}
+
+
+def chief_start(scenario: Any, gravity: Gravity) -> ChiefStart:
+    """The chief's start of `scenario` under `gravity` (its mu defines the elements)."""
+    o = scenario.chief
+    src = source_of(o)
+    if src is None:
+        a = o.semi_major_axis_m()
+        x = elements_to_state(a, o.e, math.radians(o.inc_deg), math.radians(o.raan_deg),
+                              math.radians(o.argp_deg), math.radians(o.nu_deg), gravity=gravity)
+        return ChiefStart(np.asarray(x, dtype=float), a, o.e, o.inc_deg, o.raan_deg, o.argp_deg, o.nu_deg,
+                          "elements")
+    x = np.asarray(source_state_gcrf(o, scenario.epoch_utc), dtype=float)
+    el = state_to_elements(x, gravity=gravity)
+    return ChiefStart(x, el.a_m, el.e, math.degrees(el.inc), math.degrees(el.raan), math.degrees(el.argp),
+                      math.degrees(el.nu), src)
