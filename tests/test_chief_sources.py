@@ -37,7 +37,7 @@ def astropy_gcrs(epoch: str) -> np.ndarray:
 
 
 def propagation(chief_toml: str, epoch: str | None = START) -> str:
-    head = f'schema_version = 1\nkind = "propagation"\norbits = 1\noutput_step_s = 60.0\n'
+    head = 'schema_version = 1\nkind = "propagation"\norbits = 1\noutput_step_s = 60.0\n'
     if epoch is not None:
         head += f'epoch_utc = "{epoch}"\n'
     return head + '[dynamics]\nstep_s = 10.0\n' + chief_toml
