@@ -111,7 +111,8 @@ def rows(model, prefix, out, seen):
                 typename(f.annotation),
                 unit(name),
                 dv,
-                (f.description or "").replace("|", "\\|"),
+                # `][` would read as a Markdown reference link ("[.fff][Z]").
+                (f.description or "").replace("|", "\\|").replace("][", "]\\["),
             )
         )
 

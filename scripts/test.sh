@@ -11,10 +11,14 @@ if ! command -v chromium >/dev/null 2>&1; then
         echo "chromium is needed for the report test: install Debian's chromium package" >&2
     fi
 fi
-python3 -m pip install --quiet -e '.[test]'
+python3 -m pip install --quiet -e '.[test,docs]'
 # Hygiene: formatting and lints (the ruff version comes with the test extra).
 cargo fmt --all --check
 cargo clippy --release -p formflight-core --all-targets -- -D warnings
 python3 -m ruff check python tests bench examples scripts
 cargo test --release -p formflight-core
 python3 -m pytest -q
+# The documentation site, warnings as errors (broken links, docstrings that do not parse).
+NO_MKDOCS_2_WARNING=1 python3 -m mkdocs build --strict --quiet --site-dir "$(mktemp -d)"
+# The manylinux wheel installs and flies the CanX-4&5 mission where no Rust toolchain is.
+bash scripts/wheel_check.sh canx45

@@ -100,7 +100,11 @@ def write_report(path: Path, summary: dict, figures: dict[str, Path], history: d
     for w in summary.get("warnings", []):
         parts.append(f'<p class="warn">warning: {html.escape(w)}</p>')
     parts.append("<h2>Hill-frame path (interactive)</h2>")
-    parts.append(_hill_path_3d(history, summary["phases"]))
+    try:
+        parts.append(_hill_path_3d(history, summary["phases"]))
+    except ImportError:
+        # plotly is the optional `report` extra; the rest of the report needs only matplotlib.
+        parts.append("<p class='warn'>The interactive 3D path needs plotly: pip install 'formflight[report]'.</p>")
     for caption, p in figures.items():
         parts.append(f"<h2>{html.escape(caption)}</h2>")
         parts.append(_png(p, caption))

@@ -1,0 +1,64 @@
+site_name: formflight
+site_description: Satellite formation-flying GNC simulator and flight-software workbench
+docs_dir: docs
+site_dir: site
+strict: true
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+markdown_extensions:
+  - tables
+  - admonition
+  - toc:
+      permalink: true
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [python]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            filters: ["!^_"]
+nav:
+  - Home: index.md
+  - Scenarios: scenarios.md
+  - Frames: frames.md
+  - Units: units.md
+  - Monte Carlo: montecarlo.md
+  - Validation: validation.md
+  - Performance: performance.md
+  - Design decisions: design_decisions.md
+  - Models:
+      - models/attitude_prediction.md
+      - models/clohessy_wiltshire.md
+      - models/cluster_navigation.md
+      - models/drag.md
+      - models/formation_ekf.md
+      - models/gps_measurements.md
+      - models/gps_outages.md
+      - models/hill_frame_rotation.md
+      - models/integrators.md
+      - models/kepler_elements.md
+      - models/lqr_station_keeping.md
+      - models/mission_sequencer.md
+      - models/multirate_scheduler.md
+      - models/oem_export.md
+      - models/potential_field.md
+      - models/pwm_thrusting.md
+      - models/reconfiguration_maneuvers.md
+      - models/reconfiguration_stm.md
+      - models/reference_tracking.md
+      - models/reference_trajectories.md
+      - models/thruster.md
+      - models/tle_start.md
+      - models/two_impulse_targeting.md
+      - models/yamanaka_ankersen.md
+      - models/zonal_gravity.md
+  - API reference: api.md
