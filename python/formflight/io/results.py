@@ -46,6 +46,7 @@ def write_json(path: str | Path, data: Mapping[str, Any]) -> Path:
 
 
 def read_json(path: str | Path) -> dict:
+    """The JSON object in `path` (summary.json, manifest.json, ...)."""
     return json.loads(Path(path).read_text(encoding="utf-8"))
 
 

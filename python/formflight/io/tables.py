@@ -12,8 +12,28 @@ from formflight.io.schema import arrow_table
 
 
 def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None) -> Path:
-    """Write equal-length columns to `path` (.parquet or .csv) via a temporary file and a
-    rename, so a failed write never leaves a half-written file behind."""
+    """Write equal-length columns to `path` atomically (temporary file, fsync, rename).
+
+    Parameters
+    ----------
+    path : path
+        A ``.parquet`` or ``.csv`` file.
+    columns : mapping of str to array (N,)
+        Unit- and frame-suffixed column names (``t_s``, ``chief_pos_eci_x_m``, ...).
+    metadata : mapping of str to str, optional
+        File-level key/values (Parquet only).
+
+    Returns
+    -------
+    Path
+        `path`. A Parquet file gets `t_s` first, epoch columns inside a run (see
+        `formflight.io.schema.arrow_table`), bool/int dtypes and per-field units.
+
+    Examples
+    --------
+    >>> write_table("orbit.parquet", {"t_s": np.arange(3.0), "radius_m": np.full(3, 7e6)})  # doctest: +SKIP
+    PosixPath('orbit.parquet')
+    """
     path = Path(path)
     lengths = {k: len(v) for k, v in columns.items()}
     if len(set(lengths.values())) > 1:
@@ -33,6 +53,7 @@ def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: M
 
 
 def read_table(path: str | Path) -> dict[str, np.ndarray]:
+    """Columns of a ``.parquet`` or ``.csv`` table as numpy arrays, by name."""
     path = Path(path)
     if path.suffix == ".parquet":
         import pyarrow.parquet as pq
