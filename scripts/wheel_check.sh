@@ -22,7 +22,7 @@ if PATH="$clean_path" command -v cargo >/dev/null 2>&1 || PATH="$clean_path" com
     echo "a Rust toolchain is on the clean PATH; the check would not prove anything" >&2
     exit 1
 fi
-env -i HOME="$work" PATH="$clean_path" "$work/venv/bin/python" -m pip install --quiet --no-deps "$wheel"
+env -i HOME="$work" PATH="$clean_path" PIP_DISABLE_PIP_VERSION_CHECK=1 "$work/venv/bin/python" -m pip install --quiet --no-deps "$wheel"
 cd "$work"
 env -i HOME="$work" PATH="$clean_path" "$work/venv/bin/python" -c \
     "import formflight, sys; assert formflight.__file__.startswith('$work/venv'), formflight.__file__; print('formflight', formflight.__version__, 'from', formflight.__file__)"
