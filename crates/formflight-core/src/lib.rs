@@ -16,6 +16,7 @@ pub mod integrators;
 pub mod nav;
 pub mod propagation;
 pub mod relative;
+pub mod rng;
 pub mod sim;
 
 pub use error::{FfError, FfResult};

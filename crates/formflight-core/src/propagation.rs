@@ -78,7 +78,7 @@ pub fn propagate_keeping(
     integ: Integrator,
     fm: &ForceModel,
 ) -> FfResult<(Trajectory, Option<FfError>)> {
-    validate_state("state0", x0, body_floor(fm))?;
+    validate_state("state0", x0, impact_floor_radius_m(fm))?;
     require_positive("duration", duration_s)?;
     let rhs = ForceRhs::coast(fm);
     match integ {
@@ -88,7 +88,7 @@ pub fn propagate_keeping(
             let mut states = Vec::with_capacity(times.len());
             let mut x = *x0;
             states.push(x);
-            let floor = body_floor(fm);
+            let floor = impact_floor_radius_m(fm);
             let mut error = None;
             for w in times.windows(2) {
                 x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
@@ -177,7 +177,7 @@ pub fn propagate_final(
     integ: Integrator,
     fm: &ForceModel,
 ) -> FfResult<State6> {
-    validate_state("state0", x0, body_floor(fm))?;
+    validate_state("state0", x0, impact_floor_radius_m(fm))?;
     require_positive("duration", duration_s)?;
     let rhs = ForceRhs::coast(fm);
     match integ {
@@ -211,10 +211,13 @@ pub fn propagate_final(
     }
 }
 
-/// Radius below which a state is rejected: the equatorial radius less 30 km, so that
-/// polar states of an oblate Earth (polar radius ~21 km less) stay valid.
-fn body_floor(fm: &ForceModel) -> f64 {
-    fm.gravity.radius_m - 30_000.0
+/// Depth below the gravity model's equatorial radius at which a body counts as impacted:
+/// 30 km, so that polar states of an oblate Earth (polar radius ~21 km less) stay valid.
+pub const IMPACT_DEPTH_M: f64 = 30e3;
+
+/// Radius below which a state is rejected or a run stops with an impact [m].
+pub fn impact_floor_radius_m(fm: &ForceModel) -> f64 {
+    fm.gravity.radius_m - IMPACT_DEPTH_M
 }
 
 #[cfg(test)]

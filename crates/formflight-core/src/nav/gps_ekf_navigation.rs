@@ -9,13 +9,13 @@
 
 use super::ekf::{EkfTuning, FormationEkf, Mat12, Vec12};
 use super::gps::{measure, GpsMeasurement, GpsNoise};
-use super::navigator::{KnownBurn, NavEstimate, Navigator};
+use super::navigator::{KnownBurn, NavDiagnostics, NavEstimate, Navigator};
 use super::outages::{OutageSettings, OutageTimeline};
 use crate::dynamics::ForceModel;
 use crate::error::FfResult;
 use crate::frames::hill_from_eci;
 use crate::frames::hill_perturbed::{hill_angular_velocity_perturbed, rel_state_hill_model};
-use crate::sim::rng::{stream, Component};
+use crate::rng::{stream, Component};
 use crate::{State6, Vec3};
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
@@ -67,23 +67,6 @@ impl NavSettings {
         }
         Ok(())
     }
-}
-
-/// Diagnostics of the latest update (truth is used only here, never by the flight code).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NavDiagnostics {
-    pub gps_available: bool,
-    pub nees: f64,
-    /// 1-sigma of the relative position estimate (sqrt of the trace of its covariance) [m].
-    pub rel_pos_sigma_m: f64,
-    /// Per-axis 1-sigmas (ECI) of the relative position [m] and velocity [m/s] estimates.
-    pub rel_pos_sigma_eci_m: Vec3,
-    pub rel_vel_sigma_eci_m_s: Vec3,
-    /// Pre-fit residual of the relative position measurement, ECI [m].
-    pub rel_pos_residual_m: Vec3,
-    /// Estimation errors, ECI: relative position [m] and velocity [m/s].
-    pub rel_pos_error_m: Vec3,
-    pub rel_vel_error_m_s: Vec3,
 }
 
 pub struct GpsEkfNavigation {

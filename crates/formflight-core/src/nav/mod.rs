@@ -6,5 +6,5 @@ pub mod gps_ekf_navigation;
 pub mod navigator;
 pub mod outages;
 
-pub use gps_ekf_navigation::{ControlState, GpsEkfNavigation, NavDiagnostics, NavSettings};
-pub use navigator::{KnownBurn, NavEstimate, Navigator, PerfectNavigation};
+pub use gps_ekf_navigation::{ControlState, GpsEkfNavigation, NavSettings};
+pub use navigator::{KnownBurn, NavDiagnostics, NavEstimate, Navigator, PerfectNavigation};

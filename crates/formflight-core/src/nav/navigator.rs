@@ -1,6 +1,5 @@
 //! The interface between the truth simulation and the flight software's knowledge.
 
-use super::gps_ekf_navigation::NavDiagnostics;
 use crate::{State6, Vec3};
 
 /// A deputy firing the flight software knows of, within one navigation interval.
@@ -15,6 +14,23 @@ pub struct KnownBurn {
     /// Whole on-time of the firing this part belongs to [s]: its execution error is one
     /// draw for the whole firing, which the filter spreads over the parts.
     pub firing_duration_s: f64,
+}
+
+/// Diagnostics of the latest update (truth is used only here, never by the flight code).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NavDiagnostics {
+    pub gps_available: bool,
+    pub nees: f64,
+    /// 1-sigma of the relative position estimate (sqrt of the trace of its covariance) [m].
+    pub rel_pos_sigma_m: f64,
+    /// Per-axis 1-sigmas (ECI) of the relative position [m] and velocity [m/s] estimates.
+    pub rel_pos_sigma_eci_m: Vec3,
+    pub rel_vel_sigma_eci_m_s: Vec3,
+    /// Pre-fit residual of the relative position measurement, ECI [m].
+    pub rel_pos_residual_m: Vec3,
+    /// Estimation errors, ECI: relative position [m] and velocity [m/s].
+    pub rel_pos_error_m: Vec3,
+    pub rel_vel_error_m_s: Vec3,
 }
 
 /// What the controller sees at a GNC tick.

@@ -145,7 +145,7 @@ impl OutageTimeline {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::rng::stream;
+    use crate::rng::stream;
 
     #[test]
     fn counts_and_durations_follow_settings() {

@@ -1,6 +1,6 @@
 //! Settings of a chief-deputy formation simulation (FIONA) and their validation.
 
-use crate::actuators::{PwmSettings, ThrusterSettings};
+use crate::actuators::{PwmSettings, Thruster, ThrusterSettings};
 use crate::control::Lqr;
 use crate::dynamics::ForceModel;
 use crate::error::{require_positive, FfError, FfResult};
@@ -80,6 +80,60 @@ pub struct PlannedBurn {
     pub direction_hill: crate::Vec3,
 }
 
+/// Reject a segment duration that is not a finite time > 0.
+pub fn require_duration(duration_s: f64) -> FfResult<()> {
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return Err(FfError::invalid(
+            "duration_s",
+            duration_s,
+            "must be a finite duration > 0 s",
+        ));
+    }
+    Ok(())
+}
+
+/// Check a maneuver's burns: each inside the maneuver and along a finite non-zero direction.
+pub fn validate_burns(burns: &[PlannedBurn], duration_s: f64) -> FfResult<()> {
+    require_duration(duration_s)?;
+    for (k, b) in burns.iter().enumerate() {
+        if !(b.start_s >= 0.0 && b.duration_s >= 0.0 && b.start_s + b.duration_s <= duration_s) {
+            return Err(FfError::invalid(
+                &format!("burns[{k}]"),
+                format!("start {} s, on-time {} s", b.start_s, b.duration_s),
+                &format!("must start at >= 0 s and end by the maneuver end ({duration_s} s)"),
+            ));
+        }
+        if !(b.direction_hill.norm() > 0.0 && b.direction_hill.iter().all(|v| v.is_finite())) {
+            return Err(FfError::invalid(
+                &format!("burns[{k}].direction_hill"),
+                format!("{:?}", b.direction_hill.as_slice()),
+                "must be a finite non-zero vector",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The thruster's running totals at one instant, to summarize a segment from.
+#[derive(Debug, Clone, Copy)]
+pub struct Totals {
+    pub dv_m_s: f64,
+    pub mass_kg: f64,
+    pub on_time_s: f64,
+    pub firings: usize,
+}
+
+impl Totals {
+    pub fn of(thruster: &Thruster, firings: usize) -> Self {
+        Totals {
+            dv_m_s: thruster.dv_m_s,
+            mass_kg: thruster.mass_kg,
+            on_time_s: thruster.on_time_total_s,
+            firings,
+        }
+    }
+}
+
 /// What a segment of the run did.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SegmentSummary {
@@ -95,4 +149,27 @@ pub struct SegmentSummary {
     pub rms_tracking_error_m: f64,
     pub max_tracking_error_m: f64,
     pub firings: usize,
+}
+
+impl SegmentSummary {
+    /// The segment from `start_s` (totals `a`) to `end_s` (totals `b`).
+    pub fn between(
+        start_s: f64,
+        end_s: f64,
+        a: &Totals,
+        b: &Totals,
+        rms_m: f64,
+        max_m: f64,
+    ) -> Self {
+        SegmentSummary {
+            start_s,
+            end_s,
+            dv_m_s: b.dv_m_s - a.dv_m_s,
+            propellant_kg: a.mass_kg - b.mass_kg,
+            on_time_s: b.on_time_s - a.on_time_s,
+            rms_tracking_error_m: rms_m,
+            max_tracking_error_m: max_m,
+            firings: b.firings - a.firings,
+        }
+    }
 }

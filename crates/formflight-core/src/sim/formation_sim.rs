@@ -1,136 +1,46 @@
-//! The chief-deputy formation simulation: truth propagation, the FIONA flight loop
-//! (navigation, reference, LQR, PWM, attitude prediction) and planned maneuvers.
+//! The chief-deputy formation simulation: truth propagation and its segments (station
+//! keeping, planned maneuvers, coasting). The flight software's per-period cycle is in
+//! `fiona_cycle`, the record rows in `formation_history`.
 //!
 //! Rate groups on integer ticks: truth integration every `step_s`, GNC every
 //! `gnc_period_s`, PWM periods every `pwm.period_s` counted from each segment start.
-//! A PWM period: at its start the command is planned (with prediction: the onboard
-//! propagator runs the estimated states open loop to the thrust-window start and the
-//! attitude target is the command direction there; re-targeted every GNC tick while
-//! slewing); at the window start the thruster fires for the PWM on-time along the axis
-//! as actually pointed. Without prediction the command of the period start is flown
-//! unchanged at the window start.
 
-use super::formation_config::{FormationConfig, FormationSegment, PlannedBurn, SegmentSummary};
+use super::fiona_cycle::{FionaCycle, PwmSchedule};
+use super::formation_config::{
+    require_duration, validate_burns, FormationConfig, FormationSegment, PlannedBurn,
+    SegmentSummary, Totals,
+};
+use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
-use super::rng::{stream, Component};
-use super::ticks::{s_from_ticks, ticks_from_s, RateGroup};
-use crate::actuators::{on_time_s, SlewModel, Thruster};
+use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
+use crate::actuators::{SlewModel, Thruster};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
 use crate::guidance::ReferenceTracker;
 use crate::integrators::rk4_step;
 use crate::nav::{KnownBurn, NavEstimate, Navigator, PerfectNavigation};
+use crate::propagation::impact_floor_radius_m;
+use crate::rng::{stream, Component};
 use crate::{State6, Vec3};
 use nalgebra::SVector;
 use rand_pcg::Pcg64Mcg;
 
 type State12 = SVector<f64, 12>;
 
-/// Columns of the time history, one row per record tick.
-pub const HISTORY_COLUMNS: [&str; 75] = [
-    "t_s",
-    "phase_index",
-    "chief_pos_eci_x_m",
-    "chief_pos_eci_y_m",
-    "chief_pos_eci_z_m",
-    "chief_vel_eci_x_m_s",
-    "chief_vel_eci_y_m_s",
-    "chief_vel_eci_z_m_s",
-    "deputy_pos_eci_x_m",
-    "deputy_pos_eci_y_m",
-    "deputy_pos_eci_z_m",
-    "deputy_vel_eci_x_m_s",
-    "deputy_vel_eci_y_m_s",
-    "deputy_vel_eci_z_m_s",
-    "rel_pos_hill_x_m",
-    "rel_pos_hill_y_m",
-    "rel_pos_hill_z_m",
-    "rel_vel_hill_x_m_s",
-    "rel_vel_hill_y_m_s",
-    "rel_vel_hill_z_m_s",
-    "ref_pos_hill_x_m",
-    "ref_pos_hill_y_m",
-    "ref_pos_hill_z_m",
-    "ref_vel_hill_x_m_s",
-    "ref_vel_hill_y_m_s",
-    "ref_vel_hill_z_m_s",
-    "est_rel_pos_hill_x_m",
-    "est_rel_pos_hill_y_m",
-    "est_rel_pos_hill_z_m",
-    "est_rel_vel_hill_x_m_s",
-    "est_rel_vel_hill_y_m_s",
-    "est_rel_vel_hill_z_m_s",
-    "u_cmd_hill_x_m_s2",
-    "u_cmd_hill_y_m_s2",
-    "u_cmd_hill_z_m_s2",
-    "axis_eci_x",
-    "axis_eci_y",
-    "axis_eci_z",
-    "target_eci_x",
-    "target_eci_y",
-    "target_eci_z",
-    "tracking_error_m",
-    "dv_m_s",
-    "mass_kg",
-    "thrusting",
-    "gps_available",
-    "nees",
-    "est_rel_pos_sigma_m",
-    "est_err_rel_pos_eci_x_m",
-    "est_err_rel_pos_eci_y_m",
-    "est_err_rel_pos_eci_z_m",
-    "est_err_rel_vel_eci_x_m_s",
-    "est_err_rel_vel_eci_y_m_s",
-    "est_err_rel_vel_eci_z_m_s",
-    "residual_rel_pos_eci_x_m",
-    "residual_rel_pos_eci_y_m",
-    "residual_rel_pos_eci_z_m",
-    "est_sigma_rel_pos_eci_x_m",
-    "est_sigma_rel_pos_eci_y_m",
-    "est_sigma_rel_pos_eci_z_m",
-    "est_sigma_rel_vel_eci_x_m_s",
-    "est_sigma_rel_vel_eci_y_m_s",
-    "est_sigma_rel_vel_eci_z_m_s",
-    "est_chief_pos_eci_x_m",
-    "est_chief_pos_eci_y_m",
-    "est_chief_pos_eci_z_m",
-    "est_chief_vel_eci_x_m_s",
-    "est_chief_vel_eci_y_m_s",
-    "est_chief_vel_eci_z_m_s",
-    "est_deputy_pos_eci_x_m",
-    "est_deputy_pos_eci_y_m",
-    "est_deputy_pos_eci_z_m",
-    "est_deputy_vel_eci_x_m_s",
-    "est_deputy_vel_eci_y_m_s",
-    "est_deputy_vel_eci_z_m_s",
-];
-
-/// Columns of the firing log, one row per firing.
-pub const FIRING_COLUMNS: [&str; 9] = [
-    "t_start_s",
-    "on_time_s",
-    "phase_index",
-    "dir_eci_x",
-    "dir_eci_y",
-    "dir_eci_z",
-    "cmd_hill_x_m_s2",
-    "cmd_hill_y_m_s2",
-    "cmd_hill_z_m_s2",
-];
-
+/// A firing under way.
 #[derive(Debug, Clone, Copy)]
-struct ActiveFiring {
-    start_s: f64,
-    end_s: f64,
-    magnitude_factor: f64,
-    direction_eci: Vec3,
+pub(super) struct ActiveFiring {
+    pub(super) start_s: f64,
+    pub(super) end_s: f64,
+    pub(super) magnitude_factor: f64,
+    pub(super) direction_eci: Vec3,
     /// Maneuver burns hold this direction in the Hill frame (errors included).
-    direction_hill: Option<Vec3>,
+    pub(super) direction_hill: Option<Vec3>,
     /// The direction the flight software believes it thrusts along: the thrust axis as
     /// the attitude determination knows it, without the thruster's own misalignment and
     /// magnitude errors; with the nominal thrust it is all the filter knows of a burn.
-    nominal_dir_eci: Vec3,
+    pub(super) nominal_dir_eci: Vec3,
 }
 
 /// Chief and deputy stacked in one 12-state, the deputy with a constant thrust
@@ -155,29 +65,32 @@ impl crate::integrators::rk4::Rhs<12> for PairRhs<'_> {
 }
 
 pub struct FormationSim {
-    pub cfg: FormationConfig,
+    cfg: FormationConfig,
     /// Current time [ticks].
     t: i64,
     step: i64,
     gnc: RateGroup,
     record: RateGroup,
+    pwm_schedule: PwmSchedule,
     pub chief: State6,
     pub deputy: State6,
     pub thruster: Thruster,
-    slew: SlewModel,
-    nav: Box<dyn Navigator>,
-    thrust_rng: Pcg64Mcg,
+    pub(super) slew: SlewModel,
+    pub(super) nav: Box<dyn Navigator>,
+    pub(super) thrust_rng: Pcg64Mcg,
+    /// One row per record tick, columns of [`HistoryRow`].
     pub history: Recorder,
+    /// One row per firing, columns of [`FiringRow`].
     pub firings: Recorder,
-    firing: Option<ActiveFiring>,
+    pub(super) firing: Option<ActiveFiring>,
     /// Burns applied since the last navigation update, for the filter's time update.
     pending_burns: Vec<KnownBurn>,
     last_nav_t_s: f64,
-    last_nav: NavEstimate,
-    u_cmd_hill: Vec3,
+    pub(super) last_nav: NavEstimate,
+    pub(super) u_cmd_hill: Vec3,
     ref_hill: State6,
     tracking_error_m: f64,
-    phase_index: usize,
+    pub(super) phase_index: usize,
 }
 
 impl FormationSim {
@@ -195,16 +108,9 @@ impl FormationSim {
         mut nav: Box<dyn Navigator>,
     ) -> FfResult<Self> {
         cfg.validate()?;
-        crate::propagation::validate_state(
-            "chief0",
-            &chief0,
-            cfg.truth_model.gravity.radius_m - 30e3,
-        )?;
-        crate::propagation::validate_state(
-            "deputy0",
-            &deputy0,
-            cfg.truth_model.gravity.radius_m - 30e3,
-        )?;
+        let floor_m = impact_floor_radius_m(&cfg.truth_model);
+        crate::propagation::validate_state("chief0", &chief0, floor_m)?;
+        crate::propagation::validate_state("deputy0", &deputy0, floor_m)?;
         let step = ticks_from_s("step_s", cfg.step_s)?;
         let gnc = RateGroup::new("gnc_period_s", cfg.gnc_period_s)?;
         let pwm = RateGroup::new("pwm_period_s", cfg.pwm.period_s)?;
@@ -224,17 +130,7 @@ impl FormationSim {
         }
         super::ticks::require_multiple("pwm_period_s", pwm, gnc)?;
         super::ticks::require_multiple("record_period_s", record, gnc)?;
-        let ws = ticks_from_s(
-            "thrust window start (pwm_period_s - thrust_window_s)",
-            cfg.pwm.window_start_s().max(1e-6),
-        )?;
-        if cfg.pwm.window_start_s() > 0.0 && ws % gnc.period != 0 {
-            return Err(FfError::invalid(
-                "thrust_window_s",
-                cfg.pwm.thrust_window_s,
-                "pwm_period_s - thrust_window_s must be a whole multiple of gnc_period_s",
-            ));
-        }
+        let pwm_schedule = PwmSchedule::new(&cfg, pwm, gnc)?;
         let thruster = Thruster::new(cfg.thruster.clone())?;
         let r = rel_state_hill_model(&cfg.truth_model, &chief0, &deputy0);
         let axis0 = eci_from_hill(&chief0) * Vec3::new(-1.0, 0.0, 0.0).normalize();
@@ -247,14 +143,15 @@ impl FormationSim {
             step,
             gnc,
             record,
+            pwm_schedule,
             chief: chief0,
             deputy: deputy0,
             thruster,
             slew,
             nav,
             thrust_rng,
-            history: Recorder::new(&HISTORY_COLUMNS),
-            firings: Recorder::new(&FIRING_COLUMNS),
+            history: HistoryRow::recorder(),
+            firings: FiringRow::recorder(),
             firing: None,
             pending_burns: Vec::new(),
             last_nav_t_s: 0.0,
@@ -264,6 +161,11 @@ impl FormationSim {
             tracking_error_m: 0.0,
             phase_index: 0,
         })
+    }
+
+    /// The settings the simulation was built with.
+    pub fn cfg(&self) -> &FormationConfig {
+        &self.cfg
     }
 
     pub fn t_s(&self) -> f64 {
@@ -295,17 +197,6 @@ impl FormationSim {
         }
     }
 
-    /// Point at a new target; a large slew is reported to the navigation (GPS lock).
-    fn retarget(&mut self, dir: &Vec3) {
-        let before = self.slew.target_eci;
-        self.slew.set_target(dir);
-        let ang = crate::actuators::attitude::angle_between(&before, &self.slew.target_eci);
-        if ang > 0.0 {
-            let t = self.t_s();
-            self.nav.notify_slew(t, ang, self.cfg.slew_rate_rad_s);
-        }
-    }
-
     fn navigate(&mut self) {
         let t = self.t_s();
         // Parts of one firing in consecutive steps merge into one part per interval.
@@ -330,128 +221,34 @@ impl FormationSim {
     }
 
     fn record_row(&mut self) {
-        let rel = self.rel_hill();
-        let c = &self.chief;
-        let d = &self.deputy;
-        let e = &self.last_nav.rel_hill;
-        let a = self.slew.axis_eci;
-        let g = self.slew.target_eci;
-        let u = self.u_cmd_hill;
-        let r = self.ref_hill;
         let nd = self.nav.diagnostics();
-        let (ec, ed) = (self.last_nav.chief_eci, self.last_nav.deputy_eci);
-        let row = [
-            self.t_s(),
-            self.phase_index as f64,
-            c[0],
-            c[1],
-            c[2],
-            c[3],
-            c[4],
-            c[5],
-            d[0],
-            d[1],
-            d[2],
-            d[3],
-            d[4],
-            d[5],
-            rel[0],
-            rel[1],
-            rel[2],
-            rel[3],
-            rel[4],
-            rel[5],
-            r[0],
-            r[1],
-            r[2],
-            r[3],
-            r[4],
-            r[5],
-            e[0],
-            e[1],
-            e[2],
-            e[3],
-            e[4],
-            e[5],
-            u[0],
-            u[1],
-            u[2],
-            a[0],
-            a[1],
-            a[2],
-            g[0],
-            g[1],
-            g[2],
-            self.tracking_error_m,
-            self.thruster.dv_m_s,
-            self.thruster.mass_kg,
-            if self.firing.is_some() { 1.0 } else { 0.0 },
-            if nd.gps_available { 1.0 } else { 0.0 },
-            nd.nees,
-            nd.rel_pos_sigma_m,
-            nd.rel_pos_error_m[0],
-            nd.rel_pos_error_m[1],
-            nd.rel_pos_error_m[2],
-            nd.rel_vel_error_m_s[0],
-            nd.rel_vel_error_m_s[1],
-            nd.rel_vel_error_m_s[2],
-            nd.rel_pos_residual_m[0],
-            nd.rel_pos_residual_m[1],
-            nd.rel_pos_residual_m[2],
-            nd.rel_pos_sigma_eci_m[0],
-            nd.rel_pos_sigma_eci_m[1],
-            nd.rel_pos_sigma_eci_m[2],
-            nd.rel_vel_sigma_eci_m_s[0],
-            nd.rel_vel_sigma_eci_m_s[1],
-            nd.rel_vel_sigma_eci_m_s[2],
-            ec[0],
-            ec[1],
-            ec[2],
-            ec[3],
-            ec[4],
-            ec[5],
-            ed[0],
-            ed[1],
-            ed[2],
-            ed[3],
-            ed[4],
-            ed[5],
-        ];
-        self.history.push(&row);
-    }
-
-    /// Start a firing now for `on_time` along the current axis (with errors), limited by
-    /// the propellant left.
-    fn start_firing(&mut self, on_time: f64, cmd_hill: &Vec3) {
-        let f = self
-            .thruster
-            .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
-        let dur = on_time.min(self.thruster.burn_time_left_s(f.magnitude_factor));
-        if dur <= 0.0 {
-            return;
+        HistoryRow {
+            t_s: self.t_s(),
+            phase_index: self.phase_index as f64,
+            chief_eci: self.chief,
+            deputy_eci: self.deputy,
+            rel_hill: self.rel_hill(),
+            ref_hill: self.ref_hill,
+            est_rel_hill: self.last_nav.rel_hill,
+            u_cmd_hill: self.u_cmd_hill,
+            axis_eci: self.slew.axis_eci,
+            target_eci: self.slew.target_eci,
+            tracking_error_m: self.tracking_error_m,
+            dv_m_s: self.thruster.dv_m_s,
+            mass_kg: self.thruster.mass_kg,
+            thrusting: self.firing.is_some(),
+            gps_available: nd.gps_available,
+            nees: nd.nees,
+            est_rel_pos_sigma_m: nd.rel_pos_sigma_m,
+            est_err_rel_pos_eci: nd.rel_pos_error_m,
+            est_err_rel_vel_eci: nd.rel_vel_error_m_s,
+            residual_rel_pos_eci: nd.rel_pos_residual_m,
+            est_sigma_rel_pos_eci: nd.rel_pos_sigma_eci_m,
+            est_sigma_rel_vel_eci: nd.rel_vel_sigma_eci_m_s,
+            est_chief_eci: self.last_nav.chief_eci,
+            est_deputy_eci: self.last_nav.deputy_eci,
         }
-        let t = self.t_s();
-        let nominal = self.slew.axis_eci;
-        self.firing = Some(ActiveFiring {
-            start_s: t,
-            end_s: t + dur,
-            magnitude_factor: f.magnitude_factor,
-            direction_eci: f.direction_eci,
-            direction_hill: None,
-            nominal_dir_eci: nominal,
-        });
-        let dvec = f.direction_eci;
-        self.firings.push(&[
-            t,
-            dur,
-            self.phase_index as f64,
-            dvec[0],
-            dvec[1],
-            dvec[2],
-            cmd_hill[0],
-            cmd_hill[1],
-            cmd_hill[2],
-        ]);
+        .push_to(&mut self.history);
     }
 
     /// Integrate one truth step, splitting at thruster switching times.
@@ -510,7 +307,7 @@ impl FormationSim {
         }
         self.chief = x.fixed_rows::<6>(0).into_owned();
         self.deputy = x.fixed_rows::<6>(6).into_owned();
-        let floor = self.cfg.truth_model.gravity.radius_m - 30e3;
+        let floor = impact_floor_radius_m(&self.cfg.truth_model);
         for (body, s) in [("chief", &self.chief), ("deputy", &self.deputy)] {
             let r = Vec3::new(s[0], s[1], s[2]).norm();
             if r < floor {
@@ -552,80 +349,21 @@ impl FormationSim {
         Ok(())
     }
 
-    /// Open-loop onboard prediction of (chief, deputy) by `horizon_s` (no thrust).
-    fn predict(&self, chief: &State6, deputy: &State6, horizon_s: f64) -> (State6, State6) {
-        if horizon_s <= 0.0 {
-            return (*chief, *deputy);
-        }
-        let m = &self.cfg.onboard_model;
-        let zero = Vec3::zeros();
-        let f = |_t: f64, x: &State6| m.derivative(x, &zero);
-        let n = (horizon_s / self.cfg.prediction_step_s).ceil().max(1.0) as usize;
-        let h = horizon_s / n as f64;
-        let (mut c, mut d) = (*chief, *deputy);
-        for k in 0..n {
-            c = rk4_step(&f, k as f64 * h, &c, h);
-            d = rk4_step(&f, k as f64 * h, &d, h);
-        }
-        (c, d)
-    }
-
-    /// Command and its ECI direction for estimated states (chief, deputy).
-    fn command(
-        &self,
-        tracker: &ReferenceTracker,
-        chief: &State6,
-        deputy: &State6,
-    ) -> FfResult<(Vec3, Vec3, State6)> {
-        let rel = rel_state_hill_model(&self.cfg.onboard_model, chief, deputy);
-        let xref = tracker.state(chief)?;
-        let u = self.cfg.lqr.command(&rel, &xref);
-        let dir = if u.norm() > 0.0 {
-            eci_from_hill(chief) * u.normalize()
-        } else {
-            self.slew.target_eci
-        };
-        Ok((u, dir, xref))
-    }
-
-    /// The control state of eq. 21: what the navigation hands the controller, with the
-    /// estimated chief as the Hill-frame origin.
-    fn nav_states(&self) -> (State6, State6) {
-        let c = self.last_nav.chief_eci;
-        (
-            c,
-            eci_state_from_rel_hill_model(&self.cfg.onboard_model, &c, &self.last_nav.rel_hill),
-        )
-    }
-
     /// The thruster's totals now, to summarize a segment from.
-    fn mark(&self) -> (f64, f64, f64, usize) {
-        (
-            self.thruster.dv_m_s,
-            self.thruster.mass_kg,
-            self.thruster.on_time_total_s,
-            self.firings.len(),
-        )
+    fn totals(&self) -> Totals {
+        Totals::of(&self.thruster, self.firings.len())
     }
 
     /// Summary of the segment that started at tick `start` with totals `mark`.
-    fn summary_since(
-        &self,
-        mark: &(f64, f64, f64, usize),
-        start: i64,
-        rms_m: f64,
-        max_m: f64,
-    ) -> SegmentSummary {
-        SegmentSummary {
-            start_s: s_from_ticks(start),
-            end_s: self.t_s(),
-            dv_m_s: self.thruster.dv_m_s - mark.0,
-            propellant_kg: mark.1 - self.thruster.mass_kg,
-            on_time_s: self.thruster.on_time_total_s - mark.2,
-            rms_tracking_error_m: rms_m,
-            max_tracking_error_m: max_m,
-            firings: self.firings.len() - mark.3,
-        }
+    fn summary_since(&self, mark: &Totals, start: i64, rms_m: f64, max_m: f64) -> SegmentSummary {
+        SegmentSummary::between(
+            s_from_ticks(start),
+            self.t_s(),
+            mark,
+            &self.totals(),
+            rms_m,
+            max_m,
+        )
     }
 
     /// Fly one station-keeping formation.
@@ -634,13 +372,7 @@ impl FormationSim {
         seg: &FormationSegment,
         settle_s: f64,
     ) -> FfResult<SegmentSummary> {
-        if !(seg.duration_s.is_finite() && seg.duration_s > 0.0) {
-            return Err(FfError::invalid(
-                "duration_s",
-                seg.duration_s,
-                "must be a finite duration > 0 s",
-            ));
-        }
+        require_duration(seg.duration_s)?;
         let mu = self.cfg.truth_model.gravity.mu;
         let truth_tracker0 = ReferenceTracker::new(
             seg.formation,
@@ -666,16 +398,9 @@ impl FormationSim {
         let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
-        let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
-        let window = ticks_from_s("pwm window", self.cfg.pwm.window_start_s().max(1e-6))?;
-        let window = if self.cfg.pwm.window_start_s() > 0.0 {
-            window
-        } else {
-            0
-        };
-        let mark = self.mark();
+        let mut cycle = FionaCycle::new(self.pwm_schedule);
+        let mark = self.totals();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
-        let mut planned: Option<(f64, Vec3)> = None;
         while self.t < end {
             let local = self.t - start;
             if self.gnc.fires(local) {
@@ -708,41 +433,7 @@ impl FormationSim {
                     n_err += 1;
                     max_err = max_err.max(self.tracking_error_m);
                 }
-                let in_period = local - pwm.period_start(local);
-                if in_period < window && self.firing.is_none() {
-                    // Plan (period start) or re-target (while slewing).
-                    let horizon = if self.cfg.attitude_prediction {
-                        s_from_ticks(window - in_period)
-                    } else {
-                        0.0
-                    };
-                    if in_period == 0 || self.cfg.attitude_prediction {
-                        let (cp, dp) = self.predict(&c_est, &d_est, horizon);
-                        let (u, dir, _xref) = self.command(tracker, &cp, &dp)?;
-                        self.retarget(&dir);
-                        self.u_cmd_hill = u;
-                        if in_period == 0 && !self.cfg.attitude_prediction {
-                            let t_on =
-                                on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm);
-                            planned = Some((t_on, u));
-                        }
-                    }
-                }
-                if in_period == window && self.firing.is_none() {
-                    let (t_on, u) = if self.cfg.attitude_prediction {
-                        let (u, _dir, _xref) = self.command(tracker, &c_est, &d_est)?;
-                        self.u_cmd_hill = u;
-                        (
-                            on_time_s(u.norm(), self.thruster.max_accel_m_s2(), &self.cfg.pwm),
-                            u,
-                        )
-                    } else {
-                        planned.take().unwrap_or((0.0, Vec3::zeros()))
-                    };
-                    if t_on > 0.0 {
-                        self.start_firing(t_on, &u);
-                    }
-                }
+                cycle.on_gnc_tick(self, tracker, local, &c_est, &d_est)?;
                 if self.record.fires(self.t) {
                     self.record_row();
                 }
@@ -764,38 +455,12 @@ impl FormationSim {
         burns: &[PlannedBurn],
         duration_s: f64,
     ) -> FfResult<SegmentSummary> {
-        if !(duration_s.is_finite() && duration_s > 0.0) {
-            return Err(FfError::invalid(
-                "duration_s",
-                duration_s,
-                "must be a finite duration > 0 s",
-            ));
-        }
-        for (k, b) in burns.iter().enumerate() {
-            if !(b.start_s >= 0.0 && b.duration_s >= 0.0 && b.start_s + b.duration_s <= duration_s)
-            {
-                return Err(FfError::invalid(
-                    &format!("burns[{k}]"),
-                    format!("start {} s, on-time {} s", b.start_s, b.duration_s),
-                    &format!("must start at >= 0 s and end by the maneuver end ({duration_s} s)"),
-                ));
-            }
-            if !(b.direction_hill.norm() > 0.0 && b.direction_hill.iter().all(|v| v.is_finite())) {
-                return Err(FfError::invalid(
-                    &format!("burns[{k}].direction_hill"),
-                    format!("{:?}", b.direction_hill.as_slice()),
-                    "must be a finite non-zero vector",
-                ));
-            }
-        }
+        validate_burns(burns, duration_s)?;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
-        let mark = self.mark();
+        let mark = self.totals();
         let mut next = 0usize;
-        let start_ticks: Vec<i64> = burns
-            .iter()
-            .map(|b| (b.start_s * 1e9).round() as i64)
-            .collect();
+        let start_ticks: Vec<i64> = burns.iter().map(|b| ticks_nearest(b.start_s)).collect();
         while self.t < end {
             let local = self.t - start;
             if self.gnc.fires(local) {
@@ -818,44 +483,7 @@ impl FormationSim {
             {
                 let b = burns[next];
                 if b.duration_s > 0.0 {
-                    let c_est = self.last_nav.chief_eci;
-                    self.slew
-                        .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
-                    let f = self
-                        .thruster
-                        .draw_firing(&self.slew.target_eci, &mut self.thrust_rng);
-                    let dur = b
-                        .duration_s
-                        .min(self.thruster.burn_time_left_s(f.magnitude_factor));
-                    let ts = s_from_ticks(start) + b.start_s;
-                    // The attitude loop holds the planned Hill direction (with the firing's
-                    // errors) in the frame it pointed with, so the held direction does not
-                    // depend on how old the last navigation fix is; the thrust then acts
-                    // along it in the true frame from the first step on.
-                    let dir_hill = crate::frames::hill_from_eci(&c_est) * f.direction_eci;
-                    let dir_eci = eci_from_hill(&self.chief) * dir_hill;
-                    let nominal = self.slew.axis_eci;
-                    self.firing = Some(ActiveFiring {
-                        start_s: ts,
-                        end_s: ts + dur,
-                        magnitude_factor: f.magnitude_factor,
-                        direction_eci: dir_eci,
-                        direction_hill: Some(dir_hill),
-                        nominal_dir_eci: nominal,
-                    });
-                    let d = dir_eci;
-                    let h = b.direction_hill;
-                    self.firings.push(&[
-                        ts,
-                        dur,
-                        self.phase_index as f64,
-                        d[0],
-                        d[1],
-                        d[2],
-                        h[0],
-                        h[1],
-                        h[2],
-                    ]);
+                    self.start_planned_burn(&b, s_from_ticks(start) + b.start_s);
                 }
                 next += 1;
             }
@@ -940,7 +568,9 @@ mod tests {
         match err {
             FfError::Impact { t_s, radius_m, .. } => {
                 assert!(
-                    radius_m < g.radius_m - 30e3 && t_s > 100.0 && t_s < 4000.0,
+                    radius_m < impact_floor_radius_m(&sim.cfg.truth_model)
+                        && t_s > 100.0
+                        && t_s < 4000.0,
                     "{t_s} {radius_m}"
                 );
                 assert!(sim.history.len() as f64 >= (t_s / 5.0).floor());

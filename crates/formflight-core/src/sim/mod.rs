@@ -1,8 +1,9 @@
 //! Simulations: the multi-rate scheduler, recorders and the formation simulation.
 
+pub mod fiona_cycle;
 pub mod formation_config;
+pub mod formation_history;
 pub mod formation_sim;
 pub mod phases;
 pub mod recorder;
-pub mod rng;
 pub mod ticks;

@@ -28,6 +28,11 @@ pub fn ticks_from_s(field: &str, s: f64) -> FfResult<i64> {
     Ok(us as i64 * 1000)
 }
 
+/// The tick nearest to `s` seconds (a time that need not be a whole microsecond).
+pub fn ticks_nearest(s: f64) -> i64 {
+    (s * TICKS_PER_S as f64).round() as i64
+}
+
 pub fn s_from_ticks(t: i64) -> f64 {
     t as f64 / TICKS_PER_S as f64
 }
