@@ -29,8 +29,34 @@ def _mu(gravity: Gravity | None) -> tuple[float, float]:
 
 
 def elements_to_state(a_m, e, inc, raan, argp, nu, *, gravity: Gravity | None = None) -> np.ndarray:
-    """ECI state (6,) [m, m/s] of an elliptic orbit. Raises ValueError naming the element
-    for e >= 1 (parabolic/hyperbolic), non-finite values, or a periapsis below the surface."""
+    """ECI state of an elliptic orbit from classical elements.
+
+    Parameters
+    ----------
+    a_m : float
+        Semi-major axis [m].
+    e : float
+        Eccentricity [-], 0 <= e < 1.
+    inc, raan, argp, nu : float
+        Inclination, right ascension of the ascending node, argument of periapsis and true
+        anomaly [rad].
+    gravity : Gravity, optional
+        Its mu [m^3/s^2] and radius [m] (default EGM2008).
+
+    Returns
+    -------
+    numpy.ndarray, shape (6,)
+        Position [m] and velocity [m/s] in ECI.
+
+    Raises
+    ------
+    ValueError
+        Naming the element: e >= 1, a non-finite value, or a periapsis below the surface.
+
+    Examples
+    --------
+    >>> x = elements_to_state(6378136.3 + 650e3, 0.001, 1.7104, 0.0, 0.0, 0.0)  # doctest: +SKIP
+    """
     mu, radius = _mu(gravity)
     vals = dict(a_m=a_m, e=e, inc=inc, raan=raan, argp=argp, nu=nu)
     for k, v in vals.items():
@@ -40,15 +66,42 @@ def elements_to_state(a_m, e, inc, raan, argp, nu, *, gravity: Gravity | None = 
 
 
 def state_to_elements(state, *, gravity: Gravity | None = None) -> Elements:
-    """Elements of an ECI state (6,). Circular orbits get argp = 0 and nu = argument of
-    latitude; equatorial orbits get raan = 0 with argp measured from the x axis."""
+    """Osculating classical elements of an ECI state.
+
+    Parameters
+    ----------
+    state : array_like, shape (6,)
+        ECI position [m] and velocity [m/s].
+    gravity : Gravity, optional
+        Its mu [m^3/s^2] (default EGM2008).
+
+    Returns
+    -------
+    Elements
+        a_m [m], e [-], inc, raan, argp, nu [rad]. Circular orbits get argp = 0 and nu =
+        argument of latitude; equatorial orbits get raan = 0 with argp from the x axis.
+    """
     mu, _ = _mu(gravity)
     return Elements(*_core.state_to_elements(float_array("state", state, (6,)), mu))
 
 
 def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray:
-    """True anomaly [rad] of ECI states (N, 6) or (6,) from the osculating geometry
-    (eqs. 15-16 of Eyer et al. 2010, in the atan2 form that stays defined as e -> 0)."""
+    """True anomaly of ECI states from the osculating geometry.
+
+    Eqs. 15-16 of Eyer et al. (2010), in the atan2 form that stays defined as e -> 0.
+
+    Parameters
+    ----------
+    states : array_like, shape (6,) or (N, 6)
+        ECI states [m, m/s].
+    gravity : Gravity, optional
+        Its mu [m^3/s^2] (default EGM2008).
+
+    Returns
+    -------
+    float or numpy.ndarray, shape (N,)
+        True anomaly [rad].
+    """
     mu, _ = _mu(gravity)
     try:
         arr = np.asarray(states, dtype=float)
@@ -61,10 +114,36 @@ def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray:
 
 
 def true_from_mean(m: float, e: float) -> float:
-    """True anomaly from mean anomaly by Kepler's equation (0 <= e < 1) [rad]."""
+    """True anomaly from mean anomaly by Kepler's equation.
+
+    Parameters
+    ----------
+    m : float
+        Mean anomaly [rad].
+    e : float
+        Eccentricity [-], 0 <= e < 1.
+
+    Returns
+    -------
+    float
+        True anomaly [rad].
+    """
     return _core.true_from_mean(float(m), float(e))
 
 
 def mean_from_true(nu: float, e: float) -> float:
-    """Mean anomaly from true anomaly [rad]."""
+    """Mean anomaly from true anomaly.
+
+    Parameters
+    ----------
+    nu : float
+        True anomaly [rad].
+    e : float
+        Eccentricity [-], 0 <= e < 1.
+
+    Returns
+    -------
+    float
+        Mean anomaly [rad].
+    """
     return _core.mean_from_true(float(nu), float(e))
