@@ -56,14 +56,16 @@ def test_scenario_writes_every_product(scenario_run):
     assert json.loads((out / "summary.json").read_text())["dv_m_s"] == s["dv_m_s"]
     dist = read_table(out / "distances.parquet")
     st = read_table(out / "ephemeris.parquet")
-    assert set(dist) == {"t_s", "dist_lead_chaser1_m", "dist_lead_chaser2_m", "dist_chaser1_chaser2_m",
-                         "min_pair_distance_m"}
+    # t_s and the absolute epoch columns of every result table, then the distances.
+    assert set(dist) == {"t_s", "epoch_utc", "epoch_tai_s", "dist_lead_chaser1_m", "dist_lead_chaser2_m",
+                         "dist_chaser1_chaser2_m", "min_pair_distance_m"}
     # The distance table agrees with the ephemerides.
     d = np.sqrt(sum((st[f"lead_pos_eci_{a}_m"] - st[f"chaser1_pos_eci_{a}_m"]) ** 2 for a in "xyz"))
     np.testing.assert_allclose(dist["dist_lead_chaser1_m"], d, rtol=1e-12)
     pairs = np.column_stack([dist[k] for k in dist if k.startswith("dist_")])
     assert np.array_equal(dist["min_pair_distance_m"], pairs.min(axis=1))
-    assert all(c == "t_s" or c.endswith(("_m", "_m_s", "_count")) for c in read_table(out / "guidance.parquet"))
+    assert all(c in ("t_s", "epoch_utc", "epoch_tai_s") or c.endswith(("_m", "_m_s", "_count"))
+               for c in read_table(out / "guidance.parquet"))
 
 
 def test_lead_flies_its_orbit_as_an_independent_propagation():
