@@ -54,7 +54,7 @@ def test_a_tle_start_agrees_with_sgp4_and_astropy_to_a_metre(tmp_path):
     assert np.linalg.norm(st["chief"][0, :3] - want[:3]) < 1.0
     assert np.linalg.norm(st["chief"][0, 3:] - want[3:]) < 1e-3
     man = read_json(tmp_path / "manifest.json")
-    assert man["chief_start"]["source"] == "tle"
+    assert man["chief_start"]["source"] == "tle" and man["chief_start"]["frame"] == "GCRF"
     assert man["chief_start"]["inc_deg"] == pytest.approx(51.64, abs=0.1)  # the TLE's inclination
 
 
@@ -118,6 +118,7 @@ def test_an_oem_written_by_formflight_starts_a_new_scenario(tmp_path):
     first = tmp_path / "a"
     run_scenario(loads_scenario(propagation(TLE_CHIEF)), first, seed=0)
     (path,) = export_oem(first, spacecraft="chief")
+    assert "REF_FRAME = GCRF" in path.read_text()  # the realisation the TLE start was given in
     t, st = read_ephemerides(first)
     later = "2019-12-09T18:30:00"
     k = int(np.flatnonzero(np.isclose(t, 1800.0))[0])

@@ -133,6 +133,7 @@ def test_one_file_per_spacecraft_read_by_oem_and_ccsds_ndm_to_a_millimetre(expor
         for seg, (tw, xw) in zip(segs, want):
             assert seg.metadata["OBJECT_NAME"] == name.upper() and seg.metadata["TIME_SYSTEM"] == "UTC"
             assert seg.metadata["INTERPOLATION"] == "HERMITE"
+            assert seg.metadata["REF_FRAME"] == "EME2000"  # elements (or a cluster): the default
             sv = list(seg.states)
             pos = np.array([s.position for s in sv]) * 1000.0
             vel = np.array([s.velocity for s in sv]) * 1000.0

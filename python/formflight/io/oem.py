@@ -17,6 +17,8 @@ from formflight.io.epochs import utc_iso
 from formflight.io.results import EPHEMERIS_FILE, read_ephemerides_with_impulses, read_json
 
 DEFAULT_EPOCH_UTC = "2010-01-01T00:00:00"
+# Chiefs given by elements (and clusters) use the realisation of formflight's validation data.
+DEFAULT_REF_FRAME = "EME2000"
 # Hermite interpolation uses positions and velocities: degree 5 takes 3 samples, and the
 # 5 s to 60 s sampling of formflight's results keeps it well under a millimetre in LEO.
 INTERPOLATION = "HERMITE"
@@ -102,7 +104,8 @@ def sampling_interval_s(t_s: np.ndarray) -> float:
 
 
 def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *, comment: str = "",
-              degree: int = DEFAULT_DEGREE, progress: Callable[[int], None] | None = None) -> Path:
+              degree: int = DEFAULT_DEGREE, ref_frame: str = "EME2000",
+              progress: Callable[[int], None] | None = None) -> Path:
     """Stream the OEM of one spacecraft to `path` (atomically).
 
     Parameters
@@ -117,6 +120,9 @@ def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *,
         The scenario epoch (t_s = 0), ISO 8601 UTC.
     degree : int
         INTERPOLATION_DEGREE of Hermite interpolation (odd; lowered for short segments).
+    ref_frame : str
+        REF_FRAME: the realisation of the simulation's inertial frame the initial states
+        were given in (GCRF, ICRF or EME2000).
     progress : callable, optional
         Called with the number of states written after each chunk.
 
@@ -135,9 +141,9 @@ def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *,
                 raise ValueError(f"{name}: ephemeris holds NaN or infinite states; an OEM needs finite states")
             ends = utc_iso(epoch_utc, seg.t_s[[0, -1]])
             f.write("\nMETA_START\n")
-            f.write("COMMENT Inertial frame of the simulation (J2000-like, no precession or nutation).\n")
+            f.write("COMMENT The simulation's inertial frame, in the realisation its initial states were given in.\n")
             f.write(f"OBJECT_NAME = {obj}\nOBJECT_ID = FORMFLIGHT-{obj}\nCENTER_NAME = EARTH\n"
-                    f"REF_FRAME = EME2000\nTIME_SYSTEM = UTC\nSTART_TIME = {ends[0]}\nSTOP_TIME = {ends[1]}\n")
+                    f"REF_FRAME = {ref_frame}\nTIME_SYSTEM = UTC\nSTART_TIME = {ends[0]}\nSTOP_TIME = {ends[1]}\n")
             n = len(seg.t_s)
             if n >= 2:
                 f.write(f"INTERPOLATION = {INTERPOLATION}\nINTERPOLATION_DEGREE = {min(degree, 2 * n - 1)}\n")
@@ -173,16 +179,18 @@ def _time_arg(value: str | float | None, flag: str, epoch_utc: str) -> float | N
 
 def plan_export(results_dir: str | Path, out: str | Path | None = None, *, spacecraft: str | None = None,
                 step_s: float | None = None, start: str | float | None = None,
-                stop: str | float | None = None) -> Iterator[tuple[Path, str, list[Segment], str, str]]:
-    """(file, spacecraft, segments, epoch, comment) of each OEM `export_oem` writes."""
+                stop: str | float | None = None) -> Iterator[tuple[Path, str, list[Segment], str, str, str]]:
+    """(file, spacecraft, segments, epoch, comment, REF_FRAME) of each OEM `export_oem` writes."""
     results_dir = Path(results_dir)
     if not (results_dir / EPHEMERIS_FILE).is_file():
         raise ValueError(f"DIR = {str(results_dir)!r}: must be a results directory holding ephemeris.parquet "
                          "(written by `formflight run`)")
-    epoch_utc, scenario_name = DEFAULT_EPOCH_UTC, ""
+    epoch_utc, scenario_name, frame = DEFAULT_EPOCH_UTC, "", DEFAULT_REF_FRAME
     if (results_dir / "manifest.json").is_file():
-        man = read_json(results_dir / "manifest.json").get("scenario", {})
+        manifest = read_json(results_dir / "manifest.json")
+        man = manifest.get("scenario", {})
         epoch_utc, scenario_name = man.get("epoch_utc", epoch_utc), man.get("name", "")
+        frame = (manifest.get("chief_start") or {}).get("frame", frame)
     t, states, impulses = read_ephemerides_with_impulses(results_dir)
     names = list(states)
     if spacecraft is not None and spacecraft not in states:
@@ -209,7 +217,7 @@ def plan_export(results_dir: str | Path, out: str | Path | None = None, *, space
             raise ValueError(f"--start = {start!r} / --stop = {stop!r}: allowed: a window that holds samples "
                              f"(the results span t_s = {t[0]:g} to {t[-1]:g} s)")
         path = out if out is not None and out.suffix == ".oem" else (out or results_dir) / f"ephemeris_{name}.oem"
-        yield path, name, segs, epoch_utc, comment
+        yield path, name, segs, epoch_utc, comment, frame
 
 
 def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacecraft: str | None = None,
@@ -248,7 +256,7 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacec
     if not (isinstance(degree, int) and degree >= 1 and degree % 2 == 1):
         raise ValueError(f"--degree = {degree!r}: allowed: an odd whole number >= 1 (Hermite interpolation)")
     plans = list(plan_export(results_dir, out, spacecraft=spacecraft, step_s=step_s, start=start, stop=stop))
-    total = sum(len(s.t_s) for _, _, segs, _, _ in plans for s in segs)
+    total = sum(len(s.t_s) for _, _, segs, _, _, _ in plans for s in segs)
     done = 0
 
     def tick(n: int) -> None:
@@ -257,5 +265,5 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacec
         if progress is not None:
             progress(done, total)
 
-    return [write_oem(path, name, segs, epoch, comment=comment, degree=degree, progress=tick)
-            for path, name, segs, epoch, comment in plans]
+    return [write_oem(path, name, segs, epoch, comment=comment, degree=degree, ref_frame=frame, progress=tick)
+            for path, name, segs, epoch, comment, frame in plans]

@@ -11,7 +11,7 @@ import numpy as np
 
 from formflight.elements import elements_to_state, state_to_elements
 from formflight.gravity import Gravity
-from formflight.scenario.chief_sources import source_of, source_state_gcrf
+from formflight.scenario.chief_sources import source_frame, source_of, source_state_gcrf
 
 
 @dataclass(frozen=True)
@@ -26,9 +26,10 @@ class ChiefStart:
     argp_deg: float
     nu_deg: float
     source: str
+    frame: str
 
     def manifest(self) -> dict[str, Any]:
-        return {"source": self.source, "a_m": self.a_m, "altitude_m": self.a_m - 6378136.3, "e": self.e,
+        return {"source": self.source, "frame": self.frame, "a_m": self.a_m, "altitude_m": self.a_m - 6378136.3, "e": self.e,
                 "inc_deg": self.inc_deg, "raan_deg": self.raan_deg, "argp_deg": self.argp_deg,
                 "nu_deg": self.nu_deg, "state_eci": [float(v) for v in self.state_eci]}
 
@@ -42,8 +43,8 @@ def chief_start(scenario: Any, gravity: Gravity) -> ChiefStart:
         x = elements_to_state(a, o.e, math.radians(o.inc_deg), math.radians(o.raan_deg),
                               math.radians(o.argp_deg), math.radians(o.nu_deg), gravity=gravity)
         return ChiefStart(np.asarray(x, dtype=float), a, o.e, o.inc_deg, o.raan_deg, o.argp_deg, o.nu_deg,
-                          "elements")
+                          "elements", source_frame(o, scenario.epoch_utc))
     x = np.asarray(source_state_gcrf(o, scenario.epoch_utc), dtype=float)
     el = state_to_elements(x, gravity=gravity)
     return ChiefStart(x, el.a_m, el.e, math.degrees(el.inc), math.degrees(el.raan), math.degrees(el.argp),
-                      math.degrees(el.nu), src)
+                      math.degrees(el.nu), src, source_frame(o, scenario.epoch_utc))

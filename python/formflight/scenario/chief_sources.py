@@ -120,7 +120,8 @@ def source_state_gcrf(chief: Any, epoch_utc: str) -> np.ndarray:
     raise ValueError("chief: no state source (tle, gcrf or ndm) given")
 
 
-def _ndm_state(ndm: NdmChief, epoch_utc: str) -> np.ndarray:
+def _ndm_pick(ndm: NdmChief, epoch_utc: str):
+    """The file's state at the scenario epoch (an NdmState)."""
     from formflight.io.ndm_read import read_ndm_states
 
     states = read_ndm_states(ndm.file)
@@ -136,13 +137,30 @@ def _ndm_state(ndm: NdmChief, epoch_utc: str) -> np.ndarray:
     if not at:
         raise SourceProblem("epoch_utc", epoch_utc, f"the epoch of a state in chief.ndm.file (it spans "
                             f"{states[0].epoch_utc} to {states[-1].epoch_utc})")
-    s = at[-1]  # at a segment break, the later segment's state (after an impulse)
+    return at[-1]  # at a segment break, the later segment's state (after an impulse)
+
+
+def _ndm_state(ndm: NdmChief, epoch_utc: str) -> np.ndarray:
+    s = _ndm_pick(ndm, epoch_utc)
     if s.ref_frame == "TEME":
         from formflight.teme import gcrf_from_teme_matrix
 
         m = gcrf_from_teme_matrix(epoch_utc)
         return np.concatenate([m @ s.state[:3], m @ s.state[3:]])
     return s.state
+
+
+def source_frame(chief: Any, epoch_utc: str) -> str:
+    """The inertial frame realisation the chief's state is given in: GCRF for a TLE or a
+    GCRF state, the file's REF_FRAME for an OEM/OPM (TEME becomes GCRF), and EME2000 for
+    elements (the realisation formflight's validation data use)."""
+    src = source_of(chief)
+    if src in ("tle", "gcrf"):
+        return "GCRF"
+    if src == "ndm":
+        frame = _ndm_pick(chief.ndm, epoch_utc).ref_frame
+        return "GCRF" if frame == "TEME" else frame
+    return "EME2000"
 
 
 def source_problems(scenario: Any) -> Iterator[Problem]:
