@@ -9,12 +9,17 @@ pub mod astro;
 pub mod cluster;
 pub mod control;
 pub mod dynamics;
+pub mod environment;
 pub mod error;
 pub mod frames;
 pub mod guidance;
 pub mod integrators;
 pub mod nav;
 pub mod propagation;
+/// The real-world environment provider and what it is built from; its files sit beside the
+/// `environment` contract, in `environment/real_world/`.
+#[path = "environment/real_world/mod.rs"]
+pub mod real_world;
 pub mod relative;
 pub mod sim;
 
