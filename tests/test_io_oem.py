@@ -11,6 +11,7 @@ import pytest
 from formflight.cli.main import app
 from formflight.io.oem import epoch_string
 from formflight.io.results import read_ephemerides
+from oem_runs import run_and_export_oem
 from typer.testing import CliRunner
 
 
@@ -57,17 +58,10 @@ def seconds_since(epoch0: str, stamp: str) -> float:
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
-    out = tmp_path_factory.mktemp("oem")
-    scen = out / "s.toml"
-    scen.write_text('schema_version = 1\nkind = "propagation"\nname = "oem"\nepoch_utc = "2010-06-01T12:00:00"\n'
-                    'orbits = 1\nintegrator = "dop853"\noutput_step_s = 7.3\n'
-                    '[[deputies]]\nname = "deputy"\nrel_pos_hill_y_m = -500.0\nrel_pos_hill_x_m = 12.5\n')
-    run_dir = out / "run"
-    res = CliRunner().invoke(app, ["run", str(scen), "--out", str(run_dir)])
-    assert res.exit_code == 0, res.stdout + res.stderr
-    res = CliRunner().invoke(app, ["export-oem", str(run_dir)])
-    assert res.exit_code == 0, res.stdout + res.stderr
-    return run_dir, (run_dir / "ephemeris.oem").read_text()
+    return run_and_export_oem(tmp_path_factory.mktemp("oem"),
+                              'schema_version = 1\nkind = "propagation"\nname = "oem"\nepoch_utc = "2010-06-01T12:00:00"\n'
+                              'orbits = 1\nintegrator = "dop853"\noutput_step_s = 7.3\n'
+                              '[[deputies]]\nname = "deputy"\nrel_pos_hill_y_m = -500.0\nrel_pos_hill_x_m = 12.5\n')
 
 
 def test_independent_reader_gets_states_back_to_a_millimetre(exported):

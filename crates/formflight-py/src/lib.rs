@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod convert;
 mod py_astro;
 mod py_cluster;
+mod py_environment;
 mod py_formation;
 mod py_maneuvers;
 mod py_propagation;
@@ -24,5 +25,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_cluster::register(m)?;
     py_simulation::register(m)?;
     py_maneuvers::register(m)?;
+    py_environment::register(m)?;
     Ok(())
 }

@@ -3,42 +3,25 @@ directory, written through the ccsds-ndm library: one segment per spacecraft."""
 
 from __future__ import annotations
 
-import math
-from datetime import UTC, datetime, timedelta
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 
 from formflight.io.atomic import atomic_write_text
 from formflight.io.results import read_ephemerides, read_json
+from formflight.timescales import utc_labels
 
 
-def _parse_epoch(epoch_utc: str) -> datetime:
-    text = epoch_utc.rstrip("Z")
-    try:
-        dt = datetime.fromisoformat(text)
-    except ValueError:
-        raise ValueError(f"epoch_utc = {epoch_utc!r}: must be ISO 8601, YYYY-MM-DDThh:mm:ss[.fff]") from None
-    return dt.replace(tzinfo=UTC) if dt.tzinfo is None else dt.astimezone(UTC)
-
-
-def epoch_string(epoch: datetime, t_s: float) -> str:
-    """Epoch + t_s as CCSDS ASCII time with nanoseconds: a microsecond format would move a
-    LEO state by several millimetres (7.5 km/s x 1 us)."""
-    whole = math.floor(t_s)
-    frac_ns = int(round((t_s - whole) * 1e9))
-    if frac_ns >= 1_000_000_000:
-        whole += 1
-        frac_ns -= 1_000_000_000
-    base = epoch + timedelta(seconds=int(whole))
-    frac_ns += base.microsecond * 1000
-    carry, frac_ns = divmod(frac_ns, 1_000_000_000)
-    base = base.replace(microsecond=0) + timedelta(seconds=carry)
-    return base.strftime("%Y-%m-%dT%H:%M:%S") + f".{frac_ns:09d}"
+def epoch_string(epoch: str | datetime, t_s: float, time_scale: str = "UTC") -> str:
+    """UTC label of epoch + t_s (t_s: SI seconds) as CCSDS ASCII time with nanoseconds (a
+    microsecond format would move a LEO state by several millimetres). Leap seconds are
+    counted: a state recorded across 23:59:60 is labelled at its true UTC."""
+    return utc_labels(epoch, time_scale, [t_s])[0]
 
 
 def oem_text(t_s: np.ndarray, states: dict[str, np.ndarray], epoch_utc: str, originator: str = "formflight",
-             comment: str = "") -> str:
+             comment: str = "", time_scale: str = "UTC") -> str:
     """OEM KVN text: states [m, m/s] in formflight's ECI frame become km and km/s."""
     from ccsds_ndm.mapping import NDMFileFormats
     from ccsds_ndm.models import ndmxml2
@@ -56,8 +39,8 @@ def oem_text(t_s: np.ndarray, states: dict[str, np.ndarray], epoch_utc: str, ori
     )
     from ccsds_ndm.ndm_io import NdmIo
 
-    epoch = _parse_epoch(epoch_utc)
-    times = [epoch_string(epoch, float(t)) for t in t_s]
+    # `epoch_utc` is the scenario epoch, written in `time_scale`; the labels are UTC.
+    times = utc_labels(epoch_utc, time_scale, t_s)
     segments = []
     for name, st in states.items():
         st = np.asarray(st, dtype=float)
@@ -86,13 +69,15 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None) -> Path:
         raise ValueError(f"DIR = {str(results_dir)!r}: must be a results directory holding ephemeris.parquet "
                          "(written by `formflight run`)")
     manifest_path = results_dir / "manifest.json"
-    epoch_utc = "2010-01-01T00:00:00"
+    epoch, time_scale = "2010-01-01T00:00:00", "UTC"
     scenario_name = ""
     if manifest_path.is_file():
-        man = read_json(manifest_path)
-        epoch_utc = man.get("scenario", {}).get("epoch_utc", epoch_utc)
-        scenario_name = man.get("scenario", {}).get("name", "")
+        scen = read_json(manifest_path).get("scenario", {})
+        # Manifests written before `epoch` + `time_scale` carry `epoch_utc`.
+        epoch = scen.get("epoch", scen.get("epoch_utc", epoch))
+        time_scale = scen.get("time_scale", time_scale)
+        scenario_name = scen.get("name", "")
     t_s, states = read_ephemerides(results_dir)
-    text = oem_text(t_s, states, epoch_utc, comment=f"formflight scenario {scenario_name}".strip())
+    text = oem_text(t_s, states, epoch, comment=f"formflight scenario {scenario_name}".strip(), time_scale=time_scale)
     out = Path(out) if out is not None else results_dir / "ephemeris.oem"
     return atomic_write_text(out, text, encoding="ascii")

@@ -4,10 +4,17 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from formflight.scenario.common import SCHEMA_VERSION, Strict
+from formflight.scenario.epoch import (
+    DEFAULT_EPOCH,
+    TimeScale,
+    epoch_before,
+    epoch_problems,
+    legacy_epoch_utc,
+)
 from formflight.scenario.montecarlo_table import MonteCarlo
 
 
@@ -17,9 +24,24 @@ class ScenarioBase(Strict):
     schema_version: Literal[1] = Field(SCHEMA_VERSION, description="Scenario file format version.")
     name: str = Field("", max_length=200, description="Free-text name of the scenario.")
     description: str = Field("", max_length=4000, description="Free text.")
-    epoch_utc: str = Field("2010-01-01T00:00:00", pattern=r"^\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}(\.\d+)?Z?$",
-                           description="Start epoch, ISO 8601 UTC (YYYY-MM-DDThh:mm:ss[.fff][Z]).")
+    epoch: str = Field(DEFAULT_EPOCH, description="Start epoch: a TOML datetime or ISO 8601 text "
+                       "YYYY-MM-DDThh:mm:ss[.fffffffff], in `time_scale` (23:59:60 allowed at UTC leap seconds).")
+    time_scale: TimeScale = Field("UTC", description="Time scale `epoch` is written in.")
+    eop_file: str | None = Field(None, description="IERS finals2000A file of Earth orientation parameters; "
+                                 "none: zero polar motion and dX, dY, UT1 = UTC.")
     montecarlo: MonteCarlo | None = Field(None, description="Campaign settings for `formflight mc`.")
+
+    _epoch_text = field_validator("epoch", mode="before")(epoch_before)
+    _legacy_epoch = model_validator(mode="before")(legacy_epoch_utc)
+
+    @model_validator(mode="after")
+    def _epoch_checks(self):
+        problems = list(epoch_problems(self.epoch, self.time_scale, self.eop_file))
+        if problems:
+            raise PydanticCustomError("scenario_checks", "{summary}", {
+                "summary": "; ".join(p.line() for p in problems),
+                "problems": [(p.path, p.value, p.allowed) for p in problems]})
+        return self
 
     @model_validator(mode="after")
     def _cross_field_checks(self):

@@ -1,0 +1,54 @@
+"""The scenario's place in absolute time: `epoch`, `time_scale` and the optional `eop_file`."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from datetime import date, datetime
+from pathlib import Path
+from typing import Any, Literal
+
+from formflight.scenario.common import Problem
+
+TimeScale = Literal["UTC", "TAI", "TT", "GPS", "TDB"]
+DEFAULT_EPOCH = "2010-01-01T00:00:00"
+
+
+def epoch_before(value: Any) -> Any:
+    """A TOML datetime becomes the ISO text the core reads; text passes through."""
+    if isinstance(value, datetime):
+        from formflight.timescales import epoch_text
+
+        return epoch_text(value)
+    if isinstance(value, date):
+        return value.isoformat()  # refused below with the date-time rule
+    return value
+
+
+def legacy_epoch_utc(data: Any) -> Any:
+    """Files written before `epoch` + `time_scale` gave `epoch_utc`; read it as a UTC epoch."""
+    if isinstance(data, dict) and "epoch_utc" in data and "epoch" not in data:
+        data = dict(data)
+        data["epoch"] = data.pop("epoch_utc")
+        data.setdefault("time_scale", "UTC")
+    return data
+
+
+def epoch_problems(epoch: str, time_scale: str, eop_file: str | None) -> Iterator[Problem]:
+    """The epoch must be a real instant in its scale (no 2024-02-30, 23:59:60 only at a leap
+    second), and the EOP file readable and covering it."""
+    from formflight import timescales
+
+    try:
+        timescales.check_epoch(epoch, time_scale)
+    except ValueError as exc:
+        field, _, rest = str(exc).partition(" = ")
+        yield Problem(field if field in ("epoch", "time_scale") else "epoch", epoch, rest or str(exc))
+        return
+    if eop_file is not None:
+        if not Path(eop_file).is_file():
+            yield Problem("eop_file", eop_file, "an existing IERS finals2000A file (finals2000A.all / .data)")
+            return
+        try:
+            timescales.environment(epoch, time_scale, [0.0], eop_file)
+        except ValueError as exc:
+            yield Problem("eop_file", eop_file, str(exc))
