@@ -5,7 +5,7 @@
 //! offsets. That default is exact for the model's shape but mis-orients the Earth by up to
 //! 0.9 s of UT1 (≈ 400 m at the equator) and ~0.5″ of polar motion (≈ 15 m at the surface).
 
-use super::time_scales::{Instant, TimeScaleName, DAY_S, MJD_J1900};
+use super::time_scales::{tai_minus_utc_at_tai_j1900_s, Instant, TimeScaleName, DAY_S, MJD_J1900};
 use crate::error::{FfError, FfResult};
 use std::path::Path;
 
@@ -180,13 +180,19 @@ impl EopTable {
     /// EOP at an instant. The default table gives zeros with UT1 = UTC (so UT1 − TAI =
     /// −(TAI − UTC); before 1972, UT1 = TAI).
     pub fn at(&self, i: &Instant) -> EopValues {
+        self.at_tai_j1900_s(i.tai_j1900_s())
+    }
+
+    /// EOP at `tai_s`, TAI seconds since 1900-01-01 TAI (the form the provider's hot path has).
+    pub fn at_tai_j1900_s(&self, tai_s: f64) -> EopValues {
         if self.rows.is_empty() {
+            let dat = tai_minus_utc_at_tai_j1900_s(tai_s).unwrap_or(0.0);
             return EopValues {
-                ut1_minus_tai_s: -i.tai_minus_utc_s().unwrap_or(0.0),
+                ut1_minus_tai_s: -dat,
                 ..Default::default()
             };
         }
-        self.at_mjd_tai(i.mjd_tai())
+        self.at_mjd_tai(MJD_J1900 + tai_s / DAY_S)
     }
 
     /// Linear interpolation of the table at `mjd_tai`. Outside the table the end row is held

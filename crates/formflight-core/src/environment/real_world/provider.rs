@@ -1,36 +1,51 @@
 //! The real-world `EnvironmentProvider`: built once from the scenario epoch, the EOP table
-//! and the run's length, it tabulates the slow, expensive terms (CIP X, Y, s and the Sun and
-//! Moon series) on a 20-minute grid and interpolates them with 4-point Lagrange polynomials;
-//! the fast terms (ERA, polar motion, EOP) are evaluated at each call. Against computing
-//! everything afresh the grid is off by < 1e-6 mas in orientation, < 2 mm for the Moon and
-//! ~1 cm for the Sun, which is the series' own time-resolution floor
+//! and the run's length, it tabulates the slow factors of the Earth's orientation (Q from the
+//! IAU 2006/2000A series with dX, dY; W, polar motion) and the Sun and Moon series on a
+//! 20-minute grid, and interpolates them with 4-point Lagrange polynomials; the Earth rotation
+//! angle (from UT1, interpolated in the EOP table) is evaluated at each call. Against
+//! computing everything afresh the grid is off by < 1e-3 mas in orientation (the cubic rounds
+//! the daily kinks of the linearly interpolated EOP; 5e-8 mas with zero EOP), < 2 mm for the
+//! Moon and ~1 cm for the Sun, the series' own time-resolution floor
 //! (`grid_matches_direct_computation` measures it).
 
-use super::earth_orientation::{cip_xys, earth_orientation_from_cip, CipXys};
+use super::earth_orientation::{cip_xys, earth_orientation_from_slow, slow_terms, SlowTerms};
 use super::eop::EopTable;
 use super::ephemerides::{moon_pos_gcrf_m, sun_pos_gcrf_m};
 use super::time_scales::{Instant, SimEpoch, TimeScaleName};
 use crate::environment::{Environment, EnvironmentProvider};
 use crate::error::{FfError, FfResult};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Spacing of the cached nodes [s].
 pub const GRID_STEP_S: f64 = 1200.0;
 
-/// One cached node: X, Y, s [rad], Sun and Moon GCRF [m].
+/// Values per cached node: Q (9, row-major), W (9), Sun (3) [m], Moon (3) [m].
+const NV: usize = 24;
+
+/// One cached node.
 #[derive(Clone, Copy, Debug)]
 struct Node {
-    values: [f64; 9],
+    values: [f64; NV],
 }
 
-fn node_at(at: &Instant) -> FfResult<Node> {
-    let cip = cip_xys(at);
+fn node_values(slow: &SlowTerms, sun: &Vector3<f64>, moon: &Vector3<f64>) -> [f64; NV] {
+    let mut v = [0.0; NV];
+    for i in 0..3 {
+        for j in 0..3 {
+            v[3 * i + j] = slow.cirs_from_gcrf[(i, j)];
+            v[9 + 3 * i + j] = slow.itrf_from_tirs[(i, j)];
+        }
+    }
+    v[18..21].copy_from_slice(sun.as_slice());
+    v[21..24].copy_from_slice(moon.as_slice());
+    v
+}
+
+fn node_at(at: &Instant, eop: &EopTable) -> FfResult<Node> {
+    let slow = slow_terms(at, &cip_xys(at), &eop.at(at));
     let sun = sun_pos_gcrf_m(at).ok_or_else(|| outside_series(at))?;
-    let moon = moon_pos_gcrf_m(at);
     Ok(Node {
-        values: [
-            cip.x_rad, cip.y_rad, cip.s_rad, sun.x, sun.y, sun.z, moon.x, moon.y, moon.z,
-        ],
+        values: node_values(&slow, &sun, &moon_pos_gcrf_m(at)),
     })
 }
 
@@ -69,7 +84,7 @@ impl RealWorldEnvironment {
         let grid_t0_s = -2.0 * GRID_STEP_S;
         let n = (duration_s / GRID_STEP_S).ceil() as usize + 5;
         let nodes = (0..n)
-            .map(|k| node_at(&epoch.at(grid_t0_s + k as f64 * GRID_STEP_S)))
+            .map(|k| node_at(&epoch.at(grid_t0_s + k as f64 * GRID_STEP_S), &eop))
             .collect::<FfResult<Vec<_>>>()?;
         Ok(RealWorldEnvironment {
             epoch,
@@ -94,33 +109,30 @@ impl RealWorldEnvironment {
     /// which stops a run as a numerical blow-up; `new` refuses such runs up front.
     pub fn direct(&self, t_s: f64) -> Environment {
         let at = self.epoch.at(t_s);
-        let cip = cip_xys(&at);
+        let slow = slow_terms(&at, &cip_xys(&at), &self.eop.at(&at));
         let sun = sun_pos_gcrf_m(&at).unwrap_or(Vector3::repeat(f64::NAN));
-        let moon = moon_pos_gcrf_m(&at);
-        let v = [
-            cip.x_rad, cip.y_rad, cip.s_rad, sun.x, sun.y, sun.z, moon.x, moon.y, moon.z,
-        ];
+        let v = node_values(&slow, &sun, &moon_pos_gcrf_m(&at));
         self.assemble(&at, &v)
     }
 
-    fn assemble(&self, at: &Instant, v: &[f64; 9]) -> Environment {
+    /// Instants stay nanosecond-exact (hifitime) so the ERA keeps full precision.
+    fn assemble(&self, at: &Instant, v: &[f64; NV]) -> Environment {
         let eop = self.eop.at(at);
-        let cip = CipXys {
-            x_rad: v[0],
-            y_rad: v[1],
-            s_rad: v[2],
+        let slow = SlowTerms {
+            cirs_from_gcrf: Matrix3::from_row_slice(&v[0..9]),
+            itrf_from_tirs: Matrix3::from_row_slice(&v[9..18]),
         };
-        let eo = earth_orientation_from_cip(at, &cip, &eop);
+        let eo = earth_orientation_from_slow(at.tt_j2000_s(), &slow, &eop);
         Environment {
             itrf_from_gcrf: eo.itrf_from_gcrf,
             earth_rate_itrf_rad_s: eo.earth_rate_itrf_rad_s,
-            sun_pos_gcrf_m: Vector3::new(v[3], v[4], v[5]),
-            moon_pos_gcrf_m: Vector3::new(v[6], v[7], v[8]),
+            sun_pos_gcrf_m: Vector3::new(v[18], v[19], v[20]),
+            moon_pos_gcrf_m: Vector3::new(v[21], v[22], v[23]),
         }
     }
 
     /// 4-point Lagrange interpolation on nodes k-1..k+2 around `t_s`; `None` off the grid.
-    fn interpolated(&self, t_s: f64) -> Option<[f64; 9]> {
+    fn interpolated(&self, t_s: f64) -> Option<[f64; NV]> {
         let u = (t_s - self.grid_t0_s) / GRID_STEP_S;
         if !u.is_finite() {
             return None;
@@ -138,7 +150,7 @@ impl RealWorldEnvironment {
             -(x + 1.0) * x * (x - 2.0) / 2.0,
             (x + 1.0) * x * (x - 1.0) / 6.0,
         ];
-        let mut out = [0.0; 9];
+        let mut out = [0.0; NV];
         for (j, wj) in w.iter().enumerate() {
             let n = &self.nodes[k - 1 + j].values;
             for (o, v) in out.iter_mut().zip(n) {
@@ -183,30 +195,46 @@ mod tests {
         (0.5 * skew.norm()).asin()
     }
 
+    fn finals() -> EopTable {
+        let dir =
+            std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../validation/erfa");
+        EopTable::from_finals_file(&dir.join("finals2000A_2016-06_2017-06.txt")).unwrap()
+    }
+
     #[test]
     fn grid_matches_direct_computation() {
-        let e = env("2024-03-10T04:00:00", 3.0);
         let mas = std::f64::consts::PI / (180.0 * 3600.0 * 1000.0);
-        let (mut rot, mut sun, mut moon) = (0.0f64, 0.0f64, 0.0f64);
-        // Off-node instants through the whole run, including the first and last seconds.
-        let mut t = 0.0;
-        while t <= 3.0 * 86_400.0 {
-            let (g, d) = (e.at(t), e.direct(t));
-            rot = rot.max(rotation_angle_rad(&g, &d) / mas);
-            sun = sun.max((g.sun_pos_gcrf_m - d.sun_pos_gcrf_m).norm());
-            moon = moon.max((g.moon_pos_gcrf_m - d.moon_pos_gcrf_m).norm());
-            assert_eq!(g.earth_rate_itrf_rad_s, d.earth_rate_itrf_rad_s);
-            t += 1234.567;
-        }
-        println!("grid vs direct: rotation {rot:.2e} mas, Sun {sun:.2e} m, Moon {moon:.2e} m");
-        // The Sun's floor is the series' own time resolution: a two-part JD resolves
-        // ~0.2 µs, and the Sun moves 30 km/s relative to the Earth (~5 mm).
-        assert!(
-            rot < 1e-6 && sun < 0.03 && moon < 0.01,
-            "{rot} mas {sun} m {moon} m"
+        let with_eop = RealWorldEnvironment::new(
+            SimEpoch::parse("2016-12-30T04:00:00", "UTC").unwrap(),
+            finals(),
+            3.0 * 86_400.0,
         );
-        // Off the grid the provider still answers, by direct computation.
-        assert_eq!(e.at(10.0 * 86_400.0), e.direct(10.0 * 86_400.0));
+        for (e, rot_max) in [
+            (env("2024-03-10T04:00:00", 3.0), 1e-6),
+            (with_eop.unwrap(), 1e-3),
+        ] {
+            let (mut rot, mut sun, mut moon, mut rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            // Off-node instants through the whole run, including the first and last seconds.
+            let mut t = 0.0;
+            while t <= 3.0 * 86_400.0 {
+                let (g, d) = (e.at(t), e.direct(t));
+                rot = rot.max(rotation_angle_rad(&g, &d) / mas);
+                sun = sun.max((g.sun_pos_gcrf_m - d.sun_pos_gcrf_m).norm());
+                moon = moon.max((g.moon_pos_gcrf_m - d.moon_pos_gcrf_m).norm());
+                rate = rate.max((g.earth_rate_itrf_rad_s - d.earth_rate_itrf_rad_s).norm());
+                t += 1234.567;
+            }
+            println!("grid vs direct ({}): rotation {rot:.2e} mas, Sun {sun:.2e} m, Moon {moon:.2e} m, rate {rate:.1e} rad/s", e.eop().source);
+            // With EOP, W and dX, dY are linear between daily rows and the cubic grid rounds the
+            // daily kinks (~1e-4 mas). The Sun's floor is the series' own time resolution: a
+            // two-part JD resolves ~0.2 µs, and the Sun moves 30 km/s relative to the Earth.
+            assert!(
+                rot < rot_max && sun < 0.03 && moon < 0.01 && rate < 1e-15,
+                "{rot} mas {sun} m {moon} m {rate}"
+            );
+            // Off the grid the provider still answers, by direct computation.
+            assert_eq!(e.at(10.0 * 86_400.0), e.direct(10.0 * 86_400.0));
+        }
     }
 
     #[test]

@@ -67,6 +67,16 @@ fn iers_leaps() -> &'static [(f64, f64)] {
     })
 }
 
+/// TAI − UTC [s] at a TAI instant (seconds since 1900-01-01 TAI); the inserted second
+/// counts with the old value. `None` before 1972.
+pub fn tai_minus_utc_at_tai_j1900_s(tai_s: f64) -> Option<f64> {
+    let leaps = iers_leaps();
+    leaps
+        .iter()
+        .rposition(|l| tai_s >= l.0 + l.1)
+        .map(|i| leaps[i].1)
+}
+
 /// Seconds since 1900-01-01T00:00:00 of a calendar date counted without leap seconds.
 fn calendar_count(field: &str, text: &str, c: Calendar) -> FfResult<Duration> {
     let (y, mo, d, h, mi, s, ns) = c;
