@@ -21,6 +21,7 @@ pub mod propagation;
 #[path = "environment/real_world/mod.rs"]
 pub mod real_world;
 pub mod relative;
+pub mod rng;
 pub mod sim;
 
 pub use error::{FfError, FfResult};
