@@ -41,8 +41,13 @@ def epoch_problems(epoch: str, time_scale: str, eop_file: str | None) -> Iterato
     try:
         timescales.check_epoch(epoch, time_scale)
     except ValueError as exc:
+        # The core says `field = "value": rule`; the Problem carries the value itself.
         field, _, rest = str(exc).partition(" = ")
-        yield Problem(field if field in ("epoch", "time_scale") else "epoch", epoch, rest or str(exc))
+        rule = rest.partition(": ")[2] or str(exc)
+        if field == "time_scale":
+            yield Problem("time_scale", time_scale, rule)
+        else:
+            yield Problem("epoch", epoch, rule)
         return
     if eop_file is not None:
         if not Path(eop_file).is_file():
