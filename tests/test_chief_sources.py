@@ -132,12 +132,12 @@ def test_an_oem_written_by_formflight_starts_a_new_scenario(tmp_path):
     ("[chief]\ne = 0.01\n", START, "chief.altitude_m", "the chief's orbit"),
     ("[chief]\naltitude_m = 5e5\n" + TLE_CHIEF, START, "chief.tle", "only one of"),
     ("[chief]\ninc_deg = 40.0\n" + TLE_CHIEF, START, "chief.inc_deg", "no element keys"),
-    (TLE_CHIEF, None, "epoch_utc", "required with chief.tle"),
-    (TLE_CHIEF, "2020-06-01T00:00:00", "epoch_utc", "within 30 days"),
+    (TLE_CHIEF, None, "epoch", "required with chief.tle"),
+    (TLE_CHIEF, "2020-06-01T00:00:00", "epoch", "within 30 days"),
     (TLE_CHIEF.replace("9991", "9990"), START, "chief.tle.line1", "checksum"),
     ('[chief.gcrf]\npos_gcrf_x_m = 7e6\npos_gcrf_y_m = 0.0\npos_gcrf_z_m = 0.0\nvel_gcrf_x_m_s = 0.0\n'
      'vel_gcrf_y_m_s = 7.5e3\nvel_gcrf_z_m_s = 0.0\nepoch_utc = "2019-12-09T18:00:01"\n', START,
-     "chief.gcrf.epoch_utc", "the scenario's epoch_utc"),
+     "chief.gcrf.epoch_utc", "the scenario's epoch"),
     ('[chief.gcrf]\npos_gcrf_x_m = 6.4e6\npos_gcrf_y_m = 0.0\npos_gcrf_z_m = 0.0\nvel_gcrf_x_m_s = 0.0\n'
      'vel_gcrf_y_m_s = 7.0e3\nvel_gcrf_z_m_s = 0.0\n', START, "chief.gcrf", "perigee altitude"),
     ('[chief.ndm]\nfile = "/nonexistent/x.oem"\n', START, "chief.ndm", "cannot be read"),

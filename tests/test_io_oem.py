@@ -18,6 +18,7 @@ from formflight.io.atomic import current_umask
 from formflight.io.epochs import tai_seconds, utc_iso
 from formflight.io.results import read_ephemerides, read_json
 from formflight.io.tables import read_table
+from oem_runs import run_and_export_oem
 from typer.testing import CliRunner
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -86,14 +87,8 @@ KINDS = ("propagation", "station_keeping", "mission", "cluster")
 @pytest.fixture(scope="module", params=KINDS)
 def exported(request, tmp_path_factory):
     kind = request.param
-    out = tmp_path_factory.mktemp(f"oem_{kind}")
-    (out / "s.toml").write_text(scenario_text(kind))
-    run_dir = out / "run"
-    res = CliRunner().invoke(app, ["run", str(out / "s.toml"), "--out", str(run_dir)])
-    assert res.exit_code == 0, res.stdout + res.stderr
-    assert read_json(run_dir / "manifest.json")["scenario"]["epoch_utc"] == EPOCH
-    res = CliRunner().invoke(app, ["export-oem", str(run_dir)])
-    assert res.exit_code == 0, res.stdout + res.stderr
+    run_dir, _ = run_and_export_oem(tmp_path_factory.mktemp(f"oem_{kind}"), scenario_text(kind))
+    assert read_json(run_dir / "manifest.json")["scenario"]["epoch"] == EPOCH
     return kind, run_dir
 
 

@@ -27,7 +27,7 @@ EPOCH = "2016-06-30T22:00:00"
 def sk_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("sk")
     base = load_scenario("sk_pco100")
-    model = base.model_copy(update={"orbits": 2, "epoch_utc": EPOCH})
+    model = base.model_copy(update={"orbits": 2, "epoch": EPOCH})
     run_scenario(model, out, seed=3)
     return out
 
@@ -63,7 +63,8 @@ def test_polars_sees_the_timestamp_and_the_units(sk_run):
     assert units["t_s"] == "s" and units["tracking_error_m"] == "m" and units["chief_vel_eci_x_m_s"] == "m/s"
     assert units["u_cmd_hill_x_m_s2"] == "m/s^2" and units["mass_kg"] == "kg"
     assert frames["chief_pos_eci_x_m"] == "eci" and frames["u_cmd_hill_x_m_s2"] == "hill"
-    assert meta["epoch_utc"] == EPOCH and meta["time_scale"] == "UTC"
+    assert meta["epoch"] == EPOCH and meta["time_scale"] == "UTC"
+    assert meta["epoch_utc"].startswith(EPOCH)
     assert set(units) == set(df.columns)
 
 

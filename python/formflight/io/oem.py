@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from formflight.io.atomic import atomic_open
-from formflight.io.epochs import utc_iso
+from formflight.io.epochs import utc_epoch, utc_iso
 from formflight.io.results import EPHEMERIS_FILE, read_ephemerides_with_impulses, read_json
 
 DEFAULT_EPOCH_UTC = "2010-01-01T00:00:00"
@@ -117,7 +117,7 @@ def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *,
     segments : list of Segment
         States [m, m/s], written in km and km/s.
     epoch_utc : str
-        The scenario epoch (t_s = 0), ISO 8601 UTC.
+        The scenario epoch (t_s = 0) as a UTC label; labels count leap seconds from it.
     degree : int
         INTERPOLATION_DEGREE of Hermite interpolation (odd; lowered for short segments).
     ref_frame : str
@@ -167,14 +167,14 @@ def _time_arg(value: str | float | None, flag: str, epoch_utc: str) -> float | N
         return float(value)
     except (TypeError, ValueError):
         pass
-    from formflight.io.epochs import parse_epoch
+    from formflight.timescales import seconds_between_utc
 
+    text = str(value).strip()
     try:
-        at = parse_epoch(str(value))
+        return float(seconds_between_utc(epoch_utc, text[:-1] if text.endswith("Z") else text))
     except ValueError:
         raise ValueError(f"{flag} = {value!r}: allowed: seconds since the scenario epoch, or an ISO 8601 "
                          "UTC time YYYY-MM-DDThh:mm:ss[.fff]") from None
-    return float((at - parse_epoch(epoch_utc)).astype("int64")) * 1e-9
 
 
 def plan_export(results_dir: str | Path, out: str | Path | None = None, *, spacecraft: str | None = None,
@@ -189,7 +189,10 @@ def plan_export(results_dir: str | Path, out: str | Path | None = None, *, space
     if (results_dir / "manifest.json").is_file():
         manifest = read_json(results_dir / "manifest.json")
         man = manifest.get("scenario", {})
-        epoch_utc, scenario_name = man.get("epoch_utc", epoch_utc), man.get("name", "")
+        # Manifests written before `epoch` + `time_scale` carry `epoch_utc`.
+        epoch = man.get("epoch", man.get("epoch_utc", epoch_utc))
+        epoch_utc = utc_epoch(epoch, man.get("time_scale", "UTC"))
+        scenario_name = man.get("name", "")
         frame = (manifest.get("chief_start") or {}).get("frame", frame)
     t, states, impulses = read_ephemerides_with_impulses(results_dir)
     names = list(states)

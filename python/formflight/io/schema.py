@@ -32,9 +32,9 @@ EPOCH_TAI = "epoch_tai_s"
 
 
 @contextlib.contextmanager
-def result_epoch(epoch_utc) -> Iterator[None]:
-    """Inside: tables with a `t_s` column get absolute epoch columns for `epoch_utc`."""
-    token = _EPOCH.set(epoch_utc)
+def result_epoch(epoch, time_scale: str = "UTC") -> Iterator[None]:
+    """Inside: tables with a `t_s` column get absolute epoch columns for `epoch` (in `time_scale`)."""
+    token = _EPOCH.set(None if epoch is None else (epoch, time_scale))
     try:
         yield
     finally:
@@ -70,7 +70,7 @@ def _typed(name: str, values: np.ndarray) -> np.ndarray:
 
 
 def arrow_table(columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None,
-                epoch_utc=None):
+                epoch=None, time_scale: str = "UTC"):
     """A pyarrow Table of `columns` with `t_s` first, epoch columns when an epoch is known
     (argument or `result_epoch`), real dtypes and per-field metadata.
 
@@ -80,8 +80,10 @@ def arrow_table(columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] |
         Unit- and frame-suffixed column names to values of one length.
     metadata : mapping of str to str, optional
         File-level key/values added to the schema metadata.
-    epoch_utc : str or datetime, optional
-        The epoch of ``t_s = 0``; default: the one set by `result_epoch`, if any.
+    epoch : str or datetime, optional
+        The epoch of ``t_s = 0`` in `time_scale`; default: the one set by `result_epoch`.
+    time_scale : str
+        UTC, TAI, TT, GPS or TDB.
 
     Returns
     -------
@@ -91,7 +93,8 @@ def arrow_table(columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] |
 
     from formflight.io.epochs import tai_seconds, utc_datetime64
 
-    epoch = epoch_utc if epoch_utc is not None else _EPOCH.get()
+    given = (epoch, time_scale) if epoch is not None else _EPOCH.get()
+    epoch, time_scale = given if given is not None else (None, "UTC")
     names = list(columns)
     if "t_s" in names:
         names.remove("t_s")
@@ -112,14 +115,17 @@ def arrow_table(columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] |
         add(name, _typed(name, columns[name]))
         if name == "t_s" and epoch is not None:
             t = np.asarray(columns["t_s"], dtype=float)
-            add(EPOCH_UTC, pa.array(utc_datetime64(epoch, t), type=pa.timestamp("ns", tz="UTC")),
-                {"description": "UTC label of the sample: scenario epoch + t_s"})
-            add(EPOCH_TAI, tai_seconds(epoch, t), {"unit": "s", "time_scale": "TAI",
+            add(EPOCH_UTC, pa.array(utc_datetime64(epoch, t, time_scale), type=pa.timestamp("ns", tz="UTC")),
+                {"description": "UTC of the sample: scenario epoch + t_s, leap seconds counted"})
+            add(EPOCH_TAI, tai_seconds(epoch, t, time_scale), {"unit": "s", "time_scale": "TAI",
                                                    "description": "seconds of TAI since 1958-01-01T00:00:00 TAI"})
     file_meta = {k: str(v) for k, v in (metadata or {}).items()}
     if epoch is not None:
-        file_meta.setdefault("epoch_utc", str(epoch))
-        file_meta.setdefault("time_scale", "UTC")
+        from formflight.io.epochs import utc_epoch
+
+        file_meta.setdefault("epoch", str(epoch))
+        file_meta.setdefault("time_scale", time_scale)
+        file_meta.setdefault("epoch_utc", utc_epoch(epoch, time_scale))
     # The same per-column units and frames as file-level JSON too: readers that drop field
     # metadata (polars, pandas) still see them (`read_parquet_metadata(path)["units"]`).
     file_meta["units"] = json.dumps({f.name: f.metadata[b"unit"].decode() for f in fields})

@@ -128,7 +128,7 @@ def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
     from formflight.io.schema import result_epoch
 
     t0 = time.perf_counter()
-    with result_epoch(getattr(scenario, "epoch_utc", None)):
+    with result_epoch(getattr(scenario, "epoch", None), getattr(scenario, "time_scale", "UTC")):
         summary = runner.fn(scenario, out, seed)
     wall = time.perf_counter() - t0
     summary = dict(summary)

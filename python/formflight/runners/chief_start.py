@@ -11,7 +11,12 @@ import numpy as np
 
 from formflight.elements import elements_to_state, state_to_elements
 from formflight.gravity import Gravity
-from formflight.scenario.chief_sources import source_frame, source_of, source_state_gcrf
+from formflight.scenario.chief_sources import (
+    scenario_epoch_utc,
+    source_frame,
+    source_of,
+    source_state_gcrf,
+)
 
 
 @dataclass(frozen=True)
@@ -43,8 +48,8 @@ def chief_start(scenario: Any, gravity: Gravity) -> ChiefStart:
         x = elements_to_state(a, o.e, math.radians(o.inc_deg), math.radians(o.raan_deg),
                               math.radians(o.argp_deg), math.radians(o.nu_deg), gravity=gravity)
         return ChiefStart(np.asarray(x, dtype=float), a, o.e, o.inc_deg, o.raan_deg, o.argp_deg, o.nu_deg,
-                          "elements", source_frame(o, scenario.epoch_utc))
-    x = np.asarray(source_state_gcrf(o, scenario.epoch_utc), dtype=float)
+                          "elements", source_frame(o, scenario_epoch_utc(scenario)))
+    x = np.asarray(source_state_gcrf(o, scenario_epoch_utc(scenario)), dtype=float)
     el = state_to_elements(x, gravity=gravity)
     return ChiefStart(x, el.a_m, el.e, math.degrees(el.inc), math.degrees(el.raan), math.degrees(el.argp),
-                      math.degrees(el.nu), src, source_frame(o, scenario.epoch_utc))
+                      math.degrees(el.nu), src, source_frame(o, scenario_epoch_utc(scenario)))

@@ -52,7 +52,7 @@ class GcrfChief(Strict):
     vel_gcrf_y_m_s: Real = Field(..., description="Velocity, GCRF y [m/s].")
     vel_gcrf_z_m_s: Real = Field(..., description="Velocity, GCRF z [m/s].")
     epoch_utc: str | None = Field(None, description="Epoch of the state, ISO 8601 UTC; if given it must be "
-                                                    "the scenario's epoch_utc (states are not propagated).")
+                                                    "the scenario's epoch (states are not propagated).")
 
     def vector(self) -> np.ndarray:
         return np.array([self.pos_gcrf_x_m, self.pos_gcrf_y_m, self.pos_gcrf_z_m,
@@ -106,13 +106,13 @@ def source_state_gcrf(chief: Any, epoch_utc: str) -> np.ndarray:
         tle_epoch = tle_epoch_utc(chief.tle.line1, chief.tle.line2)
         age_days = abs(float((parse_epoch(epoch_utc) - parse_epoch(tle_epoch)).astype("int64"))) * 1e-9 / 86400
         if age_days > MAX_TLE_AGE_DAYS:
-            raise SourceProblem("epoch_utc", epoch_utc, f"within {MAX_TLE_AGE_DAYS:g} days of the TLE's epoch "
+            raise SourceProblem("epoch", epoch_utc, f"within {MAX_TLE_AGE_DAYS:g} days of the TLE's epoch "
                                 f"{tle_epoch} (it is {age_days:.1f} days away)")
         return tle_state_gcrf(chief.tle.line1, chief.tle.line2, epoch_utc)
     if src == "gcrf":
         g = chief.gcrf
         if g.epoch_utc is not None and not _same_instant(g.epoch_utc, epoch_utc):
-            raise SourceProblem("chief.gcrf.epoch_utc", g.epoch_utc, f"the scenario's epoch_utc {epoch_utc!r} "
+            raise SourceProblem("chief.gcrf.epoch_utc", g.epoch_utc, f"the scenario's epoch, {epoch_utc!r} UTC "
                                 "(the state is not propagated to it)")
         return g.vector()
     if src == "ndm":
@@ -135,7 +135,7 @@ def _ndm_pick(ndm: NdmChief, epoch_utc: str):
                             "several objects)")
     at = [s for s in states if _same_instant(s.epoch_utc, epoch_utc)]
     if not at:
-        raise SourceProblem("epoch_utc", epoch_utc, f"the epoch of a state in chief.ndm.file (it spans "
+        raise SourceProblem("epoch", epoch_utc, f"the epoch of a state in chief.ndm.file (it spans "
                             f"{states[0].epoch_utc} to {states[-1].epoch_utc})")
     return at[-1]  # at a segment break, the later segment's state (after an impulse)
 
@@ -163,6 +163,13 @@ def source_frame(chief: Any, epoch_utc: str) -> str:
     return "EME2000"
 
 
+def scenario_epoch_utc(scenario: Any) -> str:
+    """The scenario's epoch (`epoch` in `time_scale`) as a UTC label."""
+    from formflight.io.epochs import utc_epoch
+
+    return utc_epoch(scenario.epoch, getattr(scenario, "time_scale", "UTC"))
+
+
 def source_problems(scenario: Any) -> Iterator[Problem]:
     """Checks of a source-given chief that need the scenario epoch: the state resolves, and
     its orbit lies in the range the force models suit."""
@@ -170,12 +177,12 @@ def source_problems(scenario: Any) -> Iterator[Problem]:
     src = source_of(chief) if chief is not None else None
     if src is None:
         return
-    if src in ("tle", "ndm") and "epoch_utc" not in scenario.model_fields_set:
-        yield Problem("epoch_utc", None, f"the start epoch, ISO 8601 UTC (required with chief.{src}: the state is "
+    if src in ("tle", "ndm") and "epoch" not in scenario.model_fields_set:
+        yield Problem("epoch", None, f"the start epoch (required with chief.{src}: the state is "
                                          "taken at it)")
         return
     try:
-        x = source_state_gcrf(chief, scenario.epoch_utc)
+        x = source_state_gcrf(chief, scenario_epoch_utc(scenario))
     except SourceProblem as exc:
         yield Problem(exc.path, exc.value, exc.allowed)
         return
