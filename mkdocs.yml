@@ -3,6 +3,10 @@ site_description: Satellite formation-flying GNC simulator and flight-software w
 docs_dir: docs
 site_dir: site
 strict: true
+# A page missing from the nav is a warning, so --strict catches a new model page left out.
+validation:
+  nav:
+    omitted_files: warn
 theme:
   name: material
   features:
@@ -40,6 +44,7 @@ nav:
       - models/clohessy_wiltshire.md
       - models/cluster_navigation.md
       - models/drag.md
+      - models/earth_orientation.md
       - models/formation_ekf.md
       - models/gps_measurements.md
       - models/gps_outages.md
@@ -56,7 +61,9 @@ nav:
       - models/reconfiguration_stm.md
       - models/reference_tracking.md
       - models/reference_trajectories.md
+      - models/sun_moon_ephemerides.md
       - models/thruster.md
+      - models/time_scales.md
       - models/tle_start.md
       - models/two_impulse_targeting.md
       - models/yamanaka_ankersen.md
