@@ -9,7 +9,8 @@ from typer.testing import CliRunner
 
 
 def run_and_export_oem(out: Path, scenario_toml: str) -> tuple[Path, str]:
-    """(results directory, the chief's OEM text) of `formflight run` + `formflight export-oem`."""
+    """(results directory, the chief's OEM text, or the first spacecraft's without a chief) of
+    `formflight run` + `formflight export-oem`."""
     scen = out / "s.toml"
     scen.write_text(scenario_toml)
     run_dir = out / "run"
@@ -17,4 +18,6 @@ def run_and_export_oem(out: Path, scenario_toml: str) -> tuple[Path, str]:
     assert res.exit_code == 0, res.stdout + res.stderr
     res = CliRunner().invoke(app, ["export-oem", str(run_dir)])
     assert res.exit_code == 0, res.stdout + res.stderr
-    return run_dir, (run_dir / "ephemeris_chief.oem").read_text()
+    files = sorted(run_dir.glob("ephemeris_*.oem"))
+    chief = run_dir / "ephemeris_chief.oem"
+    return run_dir, (chief if chief.is_file() else files[0]).read_text()

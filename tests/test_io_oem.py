@@ -59,7 +59,9 @@ def parse_oem_kvn(text: str) -> list[dict]:
 def mission_text() -> str:
     text = (ROOT / "scenarios" / "canx45.toml").read_text()
     head = text[: text.index("[[phases]]")].replace('mode = "hybrid"', 'mode = "perfect"')
-    return head.replace('epoch_utc = "2010-01-01T00:00:00"', f'epoch_utc = "{EPOCH}"') + (
+    head = head.replace('epoch = "2010-01-01T00:00:00"', f'epoch = "{EPOCH}"')
+    assert f'epoch = "{EPOCH}"' in head
+    return head + (
         '[[phases]]\nkind = "separation"\nname = "Separation"\ndv_each_m_s = 0.08\nalong_track_m_s = 0.026\n'
         'coast_orbits = 1.0\ntransfer_orbits = 1.0\noptimize = false\n\n'
         '[[phases]]\nkind = "formation"\nname = "ATO"\norbits = 1\n[phases.formation]\nkind = "ato"\n'
