@@ -184,11 +184,25 @@ impl FormationEkf {
             }
             let k = ph / s;
             self.x += k * (z[ch] - hx);
-            // Joseph form for a scalar channel: P - k ph^T - ph k^T + s k k^T.
-            self.p = self.p - k * ph.transpose() - ph * k.transpose() + (k * k.transpose()) * s;
+            // Joseph form for a scalar channel: P - k ph^T - ph k^T + s k k^T, element by
+            // element in place (the same operations in the same order as the matrix
+            // expression, without its four 12x12 temporaries).
+            for j in 0..12 {
+                let (kj, phj) = (k[j], ph[j]);
+                for i in 0..12 {
+                    let v = self.p[(i, j)] - k[i] * phj - ph[i] * kj + (k[i] * kj) * s;
+                    self.p[(i, j)] = v;
+                }
+            }
         }
         // Keep exact symmetry against round-off.
-        self.p = (self.p + self.p.transpose()) * 0.5;
+        for j in 0..12 {
+            for i in 0..j {
+                let v = (self.p[(i, j)] + self.p[(j, i)]) * 0.5;
+                self.p[(i, j)] = v;
+                self.p[(j, i)] = v;
+            }
+        }
     }
 
     /// Normalized estimation error squared against a truth state.

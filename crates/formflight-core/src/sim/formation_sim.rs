@@ -666,6 +666,7 @@ impl FormationSim {
         let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
+        self.reserve_records(end - start);
         let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
         let window = ticks_from_s("pwm window", self.cfg.pwm.window_start_s().max(1e-6))?;
         let window = if self.cfg.pwm.window_start_s() > 0.0 {
@@ -790,6 +791,7 @@ impl FormationSim {
         }
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
+        self.reserve_records(end - start);
         let mark = self.mark();
         let mut next = 0usize;
         let start_ticks: Vec<i64> = burns
@@ -875,6 +877,12 @@ impl FormationSim {
     }
 
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.
+    /// Room in the history for the rows of a segment of `ticks`.
+    fn reserve_records(&mut self, ticks: i64) {
+        let rows = ticks / self.record.period + 1;
+        self.history.reserve(rows.max(0) as usize);
+    }
+
     pub fn coast(&mut self, duration_s: f64) -> FfResult<SegmentSummary> {
         self.run_maneuver(&[], duration_s)
     }

@@ -24,6 +24,14 @@ impl Recorder {
         }
     }
 
+    /// Room for `rows` more rows in every column, so that a long phase does not regrow
+    /// (and copy) its columns again and again.
+    pub fn reserve(&mut self, rows: usize) {
+        for c in &mut self.columns {
+            c.reserve(rows);
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.columns.first().map_or(0, |c| c.len())
     }
