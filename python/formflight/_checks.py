@@ -34,8 +34,8 @@ def float_array(name: str, value: Any, shape: tuple[int | None, ...]) -> np.ndar
         arr = np.ascontiguousarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"{name}: cannot be read as an array of numbers") from None
-    want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
     if arr.ndim != len(shape) or any(s is not None and a != s for a, s in zip(arr.shape, shape)):
+        want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
         raise ValueError(f"{name}: shape {arr.shape} is not allowed; expected {want}")
     if not np.all(np.isfinite(arr)):
         idx = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])

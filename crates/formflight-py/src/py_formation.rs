@@ -384,6 +384,7 @@ fn evaluate_maneuver_batch<'py>(
             &format!("candidates[{k}]"),
         )?);
     }
+    let cfg = formflight_core::sim::phases::unrecorded_config(&cfg, duration_s);
     let res = py.allow_threads(|| {
         evaluate_maneuvers(
             || FormationSim::new(cfg.clone(), c0, d0),

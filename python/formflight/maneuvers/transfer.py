@@ -135,11 +135,25 @@ def transfer_problem(config: FionaConfig, chief0, deputy0, target: FormationSpec
 # ------------------------------------------------------------------ eq. 28 burns
 
 
+def _two_thrusts(p: TransferProblem, xt: np.ndarray, starts_s, durations_s) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 28 for this problem, straight to the core kernel: the planners call it
+    thousands of times per plan with states checked once by `transfer_problem`, so the
+    public wrapper's argument checks are left to `rel.solve_two_thrusts` callers."""
+    st = (float(starts_s[0]), float(starts_s[1]))
+    du = (float(durations_s[0]), float(durations_s[1]))
+    if not all(math.isfinite(v) and v >= 0.0 for v in st + du):
+        # The public wrapper words the error for the field at fault.
+        return rel.solve_two_thrusts(p.rel0, xt, p.n_rad_s, p.duration_s, st, du)
+    u1, u2 = _core.relative_solve_two_thrusts(p.rel0.reshape(1, 6), np.reshape(xt, (1, 6)), p.n_rad_s,
+                                              p.duration_s, st, du)
+    return u1[0], u2[0]
+
+
 def impulsive_solution(p: TransferProblem, times_s, aim=None) -> tuple[np.ndarray, np.ndarray]:
     """Impulses dv1, dv2 [m/s, Hill] at times_s (2,) meeting the target at the end (eq. 28,
     zero durations); `aim` replaces the target state the linear model aims at."""
-    xt = p.target_rel_hill if aim is None else aim
-    return rel.solve_two_thrusts(p.rel0, xt, p.n_rad_s, p.duration_s, times_s, (0.0, 0.0))
+    xt = p.target_rel_hill if aim is None else float_array("aim", aim, (6,))
+    return _two_thrusts(p, xt, times_s, (0.0, 0.0))
 
 
 def _burn_accels(p: TransferProblem, durations) -> np.ndarray:
@@ -165,8 +179,8 @@ def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40, ai
     Returns (directions (2, 3) unit Hill vectors, durations (2,) [s], accelerations (2, 3)).
     """
     st = (float(starts_s[0]), float(starts_s[1]))
-    xt = p.target_rel_hill if aim is None else np.asarray(aim, dtype=float)
-    dv1, dv2 = impulsive_solution(p, st, xt)
+    xt = p.target_rel_hill if aim is None else float_array("aim", aim, (6,))
+    dv1, dv2 = _two_thrusts(p, xt, st, (0.0, 0.0))
     dur = np.array([np.linalg.norm(dv1), np.linalg.norm(dv2)]) / _burn_accels(p, (0.0, 0.0))
     u = np.vstack([dv1, dv2])
     room = np.array([st[1] - st[0], p.duration_s - st[1]])
@@ -175,7 +189,7 @@ def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40, ai
     for _ in range(max_iter):
         # While iterating a burn may not outgrow its room; the converged one is checked.
         d_try = np.minimum(dur, room)
-        u1, u2 = rel.solve_two_thrusts(p.rel0, xt, p.n_rad_s, p.duration_s, st, tuple(d_try))
+        u1, u2 = _two_thrusts(p, xt, st, d_try)
         u = np.vstack([u1, u2])
         dur_new = d_try * np.linalg.norm(u, axis=1) / _burn_accels(p, d_try)
         done = np.max(np.abs(dur_new - dur)) < 1e-9

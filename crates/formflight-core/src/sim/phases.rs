@@ -74,6 +74,21 @@ pub fn run_phases_indexed(
     (out, None)
 }
 
+/// A copy of `cfg` for flights whose history nobody reads (planning candidates): one
+/// record period spans the whole `duration_s`, so only the first row is kept. The
+/// dynamics and the GNC do not depend on the record period.
+pub fn unrecorded_config(
+    cfg: &super::formation_config::FormationConfig,
+    duration_s: f64,
+) -> super::formation_config::FormationConfig {
+    let mut c = cfg.clone();
+    let g = cfg.gnc_period_s;
+    if g > 0.0 && duration_s.is_finite() && duration_s > 0.0 {
+        c.record_period_s = ((duration_s / g).ceil() + 1.0) * g;
+    }
+    c
+}
+
 /// Final relative states (chief Hill frame) of many candidate maneuvers flown from the
 /// same initial states, in parallel. `make_sim` builds a fresh simulation per candidate.
 pub fn evaluate_maneuvers<F>(
