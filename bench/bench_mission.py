@@ -13,7 +13,6 @@ the load average is printed beside each pair.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import subprocess
 import sys

@@ -108,3 +108,16 @@ def test_batch_final_states_equal_single_propagations_on_any_thread_count():
     assert one.shape == (16, 6)
     np.testing.assert_array_equal(one, two)
     np.testing.assert_array_equal(one, single)
+
+
+def test_batch_in_vector_lanes_matches_single_propagations_over_one_orbit():
+    # 21 spacecraft: two full sets of lanes and a partly filled one; one orbit of J2..J6.
+    rng = np.random.default_rng(11)
+    states = np.array([elements_to_state(RE + rng.uniform(450e3, 900e3), rng.uniform(0, 0.01),
+                                         rng.uniform(0.2, 3.0), *rng.uniform(0, 2 * math.pi, 3))
+                       for _ in range(21)])
+    duration = round(period(RE + 650e3))
+    batch = ff.propagate_batch(states, duration, step=1.0, threads=1)
+    single = np.array([ff.propagate(s, duration, step=1.0).states[-1] for s in states])
+    assert np.max(np.linalg.norm(batch[:, :3] - single[:, :3], axis=1)) <= 1e-9
+    np.testing.assert_array_equal(batch, single)

@@ -5,27 +5,15 @@
 //! Prints the best of several repetitions for each path, force evaluations per second,
 //! the ratio core / yardstick, and the distance between the two final states.
 
-use formflight_bench::yardstick::yardstick_rk4;
+use formflight_bench::{best_of, yardstick::yardstick_rk4};
 use formflight_core::astro::constants::{egm2008_zonal, EGM2008_GM_M3_S2, EGM2008_RADIUS_M};
 use formflight_core::astro::kepler::KeplerElements;
 use formflight_core::dynamics::{ForceModel, Gravity};
 use formflight_core::propagation::{propagate, propagate_final, Integrator};
 use formflight_core::State6;
 use std::hint::black_box;
-use std::time::Instant;
 
 const REPEATS: usize = 7;
-
-fn best_of<T>(mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
-    let mut out = f();
-    for _ in 0..REPEATS {
-        let t0 = Instant::now();
-        out = black_box(f());
-        best = best.min(t0.elapsed().as_secs_f64());
-    }
-    (best, out)
-}
 
 fn main() {
     let mu = EGM2008_GM_M3_S2;
@@ -51,11 +39,15 @@ fn main() {
     let integ = Integrator::Rk4 { step_s: 1.0 };
     let x0a: [f64; 6] = x0.as_slice().try_into().expect("6");
 
-    let (t_yard, x_yard) =
-        best_of(|| yardstick_rk4(mu, re, black_box(&j), black_box(&x0a), 1.0, n));
-    let (t_final, x_final) =
-        best_of(|| propagate_final(black_box(&x0), duration, integ, &fm).expect("ok"));
-    let (t_hist, traj) = best_of(|| propagate(black_box(&x0), duration, integ, &fm).expect("ok"));
+    let (t_yard, x_yard) = best_of(REPEATS, || {
+        yardstick_rk4(mu, re, black_box(&j), black_box(&x0a), 1.0, n)
+    });
+    let (t_final, x_final) = best_of(REPEATS, || {
+        propagate_final(black_box(&x0), duration, integ, &fm).expect("ok")
+    });
+    let (t_hist, traj) = best_of(REPEATS, || {
+        propagate(black_box(&x0), duration, integ, &fm).expect("ok")
+    });
 
     let diff = |x: &State6| {
         ((x[0] - x_yard[0]).powi(2) + (x[1] - x_yard[1]).powi(2) + (x[2] - x_yard[2]).powi(2))

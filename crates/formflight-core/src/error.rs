@@ -26,6 +26,23 @@ pub enum FfError {
 pub type FfResult<T> = Result<T, FfError>;
 
 impl FfError {
+    /// The same error with the name of the input field at fault rewritten by `rename`
+    /// (e.g. to say which item of a batch it was); other errors pass unchanged.
+    pub fn rename_field(self, rename: impl FnOnce(&str) -> String) -> Self {
+        match self {
+            FfError::InvalidInput {
+                field,
+                value,
+                allowed,
+            } => FfError::InvalidInput {
+                field: rename(&field),
+                value,
+                allowed,
+            },
+            other => other,
+        }
+    }
+
     pub fn invalid(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         FfError::InvalidInput {
             field: field.to_string(),

@@ -15,6 +15,7 @@ pub mod guidance;
 pub mod integrators;
 pub mod nav;
 pub mod propagation;
+pub mod propagation_lanes;
 pub mod relative;
 pub mod sim;
 

@@ -144,30 +144,60 @@ pub fn propagate_keeping(
     }
 }
 
+/// The error of spacecraft `k` of a batch, its input field named `states0[k].field`.
+fn batch_error(k: usize, e: FfError) -> FfError {
+    e.rename_field(|field| format!("states0[{k}].{field}"))
+}
+
 /// Final states only of many spacecraft, propagated in parallel on the rayon pool.
+/// Fixed-step RK4 of zonal gravity up to degree 6 without drag runs several spacecraft
+/// per vector register ([`crate::propagation_lanes`], bit-identical final states).
 pub fn propagate_batch_final(
     x0s: &[State6],
     duration_s: f64,
     integ: Integrator,
     fm: &ForceModel,
 ) -> FfResult<Vec<State6>> {
-    x0s.par_iter()
-        .enumerate()
-        .map(|(k, x0)| {
-            propagate_final(x0, duration_s, integ, fm).map_err(|e| match e {
-                FfError::InvalidInput {
-                    field,
-                    value,
-                    allowed,
-                } => FfError::InvalidInput {
-                    field: format!("states0[{k}].{field}"),
-                    value,
-                    allowed,
-                },
-                other => other,
+    let Some(lanes) = crate::propagation_lanes::LaneModel::new(fm, integ) else {
+        return x0s
+            .par_iter()
+            .enumerate()
+            .map(|(k, x0)| {
+                propagate_final(x0, duration_s, integ, fm).map_err(|e| batch_error(k, e))
             })
+            .collect();
+    };
+    let width = crate::propagation_lanes::LANES;
+    let chunks: Vec<FfResult<Vec<State6>>> = x0s
+        .par_chunks(width)
+        .enumerate()
+        .map(|(c, chunk)| {
+            // The inputs are checked as the one-spacecraft path checks them.
+            for (i, x0) in chunk.iter().enumerate() {
+                validate_state("state0", x0, body_floor(fm))
+                    .map_err(|e| batch_error(c * width + i, e))?;
+            }
+            require_positive("duration", duration_s).map_err(|e| batch_error(c * width, e))?;
+            if let Integrator::Rk4 { step_s } = integ {
+                require_positive("step", step_s).map_err(|e| batch_error(c * width, e))?;
+            }
+            let mut out =
+                crate::propagation_lanes::propagate_lanes_final(&lanes, chunk, duration_s);
+            for (i, y) in out.iter_mut().enumerate() {
+                if !y.iter().all(|v| v.is_finite()) {
+                    // The one-spacecraft path words the failure.
+                    *y = propagate_final(&chunk[i], duration_s, integ, fm)
+                        .map_err(|e| batch_error(c * width + i, e))?;
+                }
+            }
+            Ok(out)
         })
-        .collect()
+        .collect();
+    let mut all = Vec::with_capacity(x0s.len());
+    for c in chunks {
+        all.extend(c?);
+    }
+    Ok(all)
 }
 
 /// Final state of one spacecraft without storing the history.

@@ -90,9 +90,7 @@ impl Gravity {
         } else {
             zonal_sums(&self.zonal, u, q)
         };
-        // a = -mu r / |r|^3 + (mu/r^2) (radial r_hat - polar z_hat)
-        let c = k * inv_r * (radial - 1.0);
-        Vec3::new(c * r.x, c * r.y, c * r.z - k * polar)
+        Vec3::from(accel_from_sums(k, inv_r, radial, polar, r.x, r.y, r.z))
     }
 
     /// Jacobian d(accel)/d(r) by central differences of the analytic acceleration.
@@ -161,6 +159,42 @@ fn zonal_sums(zonal: &[f64], u: f64, q: f64) -> (f64, f64) {
         let jn = |k: usize| zonal.get(k).copied().unwrap_or(0.0);
         [jn(0), jn(1), jn(2), jn(3), jn(4)]
     };
+    let low = zonal_sums_2_to_6(&j, u, q);
+    let (mut radial, mut polar) = (low.radial, low.polar);
+    if zonal.len() > 5 {
+        let (mut p_nm2, mut p_nm1, mut dp_nm1, mut qn) = (low.p5, low.p6, low.d6, low.q6);
+        for (k, jn) in zonal.iter().enumerate().skip(5) {
+            let n = (k + 2) as f64;
+            let (a, b) = BONNET[k];
+            let p_n = a * u * p_nm1 - b * p_nm2;
+            let dp_n = u * dp_nm1 + n * p_nm1;
+            qn *= q;
+            let t = jn * qn;
+            radial += t * ((n + 1.0) * p_n + u * dp_n);
+            polar += t * dp_n;
+            p_nm2 = p_nm1;
+            p_nm1 = p_n;
+            dp_nm1 = dp_n;
+        }
+    }
+    (radial, polar)
+}
+
+/// The zonal sums of degrees 2..6 for (J2..J6) = `j` (zeros for absent degrees), and the
+/// values the recursion of higher degrees continues from.
+pub(crate) struct ZonalLow {
+    pub radial: f64,
+    pub polar: f64,
+    pub p5: f64,
+    pub p6: f64,
+    pub d6: f64,
+    pub q6: f64,
+}
+
+/// Branch-free, so that a loop over several spacecraft calling it vectorizes
+/// (`propagation_lanes`), with the same arithmetic as the one-spacecraft path.
+#[inline(always)]
+pub(crate) fn zonal_sums_2_to_6(j: &[f64; 5], u: f64, q: f64) -> ZonalLow {
     let u2 = u * u;
     let q2 = q * q;
     let q3 = q2 * q;
@@ -178,29 +212,36 @@ fn zonal_sums(zonal: &[f64], u: f64, q: f64) -> (f64, f64) {
     let d5 = (39.375 * u2 - 26.25) * u2 + 1.875;
     let d6 = u * ((86.625 * u2 - 78.75) * u2 + 13.125);
     let (t2, t3, t4, t5, t6) = (j[0] * q2, j[1] * q3, j[2] * q4, j[3] * q5, j[4] * q6);
-    let mut radial = t2 * (3.0 * p2 + u * d2)
+    let radial = t2 * (3.0 * p2 + u * d2)
         + t3 * (4.0 * p3 + u * d3)
         + t4 * (5.0 * p4 + u * d4)
         + t5 * (6.0 * p5 + u * d5)
         + t6 * (7.0 * p6 + u * d6);
-    let mut polar = t2 * d2 + t3 * d3 + t4 * d4 + t5 * d5 + t6 * d6;
-    if zonal.len() > 5 {
-        let (mut p_nm2, mut p_nm1, mut dp_nm1, mut qn) = (p5, p6, d6, q6);
-        for (k, jn) in zonal.iter().enumerate().skip(5) {
-            let n = (k + 2) as f64;
-            let (a, b) = BONNET[k];
-            let p_n = a * u * p_nm1 - b * p_nm2;
-            let dp_n = u * dp_nm1 + n * p_nm1;
-            qn *= q;
-            let t = jn * qn;
-            radial += t * ((n + 1.0) * p_n + u * dp_n);
-            polar += t * dp_n;
-            p_nm2 = p_nm1;
-            p_nm1 = p_n;
-            dp_nm1 = dp_n;
-        }
+    let polar = t2 * d2 + t3 * d3 + t4 * d4 + t5 * d5 + t6 * d6;
+    ZonalLow {
+        radial,
+        polar,
+        p5,
+        p6,
+        d6,
+        q6,
     }
-    (radial, polar)
+}
+
+/// The acceleration [m/s^2] at (x, y, z) from the zonal sums, given 1/|r| and mu/|r|^2:
+/// a = -mu r / |r|^3 + (mu/r^2) (radial r_hat - polar z_hat).
+#[inline(always)]
+pub(crate) fn accel_from_sums(
+    k: f64,
+    inv_r: f64,
+    radial: f64,
+    polar: f64,
+    x: f64,
+    y: f64,
+    z: f64,
+) -> [f64; 3] {
+    let c = k * inv_r * (radial - 1.0);
+    [c * x, c * y, c * z - k * polar]
 }
 
 #[cfg(test)]
