@@ -53,6 +53,9 @@ class Gnc(Strict):
     gnc_period_s: Real = Field(5.0, gt=0, description="Navigation/guidance/control step [s].")
     pwm_period_s: Real = Field(65.0, gt=0, description="PWM cycle [s]; a multiple of gnc_period_s below 155 s.")
     allow_unstable_pwm: bool = Field(False, description="Accept pwm_period_s >= 155 s (for stability sweeps only).")
+    record_period_s: Real | None = Field(None, gt=0, description=(
+        "Period of the recorded history rows [s]; a whole multiple of gnc_period_s (default: gnc_period_s). "
+        "The flight does not depend on it; phases are rounded up to whole record periods."))
 
 
 class Attitude(Strict):
@@ -172,6 +175,11 @@ class SpacecraftScenario(ScenarioBase):
         if abs(gnc_steps - round(gnc_steps)) > 1e-9 * max(1.0, gnc_steps) or round(gnc_steps) < 1:
             yield Problem("gnc.gnc_period_s", g.gnc_period_s,
                           f"a whole multiple of dynamics.step_s ({self.dynamics.step_s:g} s)")
+        if g.record_period_s is not None:
+            k = g.record_period_s / g.gnc_period_s
+            if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
+                yield Problem("gnc.record_period_s", g.record_period_s,
+                              f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s)")
         if self.attitude.horizon_s >= g.pwm_period_s:
             yield Problem("attitude.horizon_s", self.attitude.horizon_s,
                           f"< gnc.pwm_period_s ({g.pwm_period_s:g} s); the thrust must fit in the cycle")
