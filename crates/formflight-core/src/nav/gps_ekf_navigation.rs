@@ -78,6 +78,10 @@ pub struct GpsEkfNavigation {
     pub diagnostics: NavDiagnostics,
     last_gps: Option<GpsMeasurement>,
     init_rng: Pcg64Mcg,
+    /// The truth of the last update, whose NEES (a Cholesky factorization of P, for the
+    /// records only) is computed when the diagnostics are read: a history thinned to a
+    /// longer record period does not pay for it at every GNC step.
+    nees_truth: Option<Vec12>,
 }
 
 /// Estimate drawn around the truth with the initial sigmas, and the matching P0.
@@ -130,6 +134,7 @@ impl GpsEkfNavigation {
             diagnostics: NavDiagnostics::default(),
             last_gps: None,
             init_rng,
+            nees_truth: None,
         })
     }
 
@@ -175,7 +180,8 @@ impl Navigator for GpsEkfNavigation {
         let mut truth = Vec12::zeros();
         truth.fixed_rows_mut::<6>(0).copy_from(chief);
         truth.fixed_rows_mut::<6>(6).copy_from(deputy);
-        d.nees = self.ekf.nees(&truth);
+        d.nees = f64::NAN;
+        self.nees_truth = Some(truth);
         let p = &self.ekf.p;
         let mut var = 0.0;
         for k in 0..3 {
@@ -219,6 +225,10 @@ impl Navigator for GpsEkfNavigation {
     }
 
     fn reset(&mut self, t_s: f64, chief: &State6, deputy: &State6) {
+        // The last update's NEES belongs to the filter state before the reset.
+        if let Some(truth) = self.nees_truth.take() {
+            self.diagnostics.nees = self.ekf.nees(&truth);
+        }
         let (x0, p0) = initial_estimate(&self.settings, chief, deputy, &mut self.init_rng);
         self.ekf.x = x0;
         self.ekf.p = p0;
@@ -234,6 +244,10 @@ impl Navigator for GpsEkfNavigation {
     }
 
     fn diagnostics(&self) -> NavDiagnostics {
-        self.diagnostics
+        let mut d = self.diagnostics;
+        if let Some(truth) = &self.nees_truth {
+            d.nees = self.ekf.nees(truth);
+        }
+        d
     }
 }
