@@ -23,9 +23,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cargo_bin, load_average  # noqa: E402
-
 import formflight as ff  # noqa: E402
+from _machine import cargo_bin, load_average  # noqa: E402
 from formflight.elements import elements_to_state  # noqa: E402
 from formflight.mission.table import print_table  # noqa: E402
 from formflight.runners import campaign_run, run_scenario  # noqa: E402

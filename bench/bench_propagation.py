@@ -127,11 +127,14 @@ def run_brahe():
            .with_initial_step(1.0).with_max_step(1.0))
     # EGM2008 degree 6, order 0 = J2..J6; a zonal field does not depend on Earth rotation,
     # so the cheapest rotation model brahe offers is chosen.
-    force = bh.ForceModelConfig(gravity=bh.GravityConfiguration(degree=6, order=0),
+    # At its best for this case: the gravity sum serial (its parallel mode splits a
+    # degree-6 sum over threads, which only costs here) and no trajectory stored.
+    force = bh.ForceModelConfig(gravity=bh.GravityConfiguration(degree=6, order=0, parallel=bh.ParallelMode.Never),
                                 frame_transform=bh.FrameTransformationModel.EARTH_ROTATION_ONLY)
 
     def once():
         prop = bh.NumericalOrbitPropagator(epoch, X0, cfg, force, None)
+        prop.set_trajectory_mode(bh.TrajectoryMode.DISABLED)
         prop.propagate_to(epoch + DURATION)
         return np.array(prop.current_state())
 
@@ -184,17 +187,86 @@ def run_basilisk():
     return t, runs[-1][1]
 
 
-def run_nyx():
-    from nyx_space.anise import Almanac
+NYX_EARTH_TPC = """KPL/PCK
 
-    # nyx's Propagator needs an Almanac built from ANISE/SPICE kernels (planetary constants,
-    # ephemerides, Earth orientation); the wheel ships none and this machine reaches only
-    # package registries, so this is as far as it goes here.
+Earth for a zonal-gravity benchmark: its pole on the inertial z axis (a zonal field is then
+the same in the inertial and the body-fixed frame).
+
+\\begindata
+BODY399_RADII     = ( {r_km:.7f} {r_km:.7f} 6356.7519 )
+BODY399_POLE_RA   = ( 0.0 0.0 0.0 )
+BODY399_POLE_DEC  = ( 90.0 0.0 0.0 )
+BODY399_PM        = ( 0.0 360.9856235 0.0 )
+\\begintext
+"""
+NYX_GM_TPC = """KPL/PCK
+
+\\begindata
+BODY399_GM = ( {gm_km3_s2:.10f} )
+\\begintext
+"""
+
+
+def run_nyx():
+    """nyx-space offline: an ANISE planetary-constants file converted from text kernels
+    written here (`anise.utils.convert_tpc`), and a zonal gravity file (SHADR layout: a
+    header line, then n, m, C_nm, S_nm normalized) with the same EGM2008 J2..J6."""
+    import nyx_space as nyx
+    from nyx_space.anise.utils import convert_tpc
+
+    an = nyx.anise
+    tmp = Path(tempfile.mkdtemp(prefix="nyx_bench_"))
+    (tmp / "earth.tpc").write_text(NYX_EARTH_TPC.format(r_km=RE / 1e3))
+    (tmp / "gm.tpc").write_text(NYX_GM_TPC.format(gm_km3_s2=MU / 1e9))
+    convert_tpc(str(tmp / "earth.tpc"), str(tmp / "gm.tpc"), str(tmp / "earth.pca"), True)
+    lines = [f"{RE / 1e3:.7f}, {MU / 1e9:.10f}, 0.0, 6, 6, 1, 0.0, 0.0"]
+    for n in range(0, 7):
+        for m in range(0, n + 1):
+            c = 1.0 if (n, m) == (0, 0) else (CBAR[n - 2] if m == 0 and n >= 2 else 0.0)
+            lines.append(f"{n}, {m}, {c:.15e}, 0.0")
+    (tmp / "zonal6.sha").write_text("\n".join(lines) + "\n")
+    almanac = an.Almanac(str(tmp / "earth.pca"))
+    frame = almanac.frame_info(an.constants.Frames.EARTH_J2000)
+    epoch = an.time.Epoch("2024-01-01T00:00:00 UTC")
+    md = nyx.mission_design
+    sc = md.Spacecraft(an.astro.Orbit.from_cartesian(*(float(v) / 1e3 for v in X0), epoch, frame))
+    # Field in the inertial frame: with the pole on z it equals the body-fixed zonal field,
+    # and no Earth ephemeris (SPK) is needed to move between the two.
+    field = md.GravityFieldConfig(6, 0, str(tmp / "zonal6.sha"), an.constants.Frames.EARTH_J2000.to_frameuid())
+    dyn = md.Dynamics(accel_models=md.AccelModels(gravity_field=field))
+    step = an.time.Duration("1 s")
+    prop = md.Propagator(dyn, almanac, method=md.IntegratorMethod.RungeKutta4,
+                         options=md.IntegratorOptions(min_step=step, max_step=step))
+    dur = an.time.Duration(f"{DURATION} s")
+
+    def once():
+        r = prop.for_duration(sc, dur, False)
+        o = r.state.orbit
+        return 1e3 * np.array([o.x_km, o.y_km, o.z_km, o.vx_km_s, o.vy_km_s, o.vz_km_s])
+
+    return best(once, repeats=3)
+
+
+def _version(dist: str) -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
     try:
-        Almanac("")
-    except Exception as exc:  # noqa: BLE001
-        raise RuntimeError(f"no ANISE kernels to build an Almanac from ({exc})") from None
-    raise RuntimeError("an empty Almanac cannot define the Earth frame")
+        return version(dist)
+    except PackageNotFoundError:
+        return "?"
+
+
+# (name, distribution, runner, the configuration it runs with)
+PEERS = [
+    ("Orekit", "orekit-jpype", run_orekit, "NumericalPropagator + ClassicalRungeKuttaIntegrator 1 s, "
+     "HolmesFeatherstoneAttractionModel 6x0; best of 5 after a JIT warm-up"),
+    ("brahe", "brahe", run_brahe, "NumericalOrbitPropagator RK4 fixed 1 s, EGM2008 6x0 with ParallelMode.Never, "
+     "EARTH_ROTATION_ONLY, trajectory mode DISABLED"),
+    ("Basilisk", "bsk", run_basilisk, "Spacecraft + svIntegratorRK4 1 s, spherical harmonics degree 6 from a file "
+     "of the same coefficients"),
+    ("nyx-space", "nyx_space", run_nyx, "Propagator RungeKutta4 1 s, ANISE almanac from text kernels "
+     "(convert_tpc), zonal 6x0 file, field in the inertial frame, no trajectory kept"),
+]
 
 
 # ---------------------------------------------------------------- sections
@@ -209,11 +281,11 @@ def single_spacecraft():
     except Exception as exc:  # noqa: BLE001 - report and go on
         t_y = None
         print(f"  yardstick: not run ({exc})")
-    for name, fn in [("Orekit (orekit-jpype)", run_orekit), ("brahe", run_brahe),
-                     ("Basilisk (bsk)", run_basilisk), ("nyx-space", run_nyx)]:
+    for name, dist, fn, config in PEERS:
         try:
             t, x = fn()
-            rows.append((name, t, float(np.linalg.norm(np.asarray(x[:3]) - x_ff[:3]))))
+            rows.append((f"{name} {_version(dist)}", t, float(np.linalg.norm(np.asarray(x[:3]) - x_ff[:3]))))
+            print(f"  {name} {_version(dist)}: {config}")
         except Exception as exc:  # noqa: BLE001 - report and go on
             msg = " ".join(str(exc).split())[:160]
             print(f"  {name}: not run ({type(exc).__name__}: {msg})")
