@@ -29,3 +29,13 @@ def cargo_bin(name: str) -> Path:
     if out.returncode != 0:
         raise RuntimeError(f"cargo build of {name} failed: {out.stderr.strip()[-400:]}")
     return ROOT / "target" / "release" / name
+
+
+def machine_busy_s() -> float:
+    """CPU-seconds all processes have spent busy since boot (Linux /proc/stat), or NaN."""
+    try:
+        fields = [int(x) for x in Path("/proc/stat").read_text().splitlines()[0].split()[1:]]
+    except (OSError, ValueError):
+        return float("nan")
+    idle = fields[3] + (fields[4] if len(fields) > 4 else 0)
+    return (sum(fields[:8]) - idle) / os.sysconf("SC_CLK_TCK")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import resource
 import subprocess
 import sys
 import tempfile
@@ -43,11 +44,15 @@ def floor_states() -> tuple[int, list[np.ndarray]]:
     return round(200 * 2 * math.pi * math.sqrt(a**3 / g.mu)), [chief, deputy]
 
 
-def time_floor(binary: Path) -> float:
+def time_floor(binary: Path, repeats: int = 3) -> tuple[float, float]:
+    """(best wall time, mean CPU time) [s] of the yardstick flying the two spacecraft."""
     steps, states = floor_states()
-    args = [str(binary), str(steps), "3"] + [",".join(repr(float(v)) for v in x) for x in states]
+    args = [str(binary), str(steps), str(repeats)] + [",".join(repr(float(v)) for v in x) for x in states]
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = subprocess.run(args, capture_output=True, text=True, check=True, timeout=600).stdout
-    return float(out.split()[1])
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime) / repeats
+    return float(out.split()[1]), cpu
 
 
 def time_mission(with_outputs: bool) -> dict:
@@ -70,26 +75,30 @@ def main():
     ap.add_argument("--outputs", action="store_true", help="also time one run with figures, Parquet and report")
     args = ap.parse_args()
     binary = cargo_bin("bench_truth_floor")
-    floors, sims, plans, last = [], [], [], None
-    print(f"{'pair':<6}{'floor s':>9}{'sim s':>8}{'plan s':>8}{'sim/floor':>11}{'plan/floor':>12}  load")
+    rows, last = [], None
+    print(f"{'pair':<5}{'floor s':>9}{'sim s':>8}{'plan s':>8}{'sim/fl':>8}{'plan/fl':>8}  |"
+          f"{'floor cpu':>10}{'sim cpu':>8}{'plan cpu':>9}{'sim/fl':>8}{'plan/fl':>8}  load")
     for k in range(args.repeat):
-        f = time_floor(binary)
+        f, fc = time_floor(binary)
         s = last = time_mission(False)
-        floors.append(f)
-        sims.append(s["wall_time_s"])
-        plans.append(s["optimization_time_s"])
-        print(f"{k:<6}{f:>9.3f}{sims[-1]:>8.3f}{plans[-1]:>8.3f}{sims[-1] / f:>11.2f}{plans[-1] / f:>12.2f}  "
-              f"{load_average()}")
+        rows.append((f, s["wall_time_s"], s["optimization_time_s"], fc, s["simulation_cpu_s"],
+                     s["optimization_cpu_s"]))
+        w, sw, pw, c, sc, pc = rows[-1]
+        print(f"{k:<5}{w:>9.3f}{sw:>8.3f}{pw:>8.3f}{sw / w:>8.2f}{pw / w:>8.2f}  |"
+              f"{c:>10.3f}{sc:>8.3f}{pc:>9.3f}{sc / c:>8.2f}{pc / c:>8.2f}  {load_average()}")
     print_table(last)
-    f, s, p = min(floors), min(sims), min(plans)
+    best = [min(col) for col in zip(*rows)]
+    f, s, p, fc, sc, pc = best
     print()
-    print(f"{'quantity':<58}{'s':>8}{'x floor':>9}{'target':>8}")
-    print(f"{'truth floor: yardstick loop, 2 spacecraft x 200 orbits':<58}{f:>8.3f}{1.0:>9.2f}{'':>8}")
-    print(f"{'canx45 simulation (wall_time_s)':<58}{s:>8.3f}{s / f:>9.2f}{SIM_TARGET:>8.1f}")
-    print(f"{'canx45 maneuver planning (optimization_time_s)':<58}{p:>8.3f}{p / f:>9.2f}{PLAN_TARGET:>8.1f}")
+    print("best of each column (wall: time that passed; cpu: process CPU time, all threads)")
+    print(f"{'quantity':<52}{'wall s':>8}{'x floor':>9}{'cpu s':>8}{'x floor':>9}{'target':>8}")
+    print(f"{'truth floor: yardstick loop, 2 spacecraft x 200 orbits':<52}{f:>8.3f}{1.0:>9.2f}{fc:>8.3f}{1.0:>9.2f}")
+    print(f"{'canx45 simulation (wall_time_s)':<52}{s:>8.3f}{s / f:>9.2f}{sc:>8.3f}{sc / fc:>9.2f}{SIM_TARGET:>8.1f}")
+    print(f"{'canx45 maneuver planning (optimization_time_s)':<52}{p:>8.3f}{p / f:>9.2f}{pc:>8.3f}{pc / fc:>9.2f}"
+          f"{PLAN_TARGET:>8.1f}")
     if args.outputs:
         o = time_mission(True)
-        print(f"{'whole job with figures, Parquet and report':<58}{o['job_s']:>8.3f}{o['job_s'] / f:>9.2f}"
+        print(f"{'whole job with figures, Parquet and report':<52}{o['job_s']:>8.3f}{o['job_s'] / f:>9.2f}"
               f"  ({o['bytes'] / 1e6:.1f} MB written)")
 
 

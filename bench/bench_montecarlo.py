@@ -19,22 +19,13 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from _machine import machine_busy_s  # noqa: E402
 from formflight.montecarlo import execute_run, run_campaign  # noqa: E402
 from formflight.runners import get_runner  # noqa: E402
 from formflight.scenario import load_scenario, validate_scenario  # noqa: E402
 from montecarlo_cases import CASES, propagation_case  # noqa: E402
-
-
-def machine_busy_s() -> float:
-    """CPU-seconds all processes have spent busy since boot (Linux /proc/stat), or NaN."""
-    try:
-        fields = [int(x) for x in Path("/proc/stat").read_text().splitlines()[0].split()[1:]]
-    except (OSError, ValueError):
-        return float("nan")
-    idle = fields[3] + (fields[4] if len(fields) > 4 else 0)
-    return (sum(fields[:8]) - idle) / os.sysconf("SC_CLK_TCK")
-
 
 OTHERS: dict[int, list[float]] = {1: [], 2: []}
 

@@ -39,6 +39,10 @@ class MissionResult:
     wall_time_s: float
     optimization_time_s: float
     plans: list = field(default_factory=list)
+    # Process CPU time [s] of the same two parts (all threads): what the work costs
+    # when other processes share the cores.
+    simulation_cpu_s: float = float("nan")
+    optimization_cpu_s: float = float("nan")
     warnings: list = field(default_factory=list)
 
     def summary(self) -> dict:
@@ -51,6 +55,8 @@ class MissionResult:
             "dv_budget_m_s": self.dv_budget_m_s,
             "wall_time_s": self.wall_time_s,
             "optimization_time_s": self.optimization_time_s,
+            "simulation_cpu_s": self.simulation_cpu_s,
+            "optimization_cpu_s": self.optimization_cpu_s,
             "warnings": self.warnings,
         }
 
@@ -106,27 +112,28 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
     chief0 = config.chief_state0()
     sim = _core.FormationSimulation(cfg, chief0, chief0.copy())
     rows, plans, warnings = [], [], []
-    t_sim = 0.0
-    t_opt = 0.0
+    t_sim = t_opt = c_sim = c_opt = 0.0
     phases = list(spec.phases)
     n_phase = len(phases)
 
     sim_phase_row = []  # summary row of each phase the core flies
 
     def fly(phase_dict):
-        nonlocal t_sim
+        nonlocal t_sim, c_sim
         sim_phase_row.append(len(rows))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         s = sim.run_phase(phase_dict)
         t_sim += time.perf_counter() - t0
+        c_sim += time.process_time() - c0
         return s
 
     def plan(target, method, duration_s=None):
-        nonlocal t_opt
-        t0 = time.perf_counter()
+        nonlocal t_opt, c_opt
+        t0, c0 = time.perf_counter(), time.process_time()
         chief, deputy = sim.estimate()
         p = planner(config, chief, deputy, target, method, duration_s=duration_s, deputy_mass_kg=float(sim.mass_kg()))
         t_opt += time.perf_counter() - t0
+        c_opt += time.process_time() - c0
         plans.append(p)
         return p
 
@@ -186,4 +193,4 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
     return MissionResult(spec=spec, config=config, navigation=navigation, phases=rows, history=history, firings=firings,
                          total_dv_m_s=total, propellant_used_kg=config.wet_mass_kg - float(sim.mass_kg()),
                          dv_budget_m_s=budget, wall_time_s=t_sim, optimization_time_s=t_opt, plans=plans,
-                         warnings=warnings)
+                         warnings=warnings, simulation_cpu_s=c_sim, optimization_cpu_s=c_opt)

@@ -22,7 +22,7 @@ from formflight.montecarlo.dispersions import apply_values, draw, nominal_dict, 
 from formflight.scenario import MonteCarlo, validate_scenario
 
 RUNS_DIR = "runs"
-TIMING_SUFFIXES = ("wall_time_s", "optimization_time_s")
+TIMING_SUFFIXES = ("wall_time_s", "optimization_time_s", "_cpu_s")
 
 
 def run_file(out_dir: Path, index: int) -> Path:
