@@ -55,8 +55,10 @@ def time_floor(binary: Path, repeats: int = 3) -> tuple[float, float]:
     return float(out.split()[1]), cpu
 
 
-def time_mission(with_outputs: bool) -> dict:
+def time_mission(with_outputs: bool, record_period_s: float | None = None) -> dict:
     sc = load_scenario("canx45")
+    if record_period_s is not None:
+        sc = sc.model_copy(update={"gnc": sc.gnc.model_copy(update={"record_period_s": record_period_s})})
     with tempfile.TemporaryDirectory() as d:
         t0, c0 = time.perf_counter(), time.process_time()
         if with_outputs:
@@ -73,6 +75,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--outputs", action="store_true", help="also time one run with figures, Parquet and report")
+    ap.add_argument("--record-period-s", type=float, default=None,
+                    help="also time one pair with the history thinned to this record period [s]")
     args = ap.parse_args()
     binary = cargo_bin("bench_truth_floor")
     rows, last = [], None
@@ -96,6 +100,11 @@ def main():
     print(f"{'canx45 simulation (wall_time_s)':<52}{s:>8.3f}{s / f:>9.2f}{sc:>8.3f}{sc / fc:>9.2f}{SIM_TARGET:>8.1f}")
     print(f"{'canx45 maneuver planning (optimization_time_s)':<52}{p:>8.3f}{p / f:>9.2f}{pc:>8.3f}{pc / fc:>9.2f}"
           f"{PLAN_TARGET:>8.1f}")
+    if args.record_period_s:
+        f, fc = time_floor(binary)
+        t = time_mission(False, args.record_period_s)
+        print(f"{f'simulation, history every {args.record_period_s:g} s (own pair)':<52}{t['wall_time_s']:>8.3f}"
+              f"{t['wall_time_s'] / f:>9.2f}{t['simulation_cpu_s']:>8.3f}{t['simulation_cpu_s'] / fc:>9.2f}")
     if args.outputs:
         o = time_mission(True)
         print(f"{'whole job with figures, Parquet and report':<52}{o['job_s']:>8.3f}{o['job_s'] / f:>9.2f}"
