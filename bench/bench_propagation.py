@@ -5,7 +5,8 @@
 1. RK4 at 1 s, EGM2008 J2..J6, one spacecraft, 10 orbits (650 km, 98 deg): formflight's
    Python API next to the Rust yardstick loop (bench/rust, run here if cargo is present)
    and whichever of Orekit (orekit-jpype), brahe, Basilisk (bsk) and nyx-space import;
-   each time is the best of several runs, each ratio is tool / formflight.
+   each time is the best of several runs, each ratio is tool / formflight; then the
+   adaptive integrators with the error each achieved.
 2. Batch: 1,000 spacecraft for one orbit on 2 threads against 1.
 3. A whole process that imports formflight and runs the first propagation of case 1.
 
@@ -118,13 +119,18 @@ def run_orekit():
     return best(once, repeats=5)
 
 
-def run_brahe():
+def run_brahe(rtol: float | None = None):
+    """brahe with RK4 at 1 s, or with its adaptive RKF78 at `rtol` (abs tol 1e-6 m)."""
     import brahe as bh
 
     bh.initialize_eop()
     epoch = bh.Epoch.from_datetime(2024, 1, 1, 0, 0, 0.0, 0.0, bh.TimeSystem.UTC)
-    cfg = (bh.NumericalPropagationConfig.with_method(bh.IntegrationMethod.RK4)
-           .with_initial_step(1.0).with_max_step(1.0))
+    if rtol is None:
+        cfg = (bh.NumericalPropagationConfig.with_method(bh.IntegrationMethod.RK4)
+               .with_initial_step(1.0).with_max_step(1.0))
+    else:
+        cfg = (bh.NumericalPropagationConfig.with_method(bh.IntegrationMethod.RKF78)
+               .with_rel_tol(rtol).with_abs_tol(1e-6))
     # EGM2008 degree 6, order 0 = J2..J6; a zonal field does not depend on Earth rotation,
     # so the cheapest rotation model brahe offers is chosen.
     # At its best for this case: the gravity sum serial (its parallel mode splits a
@@ -207,7 +213,7 @@ BODY399_GM = ( {gm_km3_s2:.10f} )
 """
 
 
-def run_nyx():
+def run_nyx(rtol: float | None = None):
     """nyx-space offline: an ANISE planetary-constants file converted from text kernels
     written here (`anise.utils.convert_tpc`), and a zonal gravity file (SHADR layout: a
     header line, then n, m, C_nm, S_nm normalized) with the same EGM2008 J2..J6."""
@@ -234,9 +240,13 @@ def run_nyx():
     # and no Earth ephemeris (SPK) is needed to move between the two.
     field = md.GravityFieldConfig(6, 0, str(tmp / "zonal6.sha"), an.constants.Frames.EARTH_J2000.to_frameuid())
     dyn = md.Dynamics(accel_models=md.AccelModels(gravity_field=field))
-    step = an.time.Duration("1 s")
-    prop = md.Propagator(dyn, almanac, method=md.IntegratorMethod.RungeKutta4,
-                         options=md.IntegratorOptions(min_step=step, max_step=step))
+    if rtol is None:
+        step = an.time.Duration("1 s")
+        prop = md.Propagator(dyn, almanac, method=md.IntegratorMethod.RungeKutta4,
+                             options=md.IntegratorOptions(min_step=step, max_step=step))
+    else:
+        prop = md.Propagator(dyn, almanac, method=md.IntegratorMethod.DormandPrince78,
+                             options=md.IntegratorOptions(tolerance=rtol))
     dur = an.time.Duration(f"{DURATION} s")
 
     def once():
@@ -297,6 +307,28 @@ def single_spacecraft():
         print(f"  {name:<34} {1e3 * t:10.2f} {EVALS / t:12.3e} {t / t_ff:14.2f} {vy} {dd}")
 
 
+def adaptive():
+    """Adaptive integrators: time and achieved error (final position against formflight's
+    DOP853 at rtol 1e-13), each tool at the same requested relative tolerance."""
+    rtol = 1e-10
+    ref = ff.propagate(X0, DURATION, integrator="dop853", rtol=1e-13, atol=1e-9, step=DURATION).states[-1]
+    print(f"== adaptive integrators, same case, rtol {rtol:g}; error = final position vs DOP853 at rtol 1e-13")
+    rows = []
+    t, r = best(lambda: ff.propagate(X0, DURATION, integrator="dop853", rtol=rtol, atol=1e-6, step=DURATION),
+                repeats=5)
+    rows.append((f"formflight {_version('formflight')} DOP853 (atol 1e-6)", t, r.states[-1]))
+    for name, dist, fn, how in [("brahe", "brahe", run_brahe, "RKF78 (abs tol 1e-6 m)"),
+                                ("nyx-space", "nyx_space", run_nyx, "DormandPrince78")]:
+        try:
+            t, x = fn(rtol)
+            rows.append((f"{name} {_version(dist)} {how}", t, x))
+        except Exception as exc:  # noqa: BLE001 - report and go on
+            print(f"  {name}: not run ({type(exc).__name__}: {' '.join(str(exc).split())[:160]})")
+    print(f"  {'tool and method':<46} {'time_ms':>10} {'achieved_error_m':>17}")
+    for name, t, x in rows:
+        print(f"  {name:<46} {1e3 * t:10.2f} {np.linalg.norm(np.asarray(x[:3]) - ref[:3]):17.3e}")
+
+
 def batch_scaling():
     rng = np.random.default_rng(1)
     states = np.array([elements_to_state(RE + rng.uniform(500e3, 800e3), rng.uniform(0, 0.01),
@@ -346,5 +378,6 @@ def startup():
 
 if __name__ == "__main__":
     single_spacecraft()
+    adaptive()
     batch_scaling()
     startup()
