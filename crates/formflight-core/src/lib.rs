@@ -16,6 +16,7 @@ pub mod guidance;
 pub mod integrators;
 pub mod nav;
 pub mod propagation;
+pub mod propagation_lanes;
 /// The real-world environment provider and what it is built from; its files sit beside the
 /// `environment` contract, in `environment/real_world/`.
 #[path = "environment/real_world/mod.rs"]
