@@ -15,14 +15,10 @@ import tempfile
 import time
 
 import numpy as np
-from formflight.cluster import (
-    ClusterConfig,
-    circular_state,
-    load_config,
-    random_starts,
-    run_cluster,
-    run_scenario,
-)
+from formflight.cluster import circular_state, run_cluster
+from formflight.runners.cluster_runner import run_scenario
+from formflight.scenario import load_scenario
+from formflight.scenario.cluster import ClusterScenario, PotentialField, RandomCluster, Satellite
 
 
 def _best(f, repeat):
@@ -35,16 +31,20 @@ def _best(f, repeat):
 
 
 def table1(repeat: int) -> None:
-    cfg = load_config("kimmich2009")
-    res = run_cluster(cfg)
-    n_steps = int(cfg.duration_s / cfg.truth_step_s)
-    best, med = _best(lambda: run_cluster(cfg), repeat)
-    print(f"Table 1 scenario (3 satellites, {cfg.duration_s:.0f} s, RK4 {cfg.truth_step_s:g} s = {n_steps} steps, "
+    sc = load_scenario("kimmich2009")
+    res = run_cluster(sc)
+    n_steps = int(sc.duration_s / sc.dynamics.step_s)
+    best, med = _best(lambda: run_cluster(sc), repeat)
+    print(f"Table 1 scenario (3 satellites, {sc.duration_s:.0f} s, RK4 {sc.dynamics.step_s:g} s = {n_steps} steps, "
           f"{len(res.t_s) - 1} plans per chaser):")
     print(f"  simulation (Rust core, two-body)      best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms")
-    cfg6 = cfg.model_copy(update={"gravity_degree": 6})
-    best, med = _best(lambda: run_cluster(cfg6), repeat)
+    sc6 = sc.model_copy(update={"dynamics": sc.dynamics.model_copy(update={"gravity_degree": 6})})
+    best, med = _best(lambda: run_cluster(sc6), repeat)
     print(f"  simulation (Rust core, J2..J6)        best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms")
+    fuel = load_scenario("kimmich2009_fuel")
+    best, med = _best(lambda: run_cluster(fuel), repeat)
+    print(f"  fuel-aware (Lambert plan + field)     best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms"
+          f"   (target <= 1000 ms; the paper's mode above is the yardstick of the same run)")
     with tempfile.TemporaryDirectory() as tmp:
         best, med = _best(lambda: run_scenario("kimmich2009", tmp, animation=False), max(1, repeat // 5))
         print(f"  run_scenario without the GIF          best {best:8.3f} s    median {med:8.3f} s")
@@ -56,11 +56,13 @@ def campaign(n_satellites: int, seeds: int) -> None:
     lead = circular_state([6878e3, 0.0, 0.0])
     walls, conv, dv, nn_err, dmin, lead_far = [], [], [], [], [], []
     for seed in range(seeds):
-        st = random_starts(lead, n_satellites - 1, 50e3, 1000.0, seed=seed)
-        cfg = ClusterConfig(initial_states_eci=st, dimensions=3, spacing_m=1000.0, keep_out_m=200.0,
-                            max_step_m=20e3, duration_s=15000.0, seed=seed)
+        sc = ClusterScenario(
+            dims=3, duration_s=15000.0,
+            satellites=[Satellite(name="lead", role="lead", pos_x_m=float(lead[0]), pos_y_m=float(lead[1]))],
+            random=RandomCluster(count=n_satellites - 1, radius_m=50e3, min_separation_m=1000.0),
+            field=PotentialField(max_step_m=20e3))
         t0 = time.perf_counter()
-        r = run_cluster(cfg)
+        r = run_cluster(sc, seed)
         walls.append(time.perf_counter() - t0)
         c = r.time_to_converge(0.10)
         conv.append(np.nan if c is None else c)

@@ -4,7 +4,8 @@ and no two satellites ever closer than the keep-out radius, over 20 seeds each."
 
 import numpy as np
 import pytest
-from formflight.cluster import ClusterConfig, circular_state, random_starts, run_cluster
+from formflight.cluster import circular_state, random_starts, run_cluster
+from formflight.scenario.cluster import ClusterScenario, PotentialField, RandomCluster, Satellite
 
 SPACING_M, KEEP_OUT_M = 1000.0, 200.0
 LEAD = circular_state([6878e3, 0.0, 0.0])
@@ -22,10 +23,15 @@ def _connected(adj):
 
 
 def _run(n_satellites, seed):
-    states = random_starts(LEAD, n_satellites - 1, 50e3, SPACING_M, planar=False, seed=seed)
-    cfg = ClusterConfig(initial_states_eci=states, dimensions=3, spacing_m=SPACING_M, keep_out_m=KEEP_OUT_M,
-                        max_step_m=20e3, duration_s=15000.0, seed=seed)
-    return run_cluster(cfg)
+    sc = ClusterScenario(
+        dims=3, spacing_m=SPACING_M, keep_out_m=KEEP_OUT_M, duration_s=15000.0,
+        satellites=[Satellite(name="lead", role="lead", pos_x_m=float(LEAD[0]), pos_y_m=float(LEAD[1]))],
+        random=RandomCluster(count=n_satellites - 1, radius_m=50e3, min_separation_m=SPACING_M),
+        field=PotentialField(max_step_m=20e3))
+    res = run_cluster(sc, seed)
+    # The random chasers are the ones random_starts draws from the run seed.
+    np.testing.assert_array_equal(res.states[0], random_starts(LEAD, n_satellites - 1, 50e3, SPACING_M, seed=seed))
+    return res
 
 
 def test_random_starts_lie_within_50_km_and_one_spacing_apart():

@@ -7,7 +7,8 @@ from pathlib import Path
 import formflight as ff
 import numpy as np
 import pytest
-from formflight.cluster import ClusterConfig, load_config, run_cluster
+from formflight.cluster import run_cluster
+from formflight.scenario import load_scenario
 
 # Stated bound: each chaser within 7 Hohmann dVs (measured 4.8 and 6.2 at seed 0, at most
 # 5.0 and 6.6 over noise seeds 0-9 and the 100-run campaign, docs/validation.md). The
@@ -26,9 +27,10 @@ def _hohmann_m_s(r1_m: float, r2_m: float, mu: float) -> float:
 
 @pytest.fixture(scope="module")
 def runs():
-    cfg = load_config("kimmich2009")
-    fixed = cfg.model_copy(update={"max_approach_speed_m_s": None, "target_velocity": "comoving"})
-    return cfg, run_cluster(cfg), run_cluster(fixed)
+    sc = load_scenario("kimmich2009")
+    fixed = sc.model_copy(update={"field": sc.field.model_copy(
+        update={"max_approach_speed_m_s": None, "target_velocity": "comoving"})})
+    return sc, run_cluster(sc), run_cluster(fixed)
 
 
 def test_hohmann_closed_form_matches_vis_viva_energy():
@@ -43,9 +45,9 @@ def test_hohmann_closed_form_matches_vis_viva_energy():
 def test_table1_dv_within_a_factor_of_hohmann(runs):
     cfg, res, fixed = runs
     mu = ff.Gravity.point_mass().mu
-    r = np.linalg.norm(cfg.initial_states_eci[:, :3], axis=1)
+    r = np.linalg.norm(cfg.initial_states_eci()[:, :3], axis=1)
     for i in (1, 2):
-        hohmann = _hohmann_m_s(r[i], r[cfg.lead], mu)
+        hohmann = _hohmann_m_s(r[i], r[cfg.lead_index()], mu)
         assert res.dv_total_m_s[i] < HOHMANN_FACTOR * hohmann, (i, res.dv_total_m_s[i], hohmann)
         # The fixed 200 s comoving transfers cost more than twice as much.
         assert fixed.dv_total_m_s[i] > 2.0 * res.dv_total_m_s[i], (i, fixed.dv_total_m_s[i])
@@ -61,17 +63,17 @@ def test_table1_converges_within_the_pinned_time(runs):
 
 
 def test_bad_approach_speed_names_the_field():
-    cfg = load_config("kimmich2009")
+    sc = load_scenario("kimmich2009")
     with pytest.raises(ValueError, match="max_approach_speed_m_s"):
-        ClusterConfig(**dict(cfg.model_dump(), max_approach_speed_m_s=-1.0))
+        sc.field.max_approach_speed_m_s = -1.0
 
 
 def test_scenario_key_reaches_the_config_and_bad_values_name_it():
     from formflight.scenario import ScenarioError, loads_scenario
 
-    cfg = load_config("kimmich2009")
-    assert (cfg.max_approach_speed_m_s, cfg.target_velocity, cfg.transfer_time_s) == (120.0, "natural", 200.0)
-    assert load_config("kimmich2009_failure").max_approach_speed_m_s is None
+    sc = load_scenario("kimmich2009")
+    assert (sc.field.max_approach_speed_m_s, sc.field.target_velocity, sc.t_f_s) == (120.0, "natural", 200.0)
+    assert load_scenario("kimmich2009_failure").field.max_approach_speed_m_s is None
     text = (Path(__file__).resolve().parents[1] / "scenarios" / "kimmich2009.toml").read_text()
     assert "max_approach_speed_m_s = 120.0" in text
     with pytest.raises(ScenarioError) as exc:

@@ -4,7 +4,9 @@ the other chaser follows it; with the guard it ignores it and stays with the lea
 import formflight as ff
 import numpy as np
 import pytest
-from formflight.cluster import load_config, run_cluster, run_scenario
+from formflight.cluster import run_cluster
+from formflight.runners.cluster_runner import run_scenario
+from formflight.scenario import load_scenario
 
 D = 1000.0
 
@@ -13,14 +15,13 @@ D = 1000.0
 def runs():
     out = {}
     for name in ("kimmich2009_failure", "kimmich2009_failure_guarded"):
-        cfg = load_config(name)
-        out[name] = run_cluster(cfg)
+        out[name] = run_cluster(load_scenario(name))
     return out
 
 
 def test_triangle_forms_before_the_failure(runs):
     for res in runs.values():
-        k = np.searchsorted(res.t_s, res.config.failure.t_s)
+        k = np.searchsorted(res.t_s, res.failure.t_s)
         d = res.pairwise_distances()[k][np.triu_indices(3, 1)]
         assert np.all(np.abs(d / D - 1.0) < 0.10), d
 
@@ -28,7 +29,7 @@ def test_triangle_forms_before_the_failure(runs):
 def test_failed_chaser_coasts_on_its_natural_orbit(runs):
     # After its last impulse it never maneuvers: its state matches a free propagation.
     res = runs["kimmich2009_failure"]
-    f = res.config.failure
+    f = res.failure
     k = np.searchsorted(res.t_s, f.t_s)
     assert np.all(res.dv_cum_m_s[k:, 2] == res.dv_cum_m_s[k, 2])
     x0 = res.states[k, 2] + np.concatenate([[0, 0, 0], res.dv_eci_m_s[k, 2]])
@@ -50,14 +51,14 @@ def test_without_guard_the_other_chaser_follows(runs):
 def test_with_guard_the_other_chaser_stays_with_the_lead(runs):
     res = runs["kimmich2009_failure_guarded"]
     d = res.pairwise_distances()
-    k = np.searchsorted(res.t_s, res.config.failure.t_s)
+    k = np.searchsorted(res.t_s, res.failure.t_s)
     # A brief pull while chaser2 is still within the guard's bound, never a follow ...
     assert d[k:, 0, 1].max() < 1.5 * D, d[k:, 0, 1].max()
     # ... and back within 10 % of the spacing for the last half of the run.
     half = (k + len(res.t_s)) // 2
     assert np.all(np.abs(d[half:, 0, 1] / D - 1.0) < 0.10), d[half:, 0, 1]
     assert res.ignored_count[-2, 1] == 1  # the last row is the final state, with no plan
-    assert res.min_distance_m > res.config.keep_out_m
+    assert res.min_distance_m > res.keep_out_m
     # And at a fraction of the unguarded run's dV.
     assert res.dv_total_m_s[1] < 0.5 * runs["kimmich2009_failure"].dv_total_m_s[1]
 

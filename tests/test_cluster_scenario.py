@@ -1,13 +1,14 @@
-"""Cluster scenario files (the framework's `ClusterScenario`) to the simulation's
-`ClusterConfig`: every key reaches the run, random chasers follow the run seed."""
+"""Cluster scenario files (the framework's `ClusterScenario`) to the core's cluster
+configuration: every key reaches the run, random chasers follow the run seed."""
 
 from __future__ import annotations
 
 import formflight as ff
 import numpy as np
 import pytest
-from formflight.cluster import cluster_config, load_config
+from formflight.cluster import run_cluster
 from formflight.runners import run_scenario
+from formflight.runners.cluster_runner import load_cluster
 from formflight.scenario import ScenarioError, load_scenario, loads_scenario
 
 RANDOM = '''schema_version = 1
@@ -29,29 +30,31 @@ min_separation_m = 1000.0
 '''
 
 
-def test_failure_file_reaches_the_config_as_written():
-    # The values written in kimmich2009_failure_guarded.toml, one by one.
-    cfg = load_config("kimmich2009_failure_guarded", seed=3)
-    assert cfg.names == ("lead", "chaser1", "chaser2") and cfg.lead == 0 and cfg.seed == 3
-    assert (cfg.failure.satellite, cfg.failure.t_s, cfg.failure.dv_hill_m_s) == (2, 8000.0, (0.0, -1.0, 0.0))
-    assert cfg.guard_bound_m == 2000.0
-    assert (cfg.continuation_ratio, cfg.continuation_anchor) == (2.5, "farthest")
-    assert (cfg.duration_s, cfg.transfer_time_s, cfg.guidance_period_s, cfg.truth_step_s) == (20000.0, 200.0, 30.0, 1.0)
-    assert (cfg.spacing_m, cfg.keep_out_m, cfg.max_step_m, cfg.target_velocity) == (1000.0, 200.0, 1e5, "comoving")
-    assert (cfg.gps_pos_sigma_m, cfg.gps_vel_sigma_m_s, cfg.rel_pos_sigma_m, cfg.sensing_range_m) == (5.0, 0.05, 1.0, None)
-    assert cfg.gravity_degree == 1 and cfg.dimensions == 2 and cfg.ridge_length_m is None
-    plain = load_config("kimmich2009")
-    assert plain.failure is None and plain.guard_bound_m is None and plain.continuation_ratio == 2.0
-    assert (plain.continuation_anchor, plain.max_step_m) == ("lead", 2e5)
+def test_failure_file_reaches_the_run_as_written():
+    # The failure written in kimmich2009_failure_guarded.toml: chaser2 stops at 8000 s
+    # after one last -1 m/s along-track impulse in its own Hill frame.
+    sc = load_scenario("kimmich2009_failure_guarded")
+    res = run_cluster(sc, 3)
+    assert res.names == ("lead", "chaser1", "chaser2") and res.lead == 0 and res.seed == 3
+    assert res.failure == (2, 8000.0)
+    k = int(np.searchsorted(res.t_s, 8000.0))
+    x = res.states[k, 2]
+    along = np.cross(np.cross(x[:3], x[3:]), x[:3])
+    np.testing.assert_allclose(res.dv_eci_m_s[k, 2], -along / np.linalg.norm(along), atol=1e-12)
+    assert np.all(res.dv_eci_m_s[k + 1:, 2] == 0.0)
+    assert res.ignored_count[-2, 1] == 1  # the guard (bound_m = 2000) is on
+    assert (sc.field.continuation_ratio, sc.field.continuation_anchor, sc.guard.bound_m) == (2.5, "farthest", 2000.0)
+    # Whole replan_s cycles until duration_s is covered: 667 x 30 s.
+    assert res.t_s[-1] == 20010.0 and np.all(np.diff(res.t_s) == 30.0)
 
 
 def test_random_chasers_follow_the_run_seed():
     sc = loads_scenario(RANDOM)
-    a, b, c = cluster_config(sc, 5), cluster_config(sc, 5), cluster_config(sc, 6)
-    assert a.names == ("lead", "random1", "random2", "random3", "random4")
-    assert np.array_equal(a.initial_states_eci, b.initial_states_eci)
-    assert not np.array_equal(a.initial_states_eci[1:], c.initial_states_eci[1:])
-    x = a.initial_states_eci
+    a, b, c = sc.initial_states_eci(5), sc.initial_states_eci(5), sc.initial_states_eci(6)
+    assert sc.satellite_names(5) == ["lead", "random1", "random2", "random3", "random4"]
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a[1:], c[1:])
+    x = a
     rel = x[1:, :3] - x[0, :3]
     assert np.all(np.linalg.norm(rel, axis=1) <= 20000.0) and np.all(np.linalg.norm(rel, axis=1) >= 1000.0)
     d = np.linalg.norm(x[1:, None, :3] - x[None, 1:, :3], axis=-1)[np.triu_indices(4, 1)]
@@ -84,8 +87,8 @@ def test_bad_cluster_keys_name_the_field(edit, path):
     assert any(p.path == path for p in exc.value.problems), str(exc.value)
 
 
-def test_config_needs_a_cluster_model():
+def test_run_needs_a_cluster_model():
     with pytest.raises(ValueError, match="must be a formflight.scenario.ClusterScenario"):
-        cluster_config(load_scenario("propagation_demo"))
+        run_cluster(load_scenario("propagation_demo"))
     with pytest.raises(ValueError, match="'cluster' scenarios"):
-        load_config("propagation_demo")
+        load_cluster("propagation_demo")

@@ -5,8 +5,19 @@ import json
 import formflight as ff
 import numpy as np
 import pytest
-from formflight.cluster import ClusterConfig, load_config, run_cluster, run_scenario
+from formflight.cluster import run_cluster
 from formflight.io.tables import read_table
+from formflight.runners.cluster_runner import load_cluster, run_scenario
+from formflight.scenario import load_scenario
+from formflight.scenario.loader import set_path
+
+
+def _edit(sc, **changes):
+    """A checked copy of `sc` with dotted keys (`dynamics__step_s` for dynamics.step_s) changed."""
+    data = sc.model_dump()
+    for key, value in changes.items():
+        set_path(data, key.replace("__", "."), value)
+    return type(sc).model_validate(data)
 
 
 @pytest.fixture(scope="module")
@@ -16,14 +27,14 @@ def scenario_run(tmp_path_factory):
 
 
 def test_table1_initial_positions_are_the_papers():
-    cfg = load_config("kimmich2009")
-    np.testing.assert_allclose(cfg.initial_states_eci[:, :3] / 1e3,
+    x = load_scenario("kimmich2009").initial_states_eci()
+    np.testing.assert_allclose(x[:, :3] / 1e3,
                                [[6678, 0, 0], [6970, 20, 0], [6480, 50, 0]], rtol=0, atol=1e-9)
     # Circular orbits: v^2 r = mu, v perpendicular to r, co-planar (z = 0).
-    r = np.linalg.norm(cfg.initial_states_eci[:, :3], axis=1)
-    v = np.linalg.norm(cfg.initial_states_eci[:, 3:], axis=1)
+    r = np.linalg.norm(x[:, :3], axis=1)
+    v = np.linalg.norm(x[:, 3:], axis=1)
     np.testing.assert_allclose(v**2 * r / ff.Gravity.point_mass().mu, 1.0, rtol=1e-13)
-    assert np.all(cfg.initial_states_eci[:, [2, 5]] == 0.0)
+    assert np.all(x[:, [2, 5]] == 0.0)
 
 
 def test_equilateral_triangle_within_tolerances(scenario_run):
@@ -40,9 +51,9 @@ def test_equilateral_triangle_within_tolerances(scenario_run):
 
 
 def test_triangle_forms_for_other_noise_seeds():
-    cfg = load_config("kimmich2009")
+    sc = load_scenario("kimmich2009")
     for seed in range(10):
-        res = run_cluster(cfg.model_copy(update={"seed": seed}))
+        res = run_cluster(sc, seed)
         d = res.pairwise_distances()[-1][np.triu_indices(3, 1)]
         assert d.max() / d.min() - 1.0 < 0.05 and np.all(np.abs(d / 1000.0 - 1.0) < 0.10), (seed, d)
         assert res.min_distance_m > 200.0, (seed, res.min_distance_m)
@@ -69,32 +80,29 @@ def test_scenario_writes_every_product(scenario_run):
 def test_lead_flies_its_orbit_as_an_independent_propagation():
     # The lead never maneuvers: its truth matches the foundation's propagator (RK4, 1 s),
     # here with J2..J6 truth (gravity_degree = 6).
-    cfg = load_config("kimmich2009")
-    cfg = cfg.model_copy(update={"gravity_degree": 6, "duration_s": 3000.0})
-    res = run_cluster(cfg)
-    ref = ff.propagate(cfg.initial_states_eci[0], 3000.0, step=1.0, gravity=ff.Gravity.egm2008(6))
+    sc = _edit(load_scenario("kimmich2009"), dynamics__gravity_degree=6, duration_s=3000.0)
+    res = run_cluster(sc)
+    ref = ff.propagate(sc.initial_states_eci()[0], 3000.0, step=1.0, gravity=ff.Gravity.egm2008(6))
     np.testing.assert_allclose(res.states[-1, 0], ref.states[-1], rtol=0, atol=1e-6)
     assert np.all(res.dv_cum_m_s[:, 0] == 0.0)
 
 
 def test_j2_to_j6_truth_also_forms_the_triangle():
-    cfg = load_config("kimmich2009")
-    res = run_cluster(cfg.model_copy(update={"gravity_degree": 6}))
+    res = run_cluster(_edit(load_scenario("kimmich2009"), dynamics__gravity_degree=6))
     d = res.pairwise_distances()[-1][np.triu_indices(3, 1)]
     assert d.max() / d.min() - 1.0 < 0.05 and np.all(np.abs(d / 1000.0 - 1.0) < 0.10), d
     assert res.min_distance_m > 200.0
 
 
 def test_same_seed_same_run_other_seed_other_noise():
-    cfg = load_config("kimmich2009")
-    cfg = cfg.model_copy(update={"duration_s": 600.0})
-    a, b = run_cluster(cfg), run_cluster(cfg)
-    c = run_cluster(cfg.model_copy(update={"seed": 2}))
+    sc = _edit(load_scenario("kimmich2009"), duration_s=600.0)
+    a, b = run_cluster(sc), run_cluster(sc)
+    c = run_cluster(sc, 2)
     assert np.array_equal(a.states, b.states)
     assert not np.array_equal(a.states[-1], c.states[-1])
     # Noise-free sensors: the GPS and relative-sensor noise is the only difference.
-    quiet = cfg.model_copy(update={"gps_pos_sigma_m": 0.0, "gps_vel_sigma_m_s": 0.0, "rel_pos_sigma_m": 0.0})
-    q1, q2 = run_cluster(quiet), run_cluster(quiet.model_copy(update={"seed": 9}))
+    quiet = _edit(sc, sensing__gps_pos_sigma_m=0.0, sensing__gps_vel_sigma_m_s=0.0, sensing__rel_pos_sigma_m=0.0)
+    q1, q2 = run_cluster(quiet), run_cluster(quiet, 9)
     assert np.array_equal(q1.states, q2.states)
 
 
@@ -102,8 +110,7 @@ def test_sensing_range_hides_far_satellites():
     # With a 250 km range, chaser1 (293 km from the lead, 491 km from chaser2, and drifting
     # away from both) never senses anyone: it never maneuvers and coasts on its circular
     # orbit, while chaser2 (204 km from the lead) closes in on the lead.
-    cfg = load_config("kimmich2009")
-    res = run_cluster(cfg.model_copy(update={"sensing_range_m": 250e3, "duration_s": 3000.0}))
+    res = run_cluster(_edit(load_scenario("kimmich2009"), sensing__range_m=250e3, duration_s=3000.0))
     d = res.pairwise_distances()
     assert np.minimum(d[:, 1, 0], d[:, 1, 2]).min() > 250e3
     assert res.dv_total_m_s[1] == 0.0
@@ -113,16 +120,23 @@ def test_sensing_range_hides_far_satellites():
 
 
 @pytest.mark.parametrize("update,msg", [
-    ({"lead": 7}, "lead"),
+    ({"satellites__0__role": "chaser"}, "satellites"),
     ({"keep_out_m": 600.0}, "keep_out_m"),
-    ({"truth_step_s": 7.0}, "truth_step_s"),
-    ({"continuation_ratio": 0.5}, "continuation_ratio"),
-    ({"target_velocity": "warp"}, "target_velocity"),
+    ({"dynamics__step_s": 7.0}, "replan_s"),
+    ({"field__continuation_ratio": 0.5}, "field.continuation_ratio"),
+    ({"field__target_velocity": "warp"}, "target_velocity"),
+    ({"guidance__search_step_s": 100.0}, "guidance.search_step_s"),
+    ({"guidance__field_range_m": 900.0}, "guidance.field_range_m"),
 ])
 def test_bad_config_names_the_field(update, msg):
-    cfg = load_config("kimmich2009")
     with pytest.raises(ValueError, match=msg):
-        ClusterConfig(**{**cfg.model_dump(), **update})
+        _edit(load_scenario("kimmich2009"), **update)
+
+
+def test_a_rule_across_keys_is_checked_again_on_assignment():
+    sc = load_scenario("kimmich2009")
+    with pytest.raises(ValueError, match="keep_out_m"):
+        sc.keep_out_m = 600.0
 
 
 def test_unknown_scenario_key_is_rejected(tmp_path):
@@ -133,6 +147,6 @@ def test_unknown_scenario_key_is_rejected(tmp_path):
     p = tmp_path / "bad.toml"
     p.write_text(text)
     with pytest.raises(ScenarioError, match="spacing_km: value 1.0: allowed: no such key"):
-        load_config(p)
+        load_cluster(p)
     with pytest.raises(ScenarioError, match="a scenario file or a built-in name"):
-        load_config("no_such_scenario")
+        load_cluster("no_such_scenario")

@@ -33,6 +33,23 @@ impl FfError {
             allowed: allowed.to_string(),
         }
     }
+
+    /// The same error with an input error's field renamed by `rename` (e.g. to give the
+    /// path of a sub-table or a row); other errors unchanged.
+    pub fn map_field(self, rename: impl FnOnce(&str) -> String) -> Self {
+        match self {
+            FfError::InvalidInput {
+                field,
+                value,
+                allowed,
+            } => FfError::InvalidInput {
+                field: rename(&field),
+                value,
+                allowed,
+            },
+            other => other,
+        }
+    }
 }
 
 /// Reject a non-finite or non-positive scalar.

@@ -1,12 +1,8 @@
 //! Cluster navigation: run a cluster simulation (GIL released), evaluate the field.
 
-use crate::convert::{states6, states_to_py, to_py_err};
-use formflight_core::cluster::{
-    random_starts, run_cluster, ClusterConfig, ContinuationAnchor, FailureConfig, FieldConstants,
-    NetField, TargetVelocity,
-};
-use formflight_core::dynamics::Gravity;
-use formflight_core::{State6, Vec3};
+use crate::convert::{states_to_py, to_py_err};
+use formflight_core::cluster::{random_starts, ClusterConfig, FieldConstants, NetField};
+use formflight_core::{FfError, State6, Vec3};
 use numpy::{
     PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods, ToPyArray,
 };
@@ -60,91 +56,51 @@ fn flat1<'py, T: numpy::Element + Copy>(
         .into_any())
 }
 
-/// Run a cluster simulation; returns a dict of numpy arrays and scalars (SI units).
+fn parse_config(config_json: &str) -> PyResult<ClusterConfig> {
+    serde_json::from_str(config_json).map_err(|e| {
+        PyValueError::new_err(format!(
+            "cluster scenario: {e}: allowed: the keys and values of formflight.scenario.ClusterScenario"
+        ))
+    })
+}
+
+/// The first rule across keys that a cluster scenario (its JSON, the scenario's keys)
+/// breaks, as (field, value, allowed), or None.
 #[pyfunction]
-#[pyo3(signature = (initial_states, lead, planar, spacing_m, keep_out_m, ridge_length_m, continuation_ratio,
-    continuation_anchor, max_step_m, transfer_time_s, max_approach_speed_m_s, guidance_period_s, duration_s, truth_step_s, target_velocity, mu, radius_m,
-    zonal, gps_pos_sigma_m, gps_vel_sigma_m_s, rel_pos_sigma_m, sensing_range_m, seed, failure, guard_bound_m))]
-#[allow(clippy::too_many_arguments)]
-fn cluster_run<'py>(
+fn cluster_check(config_json: &str) -> PyResult<Option<(String, String, String)>> {
+    match parse_config(config_json)?.validate() {
+        Ok(_) => Ok(None),
+        Err(FfError::InvalidInput {
+            field,
+            value,
+            allowed,
+        }) => Ok(Some((field, value, allowed))),
+        Err(e) => Err(to_py_err(e)),
+    }
+}
+
+/// Initial ECI states (N, 6) and names of a cluster scenario for run seed `seed`.
+#[pyfunction]
+fn cluster_initial_states<'py>(
     py: Python<'py>,
-    initial_states: PyReadonlyArray2<f64>,
-    lead: usize,
-    planar: bool,
-    spacing_m: f64,
-    keep_out_m: f64,
-    ridge_length_m: Option<f64>,
-    continuation_ratio: f64,
-    continuation_anchor: &str,
-    max_step_m: f64,
-    transfer_time_s: f64,
-    max_approach_speed_m_s: Option<f64>,
-    guidance_period_s: f64,
-    duration_s: f64,
-    truth_step_s: f64,
-    target_velocity: &str,
-    mu: f64,
-    radius_m: f64,
-    zonal: Vec<f64>,
-    gps_pos_sigma_m: f64,
-    gps_vel_sigma_m_s: f64,
-    rel_pos_sigma_m: f64,
-    sensing_range_m: Option<f64>,
+    config_json: &str,
     seed: u64,
-    failure: Option<(usize, f64, [f64; 3])>,
-    guard_bound_m: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let target_velocity = match target_velocity {
-        "comoving" => TargetVelocity::Comoving,
-        "circular" => TargetVelocity::Circular,
-        "natural" => TargetVelocity::Natural,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "target_velocity = {other:?}: must be \"comoving\", \"circular\" or \"natural\""
-            )))
-        }
-    };
-    let continuation_anchor = match continuation_anchor {
-        "lead" => ContinuationAnchor::Lead,
-        "farthest" => ContinuationAnchor::Farthest,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "continuation_anchor = {other:?}: must be \"lead\" or \"farthest\""
-            )))
-        }
-    };
-    let cfg = ClusterConfig {
-        initial_states_eci: states6("initial_states", &initial_states)?,
-        lead,
-        planar,
-        spacing_m,
-        keep_out_m,
-        ridge_length_m,
-        continuation_ratio,
-        continuation_anchor,
-        max_step_m,
-        transfer_time_s,
-        max_approach_speed_m_s,
-        guidance_period_s,
-        duration_s,
-        truth_step_s,
-        target_velocity,
-        gravity: Gravity::new(mu, radius_m, zonal).map_err(to_py_err)?,
-        gps_pos_sigma_m,
-        gps_vel_sigma_m_s,
-        rel_pos_sigma_m,
-        sensing_range_m,
-        seed,
-        failure: failure.map(|(satellite, t_s, dv)| FailureConfig {
-            satellite,
-            t_s,
-            dv_hill_m_s: Vec3::from(dv),
-        }),
-        guard_bound_m,
-    };
-    let res = py.allow_threads(|| run_cluster(&cfg)).map_err(to_py_err)?;
-    let n = cfg.initial_states_eci.len();
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Vec<String>)> {
+    let sim = parse_config(config_json)?.build(seed).map_err(to_py_err)?;
+    Ok((states_to_py(py, &sim.initial_states_eci), sim.names))
+}
+
+/// Run a cluster scenario (its JSON, the scenario's keys) for run seed `seed`; returns a
+/// dict of numpy arrays and scalars (SI units).
+#[pyfunction]
+fn cluster_run<'py>(py: Python<'py>, config_json: &str, seed: u64) -> PyResult<Bound<'py, PyDict>> {
+    let sim = parse_config(config_json)?.build(seed).map_err(to_py_err)?;
+    let res = py.allow_threads(|| sim.run()).map_err(to_py_err)?;
+    let n = sim.initial_states_eci.len();
     let d = PyDict::new_bound(py);
+    d.set_item("names", sim.names.clone())?;
+    d.set_item("lead", sim.lead)?;
+    d.set_item("failed", sim.failure.as_ref().map(|f| f.satellite))?;
     d.set_item("t_s", res.t_s.to_pyarray_bound(py))?;
     let flat: Vec<f64> = res
         .states
@@ -166,6 +122,14 @@ fn cluster_run<'py>(
         .map(|r| r.iter().map(|&v| v as i64).collect())
         .collect();
     d.set_item("ignored_count", flat1(py, &ign, n)?)?;
+    let phase: Vec<Vec<i64>> = res
+        .phase
+        .iter()
+        .map(|r| r.iter().map(|&v| v as i64).collect())
+        .collect();
+    d.set_item("phase", flat1(py, &phase, n)?)?;
+    d.set_item("planned_dv_m_s", res.planned_dv_m_s.to_pyarray_bound(py))?;
+    d.set_item("replans", res.replans.clone())?;
     d.set_item("min_distance_m", res.min_distance_m)?;
     d.set_item("min_distance_t_s", res.min_distance_t_s)?;
     d.set_item("min_distance_pair", res.min_distance_pair)?;
@@ -262,6 +226,21 @@ fn cluster_field_peak<'py>(
     Ok(PyArray1::from_slice_bound(py, p.as_slice()))
 }
 
+/// ECI state (6,) of the circular orbit through `position_m` (3,) with velocity along
+/// normal x r (`cluster::circular_state`).
+#[pyfunction]
+fn cluster_circular_state<'py>(
+    py: Python<'py>,
+    position_m: [f64; 3],
+    normal: [f64; 3],
+    mu: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let s =
+        formflight_core::cluster::circular_state(&Vec3::from(position_m), &Vec3::from(normal), mu)
+            .map_err(to_py_err)?;
+    Ok(PyArray1::from_slice_bound(py, s.as_slice()))
+}
+
 /// Random initial states around a lead (lead first), see `cluster::random_starts`.
 #[pyfunction]
 #[pyo3(signature = (lead, count, radius_m, min_separation_m, planar, mu, seed))]
@@ -284,6 +263,9 @@ fn cluster_random_starts<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cluster_run, m)?)?;
+    m.add_function(wrap_pyfunction!(cluster_check, m)?)?;
+    m.add_function(wrap_pyfunction!(cluster_circular_state, m)?)?;
+    m.add_function(wrap_pyfunction!(cluster_initial_states, m)?)?;
     m.add_function(wrap_pyfunction!(cluster_field_constants, m)?)?;
     m.add_function(wrap_pyfunction!(cluster_field, m)?)?;
     m.add_function(wrap_pyfunction!(cluster_field_peak, m)?)?;

@@ -16,18 +16,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 fn at_row(e: FfError, k: usize) -> FfError {
-    match e {
-        FfError::InvalidInput {
-            field,
-            value,
-            allowed,
-        } => FfError::InvalidInput {
-            field: format!("{field} (row {k})"),
-            value,
-            allowed,
-        },
-        other => other,
-    }
+    e.map_field(|field| format!("{field} (row {k})"))
 }
 
 fn vec1(name: &str, a: &PyReadonlyArray1<f64>) -> PyResult<Vec<f64>> {

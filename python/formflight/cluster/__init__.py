@@ -1,18 +1,20 @@
 """Decentralized cluster navigation (Kimmich 2009): potential-field guidance with
-Clohessy-Wiltshire two-impulse targeting for N satellites, in 2D or 3D."""
+Clohessy-Wiltshire two-impulse targeting for N satellites, in 2D or 3D, and a fuel-aware
+mode that plans a two-impulse rendezvous to each chaser's slot.
 
-from formflight.cluster.config import ClusterConfig, FailureSpec, circular_state
+A run is configured by its scenario model, `formflight.scenario.ClusterScenario`; the runner
+(`formflight.runners.cluster_runner`) writes its tables and figures."""
+
 from formflight.cluster.simulate import (
-                                         ClusterResults,
-                                         field,
-                                         field_constants,
-                                         field_peak,
-                                         random_starts,
-                                         run_cluster,
+    ClusterResults,
+    FailedSatellite,
+    circular_state,
+    field,
+    field_constants,
+    field_peak,
+    random_starts,
+    run_cluster,
 )
 
-__all__ = ["ClusterConfig", "ClusterResults", "FailureSpec", "circular_state", "field",
-           "field_constants", "field_peak", "random_starts", "run_cluster"]
-from formflight.cluster.scenario import cluster_config, load_config, run_scenario  # noqa: E402
-
-__all__ += ["cluster_config", "load_config", "run_scenario"]
+__all__ = ["ClusterResults", "FailedSatellite", "circular_state", "field", "field_constants", "field_peak",
+           "random_starts", "run_cluster"]

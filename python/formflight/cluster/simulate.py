@@ -3,11 +3,19 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from formflight import _core
-from formflight.cluster.config import ClusterConfig
+from formflight.scenario.cluster import ClusterScenario
+
+
+class FailedSatellite(NamedTuple):
+    """The chaser that stops navigating: its index and the time [s]."""
+
+    satellite: int
+    t_s: float
 
 
 @dataclass(frozen=True)
@@ -17,12 +25,18 @@ class ClusterResults:
     t_s (K,) [s]; states (K, N, 6) ECI [m, m/s], before that row's impulses;
     dv_eci_m_s (K, N, 3) impulses [m/s]; dv_cum_m_s (K, N) cumulative |dv| [m/s];
     step_eci_m / peak_eci_m (K, N, 3) intermediate and final target relative to each
-    chaser [m]; working_spacing_m (K, N) [m]; ignored_count (K, N) satellites ignored by
-    the guard; min_distance_m (smallest distance between any two satellites, checked at
-    every truth step) with its time and pair; error (why the run stopped early, or None).
+    chaser [m] (field guidance); working_spacing_m (K, N) [m]; ignored_count (K, N)
+    satellites ignored by the guard; phase (K, N) guidance phase (0 gather, 1 wait,
+    2 coast on a planned arc, 3 field); planned_dv_m_s (N,) each planned rendezvous'
+    two-impulse cost; replans (N,); min_distance_m (smallest distance between any two
+    satellites, checked at every truth step) with its time and pair; error (why the run
+    stopped early, or None).
     """
 
-    config: ClusterConfig
+    scenario: ClusterScenario
+    seed: int
+    names: tuple[str, ...]
+    lead: int
     t_s: np.ndarray
     states: np.ndarray
     dv_eci_m_s: np.ndarray
@@ -31,14 +45,30 @@ class ClusterResults:
     peak_eci_m: np.ndarray
     working_spacing_m: np.ndarray
     ignored_count: np.ndarray
+    phase: np.ndarray
+    planned_dv_m_s: np.ndarray
+    replans: np.ndarray
     min_distance_m: float
     min_distance_t_s: float
     min_distance_pair: tuple[int, int]
     error: str | None
+    failure: FailedSatellite | None = None
 
     @property
-    def names(self) -> tuple[str, ...]:
-        return self.config.satellite_names()
+    def n_satellites(self) -> int:
+        return len(self.names)
+
+    @property
+    def spacing_m(self) -> float:
+        return float(self.scenario.spacing_m)
+
+    @property
+    def keep_out_m(self) -> float:
+        return float(self.scenario.keep_out_m)
+
+    @property
+    def ridge_length_m(self) -> float | None:
+        return self.scenario.field.ridge_length_m
 
     @property
     def dv_total_m_s(self) -> np.ndarray:
@@ -62,7 +92,7 @@ class ClusterResults:
     def formation_error(self, satellites=None) -> np.ndarray:
         """(K,) largest |nearest-neighbour distance / spacing - 1| over `satellites`."""
         nn = self.nearest_neighbour_distances(satellites)
-        return np.max(np.abs(nn / self.config.spacing_m - 1.0), axis=1)
+        return np.max(np.abs(nn / self.spacing_m - 1.0), axis=1)
 
     def time_to_converge(self, tol: float = 0.05, satellites=None) -> float | None:
         """First time after which the formation error stays within `tol` [s]; None if
@@ -76,26 +106,24 @@ class ClusterResults:
         return float(self.t_s[bad[-1] + 1])
 
 
-def run_cluster(config: ClusterConfig) -> ClusterResults:
-    """Run `config` in the Rust core (GIL released) and return its histories."""
-    if not isinstance(config, ClusterConfig):
-        raise ValueError(f"config = {config!r}: must be a formflight.cluster.ClusterConfig")
-    g = config.gravity
-    f = config.failure
-    out = _core.cluster_run(
-        config.initial_states_eci, config.lead, config.dimensions == 2, config.spacing_m, config.keep_out_m,
-        config.ridge_length_m, config.continuation_ratio, config.continuation_anchor, config.max_step_m, config.transfer_time_s,
-        config.max_approach_speed_m_s, config.guidance_period_s, config.duration_s, config.truth_step_s, config.target_velocity,
-        g.mu, g.radius, list(g.zonal), config.gps_pos_sigma_m, config.gps_vel_sigma_m_s, config.rel_pos_sigma_m,
-        config.sensing_range_m, int(config.seed),
-        None if f is None else (f.satellite, f.t_s, list(f.dv_hill_m_s)), config.guard_bound_m,
-    )
+def run_cluster(scenario: ClusterScenario, seed: int = 0) -> ClusterResults:
+    """Run a checked cluster scenario for run seed `seed` in the Rust core (GIL released)
+    and return its histories."""
+    if not isinstance(scenario, ClusterScenario):
+        raise ValueError(f"scenario = {scenario!r}: must be a formflight.scenario.ClusterScenario")
+    if not isinstance(seed, int) or seed < 0 or seed >= 2**64:
+        raise ValueError(f"seed = {seed!r}: must be a whole number 0 <= seed < 2**64")
+    out = _core.cluster_run(scenario.core_json(), seed)
+    failed = out["failed"]
     return ClusterResults(
-        config=config, t_s=out["t_s"], states=out["states"], dv_eci_m_s=out["dv_eci_m_s"],
-        dv_cum_m_s=out["dv_cum_m_s"], step_eci_m=out["step_eci_m"], peak_eci_m=out["peak_eci_m"],
-        working_spacing_m=out["working_spacing_m"], ignored_count=out["ignored_count"],
-        min_distance_m=float(out["min_distance_m"]), min_distance_t_s=float(out["min_distance_t_s"]),
+        scenario=scenario, seed=seed, names=tuple(out["names"]), lead=int(out["lead"]), t_s=out["t_s"],
+        states=out["states"], dv_eci_m_s=out["dv_eci_m_s"], dv_cum_m_s=out["dv_cum_m_s"],
+        step_eci_m=out["step_eci_m"], peak_eci_m=out["peak_eci_m"], working_spacing_m=out["working_spacing_m"],
+        ignored_count=out["ignored_count"], phase=out["phase"], planned_dv_m_s=out["planned_dv_m_s"],
+        replans=np.asarray(out["replans"]), min_distance_m=float(out["min_distance_m"]),
+        min_distance_t_s=float(out["min_distance_t_s"]),
         min_distance_pair=tuple(int(i) for i in out["min_distance_pair"]), error=out["error"],
+        failure=None if failed is None else FailedSatellite(int(failed), float(scenario.failure.t_s)),
     )
 
 
@@ -142,3 +170,15 @@ def random_starts(lead_state, count: int, radius_m: float, min_separation_m: flo
     return _core.cluster_random_starts(lead, count, finite_positive("radius_m", radius_m),
                                        finite_non_negative("min_separation_m", min_separation_m), bool(planar),
                                        Gravity.point_mass().mu if mu is None else finite_positive("mu", mu), int(seed))
+
+
+def circular_state(position_m, normal=(0.0, 0.0, 1.0), mu: float | None = None) -> np.ndarray:
+    """ECI state (6,) of the circular orbit through `position_m` [m], velocity along
+    normal x r."""
+    from formflight._checks import finite_positive, float_array
+    from formflight.gravity import Gravity
+
+    r = float_array("position_m", position_m, (3,))
+    n = float_array("normal", normal, (3,))
+    return _core.cluster_circular_state(r.tolist(), n.tolist(),
+                                        Gravity.point_mass().mu if mu is None else finite_positive("mu", mu))

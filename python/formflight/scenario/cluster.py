@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-import math
+import json
 from collections.abc import Iterator
 from typing import Literal
 
@@ -11,18 +11,11 @@ import numpy as np
 from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
-from formflight.scenario.common import (
-    EARTH_MU_M3_S2,
-    EARTH_RADIUS_M,
-    MAX_APOGEE_ALTITUDE_M,
-    MIN_PERIGEE_ALTITUDE_M,
-    Dynamics,
-    Problem,
-    Real,
-    Strict,
-    Whole,
-    join,
-)
+from formflight.scenario.common import Dynamics, Problem, Real, Strict, Whole
+
+#: Keys of a cluster scenario that do not reach the simulation (file, campaign, figures).
+NOT_SIMULATED = frozenset({"schema_version", "kind", "name", "description", "epoch_utc", "montecarlo", "figures",
+                           "animation_frames"})
 
 _NAME = r"^[A-Za-z][A-Za-z0-9_]{0,31}$"
 
@@ -31,10 +24,6 @@ class ClusterDynamics(Dynamics):
     """Truth dynamics of the cluster: two-body by default, as in the paper."""
 
     gravity_degree: Whole = Field(1, ge=1, le=6, description="Zonal degree: 1 point mass (paper), up to 6 (J2..J6) [-].")
-
-    def problems(self, path: str) -> Iterator[Problem]:
-        if self.drag:
-            yield Problem(join(path, "drag"), self.drag, "false (the cluster truth models gravity only)")
 
 
 class Satellite(Strict):
@@ -48,6 +37,10 @@ class Satellite(Strict):
     vel_x_m_s: Real | None = Field(None, description="ECI velocity x [m/s]; all three or none (circular orbit).")
     vel_y_m_s: Real | None = Field(None, description="ECI velocity y [m/s].")
     vel_z_m_s: Real | None = Field(None, description="ECI velocity z [m/s].")
+    slot_hill_x_m: Real | None = Field(None, description="Fuel-aware guidance: slot in the lead's Hill frame, x (radial) "
+                                       "[m]; all three or none (one spacing from the lead toward the chaser's start).")
+    slot_hill_y_m: Real | None = Field(None, description="Slot, Hill y (along-track) [m].")
+    slot_hill_z_m: Real | None = Field(None, description="Slot, Hill z (orbit normal) [m].")
 
 
 class RandomCluster(Strict):
@@ -82,6 +75,23 @@ class PotentialField(Strict):
     target_velocity: Literal["comoving", "circular", "natural"] = Field(
         "comoving", description="Intermediate target velocity: moving with the cluster, circular at its radius (eq. 4), "
         "or natural (circular far from the lead, blending into comoving as the working spacing shrinks to spacing_m).")
+
+
+class Guidance(Strict):
+    """Which guidance the chasers fly: the paper's field from the start, or a planned
+    two-impulse rendezvous to each chaser's slot with the field for the last kilometres."""
+
+    mode: Literal["field", "fuel_aware"] = Field("field", description="field: the paper's potential-field guidance; "
+                                                 "fuel_aware: Lambert rendezvous to the slot, then the field.")
+    field_range_m: Real = Field(5000.0, gt=0, description="Another satellite this close hands a chaser not on a "
+                                "planned arc over to the field [m]; > spacing_m.")
+    replan_error_m: Real = Field(100.0, gt=0, description="Re-plan when the sensed lead is this far from the plan's "
+                                 "prediction [m]; also the margin the arc keeps beyond the keep-out radius.")
+    fit_samples: Whole = Field(2, ge=2, le=100, description="Lead positions in the orbit fit (one per replan_s) [-].")
+    settle_s: Real = Field(2000.0, ge=0, description="Arrive at the slot at least this long before the end [s].")
+    search_step_s: Real = Field(120.0, gt=0, description="Grid of the departure / flight-time search [s]; a multiple "
+                                "of replan_s.")
+    max_revolutions: Whole = Field(1, ge=0, le=5, description="Whole revolutions of the transfer arcs searched [-].")
 
 
 class Failure(Strict):
@@ -123,69 +133,40 @@ class ClusterScenario(ScenarioBase):
     failure: Failure | None = Field(None, description="A chaser that stops navigating.")
     guard: Guard | None = Field(None, description="Guidance that does not follow a failed chaser.")
 
+    guidance: Guidance = Field(default_factory=Guidance)
+
     def lead_index(self) -> int:
         return next(i for i, s in enumerate(self.satellites) if s.role == "lead")
 
-    def initial_states_eci(self, mu: float = EARTH_MU_M3_S2) -> np.ndarray:
-        """(N, 6) ECI states of the listed satellites [m, m/s]; a satellite without a
-        velocity is on the circular orbit through its position about the orbit normal."""
-        normal = np.array([self.orbit_normal_eci_x, self.orbit_normal_eci_y, self.orbit_normal_eci_z])
-        out = []
-        for s in self.satellites:
-            r = np.array([s.pos_x_m, s.pos_y_m, s.pos_z_m])
-            if s.vel_x_m_s is None:
-                along = np.cross(normal, r)
-                v = math.sqrt(mu / np.linalg.norm(r)) * along / np.linalg.norm(along)
-            else:
-                v = np.array([s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s])
-            out.append(np.concatenate([r, v]))
-        return np.array(out)
+    def core_json(self) -> str:
+        """The scenario as the core's cluster configuration reads it (its keys, SI)."""
+        return json.dumps(self.model_dump(mode="json", exclude=set(NOT_SIMULATED)))
+
+    def initial_states_eci(self, seed: int = 0) -> np.ndarray:
+        """(N, 6) ECI states [m, m/s] of every satellite for run seed `seed` (the listed
+        ones, then the `[random]` chasers); a satellite without a velocity is on the
+        circular orbit through its position about the orbit normal."""
+        from formflight import _core
+
+        return _core.cluster_initial_states(self.core_json(), int(seed))[0]
+
+    def satellite_names(self, seed: int = 0) -> list[str]:
+        from formflight import _core
+
+        return list(_core.cluster_initial_states(self.core_json(), int(seed))[1])
 
     def problems(self, path: str) -> Iterator[Problem]:
-        if self.keep_out_m >= 0.5 * self.spacing_m:
-            yield Problem("keep_out_m", self.keep_out_m, f"< spacing_m / 2 ({0.5 * self.spacing_m:g} m)")
-        if self.replan_s > self.t_f_s:
-            yield Problem("replan_s", self.replan_s, f"<= t_f_s ({self.t_f_s:g} s)")
-        ratio = self.replan_s / self.dynamics.step_s
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            yield Problem("replan_s", self.replan_s, f"a whole multiple of dynamics.step_s ({self.dynamics.step_s:g} s)")
-        if 0.0 < self.field.continuation_ratio < 1.0:
-            yield Problem("field.continuation_ratio", self.field.continuation_ratio, "0 (off) or >= 1")
-        normal = math.sqrt(self.orbit_normal_eci_x**2 + self.orbit_normal_eci_y**2 + self.orbit_normal_eci_z**2)
-        if normal == 0.0:
-            yield Problem("orbit_normal_eci_z", self.orbit_normal_eci_z, "a non-zero orbit normal")
-        if not self.satellites:
-            yield Problem("satellites", [], "at least the lead satellite (with chasers, or a [random] table)")
-            return
-        roles = [s.role for s in self.satellites]
-        if roles.count("lead") != 1:
-            yield Problem("satellites", roles, "exactly one satellite with role = \"lead\"")
-        if self.random is None and len(self.satellites) < 2:
-            yield Problem("satellites", len(self.satellites), "at least two satellites, or a [random] table")
-        names: list[str] = []
-        for i, s in enumerate(self.satellites):
-            p = join("satellites", i)
-            if s.name in names:
-                yield Problem(join(p, "name"), s.name, "a name not used by another satellite")
-            elif self.random is not None and s.name in {f"random{k + 1}" for k in range(self.random.count)}:
-                yield Problem(join(p, "name"), s.name, "a name other than random1..randomN (the [random] chasers' names)")
-            names.append(s.name)
-            vel = (s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s)
-            if any(v is None for v in vel) and any(v is not None for v in vel):
-                yield Problem(join(p, "vel_x_m_s"), s.vel_x_m_s, "all of vel_x_m_s, vel_y_m_s, vel_z_m_s or none")
-            if self.dims == 2 and (s.pos_z_m != 0.0 or (s.vel_z_m_s or 0.0) != 0.0):
-                yield Problem(join(p, "pos_z_m" if s.pos_z_m != 0.0 else "vel_z_m_s"),
-                              s.pos_z_m if s.pos_z_m != 0.0 else s.vel_z_m_s, "0 when dims = 2 (co-planar)")
-            alt = math.sqrt(s.pos_x_m ** 2 + s.pos_y_m ** 2 + s.pos_z_m ** 2) - EARTH_RADIUS_M
-            if alt < MIN_PERIGEE_ALTITUDE_M or alt > MAX_APOGEE_ALTITUDE_M:
-                yield Problem(join(p, "pos_x_m"), s.pos_x_m,
-                              f"a position {MIN_PERIGEE_ALTITUDE_M:.0f} to {MAX_APOGEE_ALTITUDE_M:.0f} m above the "
-                              f"surface (this one is at {alt:.0f} m)")
-        if self.random is not None and self.random.min_separation_m >= self.random.radius_m:
-            yield Problem("random.min_separation_m", self.random.min_separation_m,
-                          f"< random.radius_m ({self.random.radius_m:g} m)")
-        if self.failure is not None:
-            if self.failure.satellite not in names:
-                yield Problem("failure.satellite", self.failure.satellite, f"the name of a listed chaser ({', '.join(names)})")
-            elif self.satellites[names.index(self.failure.satellite)].role == "lead":
-                yield Problem("failure.satellite", self.failure.satellite, "a chaser, not the lead")
+        # The rules across keys live in the core (ClusterConfig::validate), once.
+        from formflight import _core
+
+        found = _core.cluster_check(self.core_json())
+        if found is not None:
+            field, value, allowed = found
+            yield Problem(field, _parse(value), allowed)
+
+
+def _parse(value: str):
+    try:
+        return json.loads(value)
+    except ValueError:
+        return value

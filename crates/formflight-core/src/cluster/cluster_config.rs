@@ -1,14 +1,23 @@
-//! Configuration of a cluster run, its validation, and initial states.
+//! The cluster scenario as the core reads it: one struct whose field names are the
+//! scenario file's keys (`kind = "cluster"`), `validate()` as the only home of the rules
+//! across keys, and `build()` that resolves it into a runnable [`ClusterSim`].
+//!
+//! The Python scenario model (`formflight.scenario.ClusterScenario`) serializes to this
+//! struct; unknown keys are rejected here too.
 
-use super::cluster_sensors::{stream, COMPONENT_STARTS};
+use super::cluster_sim::ClusterSim;
+use super::cluster_starts::{circular_state, random_starts};
+use super::fuel_aware::FuelAwareParams;
 use super::potential_field::FieldConstants;
 use crate::dynamics::Gravity;
 use crate::error::{require_finite, require_non_negative, require_positive, FfError, FfResult};
+use crate::sim::ticks::{require_multiple, RateGroup};
 use crate::{State6, Vec3};
-use rand::Rng;
+use serde::Deserialize;
 
 /// How the chaser models the intermediate target's velocity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum TargetVelocity {
     /// The target moves with the cluster: the chaser's own velocity, plus the rotation
     /// of its Hill frame carried to the target point, plus the motion relative to the
@@ -23,271 +32,530 @@ pub enum TargetVelocity {
 }
 
 /// Which distance sets the working spacing s = max(d, distance / continuation_ratio).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ContinuationAnchor {
-    /// The distance to the lead (falls back to the farthest when the lead is not sensed):
-    /// chasers close in on the lead, and no other satellite can stretch the field.
+    /// The distance to the lead (falls back to the farthest when the lead is not sensed).
     Lead,
-    /// The distance to the farthest trusted satellite: every satellite weighs alike
-    /// (the paper's egalitarian cluster), so one that leaves stretches everyone's field.
+    /// The distance to the farthest trusted satellite: every satellite weighs alike.
     Farthest,
 }
 
-/// A chaser that stops maneuvering (the paper's conclusion).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FailureConfig {
-    /// Index of the failing satellite (not the lead).
-    pub satellite: usize,
-    /// Time from which it no longer maneuvers [s].
-    pub t_s: f64,
-    /// One last impulse at the failure, in its own Hill frame [m/s] (e.g. a negative
-    /// along-track value starts a decaying orbit; zero for a plain stop).
-    pub dv_hill_m_s: Vec3,
+/// Which guidance the chasers fly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GuidanceMode {
+    /// The paper's: potential field and CW targeting every cycle, from the start.
+    Field,
+    /// A planned two-impulse rendezvous to the chaser's slot, the field for the last
+    /// kilometres and for mutual avoidance (`docs/models/fuel_aware_guidance.md`).
+    FuelAware,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-pub struct ClusterConfig {
-    /// Initial ECI states of all satellites [m, m/s].
-    pub initial_states_eci: Vec<State6>,
-    /// Index of the lead (flies its orbit, never maneuvers).
-    pub lead: usize,
-    /// Co-planar guidance (field and targets in the chaser's orbit plane).
-    pub planar: bool,
-    /// Designed spacing d [m].
-    pub spacing_m: f64,
-    /// Keep-out radius [m].
-    pub keep_out_m: f64,
-    /// Ridge length L [m]; None = (d - r_ko) / 2.
-    pub ridge_length_m: Option<f64>,
-    /// Working spacing s = max(d, farthest sensed distance / ratio); 0 = s = d always.
-    pub continuation_ratio: f64,
-    pub continuation_anchor: ContinuationAnchor,
-    /// Cap on the intermediate-target distance [m].
-    pub max_step_m: f64,
-    /// CW transfer time t_f [s] (the shortest one when an approach-speed limit is set).
-    pub transfer_time_s: f64,
-    /// Approach-speed limit [m/s]: t_f = step / v_max, between t_f and half an orbit;
-    /// None = t_f fixed.
-    pub max_approach_speed_m_s: Option<f64>,
-    /// Re-planning period [s].
-    pub guidance_period_s: f64,
-    /// Simulated time [s].
-    pub duration_s: f64,
-    /// RK4 step of the truth orbits [s]; must divide the guidance period.
-    pub truth_step_s: f64,
-    pub target_velocity: TargetVelocity,
-    pub gravity: Gravity,
-    /// GPS per-axis noise [m] and [m/s].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    Lead,
+    Chaser,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClusterDynamics {
+    pub gravity_degree: usize,
+    pub drag: bool,
+    pub ballistic_coeff_kg_m2: f64,
+    pub step_s: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SatelliteConfig {
+    pub name: String,
+    pub role: Role,
+    pub pos_x_m: f64,
+    pub pos_y_m: f64,
+    pub pos_z_m: f64,
+    pub vel_x_m_s: Option<f64>,
+    pub vel_y_m_s: Option<f64>,
+    pub vel_z_m_s: Option<f64>,
+    /// Slot in the lead's Hill frame (fuel-aware guidance) [m]; None = one spacing from
+    /// the lead toward the chaser's start.
+    pub slot_hill_x_m: Option<f64>,
+    pub slot_hill_y_m: Option<f64>,
+    pub slot_hill_z_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomCluster {
+    pub count: usize,
+    pub radius_m: f64,
+    pub min_separation_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensingConfig {
     pub gps_pos_sigma_m: f64,
     pub gps_vel_sigma_m_s: f64,
-    /// Relative-position sensor per-axis noise [m].
     pub rel_pos_sigma_m: f64,
-    /// Sensing range [m]; None = unlimited.
-    pub sensing_range_m: Option<f64>,
-    pub seed: u64,
+    pub range_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldConfig {
+    pub ridge_length_m: Option<f64>,
+    pub continuation_ratio: f64,
+    pub continuation_anchor: ContinuationAnchor,
+    pub max_step_m: f64,
+    pub max_approach_speed_m_s: Option<f64>,
+    pub target_velocity: TargetVelocity,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FailureConfig {
+    /// Name of the failing chaser.
+    pub satellite: String,
+    pub t_s: f64,
+    pub dv_hill_x_m_s: f64,
+    pub dv_hill_y_m_s: f64,
+    pub dv_hill_z_m_s: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuardConfig {
+    pub bound_m: f64,
+}
+
+/// The `[guidance]` table: which guidance, and the fuel-aware planner's settings.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuidanceConfig {
+    pub mode: GuidanceMode,
+    /// Distance to another satellite (lead or chaser) inside which the field guides [m].
+    pub field_range_m: f64,
+    /// Re-plan when the sensed lead offset is this far from the plan's prediction [m].
+    pub replan_error_m: f64,
+    /// Samples of the lead's position the orbit fit uses before the first plan [-].
+    pub fit_samples: usize,
+    /// Arrival at the slot no later than this long before the end of the run [s].
+    pub settle_s: f64,
+    /// Grid step of the departure and flight-time search [s] (a multiple of replan_s).
+    pub search_step_s: f64,
+    /// Most whole revolutions of the transfer arc searched [-].
+    pub max_revolutions: usize,
+}
+
+/// A cluster scenario, keys as in the file (SI units).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClusterConfig {
+    pub dims: u8,
+    pub duration_s: f64,
+    pub spacing_m: f64,
+    pub keep_out_m: f64,
+    pub t_f_s: f64,
+    pub replan_s: f64,
+    pub orbit_normal_eci_x: f64,
+    pub orbit_normal_eci_y: f64,
+    pub orbit_normal_eci_z: f64,
+    pub dynamics: ClusterDynamics,
+    pub satellites: Vec<SatelliteConfig>,
+    pub random: Option<RandomCluster>,
+    pub sensing: SensingConfig,
+    pub field: FieldConfig,
+    pub guidance: GuidanceConfig,
     pub failure: Option<FailureConfig>,
-    /// Guard: a chaser ignores, from then on, any non-lead satellite that came within
-    /// this distance of the lead and later moved beyond it [m]; None = no guard.
-    pub guard_bound_m: Option<f64>,
+    pub guard: Option<GuardConfig>,
+}
+
+/// Lowest altitude a cluster start may have (the scenario framework's perigee floor) [m].
+pub const MIN_START_ALTITUDE_M: f64 = 100e3;
+/// Highest altitude a cluster start may have [m].
+pub const MAX_START_ALTITUDE_M: f64 = 40_000e3;
+
+fn sat_path(i: usize, key: &str) -> String {
+    format!("satellites.{i}.{key}")
 }
 
 impl ClusterConfig {
-    /// Check every field; return the field constants and the truth steps per cycle.
-    pub fn validate(&self) -> FfResult<(FieldConstants, usize)> {
-        let n = self.initial_states_eci.len();
-        if n < 2 {
+    pub fn normal_eci(&self) -> Vec3 {
+        Vec3::new(
+            self.orbit_normal_eci_x,
+            self.orbit_normal_eci_y,
+            self.orbit_normal_eci_z,
+        )
+    }
+
+    pub fn gravity(&self) -> FfResult<Gravity> {
+        Gravity::egm2008(self.dynamics.gravity_degree).map_err(|_| {
+            FfError::invalid(
+                "dynamics.gravity_degree",
+                self.dynamics.gravity_degree,
+                "1 (point mass) to 6 (J2..J6)",
+            )
+        })
+    }
+
+    pub fn lead_index(&self) -> FfResult<usize> {
+        let leads: Vec<usize> = (0..self.satellites.len())
+            .filter(|&i| self.satellites[i].role == Role::Lead)
+            .collect();
+        match leads.as_slice() {
+            [i] => Ok(*i),
+            _ => Err(FfError::invalid(
+                "satellites",
+                format!("{} leads", leads.len()),
+                "exactly one satellite with role = \"lead\"",
+            )),
+        }
+    }
+
+    /// Every rule across keys, in one place; the first one broken is returned.
+    pub fn validate(&self) -> FfResult<FieldConstants> {
+        if self.dims != 2 && self.dims != 3 {
+            return Err(FfError::invalid("dims", self.dims, "2 (co-planar) or 3"));
+        }
+        require_positive("duration_s", self.duration_s)?;
+        require_positive("spacing_m", self.spacing_m)?;
+        require_positive("keep_out_m", self.keep_out_m)?;
+        if self.keep_out_m >= 0.5 * self.spacing_m {
             return Err(FfError::invalid(
-                "initial_states_eci",
-                format!("{n} satellites"),
-                "need at least 2 (a lead and a chaser)",
+                "keep_out_m",
+                self.keep_out_m,
+                &format!("< spacing_m / 2 ({} m)", 0.5 * self.spacing_m),
             ));
         }
-        for (i, s) in self.initial_states_eci.iter().enumerate() {
-            require_finite(&format!("initial_states_eci[{i}]"), s.as_slice())?;
-            let r = Vec3::new(s[0], s[1], s[2]).norm();
-            if r <= self.gravity.radius_m {
-                return Err(FfError::invalid(
-                    &format!("initial_states_eci[{i}]"),
-                    format!("|r| = {r} m"),
-                    &format!(
-                        "must be above the reference radius {} m",
-                        self.gravity.radius_m
-                    ),
-                ));
-            }
-        }
-        if self.lead >= n {
+        require_positive("t_f_s", self.t_f_s)?;
+        let replan = RateGroup::new("replan_s", self.replan_s)?;
+        if self.replan_s > self.t_f_s {
             return Err(FfError::invalid(
-                "lead",
-                self.lead,
-                &format!("must be a satellite index 0..{}", n - 1),
+                "replan_s",
+                self.replan_s,
+                &format!("<= t_f_s ({} s)", self.t_f_s),
             ));
         }
-        let consts = match self.ridge_length_m {
-            None => FieldConstants::from_spacing(self.spacing_m, self.keep_out_m)?,
-            Some(l) => FieldConstants::with_ridge_length(self.spacing_m, self.keep_out_m, l)?,
-        };
-        require_non_negative("continuation_ratio", self.continuation_ratio)?;
-        if self.continuation_ratio >= consts.reach() {
-            return Err(FfError::invalid(
-                "continuation_ratio",
-                self.continuation_ratio,
+        let step = RateGroup::new("dynamics.step_s", self.dynamics.step_s)?;
+        require_multiple("replan_s", replan, step).map_err(|_| {
+            FfError::invalid(
+                "replan_s",
+                self.replan_s,
                 &format!(
-                    "must be below the field's reach, {:.3} spacings, or the anchor would repel",
+                    "a whole multiple of dynamics.step_s ({} s)",
+                    self.dynamics.step_s
+                ),
+            )
+        })?;
+        self.gravity()?;
+        if self.dynamics.drag {
+            return Err(FfError::invalid(
+                "dynamics.drag",
+                true,
+                "false (the cluster truth models gravity only)",
+            ));
+        }
+        if self.normal_eci().norm() == 0.0 || !self.normal_eci().iter().all(|v| v.is_finite()) {
+            return Err(FfError::invalid(
+                "orbit_normal_eci_z",
+                self.orbit_normal_eci_z,
+                "a non-zero, finite orbit normal",
+            ));
+        }
+        let f = &self.field;
+        let consts = match f.ridge_length_m {
+            None => FieldConstants::from_spacing(self.spacing_m, self.keep_out_m),
+            Some(l) => FieldConstants::with_ridge_length(self.spacing_m, self.keep_out_m, l),
+        }
+        .map_err(|e| match &e {
+            FfError::InvalidInput { field, .. } if field == "ridge_length_m" => {
+                prefix_field("field.", e)
+            }
+            _ => e,
+        })?;
+        require_non_negative("field.continuation_ratio", f.continuation_ratio)?;
+        if f.continuation_ratio > 0.0 && f.continuation_ratio < 1.0 {
+            return Err(FfError::invalid(
+                "field.continuation_ratio",
+                f.continuation_ratio,
+                "0 (off) or >= 1",
+            ));
+        }
+        if f.continuation_ratio >= consts.reach() {
+            return Err(FfError::invalid(
+                "field.continuation_ratio",
+                f.continuation_ratio,
+                &format!(
+                    "below the field's reach, {:.3} spacings, or the anchor would repel",
                     consts.reach()
                 ),
             ));
         }
-        if self.continuation_ratio > 0.0 && self.continuation_ratio < 1.0 {
+        require_positive("field.max_step_m", f.max_step_m)?;
+        if let Some(v) = f.max_approach_speed_m_s {
+            require_positive("field.max_approach_speed_m_s", v)?;
+        }
+        let s = &self.sensing;
+        require_non_negative("sensing.gps_pos_sigma_m", s.gps_pos_sigma_m)?;
+        require_non_negative("sensing.gps_vel_sigma_m_s", s.gps_vel_sigma_m_s)?;
+        require_non_negative("sensing.rel_pos_sigma_m", s.rel_pos_sigma_m)?;
+        if let Some(r) = s.range_m {
+            require_positive("sensing.range_m", r)?;
+        }
+        self.validate_guidance()?;
+        self.validate_satellites()?;
+        if let Some(g) = &self.guard {
+            require_positive("guard.bound_m", g.bound_m)?;
+        }
+        Ok(consts)
+    }
+
+    fn validate_guidance(&self) -> FfResult<()> {
+        let g = &self.guidance;
+        require_positive("guidance.field_range_m", g.field_range_m)?;
+        if g.field_range_m <= self.spacing_m {
             return Err(FfError::invalid(
-                "continuation_ratio",
-                self.continuation_ratio,
-                "must be 0 (off) or >= 1",
+                "guidance.field_range_m",
+                g.field_range_m,
+                &format!("> spacing_m ({} m)", self.spacing_m),
             ));
         }
-        require_positive("max_step_m", self.max_step_m)?;
-        require_positive("transfer_time_s", self.transfer_time_s)?;
-        if let Some(v) = self.max_approach_speed_m_s {
-            require_positive("max_approach_speed_m_s", v)?;
-        }
-        require_positive("guidance_period_s", self.guidance_period_s)?;
-        require_positive("duration_s", self.duration_s)?;
-        require_positive("truth_step_s", self.truth_step_s)?;
-        let ratio = self.guidance_period_s / self.truth_step_s;
-        if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) || ratio.round() < 1.0 {
+        require_positive("guidance.replan_error_m", g.replan_error_m)?;
+        if g.fit_samples < 2 {
             return Err(FfError::invalid(
-                "truth_step_s",
-                self.truth_step_s,
-                &format!(
-                    "must divide guidance_period_s = {} s a whole number of times",
-                    self.guidance_period_s
-                ),
+                "guidance.fit_samples",
+                g.fit_samples,
+                "at least 2",
             ));
         }
-        require_non_negative("gps_pos_sigma_m", self.gps_pos_sigma_m)?;
-        require_non_negative("gps_vel_sigma_m_s", self.gps_vel_sigma_m_s)?;
-        require_non_negative("rel_pos_sigma_m", self.rel_pos_sigma_m)?;
-        if let Some(r) = self.sensing_range_m {
-            require_positive("sensing_range_m", r)?;
+        require_non_negative("guidance.settle_s", g.settle_s)?;
+        let search = RateGroup::new("guidance.search_step_s", g.search_step_s)?;
+        let replan = RateGroup::new("replan_s", self.replan_s)?;
+        require_multiple("guidance.search_step_s", search, replan)?;
+        if g.max_revolutions > 5 {
+            return Err(FfError::invalid(
+                "guidance.max_revolutions",
+                g.max_revolutions,
+                "0 to 5",
+            ));
         }
-        if let Some(f) = &self.failure {
-            if f.satellite >= n || f.satellite == self.lead {
+        Ok(())
+    }
+
+    fn validate_satellites(&self) -> FfResult<()> {
+        if self.satellites.is_empty() {
+            return Err(FfError::invalid(
+                "satellites",
+                "[]",
+                "at least the lead satellite (with chasers, or a [random] table)",
+            ));
+        }
+        let lead = self.lead_index()?;
+        if self.random.is_none() && self.satellites.len() < 2 {
+            return Err(FfError::invalid(
+                "satellites",
+                self.satellites.len(),
+                "at least two satellites, or a [random] table",
+            ));
+        }
+        let mut names: Vec<&str> = Vec::new();
+        let random_names: Vec<String> = match &self.random {
+            Some(r) => (1..=r.count).map(|k| format!("random{k}")).collect(),
+            None => vec![],
+        };
+        let radius = self.gravity()?.radius_m;
+        for (i, s) in self.satellites.iter().enumerate() {
+            if names.contains(&s.name.as_str()) {
                 return Err(FfError::invalid(
-                    "failure.satellite",
-                    f.satellite,
+                    &sat_path(i, "name"),
+                    &s.name,
+                    "a name not used by another satellite",
+                ));
+            }
+            if random_names.contains(&s.name) {
+                return Err(FfError::invalid(
+                    &sat_path(i, "name"),
+                    &s.name,
+                    "a name other than random1..randomN (the [random] chasers' names)",
+                ));
+            }
+            names.push(&s.name);
+            let p = [s.pos_x_m, s.pos_y_m, s.pos_z_m];
+            require_finite(&sat_path(i, "pos_m"), &p)?;
+            let vel = [s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s];
+            if vel.iter().any(|v| v.is_none()) && vel.iter().any(|v| v.is_some()) {
+                return Err(FfError::invalid(
+                    &sat_path(i, "vel_x_m_s"),
+                    format!("{:?}", s.vel_x_m_s),
+                    "all of vel_x_m_s, vel_y_m_s, vel_z_m_s or none",
+                ));
+            }
+            let slot = [s.slot_hill_x_m, s.slot_hill_y_m, s.slot_hill_z_m];
+            if slot.iter().any(|v| v.is_none()) && slot.iter().any(|v| v.is_some()) {
+                return Err(FfError::invalid(
+                    &sat_path(i, "slot_hill_x_m"),
+                    format!("{:?}", s.slot_hill_x_m),
+                    "all of slot_hill_x_m, slot_hill_y_m, slot_hill_z_m or none",
+                ));
+            }
+            if i == lead && slot.iter().any(|v| v.is_some()) {
+                return Err(FfError::invalid(
+                    &sat_path(i, "slot_hill_x_m"),
+                    format!("{:?}", s.slot_hill_x_m),
+                    "left out for the lead (slots are relative to it)",
+                ));
+            }
+            if self.dims == 2 && (s.pos_z_m != 0.0 || s.vel_z_m_s.unwrap_or(0.0) != 0.0) {
+                let (k, v) = if s.pos_z_m != 0.0 {
+                    ("pos_z_m", s.pos_z_m)
+                } else {
+                    ("vel_z_m_s", s.vel_z_m_s.unwrap_or(0.0))
+                };
+                return Err(FfError::invalid(
+                    &sat_path(i, k),
+                    v,
+                    "0 when dims = 2 (co-planar)",
+                ));
+            }
+            let alt = Vec3::new(p[0], p[1], p[2]).norm() - radius;
+            if !(MIN_START_ALTITUDE_M..=MAX_START_ALTITUDE_M).contains(&alt) {
+                return Err(FfError::invalid(
+                    &sat_path(i, "pos_x_m"),
+                    s.pos_x_m,
                     &format!(
-                        "must be a chaser index 0..{} other than the lead {}",
-                        n - 1,
-                        self.lead
+                        "a position {MIN_START_ALTITUDE_M:.0} to {MAX_START_ALTITUDE_M:.0} m above the surface (this one is at {alt:.0} m)"
                     ),
                 ));
             }
-            require_non_negative("failure.t_s", f.t_s)?;
-            require_finite("failure.dv_hill_m_s", f.dv_hill_m_s.as_slice())?;
         }
-        if let Some(b) = self.guard_bound_m {
-            require_positive("guard_bound_m", b)?;
-        }
-        Ok((consts, ratio.round() as usize))
-    }
-}
-
-/// A circular orbit through ECI position `r` [m] in the plane normal to `r x (normal x r)`,
-/// i.e. velocity along normal x r, speed sqrt(mu / |r|).
-pub fn circular_state(r: &Vec3, normal: &Vec3, mu: f64) -> FfResult<State6> {
-    let dir = normal.cross(r);
-    if dir.norm() < 1e-12 * r.norm() * normal.norm() || r.norm() == 0.0 {
-        return Err(FfError::invalid(
-            "position",
-            format!("{r:?}"),
-            "must not be parallel to the orbit normal",
-        ));
-    }
-    let v = (mu / r.norm()).sqrt() * dir.normalize();
-    Ok(State6::new(r.x, r.y, r.z, v.x, v.y, v.z))
-}
-
-/// `count` satellites placed uniformly in a ball (or, planar, a disk in the lead's orbit
-/// plane) of `radius_m` around the lead, each at least `min_separation_m` from the lead
-/// and from every other, each on a circular orbit through its position with velocity
-/// along (lead orbit normal) x r. The lead is returned first.
-pub fn random_starts(
-    lead: &State6,
-    count: usize,
-    radius_m: f64,
-    min_separation_m: f64,
-    planar: bool,
-    mu: f64,
-    seed: u64,
-) -> FfResult<Vec<State6>> {
-    require_positive("radius_m", radius_m)?;
-    require_non_negative("min_separation_m", min_separation_m)?;
-    require_finite("lead", lead.as_slice())?;
-    let r0 = Vec3::new(lead[0], lead[1], lead[2]);
-    let v0 = Vec3::new(lead[3], lead[4], lead[5]);
-    let hill_from_eci = crate::frames::hill_from_eci(lead);
-    let eci_from_hill = hill_from_eci.transpose();
-    let normal = r0.cross(&v0);
-    let mut rng = stream(seed, 0, COMPONENT_STARTS);
-    let mut rel: Vec<Vec3> = vec![Vec3::zeros()];
-    let mut attempts = 0usize;
-    while rel.len() < count + 1 {
-        attempts += 1;
-        if attempts > 200_000 {
-            return Err(FfError::invalid(
-                "min_separation_m",
-                min_separation_m,
-                &format!("too large to place {count} satellites {min_separation_m} m apart within {radius_m} m"),
-            ));
-        }
-        let mut p = Vec3::new(
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-        );
-        if planar {
-            p.z = 0.0;
-        }
-        if p.norm() > 1.0 {
-            continue;
-        }
-        p *= radius_m;
-        if rel.iter().all(|q| (p - q).norm() >= min_separation_m) {
-            rel.push(p);
-        }
-    }
-    let mut out = vec![*lead];
-    for p in rel.iter().skip(1) {
-        out.push(circular_state(&(r0 + eci_from_hill * p), &normal, mu)?);
-    }
-    Ok(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn random_starts_respect_bounds() {
-        let mu = 3.986004415e14;
-        let lead = circular_state(&Vec3::new(6.878e6, 0.0, 0.0), &Vec3::z(), mu).unwrap();
-        let s = random_starts(&lead, 12, 50e3, 5e3, false, mu, 3).unwrap();
-        assert_eq!(s.len(), 13);
-        for (i, a) in s.iter().enumerate() {
-            let ra = Vec3::new(a[0], a[1], a[2]);
-            assert!((ra - Vec3::new(lead[0], lead[1], lead[2])).norm() <= 50e3 * (1.0 + 1e-12));
-            // Circular: |v|^2 |r| = mu, and v perpendicular to r.
-            let va = Vec3::new(a[3], a[4], a[5]);
-            assert!((va.norm_squared() * ra.norm() / mu - 1.0).abs() < 1e-12);
-            assert!(va.dot(&ra).abs() < 1e-9 * va.norm() * ra.norm());
-            for b in s.iter().skip(i + 1) {
-                assert!((ra - Vec3::new(b[0], b[1], b[2])).norm() >= 5e3);
+        if let Some(r) = &self.random {
+            if r.count < 1 {
+                return Err(FfError::invalid("random.count", r.count, ">= 1"));
+            }
+            require_positive("random.radius_m", r.radius_m)?;
+            require_non_negative("random.min_separation_m", r.min_separation_m)?;
+            if r.min_separation_m >= r.radius_m {
+                return Err(FfError::invalid(
+                    "random.min_separation_m",
+                    r.min_separation_m,
+                    &format!("< random.radius_m ({} m)", r.radius_m),
+                ));
             }
         }
-        assert_eq!(
-            s,
-            random_starts(&lead, 12, 50e3, 5e3, false, mu, 3).unwrap()
-        );
-        assert!(random_starts(&lead, 50, 10e3, 9e3, false, mu, 3).is_err());
+        if let Some(f) = &self.failure {
+            match names.iter().position(|n| *n == f.satellite) {
+                None => {
+                    return Err(FfError::invalid(
+                        "failure.satellite",
+                        &f.satellite,
+                        &format!("the name of a listed chaser ({})", names.join(", ")),
+                    ))
+                }
+                Some(k) if k == lead => {
+                    return Err(FfError::invalid(
+                        "failure.satellite",
+                        &f.satellite,
+                        "a chaser, not the lead",
+                    ))
+                }
+                Some(_) => {}
+            }
+            require_non_negative("failure.t_s", f.t_s)?;
+            require_finite(
+                "failure.dv_hill_m_s",
+                &[f.dv_hill_x_m_s, f.dv_hill_y_m_s, f.dv_hill_z_m_s],
+            )?;
+        }
+        Ok(())
     }
+
+    /// Resolve the scenario for run seed `seed` (sensor noise, random chasers).
+    pub fn build(&self, seed: u64) -> FfResult<ClusterSim> {
+        let constants = self.validate()?;
+        let gravity = self.gravity()?;
+        let lead = self.lead_index()?;
+        let normal = self.normal_eci();
+        let mut states: Vec<State6> = Vec::with_capacity(self.satellites.len());
+        let mut names: Vec<String> = Vec::new();
+        let mut slots: Vec<Option<Vec3>> = Vec::new();
+        for (i, s) in self.satellites.iter().enumerate() {
+            let r = Vec3::new(s.pos_x_m, s.pos_y_m, s.pos_z_m);
+            let st = match (s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s) {
+                (Some(x), Some(y), Some(z)) => State6::new(r.x, r.y, r.z, x, y, z),
+                _ => circular_state(&r, &normal, gravity.mu)
+                    .map_err(|e| prefix_field(&format!("satellites.{i}."), e))?,
+            };
+            states.push(st);
+            names.push(s.name.clone());
+            slots.push(match (s.slot_hill_x_m, s.slot_hill_y_m, s.slot_hill_z_m) {
+                (Some(x), Some(y), Some(z)) => Some(Vec3::new(x, y, z)),
+                _ => None,
+            });
+        }
+        if let Some(r) = &self.random {
+            let extra = random_starts(
+                &states[lead],
+                r.count,
+                r.radius_m,
+                r.min_separation_m,
+                self.dims == 2,
+                gravity.mu,
+                seed,
+            )
+            .map_err(|e| prefix_field("random.", e))?;
+            for (k, s) in extra.iter().skip(1).enumerate() {
+                states.push(*s);
+                names.push(format!("random{}", k + 1));
+                slots.push(None);
+            }
+        }
+        let failure = self.failure.as_ref().map(|f| super::cluster_sim::Failure {
+            satellite: names.iter().position(|n| *n == f.satellite).unwrap_or(0),
+            t_s: f.t_s,
+            dv_hill_m_s: Vec3::new(f.dv_hill_x_m_s, f.dv_hill_y_m_s, f.dv_hill_z_m_s),
+        });
+        let g = &self.guidance;
+        Ok(ClusterSim {
+            initial_states_eci: states,
+            names,
+            lead,
+            planar: self.dims == 2,
+            constants,
+            continuation_ratio: self.field.continuation_ratio,
+            continuation_anchor: self.field.continuation_anchor,
+            max_step_m: self.field.max_step_m,
+            transfer_time_s: self.t_f_s,
+            max_approach_speed_m_s: self.field.max_approach_speed_m_s,
+            guidance_period_s: self.replan_s,
+            duration_s: self.duration_s,
+            truth_step_s: self.dynamics.step_s,
+            target_velocity: self.field.target_velocity,
+            gravity,
+            gps_pos_sigma_m: self.sensing.gps_pos_sigma_m,
+            gps_vel_sigma_m_s: self.sensing.gps_vel_sigma_m_s,
+            rel_pos_sigma_m: self.sensing.rel_pos_sigma_m,
+            sensing_range_m: self.sensing.range_m,
+            seed,
+            failure,
+            guard_bound_m: self.guard.as_ref().map(|g| g.bound_m),
+            mode: g.mode,
+            fuel_aware: FuelAwareParams {
+                slots_hill_m: slots,
+                field_range_m: g.field_range_m,
+                replan_error_m: g.replan_error_m,
+                fit_samples: g.fit_samples,
+                settle_s: g.settle_s,
+                search_step_s: g.search_step_s,
+                max_revolutions: g.max_revolutions,
+            },
+        })
+    }
+}
+
+/// An error of a sub-table reported under its table's path.
+fn prefix_field(prefix: &str, e: FfError) -> FfError {
+    e.map_field(|field| format!("{prefix}{field}"))
 }

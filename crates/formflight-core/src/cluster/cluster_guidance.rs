@@ -312,7 +312,7 @@ pub fn transfer_time(len_m: f64, p: &GuidanceParams, n: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cluster::cluster_config::circular_state;
+    use crate::cluster::cluster_starts::circular_state;
     use crate::relative::clohessy_wiltshire::hcw_stm;
 
     fn params() -> GuidanceParams {

@@ -1,40 +1,17 @@
 //! What each chaser senses: its own GPS state and the relative positions of the others.
 //!
-//! Both sensors add white Gaussian noise drawn from a PCG stream seeded from
-//! (run seed, satellite index, component), so the same scenario and seed give
+//! Both sensors add white Gaussian noise drawn from the shared seeded streams
+//! (`sim::rng`): (run seed, satellite index, `GpsNoise` or `ClusterSensors`), so the same scenario and seed give
 //! bit-identical runs whatever the number of satellites or the order of evaluation.
 //! The relative sensor reports the other satellite's position minus the chaser's, in ECI
 //! axes (the chaser knows its attitude), tagged with the satellite's index; it sees
 //! nothing beyond its sensing range.
 
 use crate::error::{require_non_negative, require_positive, FfResult};
+use crate::sim::rng::{stream, Component};
 use crate::{State6, Vec3};
-use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
-use rand_pcg::Pcg64;
-
-/// Random-stream components (the third seed coordinate).
-pub const COMPONENT_GPS: u64 = 1;
-pub const COMPONENT_RELATIVE: u64 = 2;
-pub const COMPONENT_STARTS: u64 = 3;
-
-/// SplitMix64 finaliser: spreads nearby integers over the whole 64-bit range.
-fn mix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Seed of the stream for (seed, satellite, component).
-pub fn stream_seed(seed: u64, satellite: usize, component: u64) -> u64 {
-    mix64(mix64(mix64(seed) ^ satellite as u64) ^ component)
-}
-
-/// A generator for (seed, satellite, component).
-pub fn stream(seed: u64, satellite: usize, component: u64) -> Pcg64 {
-    Pcg64::seed_from_u64(stream_seed(seed, satellite, component))
-}
+use rand_pcg::Pcg64Mcg as Pcg64;
 
 fn gaussian3(rng: &mut Pcg64, sigma: f64) -> Vec3 {
     let mut v = Vec3::zeros();
@@ -67,7 +44,7 @@ impl GpsSensor {
         Ok(GpsSensor {
             pos_sigma_m,
             vel_sigma_m_s,
-            rng: stream(seed, satellite, COMPONENT_GPS),
+            rng: stream(seed, satellite as u64, Component::GpsNoise as u64),
         })
     }
 
@@ -104,7 +81,7 @@ impl RelativePositionSensor {
         Ok(RelativePositionSensor {
             sigma_m,
             range_m,
-            rng: stream(seed, satellite, COMPONENT_RELATIVE),
+            rng: stream(seed, satellite as u64, Component::ClusterSensors as u64),
         })
     }
 
@@ -134,10 +111,6 @@ mod tests {
         let (ma, mb, mc) = (a.measure(&s), b.measure(&s), c.measure(&s));
         assert_eq!(ma, mb);
         assert_ne!(ma, mc);
-        assert_ne!(
-            stream_seed(42, 1, COMPONENT_GPS),
-            stream_seed(42, 1, COMPONENT_RELATIVE)
-        );
     }
 
     #[test]

@@ -5,14 +5,64 @@
 //! the result does not depend on the order of the satellites. The smallest distance
 //! between any two satellites is checked at every truth step.
 
-use super::cluster_config::ClusterConfig;
+use super::cluster_config::{ClusterConfig, ContinuationAnchor, GuidanceMode, TargetVelocity};
 use super::cluster_guidance::{ChaserGuidance, GuidanceParams};
 use super::cluster_sensors::{GpsSensor, RelativePositionSensor};
-use crate::dynamics::ForceModel;
+use super::fuel_aware::{FuelAwareParams, Phase, PlanContext, RendezvousChaser};
+use super::potential_field::FieldConstants;
+use crate::dynamics::impact::check_impact;
+use crate::dynamics::{ForceModel, Gravity};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::integrators::rk4_step;
+use crate::sim::ticks::{s_from_ticks, RateGroup};
 use crate::{State6, Vec3};
+
+/// A chaser that stops maneuvering (the paper's conclusion).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Index of the failing satellite (not the lead).
+    pub satellite: usize,
+    /// Time from which it no longer maneuvers [s].
+    pub t_s: f64,
+    /// One last impulse at the failure, in its own Hill frame [m/s].
+    pub dv_hill_m_s: Vec3,
+}
+
+/// A resolved cluster scenario, ready to run (built by `ClusterConfig::build`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClusterSim {
+    /// Initial ECI states of all satellites [m, m/s].
+    pub initial_states_eci: Vec<State6>,
+    pub names: Vec<String>,
+    /// Index of the lead (flies its orbit, never maneuvers).
+    pub lead: usize,
+    /// Co-planar guidance (field and targets in the chaser's orbit plane).
+    pub planar: bool,
+    pub constants: FieldConstants,
+    pub continuation_ratio: f64,
+    pub continuation_anchor: ContinuationAnchor,
+    pub max_step_m: f64,
+    /// CW transfer time t_f [s] (the shortest one when an approach-speed limit is set).
+    pub transfer_time_s: f64,
+    pub max_approach_speed_m_s: Option<f64>,
+    /// Re-planning period [s].
+    pub guidance_period_s: f64,
+    pub duration_s: f64,
+    /// RK4 step of the truth orbits [s]; divides the guidance period.
+    pub truth_step_s: f64,
+    pub target_velocity: TargetVelocity,
+    pub gravity: Gravity,
+    pub gps_pos_sigma_m: f64,
+    pub gps_vel_sigma_m_s: f64,
+    pub rel_pos_sigma_m: f64,
+    pub sensing_range_m: Option<f64>,
+    pub seed: u64,
+    pub failure: Option<Failure>,
+    pub guard_bound_m: Option<f64>,
+    pub mode: GuidanceMode,
+    pub fuel_aware: FuelAwareParams,
+}
 
 /// Time histories, one row per planning instant (plus the final time).
 #[derive(Debug, Clone, Default)]
@@ -33,6 +83,13 @@ pub struct ClusterResults {
     pub working_spacing_m: Vec<Vec<f64>>,
     /// Satellites each planner ignores (guard), per row.
     pub ignored_count: Vec<Vec<usize>>,
+    /// Guidance phase per row and satellite: 0 gather, 1 wait, 2 coast (fuel-aware
+    /// rendezvous), 3 field (the paper's mode always; the lead and a failed chaser too).
+    pub phase: Vec<Vec<u8>>,
+    /// Planned two-impulse cost of each satellite's rendezvous [m/s] (0 without one).
+    pub planned_dv_m_s: Vec<f64>,
+    /// Re-plans of each satellite's rendezvous after its first plan.
+    pub replans: Vec<usize>,
     /// Smallest distance between any two satellites over the run [m], its time, the pair.
     pub min_distance_m: f64,
     pub min_distance_t_s: f64,
@@ -58,196 +115,218 @@ fn closest_pair(states: &[State6]) -> (f64, usize, usize) {
     best
 }
 
-/// Run a validated cluster configuration.
-pub fn run_cluster(cfg: &ClusterConfig) -> FfResult<ClusterResults> {
-    let (constants, steps_per_cycle) = cfg.validate()?;
-    let n = cfg.initial_states_eci.len();
-    let fm = ForceModel::new(cfg.gravity.clone(), None);
-    let params = GuidanceParams {
-        lead: cfg.lead,
-        planar: cfg.planar,
-        constants,
-        continuation_ratio: cfg.continuation_ratio,
-        continuation_anchor: cfg.continuation_anchor,
-        max_step_m: cfg.max_step_m,
-        transfer_time_s: cfg.transfer_time_s,
-        max_approach_speed_m_s: cfg.max_approach_speed_m_s,
-        guidance_period_s: cfg.guidance_period_s,
-        target_velocity: cfg.target_velocity,
-        guard_bound_m: cfg.guard_bound_m,
-        mu: cfg.gravity.mu,
-    };
-    let mut gps = Vec::with_capacity(n);
-    let mut rel = Vec::with_capacity(n);
-    let mut guid = Vec::with_capacity(n);
-    for i in 0..n {
-        gps.push(GpsSensor::new(
-            cfg.gps_pos_sigma_m,
-            cfg.gps_vel_sigma_m_s,
-            cfg.seed,
-            i,
-        )?);
-        rel.push(RelativePositionSensor::new(
-            cfg.rel_pos_sigma_m,
-            cfg.sensing_range_m,
-            cfg.seed,
-            i,
-        )?);
-        guid.push(ChaserGuidance::new(i, n));
-    }
-    let n_cycles = (cfg.duration_s / cfg.guidance_period_s - 1e-9)
-        .ceil()
-        .max(1.0) as usize;
-    let h = cfg.truth_step_s;
-    let mut x = cfg.initial_states_eci.clone();
-    let mut out = ClusterResults::default();
-    let (d0, i0, j0) = closest_pair(&x);
-    out.min_distance_m = d0;
-    out.min_distance_t_s = 0.0;
-    out.min_distance_pair = (i0, j0);
-    let mut dv_cum = vec![0.0; n];
-    let mut failed_applied = false;
-    let f = |_t: f64, s: &State6| fm.derivative(s, &Vec3::zeros());
+/// Build `cfg` for run seed `seed` and run it.
+pub fn run_cluster(cfg: &ClusterConfig, seed: u64) -> FfResult<ClusterResults> {
+    cfg.build(seed)?.run()
+}
 
-    for k in 0..=n_cycles {
-        let t = k as f64 * cfg.guidance_period_s;
-        let mut dv = vec![Vec3::zeros(); n];
-        let mut step = vec![Vec3::zeros(); n];
-        let mut peak = vec![Vec3::zeros(); n];
-        let mut ws = vec![0.0; n];
-        let mut ign = vec![0usize; n];
-        if k < n_cycles {
-            for i in 0..n {
-                if i == cfg.lead {
-                    continue;
-                }
-                if let Some(fl) = &cfg.failure {
-                    if fl.satellite == i && t >= fl.t_s {
-                        if !failed_applied {
-                            dv[i] = eci_from_hill(&x[i]) * fl.dv_hill_m_s;
-                            failed_applied = true;
-                        }
+impl ClusterSim {
+    /// Run the simulation; a mid-run stop is kept in `error` with the history so far.
+    pub fn run(&self) -> FfResult<ClusterResults> {
+        let cfg = self;
+        let n = cfg.initial_states_eci.len();
+        let replan = RateGroup::new("replan_s", cfg.guidance_period_s)?;
+        let step = RateGroup::new("dynamics.step_s", cfg.truth_step_s)?;
+        let steps_per_cycle = (replan.period / step.period) as usize;
+        let fm = ForceModel::new(cfg.gravity.clone(), None);
+        let params = GuidanceParams {
+            lead: cfg.lead,
+            planar: cfg.planar,
+            constants: cfg.constants,
+            continuation_ratio: cfg.continuation_ratio,
+            continuation_anchor: cfg.continuation_anchor,
+            max_step_m: cfg.max_step_m,
+            transfer_time_s: cfg.transfer_time_s,
+            max_approach_speed_m_s: cfg.max_approach_speed_m_s,
+            guidance_period_s: cfg.guidance_period_s,
+            target_velocity: cfg.target_velocity,
+            guard_bound_m: cfg.guard_bound_m,
+            mu: cfg.gravity.mu,
+        };
+        let ctx = PlanContext {
+            lead: cfg.lead,
+            mu: cfg.gravity.mu,
+            spacing_m: cfg.constants.spacing_m,
+            keep_out_m: cfg.constants.keep_out_m,
+            planar: cfg.planar,
+            guidance_period_s: cfg.guidance_period_s,
+            duration_s: cfg.duration_s,
+            // A transfer arc must not pass below the surface.
+            min_radius_m: cfg.gravity.radius_m,
+        };
+        let mut gps = Vec::with_capacity(n);
+        let mut rel = Vec::with_capacity(n);
+        let mut guid = Vec::with_capacity(n);
+        let mut rdv = vec![RendezvousChaser::new(); n];
+        for i in 0..n {
+            gps.push(GpsSensor::new(
+                cfg.gps_pos_sigma_m,
+                cfg.gps_vel_sigma_m_s,
+                cfg.seed,
+                i,
+            )?);
+            rel.push(RelativePositionSensor::new(
+                cfg.rel_pos_sigma_m,
+                cfg.sensing_range_m,
+                cfg.seed,
+                i,
+            )?);
+            guid.push(ChaserGuidance::new(i, n));
+        }
+        for (i, r) in rdv.iter_mut().enumerate() {
+            if cfg.mode == GuidanceMode::Field || i == cfg.lead {
+                r.phase = Phase::Field;
+            }
+        }
+        let n_cycles = (cfg.duration_s / cfg.guidance_period_s - 1e-9)
+            .ceil()
+            .max(1.0) as usize;
+        let h = cfg.truth_step_s;
+        let mut x = cfg.initial_states_eci.clone();
+        let mut out = ClusterResults::default();
+        let (d0, i0, j0) = closest_pair(&x);
+        out.min_distance_m = d0;
+        out.min_distance_t_s = 0.0;
+        out.min_distance_pair = (i0, j0);
+        let mut dv_cum = vec![0.0; n];
+        let mut failed_applied = false;
+        let f = |_t: f64, s: &State6| fm.derivative(s, &Vec3::zeros());
+
+        for k in 0..=n_cycles {
+            let tick = k as i64 * replan.period;
+            let t = s_from_ticks(tick);
+            let mut dv = vec![Vec3::zeros(); n];
+            let mut stp = vec![Vec3::zeros(); n];
+            let mut peak = vec![Vec3::zeros(); n];
+            let mut ws = vec![0.0; n];
+            let mut ign = vec![0usize; n];
+            if k < n_cycles {
+                for i in 0..n {
+                    if i == cfg.lead {
                         continue;
                     }
-                }
-                let meas_gps = gps[i].measure(&x[i]);
-                let mut sensed = Vec::with_capacity(n - 1);
-                for j in 0..n {
-                    if j != i {
-                        if let Some(r) = rel[i].measure(&x[i], &x[j]) {
-                            sensed.push((j, r));
+                    if let Some(fl) = &cfg.failure {
+                        if fl.satellite == i && t >= fl.t_s {
+                            if !failed_applied {
+                                dv[i] = eci_from_hill(&x[i]) * fl.dv_hill_m_s;
+                                failed_applied = true;
+                            }
+                            rdv[i].phase = Phase::Field;
+                            continue;
+                        }
+                    }
+                    let meas_gps = gps[i].measure(&x[i]);
+                    let mut sensed = Vec::with_capacity(n - 1);
+                    for j in 0..n {
+                        if j != i {
+                            if let Some(r) = rel[i].measure(&x[i], &x[j]) {
+                                sensed.push((j, r));
+                            }
+                        }
+                    }
+                    match rdv[i].step(i, t, &meas_gps, &sensed, &cfg.fuel_aware, &ctx) {
+                        Ok(Some(d)) => {
+                            dv[i] = if cfg.planar {
+                                // Co-planar: no out-of-plane thrust.
+                                let hz = eci_from_hill(&meas_gps).column(2).into_owned();
+                                d - hz * hz.dot(&d)
+                            } else {
+                                d
+                            };
+                            continue;
+                        }
+                        Ok(None) => {}
+                        Err(e) => {
+                            out.error = Some(e);
+                            continue;
+                        }
+                    }
+                    let plan = guid[i].plan(t, &meas_gps, &sensed, &params);
+                    match plan {
+                        Ok(p) => {
+                            dv[i] = p.dv_eci;
+                            stp[i] = p.step_eci;
+                            peak[i] = p.peak_eci;
+                            ws[i] = p.working_spacing_m;
+                            ign[i] = guid[i].ignored.iter().filter(|b| **b).count();
+                        }
+                        Err(e) => {
+                            out.error = Some(e);
                         }
                     }
                 }
-                let plan = guid[i].plan(t, &meas_gps, &sensed, &params);
-                match plan {
-                    Ok(p) => {
-                        dv[i] = p.dv_eci;
-                        step[i] = p.step_eci;
-                        peak[i] = p.peak_eci;
-                        ws[i] = p.working_spacing_m;
-                        ign[i] = guid[i].ignored.iter().filter(|b| **b).count();
-                    }
-                    Err(e) => {
+            }
+            for i in 0..n {
+                dv_cum[i] += dv[i].norm();
+            }
+            out.t_s.push(t);
+            out.states.push(x.clone());
+            out.dv_eci.push(dv.clone());
+            out.dv_cum_m_s.push(dv_cum.clone());
+            out.step_eci.push(stp);
+            out.peak_eci.push(peak);
+            out.working_spacing_m.push(ws);
+            out.ignored_count.push(ign);
+            out.phase.push(rdv.iter().map(|r| r.phase as u8).collect());
+            if out.error.is_some() || k == n_cycles {
+                break;
+            }
+            for i in 0..n {
+                for c in 0..3 {
+                    x[i][3 + c] += dv[i][c];
+                }
+            }
+            for sub in 0..steps_per_cycle {
+                let ts = s_from_ticks(tick + sub as i64 * step.period);
+                let t1 = s_from_ticks(tick + (sub as i64 + 1) * step.period);
+                for s in x.iter_mut() {
+                    *s = rk4_step(&f, ts, s, h);
+                }
+                let (dmin, a, b) = closest_pair(&x);
+                if dmin < out.min_distance_m {
+                    out.min_distance_m = dmin;
+                    out.min_distance_t_s = t1;
+                    out.min_distance_pair = (a, b);
+                }
+                for (i, s) in x.iter().enumerate() {
+                    if !s.iter().all(|v| v.is_finite()) {
+                        out.error = Some(FfError::NumericalBlowup {
+                            t_s: t1,
+                            state: format!("satellite {i}: {s:?}"),
+                        });
+                    } else if let Err(e) = check_impact(&cfg.names[i], t1, s, &cfg.gravity) {
                         out.error = Some(e);
                     }
                 }
-            }
-        }
-        for i in 0..n {
-            dv_cum[i] += dv[i].norm();
-        }
-        out.t_s.push(t);
-        out.states.push(x.clone());
-        out.dv_eci.push(dv.clone());
-        out.dv_cum_m_s.push(dv_cum.clone());
-        out.step_eci.push(step);
-        out.peak_eci.push(peak);
-        out.working_spacing_m.push(ws);
-        out.ignored_count.push(ign);
-        if out.error.is_some() || k == n_cycles {
-            break;
-        }
-        for i in 0..n {
-            for c in 0..3 {
-                x[i][3 + c] += dv[i][c];
-            }
-        }
-        for sub in 0..steps_per_cycle {
-            let ts = t + sub as f64 * h;
-            for s in x.iter_mut() {
-                *s = rk4_step(&f, ts, s, h);
-            }
-            let (dmin, a, b) = closest_pair(&x);
-            if dmin < out.min_distance_m {
-                out.min_distance_m = dmin;
-                out.min_distance_t_s = ts + h;
-                out.min_distance_pair = (a, b);
-            }
-            for (i, s) in x.iter().enumerate() {
-                if !s.iter().all(|v| v.is_finite()) {
-                    out.error = Some(FfError::NumericalBlowup {
-                        t_s: ts + h,
-                        state: format!("satellite {i}: {s:?}"),
-                    });
-                } else if pos(s).norm() <= cfg.gravity.radius_m {
-                    out.error = Some(FfError::invalid(
-                        &format!("satellite {i} at t = {} s", ts + h),
-                        format!("|r| = {} m", pos(s).norm()),
-                        "fell below the reference radius; the run stops here",
-                    ));
+                if out.error.is_some() {
+                    out.finish(&rdv);
+                    return Ok(out);
                 }
             }
-            if out.error.is_some() {
-                return Ok(out);
-            }
         }
+        out.finish(&rdv);
+        Ok(out)
     }
-    Ok(out)
+}
+
+impl ClusterResults {
+    fn finish(&mut self, rdv: &[RendezvousChaser]) {
+        self.planned_dv_m_s = rdv
+            .iter()
+            .map(|r| r.plan.as_ref().map_or(0.0, |p| p.dv_planned_m_s))
+            .collect();
+        self.replans = rdv.iter().map(|r| r.replans).collect();
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cluster::cluster_config::{circular_state, ContinuationAnchor, TargetVelocity};
-    use crate::dynamics::Gravity;
-
-    fn table1(planar: bool) -> ClusterConfig {
-        let g = Gravity::point_mass();
-        let mk = |x_km: f64, y_km: f64| {
-            circular_state(&Vec3::new(x_km * 1e3, y_km * 1e3, 0.0), &Vec3::z(), g.mu).unwrap()
-        };
-        ClusterConfig {
-            initial_states_eci: vec![mk(6678.0, 0.0), mk(6970.0, 20.0), mk(6480.0, 50.0)],
-            lead: 0,
-            planar,
-            spacing_m: 1000.0,
-            keep_out_m: 200.0,
-            ridge_length_m: None,
-            continuation_ratio: 1.3,
-            continuation_anchor: ContinuationAnchor::Lead,
-            max_step_m: 100e3,
-            transfer_time_s: 200.0,
-            max_approach_speed_m_s: None,
-            guidance_period_s: 30.0,
-            duration_s: 10000.0,
-            truth_step_s: 1.0,
-            target_velocity: TargetVelocity::Comoving,
-            gravity: g,
-            gps_pos_sigma_m: 5.0,
-            gps_vel_sigma_m_s: 0.05,
-            rel_pos_sigma_m: 1.0,
-            sensing_range_m: None,
-            seed: 1,
-            failure: None,
-            guard_bound_m: None,
-        }
-    }
+    use crate::cluster::test_support::table1;
 
     #[test]
     fn table1_settles_into_an_equilateral_triangle() {
-        let cfg = table1(true);
-        let r = run_cluster(&cfg).unwrap();
+        let r = run_cluster(&table1(GuidanceMode::Field), 1).unwrap();
         assert!(r.error.is_none(), "{:?}", r.error);
         let last = r.states.last().unwrap();
         let d01 = (pos(&last[0]) - pos(&last[1])).norm();
@@ -261,17 +340,50 @@ mod tests {
             "min distance {}",
             r.min_distance_m
         );
-        // The lead never maneuvers; its orbit stays circular (two-body, RK4 1 s).
+        // The lead never maneuvers.
         assert_eq!(*r.dv_cum_m_s.last().unwrap().first().unwrap(), 0.0);
     }
 
     #[test]
-    fn rejects_bad_config() {
-        let mut c = table1(true);
-        c.truth_step_s = 7.0;
-        assert!(run_cluster(&c).is_err());
-        let mut c = table1(true);
-        c.lead = 5;
-        assert!(run_cluster(&c).is_err());
+    fn fuel_aware_table1_plans_what_it_flies_before_the_handover() {
+        // Noise-free sensing: the onboard two-body fit is exact, so chaser1 (which arrives
+        // first and re-targets for nobody) flies its cheapest planned rendezvous as
+        // planned: the dV spent up to its handover equals the plan's two-impulse cost.
+        let mut c = table1(GuidanceMode::FuelAware);
+        c.sensing.gps_pos_sigma_m = 0.0;
+        c.sensing.gps_vel_sigma_m_s = 0.0;
+        c.sensing.rel_pos_sigma_m = 0.0;
+        let r = run_cluster(&c, 1).unwrap();
+        assert!(r.error.is_none(), "{:?}", r.error);
+        assert_eq!(r.replans[1], 0);
+        for i in [1] {
+            let k = r.phase.iter().position(|p| p[i] == 3).unwrap();
+            let spent = r.dv_cum_m_s[k][i];
+            assert!(
+                (spent / r.planned_dv_m_s[i] - 1.0).abs() < 0.02,
+                "{i}: spent {spent}, planned {}, replans {}",
+                r.planned_dv_m_s[i],
+                r.replans[i]
+            );
+        }
+    }
+
+    #[test]
+    fn rejects_bad_config_naming_the_key() {
+        let mut c = table1(GuidanceMode::Field);
+        c.dynamics.step_s = 7.0;
+        match run_cluster(&c, 0) {
+            Err(FfError::InvalidInput { field, .. }) => assert_eq!(field, "replan_s"),
+            other => panic!("{other:?}"),
+        }
+        let mut c = table1(GuidanceMode::Field);
+        c.satellites[1].role = super::super::cluster_config::Role::Lead;
+        assert!(run_cluster(&c, 0).is_err());
+        let mut c = table1(GuidanceMode::Field);
+        c.keep_out_m = 600.0;
+        match run_cluster(&c, 0) {
+            Err(FfError::InvalidInput { field, .. }) => assert_eq!(field, "keep_out_m"),
+            other => panic!("{other:?}"),
+        }
     }
 }

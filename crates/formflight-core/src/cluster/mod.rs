@@ -1,14 +1,19 @@
 //! Decentralized cluster navigation (Kimmich 2009): potential-field guidance with
-//! Clohessy-Wiltshire two-impulse targeting, for any number of satellites in 2D or 3D.
+//! Clohessy-Wiltshire two-impulse targeting, for any number of satellites in 2D or 3D,
+//! and a fuel-aware mode that plans a two-impulse rendezvous to each chaser's slot.
 
 pub mod cluster_config;
 pub mod cluster_guidance;
 pub mod cluster_sensors;
 pub mod cluster_sim;
+pub mod cluster_starts;
+pub mod fuel_aware;
 pub mod potential_field;
+#[cfg(test)]
+pub(crate) mod test_support;
+pub mod two_body;
 
-pub use cluster_config::{
-    circular_state, random_starts, ClusterConfig, ContinuationAnchor, FailureConfig, TargetVelocity,
-};
-pub use cluster_sim::{run_cluster, ClusterResults};
+pub use cluster_config::{ClusterConfig, ContinuationAnchor, GuidanceMode, TargetVelocity};
+pub use cluster_sim::{run_cluster, ClusterResults, ClusterSim, Failure};
+pub use cluster_starts::{circular_state, random_starts};
 pub use potential_field::{FieldConstants, NetField};

@@ -86,7 +86,7 @@ def plot_field_cluster(res: ClusterResults, path, chaser: int | None = None, row
     `row`, in the chaser's orbit plane (chaser at the origin, green), with the final
     target (highest peak on the grid, red) and the peak the chaser climbs to (orange)."""
     plt = _plt()
-    cfg = res.config
+    cfg = res
     i = chaser if chaser is not None else next(j for j in range(cfg.n_satellites) if j != cfg.lead)
     x = res.states[row]
     ri, vi = x[i, :3], x[i, 3:]
@@ -136,7 +136,7 @@ def plot_field_cluster(res: ClusterResults, path, chaser: int | None = None, row
 def plot_distances(res: ClusterResults, path) -> Path:
     """Pairwise distances (log scale) with the spacing and keep-out, and dV over time."""
     plt = _plt()
-    cfg = res.config
+    cfg = res
     D = res.pairwise_distances()
     names = res.names
     t = res.t_s
@@ -172,7 +172,7 @@ def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Pa
     plt = _plt()
     from matplotlib.animation import PillowWriter
 
-    cfg = res.config
+    cfg = res
     names = res.names
     K = len(res.t_s)
     rows = np.unique(np.linspace(0, K - 1, min(frames, K)).round().astype(int))
@@ -236,7 +236,7 @@ def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Pa
 
 def write_all(res: ClusterResults, out_dir, animation_frames: int = 30) -> list[Path]:
     out = Path(out_dir)
-    cfg = res.config
+    cfg = res
     files = [plot_field_single(cfg.spacing_m, cfg.keep_out_m, out / "field_single.png", cfg.ridge_length_m),
              plot_field_cluster(res, out / "field_cluster.png", row=len(res.t_s) - 2),
              plot_distances(res, out / "distances.png")]
