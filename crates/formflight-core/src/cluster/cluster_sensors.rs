@@ -8,7 +8,7 @@
 //! nothing beyond its sensing range.
 
 use crate::error::{require_non_negative, require_positive, FfResult};
-use crate::sim::rng::{stream, Component};
+use crate::rng::{stream, Component};
 use crate::{State6, Vec3};
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg as Pcg64;

@@ -10,11 +10,11 @@ use super::cluster_guidance::{ChaserGuidance, GuidanceParams};
 use super::cluster_sensors::{GpsSensor, RelativePositionSensor};
 use super::fuel_aware::{FuelAwareParams, Phase, PlanContext, RendezvousChaser};
 use super::potential_field::FieldConstants;
-use crate::dynamics::impact::check_impact;
 use crate::dynamics::{ForceModel, Gravity};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::integrators::rk4_step;
+use crate::propagation::impact_floor_radius_m;
 use crate::sim::ticks::{s_from_ticks, RateGroup};
 use crate::{State6, Vec3};
 
@@ -191,6 +191,7 @@ impl ClusterSim {
         let mut dv_cum = vec![0.0; n];
         let mut failed_applied = false;
         let f = |_t: f64, s: &State6| fm.derivative(s, &Vec3::zeros());
+        let floor_m = impact_floor_radius_m(&fm);
 
         for k in 0..=n_cycles {
             let tick = k as i64 * replan.period;
@@ -294,8 +295,12 @@ impl ClusterSim {
                             t_s: t1,
                             state: format!("satellite {i}: {s:?}"),
                         });
-                    } else if let Err(e) = check_impact(&cfg.names[i], t1, s, &cfg.gravity) {
-                        out.error = Some(e);
+                    } else if pos(s).norm() < floor_m {
+                        out.error = Some(FfError::Impact {
+                            t_s: t1,
+                            body: cfg.names[i].clone(),
+                            radius_m: pos(s).norm(),
+                        });
                     }
                 }
                 if out.error.is_some() {

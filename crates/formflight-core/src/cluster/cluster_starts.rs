@@ -2,7 +2,7 @@
 //! placed at random around the lead from the run seed.
 
 use crate::error::{require_finite, require_non_negative, require_positive, FfError, FfResult};
-use crate::sim::rng::{stream, Component};
+use crate::rng::{stream, Component};
 use crate::{State6, Vec3};
 use rand::Rng;
 

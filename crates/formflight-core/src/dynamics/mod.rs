@@ -3,7 +3,6 @@
 pub mod drag;
 pub mod force_model;
 pub mod gravity;
-pub mod impact;
 
 pub use drag::{Atmosphere, Drag};
 pub use force_model::{ForceModel, ForceRhs};
