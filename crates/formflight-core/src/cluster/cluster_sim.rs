@@ -225,6 +225,13 @@ impl ClusterSim {
                             }
                         }
                     }
+                    let view = match cfg.mode {
+                        GuidanceMode::FuelAware => {
+                            let guard = 2.0 * cfg.constants.keep_out_m;
+                            rdv[i].field_view(t, &sensed, cfg.lead, guard)
+                        }
+                        GuidanceMode::Field => sensed.clone(),
+                    };
                     match rdv[i].step(i, t, &meas_gps, &sensed, &cfg.fuel_aware, &ctx) {
                         Ok(Some(d)) => {
                             dv[i] = if cfg.planar {
@@ -242,7 +249,7 @@ impl ClusterSim {
                             continue;
                         }
                     }
-                    let plan = guid[i].plan(t, &meas_gps, &sensed, &params);
+                    let plan = guid[i].plan(t, &meas_gps, &view, &params);
                     match plan {
                         Ok(p) => {
                             dv[i] = p.dv_eci;

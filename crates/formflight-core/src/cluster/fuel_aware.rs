@@ -85,6 +85,8 @@ pub struct RendezvousChaser {
     lead_samples: VecDeque<(f64, Vec3)>,
     own_samples: VecDeque<(f64, Vec3)>,
     prev_rel: Option<(f64, Vec3)>,
+    /// Last sensed offset of every satellite, for the field's view (`field_view`).
+    prev_seen: Vec<Option<(f64, Vec3)>>,
     pub phase: Phase,
     pub plan: Option<RendezvousPlan>,
     /// Re-plans after the first plan (prediction error past the threshold).
@@ -185,6 +187,7 @@ impl RendezvousChaser {
             lead_samples: VecDeque::new(),
             own_samples: VecDeque::new(),
             prev_rel: None,
+            prev_seen: Vec::new(),
             phase: Phase::Gather,
             plan: None,
             replans: 0,
@@ -440,6 +443,40 @@ impl RendezvousChaser {
         self.own_samples.clear();
         self.own_samples.push_back((t, pos(gps)));
         Ok(dv)
+    }
+}
+
+/// Relative speed above which a sensed satellite counts as in transit [m/s].
+pub const TRANSIT_SPEED_M_S: f64 = 5.0;
+
+impl RendezvousChaser {
+    /// The satellites the field of a formed fuel-aware chaser reacts to: the lead, and
+    /// every other satellite that is not passing at more than `TRANSIT_SPEED_M_S` (from
+    /// its differenced offsets) or that is within `guard_m`. A passing satellite flies
+    /// its own planned arc, whose clearance its planner keeps; following its valley
+    /// would cost dV and protect nothing.
+    pub fn field_view(
+        &mut self,
+        t: f64,
+        sensed: &[(usize, Vec3)],
+        lead: usize,
+        guard_m: f64,
+    ) -> Vec<(usize, Vec3)> {
+        let mut out = Vec::with_capacity(sensed.len());
+        for (j, r) in sensed {
+            if self.prev_seen.len() <= *j {
+                self.prev_seen.resize(*j + 1, None);
+            }
+            let fast = match self.prev_seen[*j] {
+                Some((t0, r0)) if t > t0 => (r - r0).norm() / (t - t0) > TRANSIT_SPEED_M_S,
+                _ => false,
+            };
+            self.prev_seen[*j] = Some((t, *r));
+            if *j == lead || !fast || r.norm() < guard_m {
+                out.push((*j, *r));
+            }
+        }
+        out
     }
 }
 
