@@ -68,3 +68,26 @@ def test_failure_scenarios_run_end_to_end(tmp_path):
     assert s["converge_satellites"] == ["lead", "chaser1"]
     assert s["time_to_converge_s"] is not None
     assert (tmp_path / "distances.png").stat().st_size > 0
+
+
+def test_guard_excludes_the_failed_chaser_when_hcw_says_it_leaves_the_bound(runs):
+    # Second method for the detection time: the failed chaser's relative state to the
+    # lead just after its last impulse, coasted with the HCW state transition matrix,
+    # first lies beyond the guard's 2 km bound at t_hcw; the guard must exclude it at the
+    # first cycle after that (30 s planning grid, 1 m sensor noise, HCW's linearisation
+    # over ~1 km: one cycle of slack either way). Measured: 1380 s after the failure.
+    from formflight.frames import rel_state_hill
+    from formflight.relative import hcw_stm
+
+    res = runs["kimmich2009_failure_guarded"]
+    k = int(np.searchsorted(res.t_s, res.failure.t_s))
+    chaser = res.states[k, 2] + np.concatenate([[0, 0, 0], res.dv_eci_m_s[k, 2]])
+    lead = res.states[k, 0]
+    rel0 = rel_state_hill(lead, chaser)
+    n = np.sqrt(ff.Gravity.point_mass().mu / np.linalg.norm(lead[:3]) ** 3)
+    ts = np.arange(0.0, 3000.0, 1.0)
+    dist = np.array([np.linalg.norm((hcw_stm(n, t) @ rel0)[:3]) for t in ts])
+    t_hcw = res.t_s[k] + ts[np.argmax(dist > 2000.0)]
+    t_guard = res.t_s[np.flatnonzero(res.ignored_count[:, 1] > 0)[0]]
+    assert t_hcw - 30.0 <= t_guard <= t_hcw + 60.0, (t_guard, t_hcw)
+    assert t_guard - res.failure.t_s < 1500.0
