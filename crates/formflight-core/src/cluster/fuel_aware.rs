@@ -494,15 +494,29 @@ fn arc_min_distance(plan: &RendezvousPlan, t: f64, others: &[Vec3], mu: f64) -> 
     let hill_now = hill_from_eci(&lead_now);
     let held: Vec<Vec3> = others.iter().map(|o| hill_now * o).collect();
     let mut dmin = f64::INFINITY;
+    let mut prev: Option<Vec3> = None;
     let mut tau = t;
-    while tau <= plan.t_arrive_s {
+    loop {
         let lead = propagate_kepler(&plan.lead_ref, tau - plan.t_ref_s, mu)?;
         let own = propagate_kepler(&plan.arc, tau - plan.t_arc_s, mu)?;
         let own_hill = hill_from_eci(&lead) * (pos(&own) - pos(&lead));
+        // Closest point of each straight piece between samples: at the 150-200 m/s of a
+        // final approach a sample every 5 s is 1 km apart.
+        let a = prev.unwrap_or(own_hill);
+        let ab = own_hill - a;
         for h in &held {
-            dmin = dmin.min((own_hill - h).norm());
+            let u = if ab.norm_squared() > 0.0 {
+                ((h - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            dmin = dmin.min((a + u * ab - h).norm());
         }
-        tau += CLEARANCE_STEP_S;
+        prev = Some(own_hill);
+        if tau >= plan.t_arrive_s {
+            break;
+        }
+        tau = (tau + CLEARANCE_STEP_S).min(plan.t_arrive_s);
     }
     Ok(dmin)
 }
