@@ -368,7 +368,8 @@ mod tests {
         let r = run_cluster(&c, 1).unwrap();
         assert!(r.error.is_none(), "{:?}", r.error);
         assert_eq!(r.replans[1], 0);
-        for i in [1] {
+        {
+            let i = 1;
             let k = r.phase.iter().position(|p| p[i] == 3).unwrap();
             let spent = r.dv_cum_m_s[k][i];
             assert!(
