@@ -13,9 +13,9 @@ from pydantic import Field
 from formflight.scenario.base import ScenarioBase
 from formflight.scenario.common import Dynamics, Problem, Real, Strict, Whole
 
-#: Keys of a cluster scenario that do not reach the simulation (file, campaign, figures).
-NOT_SIMULATED = frozenset({"schema_version", "kind", "name", "description", "epoch_utc", "montecarlo", "figures",
-                           "animation_frames"})
+#: Keys of a cluster scenario that do not reach the simulation: those every scenario has
+#: (file, epoch, campaign; the cluster's truth is epoch-free), its kind and its figures.
+NOT_SIMULATED = frozenset(ScenarioBase.model_fields) | {"kind", "figures", "animation_frames"}
 
 _NAME = r"^[A-Za-z][A-Za-z0-9_]{0,31}$"
 
