@@ -11,6 +11,7 @@ pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod frames;
+pub mod gnss;
 pub mod guidance;
 pub mod integrators;
 pub mod nav;

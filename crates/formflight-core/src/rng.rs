@@ -16,6 +16,10 @@ pub enum Component {
     Outages = 3,
     ClusterSensors = 4,
     InitialDispersion = 5,
+    GnssChiefReceiver = 6,
+    GnssDeputyReceiver = 7,
+    GnssSignalInSpace = 8,
+    GnssNavigationInputs = 9,
 }
 
 fn splitmix(mut z: u64) -> u64 {
