@@ -9,6 +9,7 @@ mod convert;
 mod py_astro;
 mod py_cluster;
 mod py_formation;
+mod py_gnss;
 mod py_maneuvers;
 mod py_propagation;
 mod py_relative;
@@ -24,5 +25,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_cluster::register(m)?;
     py_simulation::register(m)?;
     py_maneuvers::register(m)?;
+    py_gnss::register(m)?;
     Ok(())
 }
