@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod convert;
 mod py_astro;
 mod py_cluster;
+mod py_environment;
 mod py_formation;
 mod py_gnss;
 mod py_maneuvers;
@@ -26,5 +27,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_simulation::register(m)?;
     py_maneuvers::register(m)?;
     py_gnss::register(m)?;
+    py_environment::register(m)?;
     Ok(())
 }
