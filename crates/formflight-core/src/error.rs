@@ -26,17 +26,9 @@ pub enum FfError {
 pub type FfResult<T> = Result<T, FfError>;
 
 impl FfError {
-    pub fn invalid(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
-        FfError::InvalidInput {
-            field: field.to_string(),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
-        }
-    }
-
-    /// The same error with an input error's field renamed by `rename` (e.g. to give the
-    /// path of a sub-table or a row); other errors unchanged.
-    pub fn map_field(self, rename: impl FnOnce(&str) -> String) -> Self {
+    /// The same error with the name of the input field at fault rewritten by `rename`
+    /// (e.g. to say which item of a batch it was); other errors pass unchanged.
+    pub fn rename_field(self, rename: impl FnOnce(&str) -> String) -> Self {
         match self {
             FfError::InvalidInput {
                 field,
@@ -48,6 +40,14 @@ impl FfError {
                 allowed,
             },
             other => other,
+        }
+    }
+
+    pub fn invalid(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
+        FfError::InvalidInput {
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
         }
     }
 }

@@ -16,7 +16,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 fn at_row(e: FfError, k: usize) -> FfError {
-    e.map_field(|field| format!("{field} (row {k})"))
+    e.rename_field(|field| format!("{field} (row {k})"))
 }
 
 fn vec1(name: &str, a: &PyReadonlyArray1<f64>) -> PyResult<Vec<f64>> {

@@ -557,5 +557,5 @@ impl ClusterConfig {
 
 /// An error of a sub-table reported under its table's path.
 fn prefix_field(prefix: &str, e: FfError) -> FfError {
-    e.map_field(|field| format!("{prefix}{field}"))
+    e.rename_field(|field| format!("{prefix}{field}"))
 }
