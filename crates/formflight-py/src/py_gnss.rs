@@ -68,7 +68,11 @@ fn filter_settings(over: &HashMap<String, f64>) -> PyResult<RelativeFilterSettin
     Ok(s)
 }
 
-fn unit_vectors(name: &str, a: &Option<PyReadonlyArray2<f64>>, n: usize) -> PyResult<Option<Vec<Vec3>>> {
+fn unit_vectors(
+    name: &str,
+    a: &Option<PyReadonlyArray2<f64>>,
+    n: usize,
+) -> PyResult<Option<Vec<Vec3>>> {
     let Some(a) = a else { return Ok(None) };
     let arr = a.as_array();
     if arr.shape() != [n, 3] {
@@ -91,12 +95,18 @@ fn unit_vectors(name: &str, a: &Option<PyReadonlyArray2<f64>>, n: usize) -> PyRe
     Ok(Some(out))
 }
 
-fn rows3<'py>(py: Python<'py>, v: impl Iterator<Item = Vec3>, n: usize) -> Bound<'py, PyArray2<f64>> {
+fn rows3<'py>(
+    py: Python<'py>,
+    v: impl Iterator<Item = Vec3>,
+    n: usize,
+) -> Bound<'py, PyArray2<f64>> {
     let mut flat = Vec::with_capacity(3 * n);
     for x in v {
         flat.extend_from_slice(x.as_slice());
     }
-    PyArray1::from_vec_bound(py, flat).reshape([n, 3]).expect("3 values per row")
+    PyArray1::from_vec_bound(py, flat)
+        .reshape([n, 3])
+        .expect("3 values per row")
 }
 
 /// Fly the constellation, both receivers and the relative filter over given truth states.
@@ -146,18 +156,42 @@ fn gnss_relative_run<'py>(
     let n = t.len();
     let e = &out.estimates;
     let dict = PyDict::new_bound(py);
-    dict.set_item("rel_pos_est_gcrf_m", rows3(py, e.iter().map(|x| x.rel_pos_gcrf_m), n))?;
-    dict.set_item("rel_vel_est_gcrf_m_s", rows3(py, e.iter().map(|x| x.rel_vel_gcrf_m_s), n))?;
-    dict.set_item("rel_pos_true_gcrf_m", rows3(py, out.truth_rel_pos_gcrf_m.iter().copied(), n))?;
-    dict.set_item("rel_vel_true_gcrf_m_s", rows3(py, out.truth_rel_vel_gcrf_m_s.iter().copied(), n))?;
+    dict.set_item(
+        "rel_pos_est_gcrf_m",
+        rows3(py, e.iter().map(|x| x.rel_pos_gcrf_m), n),
+    )?;
+    dict.set_item(
+        "rel_vel_est_gcrf_m_s",
+        rows3(py, e.iter().map(|x| x.rel_vel_gcrf_m_s), n),
+    )?;
+    dict.set_item(
+        "rel_pos_true_gcrf_m",
+        rows3(py, out.truth_rel_pos_gcrf_m.iter().copied(), n),
+    )?;
+    dict.set_item(
+        "rel_vel_true_gcrf_m_s",
+        rows3(py, out.truth_rel_vel_gcrf_m_s.iter().copied(), n),
+    )?;
     let cov: Vec<f64> = e.iter().flat_map(|x| x.cov6).collect();
-    dict.set_item("cov6", PyArray1::from_vec_bound(py, cov).reshape([n, 6, 6])?)?;
+    dict.set_item(
+        "cov6",
+        PyArray1::from_vec_bound(py, cov).reshape([n, 6, 6])?,
+    )?;
     let ints = |f: &dyn Fn(usize) -> usize| (0..n).map(f).map(|v| v as i64).collect::<Vec<i64>>();
     dict.set_item("n_common", ints(&|k| e[k].n_common).to_pyarray_bound(py))?;
-    dict.set_item("n_ambiguities", ints(&|k| e[k].n_ambiguities).to_pyarray_bound(py))?;
+    dict.set_item(
+        "n_ambiguities",
+        ints(&|k| e[k].n_ambiguities).to_pyarray_bound(py),
+    )?;
     dict.set_item("n_fixed", ints(&|k| e[k].n_fixed).to_pyarray_bound(py))?;
-    dict.set_item("chief_tracked", ints(&|k| out.chief_tracked[k]).to_pyarray_bound(py))?;
-    dict.set_item("deputy_tracked", ints(&|k| out.deputy_tracked[k]).to_pyarray_bound(py))?;
+    dict.set_item(
+        "chief_tracked",
+        ints(&|k| out.chief_tracked[k]).to_pyarray_bound(py),
+    )?;
+    dict.set_item(
+        "deputy_tracked",
+        ints(&|k| out.deputy_tracked[k]).to_pyarray_bound(py),
+    )?;
     Ok(dict)
 }
 
