@@ -398,6 +398,7 @@ impl FormationSim {
         let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
+        self.reserve_records(end - start);
         let mut cycle = FionaCycle::new(self.pwm_schedule);
         let mark = self.totals();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
@@ -458,6 +459,7 @@ impl FormationSim {
         validate_burns(burns, duration_s)?;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
+        self.reserve_records(end - start);
         let mark = self.totals();
         let mut next = 0usize;
         let start_ticks: Vec<i64> = burns.iter().map(|b| ticks_nearest(b.start_s)).collect();
@@ -503,6 +505,12 @@ impl FormationSim {
     }
 
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.
+    /// Room in the history for the rows of a segment of `ticks`.
+    fn reserve_records(&mut self, ticks: i64) {
+        let rows = ticks / self.record.period + 1;
+        self.history.reserve(rows.max(0) as usize);
+    }
+
     pub fn coast(&mut self, duration_s: f64) -> FfResult<SegmentSummary> {
         self.run_maneuver(&[], duration_s)
     }
