@@ -12,6 +12,7 @@ pub mod dynamics;
 pub mod environment;
 pub mod error;
 pub mod frames;
+pub mod gnss;
 pub mod guidance;
 pub mod integrators;
 pub mod nav;
