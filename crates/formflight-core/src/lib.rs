@@ -13,6 +13,7 @@ pub mod error;
 pub mod frames;
 pub mod guidance;
 pub mod integrators;
+pub mod limits;
 pub mod nav;
 pub mod propagation;
 pub mod relative;

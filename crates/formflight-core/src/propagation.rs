@@ -3,6 +3,7 @@
 use crate::dynamics::{ForceModel, ForceRhs};
 use crate::error::{require_finite, require_positive, FfError, FfResult};
 use crate::integrators::{dop853_integrate, rk4_step};
+use crate::limits::{check_rows, check_steps, reserve, try_vec};
 use crate::{State6, Vec3};
 use rayon::prelude::*;
 
@@ -48,12 +49,23 @@ pub fn rk4_step_count(duration_s: f64, dt: f64) -> usize {
     (duration_s / dt - 1e-9).ceil().max(1.0) as usize
 }
 
-/// Output grid t = 0, dt, 2 dt, ..., with the last point exactly at `duration_s`.
-pub fn output_times(duration_s: f64, dt: f64) -> Vec<f64> {
+/// Bytes of one output row: the time and the state.
+const ROW_BYTES: usize = std::mem::size_of::<f64>() + std::mem::size_of::<State6>();
+
+/// Output grid t = 0, dt, 2 dt, ..., with the last point exactly at `duration_s`; refused
+/// (naming `duration`) when the grid and its states would not fit the buffer limit.
+pub fn output_times(duration_s: f64, dt: f64) -> FfResult<Vec<f64>> {
+    let n = check_rows(
+        "duration",
+        duration_s,
+        (duration_s / dt).ceil() + 1.0,
+        ROW_BYTES,
+    )?;
+    let mut t: Vec<f64> = try_vec("duration", duration_s, n + 1)?;
     let n = rk4_step_count(duration_s, dt);
-    let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+    t.extend((0..n).map(|k| k as f64 * dt));
     t.push(duration_s);
-    t
+    Ok(t)
 }
 
 /// Propagate one spacecraft (no thrust) for `duration_s`.
@@ -84,8 +96,9 @@ pub fn propagate_keeping(
     match integ {
         Integrator::Rk4 { step_s } => {
             require_positive("step", step_s)?;
-            let times = output_times(duration_s, step_s);
-            let mut states = Vec::with_capacity(times.len());
+            check_steps("duration", duration_s, duration_s / step_s)?;
+            let times = output_times(duration_s, step_s)?;
+            let mut states = try_vec("duration", duration_s, times.len())?;
             let mut x = *x0;
             states.push(x);
             let floor = body_floor(fm);
@@ -128,9 +141,10 @@ pub fn propagate_keeping(
             output_step_s,
         } => {
             require_positive("step", output_step_s)?;
-            let times = output_times(duration_s, output_step_s);
+            let times = output_times(duration_s, output_step_s)?;
             let (mut states, stats) =
                 dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
+            reserve(&mut states, "duration", duration_s, 1)?;
             states.insert(0, *x0);
             Ok((
                 Trajectory {
@@ -185,6 +199,7 @@ pub fn propagate_final(
             require_positive("step", step_s)?;
             // The same step sequence as `propagate` (steps of `step_s`, a shorter last one),
             // computed with the same arithmetic, so both give bit-identical final states.
+            check_steps("duration", duration_s, duration_s / step_s)?;
             let n = rk4_step_count(duration_s, step_s);
             let mut x = *x0;
             for k in 0..n {

@@ -182,8 +182,12 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
 
 def cross_field_problems(model: BaseModel) -> Iterator[Problem]:
     """Checks across keys of a scenario whose keys are each valid on their own."""
-    yield from _walk(model, "")
-    yield from dispersion_problems(model)
+    found = [*_walk(model, ""), *dispersion_problems(model)]
+    yield from found
+    if not found:  # what a run needs of the whole file, once each key makes sense
+        from formflight.scenario.preconditions import precondition_problems
+
+        yield from precondition_problems(model)
 
 
 def builtin_names() -> list[str]:

@@ -193,7 +193,7 @@ class StationKeepingScenario(SpacecraftScenario):
 
     kind: Literal["station_keeping"] = Field("station_keeping", description="Scenario kind (selects the model and the runner).")
     formation: Formation = Field(default_factory=Formation)
-    orbits: Whole = Field(50, ge=1, le=100_000, description="Chief orbital periods to simulate [-].")
+    orbits: Whole = Field(50, ge=2, le=1000, description="Chief orbital periods to simulate [-]; the first is settling time.")
 
 
 class SeparationPhase(Strict):
@@ -220,7 +220,7 @@ class FormationPhase(Strict):
     kind: Literal["formation"] = Field("formation", description="Phase kind.")
     name: str = Field("", description="Label of the phase in the summary.")
     formation: Formation = Field(default_factory=Formation)
-    orbits: Whole = Field(50, ge=1, le=100_000, description="Orbits held [-].")
+    orbits: Whole = Field(50, ge=1, le=1000, description="Orbits held [-].")
 
 
 class ReconfigurationPhase(Strict):

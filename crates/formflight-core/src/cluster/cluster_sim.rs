@@ -98,9 +98,22 @@ pub fn run_cluster(cfg: &ClusterConfig) -> FfResult<ClusterResults> {
     let n_cycles = (cfg.duration_s / cfg.guidance_period_s - 1e-9)
         .ceil()
         .max(1.0) as usize;
+    // Every satellite is stepped every truth step, and each row keeps seven per-satellite
+    // vectors (state, dv, cumulative dv, step, peak, spacing, ignored): refuse what will not fit.
+    let sat_steps = cfg.duration_s / cfg.truth_step_s * n as f64;
+    crate::limits::check_steps("duration_s", cfg.duration_s, sat_steps)?;
+    let row_bytes = n * (48 + 24 + 8 + 24 + 24 + 8 + 8) + 7 * 24;
+    let rows = crate::limits::check_rows(
+        "duration_s",
+        cfg.duration_s,
+        (n_cycles + 1) as f64,
+        row_bytes,
+    )?;
+    let mut out = ClusterResults::default();
+    crate::limits::reserve(&mut out.states, "duration_s", cfg.duration_s, rows)?;
+    crate::limits::reserve(&mut out.dv_eci, "duration_s", cfg.duration_s, rows)?;
     let h = cfg.truth_step_s;
     let mut x = cfg.initial_states_eci.clone();
-    let mut out = ClusterResults::default();
     let (d0, i0, j0) = closest_pair(&x);
     out.min_distance_m = d0;
     out.min_distance_t_s = 0.0;

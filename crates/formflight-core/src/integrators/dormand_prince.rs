@@ -49,7 +49,7 @@ where
         ));
     }
     let mut stats = Dop853Stats::default();
-    let mut out = Vec::with_capacity(t_out.len());
+    let mut out = crate::limits::try_vec("t_out", t_out.len(), t_out.len())?;
     let mut t = t0;
     let mut x = *x0;
     let mut k0 = f.eval(t, &x);

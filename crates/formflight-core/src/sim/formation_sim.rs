@@ -599,6 +599,14 @@ impl FormationSim {
     }
 
     /// The thruster's totals now, to summarize a segment from.
+    /// Refuse a segment of `ticks` above the step or record budget (crate::limits) before
+    /// it runs, and reserve its history rows fallibly.
+    fn reserve_segment(&mut self, duration_s: f64, ticks: i64) -> FfResult<()> {
+        crate::limits::check_steps("duration_s", duration_s, ticks as f64 / self.step as f64)?;
+        let rows = (ticks / self.record.period + 1) as usize;
+        self.history.try_reserve("duration_s", duration_s, rows)
+    }
+
     fn mark(&self) -> (f64, f64, f64, usize) {
         (
             self.thruster.dv_m_s,
@@ -666,6 +674,7 @@ impl FormationSim {
         let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
+        self.reserve_segment(seg.duration_s, end - start)?;
         let pwm = RateGroup::new("pwm_period_s", self.cfg.pwm.period_s)?;
         let window = ticks_from_s("pwm window", self.cfg.pwm.window_start_s().max(1e-6))?;
         let window = if self.cfg.pwm.window_start_s() > 0.0 {
@@ -790,6 +799,7 @@ impl FormationSim {
         }
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
+        self.reserve_segment(duration_s, end - start)?;
         let mark = self.mark();
         let mut next = 0usize;
         let start_ticks: Vec<i64> = burns

@@ -24,6 +24,22 @@ impl Recorder {
         }
     }
 
+    /// Room for `rows` more rows, refused (naming `field` = `value`) above the buffer limit
+    /// or when the memory is not there, so a long run fails before it starts.
+    pub fn try_reserve(
+        &mut self,
+        field: &str,
+        value: impl std::fmt::Display + Copy,
+        rows: usize,
+    ) -> crate::FfResult<()> {
+        let total = (self.len() + rows) as f64;
+        crate::limits::check_rows(field, value, total, 8 * self.columns.len())?;
+        for c in &mut self.columns {
+            crate::limits::reserve(c, field, value, rows)?;
+        }
+        Ok(())
+    }
+
     pub fn len(&self) -> usize {
         self.columns.first().map_or(0, |c| c.len())
     }

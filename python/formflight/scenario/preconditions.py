@@ -1,0 +1,199 @@
+"""What a run needs of its inputs beyond each key's own range: memory and step count within
+the core's limits, every spacecraft starting outside the Earth on a closed orbit, frames that
+exist, a real calendar epoch (docs/models/resource_limits.md). Each problem names the file's key."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterator
+
+import numpy as np
+
+from formflight.scenario.common import (
+    EARTH_MU_M3_S2,
+    EARTH_RADIUS_M,
+    MIN_PERIGEE_ALTITUDE_M,
+    ChiefOrbit,
+    Problem,
+    RelativeState,
+)
+
+# The core's limits (crates/formflight-core/src/limits.rs): the largest buffer one run holds,
+# and the most integration steps of one run. tests/test_resource_limits.py checks that the
+# core refuses at the same place.
+MAX_BUFFER_BYTES = 1 << 30
+MAX_STEPS = 1e9
+# Columns of the station-keeping/mission history (HISTORY_COLUMNS in formation_sim.rs), f64 each.
+FORMATION_HISTORY_COLUMNS = 75
+
+
+def _gib(b: float) -> str:
+    return f"{b / 2**30:.3g} GiB"
+
+
+def steps_problem(key: str, value: float, steps: float, what: str) -> Iterator[Problem]:
+    if not steps <= MAX_STEPS:
+        yield Problem(key, value, f"a step giving at most {MAX_STEPS:.0e} integration steps per run "
+                                  f"({what} needs {steps:.3g})")
+
+
+def rows_problem(key: str, value, rows: float, row_bytes: float, what: str, hint: str) -> Iterator[Problem]:
+    need = rows * row_bytes
+    if not need <= MAX_BUFFER_BYTES:
+        yield Problem(key, value, f"a run whose history fits in {_gib(MAX_BUFFER_BYTES)} ({what}: {rows:.3g} rows "
+                                  f"of {row_bytes:.0f} B = {_gib(need)}); {hint}")
+
+
+def chief_state(o: ChiefOrbit) -> tuple[np.ndarray, np.ndarray]:
+    """Two-body ECI position and velocity of the chief at the epoch [m, m/s]."""
+    a, e = o.semi_major_axis_m(), o.e
+    inc, raan, argp, nu = (math.radians(v) for v in (o.inc_deg, o.raan_deg, o.argp_deg, o.nu_deg))
+    p = a * (1 - e * e)
+    r_pf = p / (1 + e * math.cos(nu)) * np.array([math.cos(nu), math.sin(nu), 0.0])
+    v_pf = math.sqrt(EARTH_MU_M3_S2 / p) * np.array([-math.sin(nu), e + math.cos(nu), 0.0])
+    cO, sO, ci, si, cw, sw = math.cos(raan), math.sin(raan), math.cos(inc), math.sin(inc), math.cos(argp), math.sin(argp)
+    rot = np.array([[cO * cw - sO * sw * ci, -cO * sw - sO * cw * ci, sO * si],
+                    [sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si],
+                    [sw * si, cw * si, ci]])
+    return rot @ r_pf, rot @ v_pf
+
+
+def deputy_state(o: ChiefOrbit, rel: RelativeState) -> tuple[np.ndarray, np.ndarray]:
+    """ECI position and velocity of a deputy given relative to the chief in its Hill frame
+    (velocity seen in the rotating frame, docs/frames.md)."""
+    rc, vc = chief_state(o)
+    h = np.cross(rc, vc)
+    x = rc / np.linalg.norm(rc)
+    z = h / np.linalg.norm(h)
+    eci_from_hill = np.column_stack([x, np.cross(z, x), z])
+    omega = h / float(rc @ rc)
+    v = rel.vector()
+    rho = eci_from_hill @ np.array(v[:3])
+    rho_dot = eci_from_hill @ np.array(v[3:])
+    return rc + rho, vc + rho_dot + np.cross(omega, rho)
+
+
+def orbit_problems(key: str, value: float, r: np.ndarray, v: np.ndarray, who: str) -> Iterator[Problem]:
+    """A start outside the Earth with margin, on a closed orbit whose perigee clears it."""
+    rn = float(np.linalg.norm(r))
+    alt = rn - EARTH_RADIUS_M
+    if alt < MIN_PERIGEE_ALTITUDE_M:
+        yield Problem(key, value, f"a start at least {MIN_PERIGEE_ALTITUDE_M:.0f} m above the surface "
+                                  f"({who} starts at an altitude of {alt:.0f} m)")
+        return
+    energy = float(v @ v) / 2 - EARTH_MU_M3_S2 / rn
+    if energy >= 0:
+        yield Problem(key, value, f"a closed orbit ({who} starts at {float(np.linalg.norm(v)):.0f} m/s, "
+                                  f"at or above the escape speed {math.sqrt(2 * EARTH_MU_M3_S2 / rn):.0f} m/s)")
+        return
+    a = -EARTH_MU_M3_S2 / (2 * energy)
+    h = float(np.linalg.norm(np.cross(r, v)))
+    e = math.sqrt(max(0.0, 1 - h * h / (EARTH_MU_M3_S2 * a)))
+    perigee_alt = a * (1 - e) - EARTH_RADIUS_M
+    if perigee_alt < 0:
+        yield Problem(key, value, f"an orbit whose perigee is above the surface ({who}'s perigee altitude "
+                                  f"is {perigee_alt:.0f} m)")
+
+
+_EPOCH = re.compile(r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2})(\.\d+)?Z?$")
+
+
+def epoch_problems(epoch: str) -> Iterator[Problem]:
+    """A real calendar date and time of day (the format itself is the key's pattern)."""
+    import calendar
+
+    m = _EPOCH.match(epoch)
+    if not m:
+        return
+    y, mo, d, hh, mm, ss = (int(g) for g in m.groups()[:6])
+    ok = 1 <= mo <= 12 and 1 <= d <= (calendar.monthrange(y, mo)[1] if 1 <= mo <= 12 else 0)
+    ok = ok and hh <= 23 and mm <= 59 and ss <= 59 and y >= 1
+    if not ok:
+        yield Problem("epoch_utc", epoch, "a real calendar date and time of day (month 01-12, a day the month has, "
+                                          "hh <= 23, mm <= 59, ss <= 59; leap-second epochs are not supported)")
+
+
+def _rel_key(path: str, rel: RelativeState) -> tuple[str, float]:
+    # Name the largest position component: the one most likely to be the typo.
+    comps = {"rel_pos_hill_x_m": rel.rel_pos_hill_x_m, "rel_pos_hill_y_m": rel.rel_pos_hill_y_m,
+             "rel_pos_hill_z_m": rel.rel_pos_hill_z_m}
+    k = max(comps, key=lambda c: abs(comps[c]))
+    if all(v == 0.0 for v in comps.values()):
+        vel = {"rel_vel_hill_x_m_s": rel.rel_vel_hill_x_m_s, "rel_vel_hill_y_m_s": rel.rel_vel_hill_y_m_s,
+               "rel_vel_hill_z_m_s": rel.rel_vel_hill_z_m_s}
+        k = max(vel, key=lambda c: abs(vel[c]))
+        return f"{path}.{k}", vel[k]
+    return f"{path}.{k}", comps[k]
+
+
+def propagation_problems(sc) -> Iterator[Problem]:
+    period = sc.chief.period_s()
+    duration = sc.orbits * period
+    for i, d in enumerate(sc.deputies):
+        key, value = _rel_key(f"deputies.{i}", d)
+        yield from orbit_problems(key, value, *deputy_state(sc.chief, d), f"deputy {d.name!r}")
+    if sc.integrator == "rk4":
+        yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, duration / sc.dynamics.step_s,
+                                 f"orbits = {sc.orbits} at this step")
+    n_sc = 1 + len(sc.deputies)
+    # Python holds the ephemerides (time + 6 per spacecraft) and the relative states (6 per deputy).
+    row = 8 * (1 + 6 * n_sc + 6 * len(sc.deputies))
+    yield from rows_problem("output_step_s", sc.output_step_s, duration / sc.output_step_s + 1, row,
+                            f"orbits = {sc.orbits}", "lengthen output_step_s or propagate fewer orbits")
+
+
+def _formation_run_problems(sc, orbits: float, orbits_key: str, orbits_value) -> Iterator[Problem]:
+    duration = orbits * sc.chief.period_s()
+    yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, duration / sc.dynamics.step_s,
+                             f"{orbits:g} orbits at this step")
+    yield from rows_problem(orbits_key, orbits_value, duration / sc.gnc.gnc_period_s + 1,
+                            8 * FORMATION_HISTORY_COLUMNS, f"one row per gnc.gnc_period_s over {orbits:g} orbits",
+                            "fly fewer orbits per run")
+    if sc.deputy.initial is not None:
+        key, value = _rel_key("deputy.initial", sc.deputy.initial)
+        yield from orbit_problems(key, value, *deputy_state(sc.chief, sc.deputy.initial), "the deputy")
+
+
+def station_keeping_problems(sc) -> Iterator[Problem]:
+    yield from _formation_run_problems(sc, sc.orbits, "orbits", sc.orbits)
+
+
+def mission_problems(sc) -> Iterator[Problem]:
+    total = sc.total_orbits() + sum(getattr(p, "coast_orbits", 0.0) for p in sc.phases)
+    yield from _formation_run_problems(sc, total, "phases", f"{len(sc.phases)} phases, {total:g} orbits")
+
+
+def cluster_problems(sc) -> Iterator[Problem]:
+    normal = np.array([sc.orbit_normal_eci_x, sc.orbit_normal_eci_y, sc.orbit_normal_eci_z])
+    nn = float(np.linalg.norm(normal))
+    for i, s in enumerate(sc.satellites):
+        r = np.array([s.pos_x_m, s.pos_y_m, s.pos_z_m])
+        rn = float(np.linalg.norm(r))
+        if s.vel_x_m_s is None:
+            # The circular start's velocity is along normal x r: it needs r off the normal.
+            if nn > 0 and rn > 0 and np.linalg.norm(np.cross(normal, r)) <= 1e-6 * nn * rn:
+                yield Problem(f"satellites.{i}.pos_x_m", s.pos_x_m,
+                              "a position not parallel to the orbit normal (orbit_normal_eci_x/y/z): the circular "
+                              "start's velocity is along normal x position")
+        elif rn > 0:
+            v = np.array([s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s])
+            yield from orbit_problems(f"satellites.{i}.vel_x_m_s", s.vel_x_m_s, r, v, f"satellite {s.name!r}")
+    n = len(sc.satellites) + (sc.random.count if sc.random is not None else 0)
+    yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, sc.duration_s / sc.dynamics.step_s * max(n, 1),
+                             f"duration_s = {sc.duration_s:g} s for {n} satellites")
+    # Seven per-satellite vectors per plan (cluster_sim.rs) and the tables written from them.
+    yield from rows_problem("replan_s", sc.replan_s, sc.duration_s / sc.replan_s + 1, max(n, 1) * 144.0,
+                            f"one row per plan over duration_s = {sc.duration_s:g} s", "lengthen replan_s")
+
+
+_BY_KIND = {"propagation": propagation_problems, "station_keeping": station_keeping_problems,
+            "mission": mission_problems, "cluster": cluster_problems}
+
+
+def precondition_problems(model) -> Iterator[Problem]:
+    """Everything a run of `model` relies on that no single key's range says."""
+    yield from epoch_problems(model.epoch_utc)
+    fn = _BY_KIND.get(getattr(model, "kind", ""))
+    if fn is not None:
+        yield from fn(model)

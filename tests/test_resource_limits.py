@@ -1,0 +1,132 @@
+"""Inputs that ask for more memory or steps than a run can have get a typed error naming the
+setting, never an allocation abort: through the Python API and the CLI, under a 4 GiB
+address-space limit (as `ulimit -v 4194304` sets it)."""
+
+from __future__ import annotations
+
+import json
+import resource
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import formflight as ff
+import numpy as np
+import pytest
+from formflight.scenario import ScenarioError, validate_scenario
+from formflight.scenario.preconditions import MAX_BUFFER_BYTES, MAX_STEPS
+
+CAP_BYTES = 4 * 2**30
+LEO = np.array([7.0e6, 0.0, 0.0, 0.0, 7546.05, 0.0])
+
+
+def _cap():
+    resource.setrlimit(resource.RLIMIT_AS, (CAP_BYTES, CAP_BYTES))
+
+
+def _run_capped(args: list[str], **kw) -> subprocess.CompletedProcess:
+    return subprocess.run(args, capture_output=True, text=True, timeout=240, preexec_fn=_cap, **kw)
+
+
+def test_core_refuses_one_row_past_the_python_limit():
+    # rows = ceil(duration / step) + 1 of 56 B (t + state): one row more than MAX_BUFFER_BYTES
+    # holds is refused by the core, naming the argument, before anything is allocated.
+    step = 10.0
+    fit_rows = MAX_BUFFER_BYTES // 56
+    with pytest.raises(ValueError, match=r"^duration = .*: a run whose records fit in 1\.07 GB") as exc:
+        ff.propagate(LEO, fit_rows * step, step=step)
+    assert f"this needs {fit_rows + 1} rows of 56 B" in str(exc.value)
+    # The step limit: one step above MAX_STEPS is refused the same way.
+    with pytest.raises(ValueError, match=r"^duration = .*: at most 1e9 integration steps"):
+        ff.propagate(LEO, (MAX_STEPS + 1) * 1e-3, step=1e-3)
+
+
+API_CASES = textwrap.dedent("""
+    import json, sys
+    import numpy as np
+    import formflight as ff
+    from formflight.fiona.station_keeping import run_station_keeping
+    from formflight.fiona.settings import FionaConfig
+    out = {}
+    def case(name, fn):
+        try:
+            fn()
+            out[name] = "completed"
+        except Exception as exc:  # the type and the first line are what the test checks
+            out[name] = type(exc).__name__ + ": " + str(exc).splitlines()[0]
+    x0 = np.array([7.0e6, 0.0, 0.0, 0.0, 7546.05, 0.0])
+    case("propagate_1e13", lambda: ff.propagate(x0, 1e13))
+    case("propagate_dop853_1e13", lambda: ff.propagate(x0, 1e13, integrator="dop853"))
+    case("propagate_batch_1e13", lambda: ff.propagate_batch(np.array([x0, x0]), 1e13))
+    case("sk_orbits_100000", lambda: run_station_keeping(orbits=100000))
+    case("sk_step_1e-6", lambda: run_station_keeping(FionaConfig(step_s=1e-6), orbits=3))
+    case("propagate_small", lambda: ff.propagate(x0, 6000.0))
+    print(json.dumps(out))
+""")
+
+
+def test_api_cases_under_a_4_gib_address_space():
+    res = _run_capped([sys.executable, "-c", API_CASES])
+    assert res.returncode == 0, res.stderr[-2000:]
+    got = json.loads(res.stdout.strip().splitlines()[-1])
+    for name in ("propagate_1e13", "propagate_dop853_1e13", "propagate_batch_1e13"):
+        assert got[name].startswith("ValueError: "), got[name]
+        assert "duration" in got[name], got[name]
+    assert got["sk_orbits_100000"].startswith("ValueError: duration_s = "), got
+    assert "117273867 rows of 600 B" in got["sk_orbits_100000"]  # 100000 orbits of 5863.7 s at 5 s, 75 x 8 B
+    assert got["sk_step_1e-6"].startswith("ValueError: duration_s = "), got
+    assert "integration steps" in got["sk_step_1e-6"]
+    assert got["propagate_small"] == "completed"
+
+
+def _file(tmp: Path, name: str, text: str) -> Path:
+    p = tmp / f"{name}.toml"
+    p.write_text('schema_version = 1\n' + textwrap.dedent(text), encoding="utf-8")
+    return p
+
+
+CLI_CASES = {
+    "sk_step_1e-6": ("dynamics.step_s", 'kind = "station_keeping"\norbits = 3\n[dynamics]\nstep_s = 1e-6\n'),
+    "sk_orbits_100000": ("orbits", 'kind = "station_keeping"\norbits = 100000\n'),
+    "mission_long": ("phases", 'kind = "mission"\n' + "".join(
+        '[[phases]]\nkind = "formation"\norbits = 1000\n' for _ in range(3))),
+    "propagation_fine_output": ("output_step_s", 'kind = "propagation"\norbits = 10000\noutput_step_s = 1.0\n'
+                                                 '[dynamics]\nstep_s = 1.0\n'),
+    "cluster_tiny_step": ("dynamics.step_s", 'kind = "cluster"\nduration_s = 864000.0\nreplan_s = 1.0\nt_f_s = 200.0\n'
+                                            '[dynamics]\nstep_s = 1e-3\n[[satellites]]\nname = "lead"\nrole = "lead"\n'
+                                            'pos_x_m = 7000000.0\npos_y_m = 0.0\n[[satellites]]\nname = "c1"\n'
+                                            'pos_x_m = 7001000.0\npos_y_m = 0.0\n'),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CLI_CASES))
+def test_cli_run_refuses_before_starting_under_the_cap(tmp_path, name):
+    key, text = CLI_CASES[name]
+    path = _file(tmp_path, name, text)
+    with pytest.raises(ScenarioError) as exc:  # the same refusal through the Python API
+        from formflight.scenario import load_scenario
+
+        load_scenario(path)
+    assert any(p.path == key for p in exc.value.problems), [p.line() for p in exc.value.problems]
+    out = tmp_path / "out"
+    exe = Path(sys.executable).with_name("formflight")
+    res = _run_capped([str(exe), "run", str(path), "--out", str(out)])
+    assert res.returncode == 2, (res.returncode, res.stderr[-2000:])
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith(f"{key}: value "), lines
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_cli_propagate_far_too_long_is_refused_under_the_cap(tmp_path):
+    exe = Path(sys.executable).with_name("formflight")
+    res = _run_capped([str(exe), "propagate", "--orbits", "1e9", "--out", str(tmp_path / "t.csv")])
+    assert res.returncode == 2, res.stderr
+    assert res.stderr.startswith("error: --orbits = "), res.stderr
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_validate_accepts_what_fits():
+    # 1000 orbits of station keeping at 650 km: 1000 x 1173 rows x 600 B = 0.66 GiB, within the limit.
+    m = validate_scenario({"kind": "station_keeping", "orbits": 1000})
+    assert m.orbits == 1000
