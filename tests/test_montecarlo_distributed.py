@@ -7,13 +7,13 @@ from __future__ import annotations
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
+from dask_procs import free_port, start_scheduler, start_worker, stop, wait_workers
 from formflight.io.results import read_json
 from formflight.montecarlo import read_runs, run_campaign
 from formflight.scenario import validate_scenario
@@ -24,43 +24,12 @@ KINDS = sorted(CASES)
 PY = sys.executable
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def start_worker(address: str, name: str, log: Path) -> subprocess.Popen:
-    # No nanny: killing this process really takes the worker away.
-    return subprocess.Popen([PY, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1", "--no-nanny",
-                             "--host", "127.0.0.1", "--no-dashboard", "--memory-limit", "0", "--name", name],
-                            stdout=log.open("w"), stderr=subprocess.STDOUT)
-
-
-def wait_workers(address: str, n: int, timeout: float = 60.0) -> None:
-    from distributed import Client
-
-    with Client(address, timeout=timeout) as c:
-        c.wait_for_workers(n, timeout=timeout)
-
-
-def stop(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(timeout=10)
-
-
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
     logs = tmp_path_factory.mktemp("dask-logs")
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
-    procs = [subprocess.Popen([PY, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
-                               "--no-dashboard"], stdout=(logs / "scheduler.log").open("w"), stderr=subprocess.STDOUT)]
+    procs = [start_scheduler(port, logs / "scheduler.log")]
     try:
         procs += [start_worker(address, f"w{i}", logs / f"w{i}.log") for i in range(2)]
         wait_workers(address, 2)

@@ -1,5 +1,6 @@
-"""Every file in tests/data/bad_scenarios is rejected by `formflight validate` with exit
-code 2 and a line naming the field its first line expects, and no traceback."""
+"""Every file in tests/data/bad_scenarios (each valid but for one defect) is rejected by
+`formflight validate` and by `formflight run` with exit code 2 and one line naming the field
+its first line expects, no traceback, and no result file written."""
 
 from __future__ import annotations
 
@@ -20,8 +21,8 @@ def expected_path(path: Path) -> str:
     return first[len("# expect: "):].strip()
 
 
-def test_there_are_at_least_thirty_bad_files():
-    assert len(BAD) >= 30
+def test_there_are_at_least_a_hundred_bad_files():
+    assert len(BAD) >= 100
 
 
 @pytest.mark.parametrize("path", BAD, ids=lambda p: p.stem)
@@ -32,8 +33,20 @@ def test_bad_file_rejected_naming_the_field(path):
     assert "Traceback" not in out
     lines = [ln for ln in out.splitlines() if ln.strip()]
     want = expected_path(path)
-    assert any(ln.startswith(f"{want}: value ") and ": allowed: " in ln for ln in lines), out
+    assert len(lines) == 1, lines  # one defect, one line
+    assert lines[0].startswith(f"{want}: value ") and ": allowed: " in lines[0], out
+    assert len(lines[0]) < 400
     assert res.exception is None or isinstance(res.exception, SystemExit)
+
+
+@pytest.mark.parametrize("path", BAD, ids=lambda p: p.stem)
+def test_bad_file_run_writes_nothing(path, tmp_path):
+    out = tmp_path / "out"
+    res = CliRunner().invoke(app, ["run", str(path), "--out", str(out)])
+    lines = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.strip()]
+    assert res.exit_code == 2, lines
+    assert len(lines) == 1 and lines[0].startswith(f"{expected_path(path)}: value "), lines
+    assert not out.exists() or not any(out.iterdir())
 
 
 @pytest.mark.parametrize("name", ["pwm_period_unstable", "nan_value", "unknown_key"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import typer
@@ -16,12 +17,17 @@ def mc_cmd(
     local_cluster: int = typer.Option(None, "--local-cluster", min=1, help="Start a Dask cluster of K worker processes here."),
     seed: int = typer.Option(None, "--seed", min=0, help="Root seed (default: montecarlo.root_seed)."),
     retry_failed: bool = typer.Option(False, "--retry-failed", help="On resume, rerun the runs that failed too."),
+    allow_failed: bool = typer.Option(False, "--allow-failed", help="Exit 0 even when some runs failed (default: exit 1)."),
 ) -> None:
-    """Run (or resume) a campaign; writes runs/, campaign.parquet, statistics.json, plots/ and manifest.json."""
+    """Run (or resume) a campaign; writes runs/, campaign.parquet, statistics.json, plots/ and manifest.json.
+
+    Exit 0: every run ok; 1: some runs failed, or the Dask cluster failed (the runs not run are
+    computed on the next start); 2: bad input or a directory in use; 130/143: SIGINT/SIGTERM
+    (a clean stop; run the same command again to resume)."""
     import os
 
     from formflight.cli.scenario_cmds import _fail, _load
-    from formflight.montecarlo import CampaignMismatch, run_campaign
+    from formflight.montecarlo import CampaignIncomplete, CampaignMismatch, run_campaign
     from formflight.scenario import MonteCarlo
 
     chosen = [o for o, v in (("--threads", threads), ("--scheduler", scheduler), ("--local-cluster", local_cluster))
@@ -37,10 +43,15 @@ def mc_cmd(
     model = model.model_copy(update={"montecarlo": mc})
     n_threads = threads if threads is not None else (os.cpu_count() or 1)
     try:
-        res = run_campaign(model, out, runs=runs, threads=n_threads, scheduler=scheduler,
-                           local_cluster=local_cluster, retry_failed=retry_failed, progress=True)
-    except KeyboardInterrupt:
-        _fail(f"interrupted: the finished runs are in {out}/runs; run the same command again to resume", 130)
+        with _terminate_as_interrupt():
+            res = run_campaign(model, out, runs=runs, threads=n_threads, scheduler=scheduler,
+                               local_cluster=local_cluster, retry_failed=retry_failed, progress=True)
+    except KeyboardInterrupt as exc:
+        code = 128 + exc.signum if isinstance(exc, Terminated) else 130
+        _fail(f"interrupted: the finished runs are in {out}/runs; run the same command again to resume", code)
+        return
+    except CampaignIncomplete as exc:
+        _fail(f"error: {exc}", 1)
         return
     except (CampaignMismatch, ValueError) as exc:
         _fail(f"error: {exc}", 2)
@@ -60,3 +71,34 @@ def mc_cmd(
             if d.get("n"):
                 table.add_row(k, *(f"{d[c]:.6g}" for c in ("mean", "p5", "p50", "p95", "max")))
         _wide_console().print(table)
+    if res.failed and not allow_failed:
+        # Pipelines read the exit code: a campaign with failed runs is not a success.
+        _fail(f"error: {res.failed} of {res.runs} runs failed (their errors: the error column of {out}/runs/*.parquet); "
+              "--allow-failed exits 0 anyway", 1)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (batch systems, `timeout`, containers), raised like Ctrl-C for a clean stop."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _terminate_as_interrupt():
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise Terminated(signum)
+
+    old = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
+from formflight.io.atomic import durable_replace
+
 
 def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None) -> Path:
     """Write equal-length columns to `path` (.parquet or .csv) via a temporary file and a
@@ -35,7 +37,7 @@ def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: M
             np.savetxt(tmp, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
         else:
             raise ValueError(f"path = {str(path)!r}: the file must end in .parquet or .csv")
-        os.replace(tmp, path)
+        durable_replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)

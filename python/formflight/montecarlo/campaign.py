@@ -17,7 +17,18 @@ from typing import Any
 
 import numpy as np
 
+from formflight.io.atomic import durable_replace
 from formflight.io.results import read_json, write_json
+from formflight.montecarlo.campaign_dir import (
+    CampaignIncomplete,
+    CampaignMismatch,
+    campaign_lock,
+    one_line,
+    one_line_dask_logs,
+    remove_dead_scratch,
+    remove_temporaries,
+    scratch_prefix,
+)
 from formflight.montecarlo.dispersions import apply_values, draw, nominal_dict, run_seeds
 from formflight.scenario import MonteCarlo, validate_scenario
 
@@ -84,7 +95,7 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         data, record["dispersions"] = apply_values(nominal, draw(mc, rng, nominal))
         model = validate_scenario(data)
         runner = get_runner(model.kind)
-        with tempfile.TemporaryDirectory(prefix=f"formflight-run{index}-", dir=_scratch_dir()) as tmp:
+        with tempfile.TemporaryDirectory(prefix=scratch_prefix(index), dir=_scratch_dir()) as tmp:
             # Runs are the parallel unit: BLAS/LAPACK inside a run stays on one thread (its
             # worker threads would otherwise spin on the cores the other runs need).
             from threadpoolctl import threadpool_limits
@@ -105,7 +116,7 @@ def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int 
         record["status"] = "failed"
         last = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
         where = f" (at {Path(last.filename).name}:{last.lineno})" if last else ""
-        record["error"] = f"{type(exc).__name__}: {exc}{where}".replace("\n", "; ")
+        record["error"] = one_line(f"{type(exc).__name__}: {exc}{where}")
     record["wall_time_s"] = time.perf_counter() - t0
     record["worker"] = _worker_name()
     return record
@@ -146,7 +157,7 @@ def write_run(out_dir: Path, record: dict) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     pq.write_table(pa.table(cols), tmp)
-    os.replace(tmp, path)
+    durable_replace(tmp, path)
     return path
 
 
@@ -177,10 +188,6 @@ class CampaignResult:
     executed: int
     wall_time_s: float
     statistics: dict = field(default_factory=dict)
-
-
-class CampaignMismatch(ValueError):
-    pass
 
 
 def _manifest(out_dir: Path, nominal: dict, root_seed: int, runs: int, executor: str, status: str,
@@ -239,19 +246,30 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
     get_runner(model.kind)  # fail before any work if the kind cannot run
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    with campaign_lock(out):
+        # Under the lock: no other campaign writes here, so what a killed one left is stale.
+        remove_temporaries(out)
+        remove_dead_scratch(_scratch_dir())
+        return _run_locked(out, nominal, mc, runs, threads, scheduler, local_cluster, retry_failed, progress,
+                           on_record, finalize)
+
+
+def _run_locked(out: Path, nominal: dict, mc: MonteCarlo, runs: int, threads: int, scheduler: str | None,
+                local_cluster: int | None, retry_failed: bool, progress: bool,
+                on_record: Callable[[dict], None] | None, finalize: bool) -> CampaignResult:
     _check_resume(out, nominal, mc.root_seed)
     done = {r["run"]: r["status"] for r in read_runs(out)}
     todo = [i for i in range(runs) if i not in done or (retry_failed and done[i] != "ok")]
     executor = ("dask " + scheduler if scheduler else f"dask LocalCluster({local_cluster})" if local_cluster
                 else f"threads({threads})" if threads > 1 else "serial")
     t0 = time.perf_counter()
-    _manifest(out, nominal, mc.root_seed, runs, executor, "running", 0.0,
-              sum(1 for i, s in done.items() if i < runs), sum(1 for i, s in done.items() if i < runs and s != "ok"))
-    args = (nominal, mc.root_seed, mc.envelope_points)
-
+    status = {i: s for i, s in done.items() if i < runs}
     bar = _Progress(progress, runs, runs - len(todo))
     executed = 0
-    status = {i: s for i, s in done.items() if i < runs}
+
+    def manifest(state: str) -> None:
+        failed = sum(1 for s in status.values() if s != "ok")
+        _manifest(out, nominal, mc.root_seed, runs, executor, state, time.perf_counter() - t0, len(status), failed)
 
     def accept(record: dict) -> None:
         nonlocal executed
@@ -262,6 +280,9 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
         if on_record is not None:
             on_record(record)
 
+    manifest("running")
+    args = (nominal, mc.root_seed, mc.envelope_points)
+    stats: dict = {}
     try:
         with bar:
             if scheduler is not None or local_cluster is not None:
@@ -271,19 +292,21 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
                     accept(execute_run(nominal, i, mc.root_seed, mc.envelope_points))
             else:
                 _run_threads(todo, args, accept, threads)
-    finally:
-        failed = sum(1 for s in status.values() if s != "ok")
-        complete = len(status) == runs
-        wall = time.perf_counter() - t0
-        _manifest(out, nominal, mc.root_seed, runs, executor, "complete" if complete else "interrupted",
-                  wall, len(status), failed)
-    stats: dict = {}
-    if finalize and complete:
-        from formflight.montecarlo.statistics import finalize_campaign
+        if len(status) == runs and finalize:
+            from formflight.montecarlo.statistics import finalize_campaign
 
-        records = [r for r in read_runs(out) if r["run"] < runs]
-        stats = finalize_campaign(out, records, nominal)
-    return CampaignResult(out, runs, len(status), failed, executed, wall, stats)
+            records = [r for r in read_runs(out) if r["run"] < runs]
+            stats = finalize_campaign(out, records, nominal)
+    except BaseException:
+        # Stopped (signal, lost scheduler, a failing finalization): what is on disk resumes.
+        manifest("interrupted")
+        raise
+    # "complete" only once campaign.parquet and statistics.json exist; every run recorded
+    # but no statistics asked for is "runs_done"; runs missing (none lost here) "interrupted".
+    manifest("complete" if len(status) == runs and finalize else "runs_done" if len(status) == runs
+             else "interrupted")
+    failed = sum(1 for s in status.values() if s != "ok")
+    return CampaignResult(out, runs, len(status), failed, executed, time.perf_counter() - t0, stats)
 
 
 def _run_threads(todo: list[int], args: tuple, accept: Callable[[dict], None], threads: int) -> None:
@@ -309,8 +332,12 @@ def _run_threads(todo: list[int], args: tuple, accept: Callable[[dict], None], t
 
 def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], scheduler: str | None,
               local_cluster: int | None) -> None:
-    from distributed import Client, LocalCluster, as_completed
+    import asyncio
 
+    from distributed import Client, LocalCluster, as_completed
+    from distributed.scheduler import KilledWorker
+
+    one_line_dask_logs()
     nominal, root_seed, points = args
     cluster = None
     if local_cluster is not None:
@@ -325,15 +352,26 @@ def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], sche
         token = uuid.uuid4().hex[:8]
         futures = [client.submit(execute_run, nominal, i, root_seed, points, key=f"formflight-run-{i}-{token}",
                                  pure=False, retries=2) for i in todo]
+        lost: list[str] = []
         for fut in as_completed(futures):
+            i = int(fut.key.split("-")[2])
             try:
                 rec = fut.result()
-            except Exception as exc:  # noqa: BLE001 - e.g. a task lost on too many dead workers
-                i = int(fut.key.split("-")[2])
+            except KilledWorker as exc:
+                # The run took down every worker it was given (retries spent): that is the
+                # run's outcome, kept as failed (`--retry-failed` tries it again).
                 rec = {"run": i, "seed": run_seeds(root_seed, i)[1], "status": "failed",
-                       "error": f"{type(exc).__name__}: {exc}", "dispersions": {}, "figures": {}, "timing": {},
-                       "envelope_t_s": [], "envelope": [], "wall_time_s": 0.0}
+                       "error": one_line(f"{type(exc).__name__}: {exc}"), "dispersions": {}, "figures": {},
+                       "timing": {}, "envelope_t_s": [], "envelope": [], "wall_time_s": 0.0}
+            except (Exception, asyncio.CancelledError, cf.CancelledError) as exc:  # noqa: BLE001
+                # The cluster failed, not the run (scheduler lost, connection closed): not run,
+                # so the next start computes it.
+                lost.append(one_line(f"{type(exc).__name__}: {exc}", 200))
+                continue
             accept(rec)
+        if lost:
+            raise CampaignIncomplete(f"{len(lost)} runs not run: the Dask cluster failed ({lost[0]}); "
+                                     "the finished runs are kept, run the same command again to resume")
     finally:
         client.close()
         if cluster is not None:

@@ -37,10 +37,11 @@ class Problem:
 def _show(value: Any) -> str:
     if isinstance(value, float):
         return repr(value)
+    # One short line whatever the input: long strings and tables are cut, newlines escaped.
+    text = repr(value)
     if isinstance(value, (dict, list)):
-        text = repr(value)
         return text if len(text) <= 60 else text[:57] + "..."
-    return repr(value)
+    return text if len(text) <= 80 else f"{text[:60]}... ({len(text)} characters)"
 
 
 def _whole(value: Any) -> Any:

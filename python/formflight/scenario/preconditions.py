@@ -92,8 +92,8 @@ def orbit_problems(key: str, value: float, r: np.ndarray, v: np.ndarray, who: st
     e = math.sqrt(max(0.0, 1 - h * h / (EARTH_MU_M3_S2 * a)))
     perigee_alt = a * (1 - e) - EARTH_RADIUS_M
     if perigee_alt < 0:
-        yield Problem(key, value, f"an orbit whose perigee is above the surface ({who}'s perigee altitude "
-                                  f"is {perigee_alt:.0f} m)")
+        yield Problem(key, value, f"an orbit whose perigee is above the surface (the perigee altitude of "
+                                  f"{who} is {perigee_alt:.0f} m)")
 
 
 _EPOCH = re.compile(r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2})(\.\d+)?Z?$")
