@@ -17,6 +17,7 @@ pub mod limits;
 pub mod nav;
 pub mod propagation;
 pub mod relative;
+pub mod rng;
 pub mod sim;
 
 pub use error::{FfError, FfResult};
