@@ -130,3 +130,64 @@ def test_validate_accepts_what_fits():
     # 1000 orbits of station keeping at 650 km: 1000 x 1173 rows x 600 B = 0.66 GiB, within the limit.
     m = validate_scenario({"kind": "station_keeping", "orbits": 1000})
     assert m.orbits == 1000
+
+
+CORPUS_UNDER_CAP = textwrap.dedent("""
+    import json, sys, tempfile
+    from pathlib import Path
+    from typer.testing import CliRunner
+    from formflight.cli.main import app
+    codes = {}
+    for path in sorted(Path(sys.argv[1]).glob("*.toml")):
+        with tempfile.TemporaryDirectory() as out:
+            res = CliRunner().invoke(app, ["run", str(path), "--out", out + "/r"])
+            codes[path.stem] = res.exit_code
+    # Inputs that pass the checker complete under the cap too (short runs of each kind).
+    for name in ("propagation_demo", "kimmich2009"):
+        with tempfile.TemporaryDirectory() as out:
+            codes[name] = CliRunner().invoke(app, ["run", name, "--out", out + "/r"]).exit_code
+    print(json.dumps(codes))
+""")
+
+
+def test_every_bad_file_and_good_runs_under_a_4_gib_address_space():
+    # The whole bad-input corpus through `run` in one process capped at 4 GiB: each is exit 2
+    # (no abort, which would end the process and the loop), and shipped scenarios complete.
+    corpus = Path(__file__).parent / "data" / "bad_scenarios"
+    res = _run_capped([sys.executable, "-c", CORPUS_UNDER_CAP, str(corpus)])
+    assert res.returncode == 0, res.stderr[-2000:]
+    codes = json.loads(res.stdout.strip().splitlines()[-1])
+    assert len(codes) == len(list(corpus.glob("*.toml"))) + 2
+    assert {k: v for k, v in codes.items() if v != 2 and k not in ("propagation_demo", "kimmich2009")} == {}
+    assert codes["propagation_demo"] == 0 and codes["kimmich2009"] == 0
+
+
+def test_a_threaded_campaign_of_runs_too_fine_to_fit_records_them_failed(tmp_path):
+    # Dispersing the step down to microseconds: each such run is refused by the checker and
+    # recorded as failed, where it used to abort the whole `formflight mc` process.
+    from formflight.montecarlo import read_runs, run_campaign
+
+    data = {"kind": "propagation", "orbits": 1, "integrator": "rk4", "output_step_s": 60.0,
+            "dynamics": {"step_s": 60.0},
+            "montecarlo": {"root_seed": 1, "runs": 4, "dispersions": [
+                {"parameter": "dynamics.step_s", "distribution": "uniform", "low": 1e-6, "high": 1e-6 + 1e-12,
+                 "apply": "set"}]}}
+    res = run_campaign(validate_scenario(data), tmp_path, threads=2)
+    assert res.completed == 4 and res.failed == 4
+    for r in read_runs(tmp_path):
+        assert "dynamics.step_s" in r["error"] or "output_step_s" in r["error"], r["error"]
+
+
+def test_result_files_reach_the_disk_before_the_rename(tmp_path, monkeypatch):
+    import os
+
+    from formflight.io.atomic import atomic_write_text
+
+    calls = []
+    real_fsync, real_replace = os.fsync, os.replace
+    monkeypatch.setattr(os, "fsync", lambda fd: (calls.append(("fsync", os.path.isdir(f"/proc/self/fd/{fd}"))),
+                                                 real_fsync(fd))[1])
+    monkeypatch.setattr(os, "replace", lambda a, b: (calls.append(("replace", None)), real_replace(a, b))[1])
+    atomic_write_text(tmp_path / "x.json", "{}")
+    # The file's data, then the rename, then the folder's entry.
+    assert calls == [("fsync", False), ("replace", None), ("fsync", True)]
