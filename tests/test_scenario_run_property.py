@@ -112,3 +112,18 @@ cluster = st.builds(
 @given(cluster)
 def test_accepted_clusters_run(tmp_path_factory, data):
     _run_or_refused(data, tmp_path_factory)
+
+
+def test_an_infeasible_transfer_is_named_by_its_key(tmp_path):
+    # Known limit of the checker: whether a reconfiguration's burns fit its window is found
+    # by the planner at run time (it needs the states there). 1000 m ATO -> 100 m PCO in one
+    # orbit at 5 mN does not fit; the error then names the file's key.
+    import pytest
+
+    model = validate_scenario({
+        "kind": "mission", "deputy": {"initial": {"rel_pos_hill_y_m": 1000.0}},
+        "phases": [{"kind": "formation", "orbits": 1}, {"kind": "reconfiguration"},
+                   {"kind": "formation", "orbits": 1, "formation": {"kind": "pco", "separation_m": 100.0}}]})
+    with pytest.raises(ValueError, match=r"^phases\.1\.transfer_orbits = 1\.0: the planner found no burns"):
+        with campaign_run():
+            run_scenario(model, tmp_path, seed=1)

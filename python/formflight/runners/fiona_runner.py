@@ -115,8 +115,22 @@ def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> di
     cfg = fiona_config(sc, seed)
     spec = mission_spec(sc)
     n = len(spec.phases)
-    r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
-                    progress=lambda k, total, name: report_progress(k, total + 1, name))
+    current = [0]
+
+    def progress(k, total, name):
+        current[0] = k
+        report_progress(k, total + 1, name)
+
+    try:
+        r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s, progress=progress)
+    except ValueError as exc:
+        # A transfer the planner cannot fit (burns longer than the window): name the file's key.
+        ph = sc.phases[current[0]]
+        if not isinstance(ph, (sk.ReconfigurationPhase, sk.SeparationPhase)):
+            raise
+        raise ValueError(f"phases.{current[0]}.transfer_orbits = {ph.transfer_orbits!r}: the planner found no "
+                         f"burns that fit this transfer at thruster.thrust_n = {sc.thruster.thrust_n:g} N ({exc}); "
+                         "allowed: a longer transfer, a stronger thruster or a smaller change of formation") from exc
     report_progress(n, n + 1, "figures and report")
     if figures_wanted():
         write_mission_outputs(r, out_dir)
