@@ -191,3 +191,23 @@ def test_result_files_reach_the_disk_before_the_rename(tmp_path, monkeypatch):
     atomic_write_text(tmp_path / "x.json", "{}")
     # The file's data, then the rename, then the folder's entry.
     assert calls == [("fsync", False), ("replace", None), ("fsync", True)]
+
+
+def test_a_longer_record_period_decimates_the_same_run(tmp_path):
+    # Two orbits at 650 km last 11730 s whether rounded to 5 s or to 30 s records, so the
+    # decimated run is the same run: its rows are every sixth row of the full history, bit
+    # for bit, and its summary (computed at every GNC step, not from the records) is equal.
+    import pyarrow.parquet as pq
+    from formflight.runners import run_scenario
+
+    base = {"kind": "station_keeping", "orbits": 2, "deputy": {"initial": {"rel_pos_hill_y_m": 1000.0}},
+            "navigation": {"mode": "hybrid"}}
+    full = run_scenario(validate_scenario(base), tmp_path / "full", seed=4)
+    dec = run_scenario(validate_scenario({**base, "record_period_s": 30.0}), tmp_path / "dec", seed=4)
+    h_full = pq.read_table(tmp_path / "full" / "history.parquet").to_pydict()
+    h_dec = pq.read_table(tmp_path / "dec" / "history.parquet").to_pydict()
+    assert len(h_dec["t_s"]) == 11730 // 30 and len(h_full["t_s"]) == 11730 // 5  # t = 0 up to the end, excluded
+    for k in h_full:
+        assert h_dec[k] == h_full[k][::6], k
+    for k in ("rms_tracking_error_m", "max_tracking_error_m", "dv_m_s"):
+        assert dec[k] == full[k], k

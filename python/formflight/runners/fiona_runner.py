@@ -31,7 +31,7 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
         gravity_degree=d.gravity_degree, onboard_gravity_degree=d.gravity_degree,
         drag_ballistic_coeff_kg_m2=d.ballistic_coeff_kg_m2 if d.drag else None,
         step_s=d.step_s, gnc_period_s=g.gnc_period_s, pwm_period_s=g.pwm_period_s,
-        thrust_window_s=g.pwm_period_s - a.horizon_s, record_period_s=g.gnc_period_s,
+        thrust_window_s=g.pwm_period_s - a.horizon_s, record_period_s=sc.recording_period_s(),
         thrust_n=t.thrust_n, isp_s=t.isp_s, wet_mass_kg=sc.deputy.wet_mass_kg, propellant_kg=t.propellant_kg,
         min_on_time_s=t.min_on_time_s, thrust_magnitude_sigma=t.magnitude_error_sigma_frac,
         thrust_direction_sigma_deg=t.direction_error_sigma_deg, slew_rate_deg_s=a.slew_rate_deg_s,

@@ -147,9 +147,10 @@ def _formation_run_problems(sc, orbits: float, orbits_key: str, orbits_value) ->
     duration = orbits * sc.chief.period_s()
     yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, duration / sc.dynamics.step_s,
                              f"{orbits:g} orbits at this step")
-    yield from rows_problem(orbits_key, orbits_value, duration / sc.gnc.gnc_period_s + 1,
-                            8 * FORMATION_HISTORY_COLUMNS, f"one row per gnc.gnc_period_s over {orbits:g} orbits",
-                            "fly fewer orbits per run")
+    every = sc.recording_period_s()
+    yield from rows_problem(orbits_key, orbits_value, duration / every + 1, 8 * FORMATION_HISTORY_COLUMNS,
+                            f"one row per {every:g} s over {orbits:g} orbits",
+                            "fly fewer orbits per run, or record less often (a longer record_period_s)")
     if sc.deputy.initial is not None:
         key, value = _rel_key("deputy.initial", sc.deputy.initial)
         yield from orbit_problems(key, value, *deputy_state(sc.chief, sc.deputy.initial), "the deputy")

@@ -155,11 +155,23 @@ class SpacecraftScenario(ScenarioBase):
     attitude: Attitude = Field(default_factory=Attitude)
     lqr: Lqr = Field(default_factory=Lqr)
     navigation: Navigation = Field(default_factory=Navigation)
+    record_period_s: Real | None = Field(None, gt=0, description=(
+        "Interval between history rows [s], a whole multiple of gnc.gnc_period_s; default: gnc.gnc_period_s. "
+        "A longer interval lets a long run's history fit in memory (docs/models/resource_limits.md)."))
     dv_budget_m_s: Real | None = Field(None, gt=0, description=(
         "Delta-v budget for the warning [m/s]; default: the rocket equation of thruster.propellant_kg (14.22 m/s)."))
 
+    def recording_period_s(self) -> float:
+        """Interval between history rows [s]."""
+        return self.gnc.gnc_period_s if self.record_period_s is None else self.record_period_s
+
     def problems(self, path: str) -> Iterator[Problem]:
         g = self.gnc
+        if self.record_period_s is not None:
+            k = self.record_period_s / g.gnc_period_s
+            if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
+                yield Problem("record_period_s", self.record_period_s,
+                              f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s)")
         if g.pwm_period_s >= PWM_STABILITY_LIMIT_S and not g.allow_unstable_pwm:
             yield Problem("gnc.pwm_period_s", g.pwm_period_s,
                           f"< {PWM_STABILITY_LIMIT_S:g} s (above it the PWM loop goes unstable, Eyer 2010 section 6; "
@@ -193,7 +205,7 @@ class StationKeepingScenario(SpacecraftScenario):
 
     kind: Literal["station_keeping"] = Field("station_keeping", description="Scenario kind (selects the model and the runner).")
     formation: Formation = Field(default_factory=Formation)
-    orbits: Whole = Field(50, ge=2, le=1000, description="Chief orbital periods to simulate [-]; the first is settling time.")
+    orbits: Whole = Field(50, ge=2, le=100_000, description="Chief orbital periods to simulate [-]; the first is settling time.")
 
 
 class SeparationPhase(Strict):
@@ -220,7 +232,7 @@ class FormationPhase(Strict):
     kind: Literal["formation"] = Field("formation", description="Phase kind.")
     name: str = Field("", description="Label of the phase in the summary.")
     formation: Formation = Field(default_factory=Formation)
-    orbits: Whole = Field(50, ge=1, le=1000, description="Orbits held [-].")
+    orbits: Whole = Field(50, ge=1, le=100_000, description="Orbits held [-].")
 
 
 class ReconfigurationPhase(Strict):
