@@ -24,8 +24,10 @@ from formflight.scenario.common import (
 # core refuses at the same place.
 MAX_BUFFER_BYTES = 1 << 30
 MAX_STEPS = 1e9
-# Columns of the station-keeping/mission history (HISTORY_COLUMNS in formation_sim.rs), f64 each.
+# Columns of the station-keeping/mission history (HistoryRow in formation_history.rs), f64 each.
 FORMATION_HISTORY_COLUMNS = 75
+# Columns of its firing log (FiringRow in formation_history.rs).
+FIRING_COLUMNS = 9
 
 
 def _gib(b: float) -> str:
@@ -147,9 +149,12 @@ def _formation_run_problems(sc, orbits: float, orbits_key: str, orbits_value) ->
     duration = orbits * sc.chief.period_s()
     yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, duration / sc.dynamics.step_s,
                              f"{orbits:g} orbits at this step")
+    # The history (one row per record period) and the firing log (at most one firing per
+    # PWM period), held together: their bytes per record period.
     every = sc.recording_period_s()
-    yield from rows_problem(orbits_key, orbits_value, duration / every + 1, 8 * FORMATION_HISTORY_COLUMNS,
-                            f"one row per {every:g} s over {orbits:g} orbits",
+    row = 8 * (FORMATION_HISTORY_COLUMNS + FIRING_COLUMNS * every / sc.gnc.pwm_period_s)
+    yield from rows_problem(orbits_key, orbits_value, duration / every + 1, row,
+                            f"one row per {every:g} s and one firing per PWM period over {orbits:g} orbits",
                             "fly fewer orbits per run, or record less often (a longer record_period_s)")
     if sc.deputy.initial is not None:
         key, value = _rel_key("deputy.initial", sc.deputy.initial)

@@ -350,11 +350,12 @@ impl FormationSim {
     }
 
     /// Refuse a segment of `ticks` above the step or record budget (crate::limits) before
-    /// it runs, and reserve its history rows fallibly.
-    fn reserve_segment(&mut self, duration_s: f64, ticks: i64) -> FfResult<()> {
+    /// it runs, and reserve its history rows and its at most `firings` firings fallibly.
+    fn reserve_segment(&mut self, duration_s: f64, ticks: i64, firings: usize) -> FfResult<()> {
         crate::limits::check_steps("duration_s", duration_s, ticks as f64 / self.step as f64)?;
         let rows = (ticks / self.record.period + 1) as usize;
-        self.history.try_reserve("duration_s", duration_s, rows)
+        self.history.try_reserve("duration_s", duration_s, rows)?;
+        self.firings.try_reserve("duration_s", duration_s, firings)
     }
 
     /// The thruster's totals now, to summarize a segment from.
@@ -406,7 +407,9 @@ impl FormationSim {
         let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
-        self.reserve_segment(seg.duration_s, end - start)?;
+        // At most one firing per PWM period.
+        let firings = ((end - start) / self.pwm_schedule.pwm.period + 1) as usize;
+        self.reserve_segment(seg.duration_s, end - start, firings)?;
         let mut cycle = FionaCycle::new(self.pwm_schedule);
         let mark = self.totals();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
@@ -467,7 +470,7 @@ impl FormationSim {
         validate_burns(burns, duration_s)?;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
-        self.reserve_segment(duration_s, end - start)?;
+        self.reserve_segment(duration_s, end - start, burns.len())?;
         let mark = self.totals();
         let mut next = 0usize;
         let start_ticks: Vec<i64> = burns.iter().map(|b| ticks_nearest(b.start_s)).collect();
