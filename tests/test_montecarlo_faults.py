@@ -22,7 +22,7 @@ from montecarlo_cases import CASES
 from toml_writer import to_toml
 
 EXE = str(Path(sys.executable).with_name("formflight"))
-RUNS = 40
+RUNS = 60
 # The kill points are drawn, and printed on failure, from this seed.
 FAULT_SEED = 20261215
 
@@ -31,6 +31,7 @@ FAULT_SEED = 20261215
 def case(tmp_path_factory):
     data = CASES["propagation"]()
     data["montecarlo"]["runs"] = RUNS
+    data["orbits"] = 1  # short runs: the faults, not the runs, are the subject
     model = validate_scenario(data)
     ref = tmp_path_factory.mktemp("reference")
     run_campaign(model, ref, threads=1, finalize=False)
@@ -65,21 +66,20 @@ class Watch:
             assert (self.out / "campaign.parquet").exists() and (self.out / "statistics.json").exists()
 
 
-def run_until(cmd: list[str], out: Path, at_runs: int | None, act, watch: Watch, timeout: float = 240.0):
-    """Start `cmd`; once `at_runs` run files exist, call act(proc) (None: let it run to its
-    end); return (proc, stderr)."""
+def run_until(cmd: list[str], out: Path, faults, watch: Watch, timeout: float = 240.0):
+    """Start `cmd`; for each (at_runs, act) of `faults` in turn, call act(proc) once
+    `at_runs` run files exist; return (proc, stderr) when the command has ended."""
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + timeout
-    acted = at_runs is None
+    pending = list(faults)
     while proc.poll() is None and time.time() < deadline:
         watch.check()
-        if not acted and n_runs(out) >= at_runs:
-            act(proc)
-            acted = True
+        if pending and n_runs(out) >= pending[0][0]:
+            pending.pop(0)[1](proc)
         time.sleep(0.01)
     _, err = proc.communicate(timeout=120)
     watch.check()
-    assert acted, f"the campaign ended before {at_runs} runs: {err[-500:]}"
+    assert not pending, f"the campaign ended before {pending[0][0]} runs: {err[-500:]}"
     return proc, err
 
 
@@ -92,7 +92,7 @@ def assert_resumable(out: Path, before: int) -> int:
 
 
 def resume_to_end(cmd: list[str], out: Path, ref, watch: Watch) -> None:
-    proc, err = run_until(cmd, out, None, None, watch)
+    proc, err = run_until(cmd, out, [], watch)
     assert proc.returncode == 0, err[-2000:]
     assert read_json(out / "manifest.json")["status"] == "complete"
     assert figures_of(read_runs(out)) == figures_of(ref)
@@ -112,13 +112,13 @@ def test_local_campaign_survives_sigterm_and_sigkill(case, tmp_path):
     cmd = [EXE, "mc", str(path), "--out", str(out), "--threads", "2"]
     watch = Watch(out)
     k1 = rng.randint(2, 12)
-    proc, err = run_until(cmd, out, k1, lambda p: p.send_signal(signal.SIGTERM), watch)
+    proc, err = run_until(cmd, out, [(k1, lambda p: p.send_signal(signal.SIGTERM))], watch)
     assert proc.returncode == 128 + signal.SIGTERM, err[-2000:]
     assert "resume" in err and "Traceback" not in err
     done = assert_resumable(out, k1)
     assert done < RUNS, f"k1 = {k1}: the stop came after the last run"
     k2 = rng.randint(done + 2, done + 12)
-    proc, err = run_until(cmd, out, k2, lambda p: p.send_signal(signal.SIGKILL), watch)
+    proc, err = run_until(cmd, out, [(k2, lambda p: p.send_signal(signal.SIGKILL))], watch)
     assert proc.returncode == -signal.SIGKILL
     assert read_json(out / "manifest.json")["status"] == "running"  # what the killed process left ...
     assert_resumable(out, k2)  # ... which a reader gets as "interrupted"
@@ -126,7 +126,7 @@ def test_local_campaign_survives_sigterm_and_sigkill(case, tmp_path):
     assert watch.seen == ["running", "interrupted", "running", "interrupted", "running", "complete"]
 
 
-def test_dask_campaign_survives_a_lost_worker_client_and_scheduler(case, tmp_path):
+def test_dask_campaign_survives_lost_workers_client_and_scheduler(case, tmp_path):
     path, ref = case
     rng = random.Random(FAULT_SEED + 1)
     logs = tmp_path / "logs"
@@ -138,54 +138,57 @@ def test_dask_campaign_survives_a_lost_worker_client_and_scheduler(case, tmp_pat
     watch = Watch(out)
     procs: list[subprocess.Popen] = []
 
-    def start_cluster(tag: str) -> subprocess.Popen:
+    def start_cluster(tag: str) -> tuple[subprocess.Popen, subprocess.Popen]:
+        """A scheduler and two workers on `port`: (scheduler, first worker)."""
         sched = start_scheduler(port, logs / f"scheduler-{tag}.log")
         workers = [start_worker(address, f"{tag}-w{i}", logs / f"{tag}-w{i}.log") for i in range(2)]
         procs.extend([sched, *workers])
         wait_workers(address, 2)
-        return workers[0]
+        return sched, workers[0]
 
-    try:
-        victim = start_cluster("a")
-        # A worker killed at a random point: its runs go to the other worker, none is lost;
-        # then SIGTERM to the client at another.
-        k1 = rng.randint(2, 10)
-        k2 = rng.randint(k1 + 2, k1 + 10)
+    def restart_cluster(tag: str) -> tuple[subprocess.Popen, subprocess.Popen]:
+        for p in procs:
+            stop(p)
+        procs.clear()
+        return start_cluster(tag)
 
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        deadline = time.time() + 240
-        stage = 0
-        while proc.poll() is None and time.time() < deadline:
-            watch.check()
-            if stage == 0 and n_runs(out) >= k1:
-                victim.send_signal(signal.SIGKILL)
-                stage = 1
-            elif stage == 1 and n_runs(out) >= k2:
-                proc.send_signal(signal.SIGTERM)
-                stage = 2
-            time.sleep(0.01)
-        _, err = proc.communicate(timeout=120)
-        watch.check()
-        assert stage == 2, f"the campaign ended before k2 = {k2}: {err[-500:]}"
-        assert victim.wait(timeout=10) == -signal.SIGKILL
-        assert proc.returncode == 128 + signal.SIGTERM, err[-2000:]
-        done = assert_resumable(out, k2)
-        # Resumed, then the scheduler is lost at a random point: the runs not done are not
-        # run (not failed), the command says so with exit 1, and a plain resume computes them.
-        k3 = rng.randint(done + 2, min(done + 10, RUNS - 2))
-        scheduler = procs[0]
-        proc, err = run_until(cmd, out, k3, lambda p: scheduler.send_signal(signal.SIGKILL), watch)
+    def assert_cluster_lost(proc, err, at_runs):
+        # The runs not done are not run (not failed): exit 1 saying so, resumable.
         assert proc.returncode == 1, err[-2000:]
         last = err.strip().splitlines()[-1]
         assert last.startswith("error: ") and "runs not run" in last and "resume" in last, last
         assert "Traceback" not in err
-        assert_resumable(out, k3)
-        for p in procs:
-            stop(p)
-        procs.clear()
-        start_cluster("b")
+        return assert_resumable(out, at_runs)
+
+    try:
+        # 1. A worker SIGKILLed at a random point (its runs go to the other worker, none is
+        # lost), then the client SIGTERMed at another: exit 143, interrupted.
+        sched, worker = start_cluster("a")
+        k1 = rng.randint(2, 8)
+        k2 = rng.randint(k1 + 2, k1 + 8)
+        proc, err = run_until(cmd, out, [(k1, lambda p: worker.send_signal(signal.SIGKILL)),
+                                         (k2, lambda p: p.send_signal(signal.SIGTERM))], watch)
+        assert worker.wait(timeout=10) == -signal.SIGKILL
+        assert proc.returncode == 128 + signal.SIGTERM, err[-2000:]
+        done = assert_resumable(out, k2)
+        # 2. Resumed, then the scheduler SIGKILLed.
+        k3 = rng.randint(done + 2, done + 8)
+        proc, err = run_until(cmd, out, [(k3, lambda p: sched.send_signal(signal.SIGKILL))], watch)
+        done = assert_cluster_lost(proc, err, k3)
+        # 3. On a new cluster: a worker SIGTERMed (it leaves, the other carries on), then the
+        # scheduler SIGTERMed.
+        sched, worker = restart_cluster("b")
+        k4 = rng.randint(done + 2, done + 6)
+        k5 = rng.randint(k4 + 2, k4 + 6)
+        proc, err = run_until(cmd, out, [(k4, lambda p: worker.send_signal(signal.SIGTERM)),
+                                         (k5, lambda p: sched.send_signal(signal.SIGTERM))], watch)
+        assert worker.wait(timeout=30) is not None
+        done = assert_cluster_lost(proc, err, k5)
+        assert done < RUNS
+        # 4. A plain resume on a new cluster finishes the campaign.
+        restart_cluster("c")
         resume_to_end(cmd, out, ref, watch)
-        assert watch.seen == ["running", "interrupted", "running", "interrupted", "running", "complete"]
+        assert watch.seen == ["running", "interrupted"] * 3 + ["running", "complete"]
     finally:
         for p in reversed(procs):
             stop(p)
