@@ -54,7 +54,7 @@ def _run_or_refused(data: dict, tmp_path_factory) -> None:
 
 
 propagation = st.fixed_dictionaries({
-    "kind": st.just("propagation"), "orbits": st.just(1), "epoch_utc": epoch, "chief": chief,
+    "kind": st.just("propagation"), "orbits": st.just(1), "epoch": epoch, "chief": chief,
     "integrator": st.sampled_from(["rk4", "dop853"]),
     "output_step_s": st.sampled_from([60.0, 120.0]),
     "dynamics": st.fixed_dictionaries({"gravity_degree": st.integers(1, 6), "step_s": st.sampled_from([10.0, 30.0, 60.0]),
@@ -71,7 +71,7 @@ def test_accepted_propagations_run(tmp_path_factory, data):
 
 
 station_keeping = st.fixed_dictionaries({
-    "kind": st.just("station_keeping"), "orbits": mostly(st.just(2), st.just(1)), "epoch_utc": epoch, "chief": chief,
+    "kind": st.just("station_keeping"), "orbits": mostly(st.just(2), st.just(1)), "epoch": epoch, "chief": chief,
     "formation": st.fixed_dictionaries({"kind": st.sampled_from(["ato", "pco"]),
                                         "separation_m": st.floats(min_value=10.0, max_value=100e3),
                                         "reference": st.sampled_from(["circular", "elliptical", "auto"])}),

@@ -1,11 +1,11 @@
 """What a run needs of its inputs beyond each key's own range: memory and step count within
 the core's limits, every spacecraft starting outside the Earth on a closed orbit, frames that
-exist, a real calendar epoch (docs/models/resource_limits.md). Each problem names the file's key."""
+exist (docs/models/resource_limits.md; the epoch's own checks are in scenario/epoch.py). Each
+problem names the file's key."""
 
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Iterator
 
 import numpy as np
@@ -98,24 +98,6 @@ def orbit_problems(key: str, value: float, r: np.ndarray, v: np.ndarray, who: st
                                   f"{who} is {perigee_alt:.0f} m)")
 
 
-_EPOCH = re.compile(r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2})(\.\d+)?Z?$")
-
-
-def epoch_problems(epoch: str) -> Iterator[Problem]:
-    """A real calendar date and time of day (the format itself is the key's pattern)."""
-    import calendar
-
-    m = _EPOCH.match(epoch)
-    if not m:
-        return
-    y, mo, d, hh, mm, ss = (int(g) for g in m.groups()[:6])
-    ok = 1 <= mo <= 12 and 1 <= d <= (calendar.monthrange(y, mo)[1] if 1 <= mo <= 12 else 0)
-    ok = ok and hh <= 23 and mm <= 59 and ss <= 59 and y >= 1
-    if not ok:
-        yield Problem("epoch_utc", epoch, "a real calendar date and time of day (month 01-12, a day the month has, "
-                                          "hh <= 23, mm <= 59, ss <= 59; leap-second epochs are not supported)")
-
-
 def _rel_key(path: str, rel: RelativeState) -> tuple[str, float]:
     # Name the largest position component: the one most likely to be the typo.
     comps = {"rel_pos_hill_x_m": rel.rel_pos_hill_x_m, "rel_pos_hill_y_m": rel.rel_pos_hill_y_m,
@@ -199,7 +181,6 @@ _BY_KIND = {"propagation": propagation_problems, "station_keeping": station_keep
 
 def precondition_problems(model) -> Iterator[Problem]:
     """Everything a run of `model` relies on that no single key's range says."""
-    yield from epoch_problems(model.epoch_utc)
     fn = _BY_KIND.get(getattr(model, "kind", ""))
     if fn is not None:
         yield from fn(model)
