@@ -203,7 +203,7 @@ def test_a_longer_record_period_decimates_the_same_run(tmp_path):
     base = {"kind": "station_keeping", "orbits": 2, "deputy": {"initial": {"rel_pos_hill_y_m": 1000.0}},
             "navigation": {"mode": "hybrid"}}
     full = run_scenario(validate_scenario(base), tmp_path / "full", seed=4)
-    dec = run_scenario(validate_scenario({**base, "record_period_s": 30.0}), tmp_path / "dec", seed=4)
+    dec = run_scenario(validate_scenario({**base, "gnc": {"record_period_s": 30.0}}), tmp_path / "dec", seed=4)
     h_full = pq.read_table(tmp_path / "full" / "history.parquet").to_pydict()
     h_dec = pq.read_table(tmp_path / "dec" / "history.parquet").to_pydict()
     assert len(h_dec["t_s"]) == 11730 // 30 and len(h_full["t_s"]) == 11730 // 5  # t = 0 up to the end, excluded

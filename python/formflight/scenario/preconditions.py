@@ -133,11 +133,11 @@ def _formation_run_problems(sc, orbits: float, orbits_key: str, orbits_value) ->
                              f"{orbits:g} orbits at this step")
     # The history (one row per record period) and the firing log (at most one firing per
     # PWM period), held together: their bytes per record period.
-    every = sc.recording_period_s()
+    every = sc.gnc.record_period_s or sc.gnc.gnc_period_s
     row = 8 * (FORMATION_HISTORY_COLUMNS + FIRING_COLUMNS * every / sc.gnc.pwm_period_s)
     yield from rows_problem(orbits_key, orbits_value, duration / every + 1, row,
                             f"one row per {every:g} s and one firing per PWM period over {orbits:g} orbits",
-                            "fly fewer orbits per run, or record less often (a longer record_period_s)")
+                            "fly fewer orbits per run, or record less often (a longer gnc.record_period_s)")
     if sc.deputy.initial is not None:
         key, value = _rel_key("deputy.initial", sc.deputy.initial)
         yield from orbit_problems(key, value, *deputy_state(sc.chief, sc.deputy.initial), "the deputy")
