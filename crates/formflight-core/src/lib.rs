@@ -15,6 +15,7 @@ pub mod frames;
 pub mod gnss;
 pub mod guidance;
 pub mod integrators;
+pub mod limits;
 pub mod nav;
 pub mod propagation;
 pub mod propagation_lanes;

@@ -201,7 +201,7 @@ class StationKeepingScenario(SpacecraftScenario):
 
     kind: Literal["station_keeping"] = Field("station_keeping", description="Scenario kind (selects the model and the runner).")
     formation: Formation = Field(default_factory=Formation)
-    orbits: Whole = Field(50, ge=1, le=100_000, description="Chief orbital periods to simulate [-].")
+    orbits: Whole = Field(50, ge=2, le=100_000, description="Chief orbital periods to simulate [-]; the first is settling time.")
 
 
 class SeparationPhase(Strict):

@@ -24,12 +24,20 @@ impl Recorder {
         }
     }
 
-    /// Room for `rows` more rows in every column, so that a long phase does not regrow
-    /// (and copy) its columns again and again.
-    pub fn reserve(&mut self, rows: usize) {
+    /// Room for `rows` more rows, refused (naming `field` = `value`) above the buffer limit
+    /// or when the memory is not there, so a long run fails before it starts.
+    pub fn try_reserve(
+        &mut self,
+        field: &str,
+        value: impl std::fmt::Display + Copy,
+        rows: usize,
+    ) -> crate::FfResult<()> {
+        let total = (self.len() + rows) as f64;
+        crate::limits::check_rows(field, value, total, 8 * self.columns.len())?;
         for c in &mut self.columns {
-            c.reserve(rows);
+            crate::limits::reserve(c, field, value, rows)?;
         }
+        Ok(())
     }
 
     pub fn len(&self) -> usize {
