@@ -7,14 +7,25 @@ from typing import Any
 
 import numpy as np
 
+from formflight.errors import InputError
+
+
+def bad(name: str, value: Any, allowed: str, shown: str | None = None) -> InputError:
+    """The InputError of argument `name` holding `value`, with what is allowed."""
+    if shown == "":
+        message = f"{name}: {allowed}"
+    else:
+        message = f"{name} = {repr(value) if shown is None else shown}: {allowed}"
+    return InputError(message, name, value, allowed)
+
 
 def finite_positive(name: str, value: Any) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r}: must be a number > 0") from None
+        raise bad(name, value, "must be a number > 0") from None
     if not math.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+        raise bad(name, value, "must be a finite number > 0")
     return v
 
 
@@ -22,9 +33,9 @@ def finite_non_negative(name: str, value: Any) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r}: must be a number >= 0") from None
+        raise bad(name, value, "must be a number >= 0") from None
     if not math.isfinite(v) or v < 0.0:
-        raise ValueError(f"{name} = {value!r}: must be a finite number >= 0")
+        raise bad(name, value, "must be a finite number >= 0")
     return v
 
 
@@ -33,11 +44,11 @@ def float_array(name: str, value: Any, shape: tuple[int | None, ...]) -> np.ndar
     try:
         arr = np.ascontiguousarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: cannot be read as an array of numbers") from None
+        raise bad(name, value, "cannot be read as an array of numbers", shown="") from None
     want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
     if arr.ndim != len(shape) or any(s is not None and a != s for a, s in zip(arr.shape, shape)):
-        raise ValueError(f"{name}: shape {arr.shape} is not allowed; expected {want}")
+        raise bad(name, arr.shape, f"shape {arr.shape} is not allowed; expected {want}", shown="")
     if not np.all(np.isfinite(arr)):
         idx = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
-        raise ValueError(f"{name}{list(idx)} = {arr[idx]}: must be finite (no NaN or infinity)")
+        raise bad(f"{name}{list(idx)}", float(arr[idx]), "must be finite (no NaN or infinity)", shown=str(arr[idx]))
     return arr

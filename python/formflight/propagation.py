@@ -8,6 +8,7 @@ import numpy as np
 
 from formflight import _core
 from formflight._checks import finite_positive, float_array
+from formflight.errors import SimulationStopped
 from formflight.gravity import Drag, Gravity
 
 _INTEGRATORS = ("rk4", "dop853")
@@ -27,13 +28,13 @@ class Propagation:
     evaluations: int
 
 
-class PropagationError(FloatingPointError):
+class PropagationError(SimulationStopped):
     """A propagation stopped mid-way (below the surface, or a non-finite state). `partial`
-    is the Propagation computed up to the last good step."""
+    is the Propagation computed up to the last good step, `t_s` its last time."""
 
     def __init__(self, message: str, partial: Propagation):
-        super().__init__(message)
-        self.partial = partial
+        t_s = float(partial.t[-1]) if len(partial.t) else 0.0
+        super().__init__(message, t_s=t_s, reason=message.split(" at t")[0], partial=partial)
 
 
 def _settings(integrator, step, rtol, atol, gravity, drag):

@@ -7,6 +7,7 @@
 pub mod actuators;
 pub mod astro;
 pub mod cluster;
+pub mod config;
 pub mod control;
 pub mod dynamics;
 pub mod error;

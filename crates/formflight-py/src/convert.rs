@@ -7,14 +7,36 @@ use numpy::{
 use pyo3::exceptions::{PyFloatingPointError, PyValueError};
 use pyo3::prelude::*;
 
-/// Map a core error to a Python exception (ValueError for bad input).
+/// Map a core error to its typed Python exception (`formflight.errors`): InputError
+/// (a ValueError) with .field/.value/.allowed, or SimulationStopped (a FloatingPointError)
+/// with .t_s/.reason; the structure of the error crosses the boundary.
 pub fn to_py_err(e: FfError) -> PyErr {
-    match e {
-        FfError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
-        FfError::NumericalBlowup { .. } | FfError::Impact { .. } => {
-            PyFloatingPointError::new_err(e.to_string())
-        }
-    }
+    let message = e.to_string();
+    Python::with_gil(|py| {
+        let typed = || -> PyResult<PyErr> {
+            let errors = py.import_bound("formflight.errors")?;
+            let obj = match &e {
+                FfError::InvalidInput {
+                    field,
+                    value,
+                    allowed,
+                } => errors
+                    .getattr("InputError")?
+                    .call1((&message, field, value, allowed))?,
+                FfError::Impact { t_s, body, .. } => errors
+                    .getattr("SimulationStopped")?
+                    .call1((&message, *t_s, format!("{body} below the surface")))?,
+                FfError::NumericalBlowup { t_s, .. } => errors
+                    .getattr("SimulationStopped")?
+                    .call1((&message, *t_s, "non-finite state"))?,
+            };
+            Ok(PyErr::from_value_bound(obj))
+        };
+        typed().unwrap_or_else(|_| match e {
+            FfError::InvalidInput { .. } => PyValueError::new_err(message.clone()),
+            _ => PyFloatingPointError::new_err(message.clone()),
+        })
+    })
 }
 
 pub fn state6(name: &str, a: &PyReadonlyArray1<f64>) -> PyResult<State6> {

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod convert;
 mod py_astro;
 mod py_cluster;
+mod py_config;
 mod py_formation;
 mod py_maneuvers;
 mod py_propagation;
@@ -23,6 +24,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_relative::register(m)?;
     py_cluster::register(m)?;
     py_simulation::register(m)?;
+    py_config::register(m)?;
     py_maneuvers::register(m)?;
     Ok(())
 }

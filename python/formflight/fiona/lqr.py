@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
@@ -54,3 +56,17 @@ def lqr_gain(n: float, q: np.ndarray | None = None, r: np.ndarray | None = None)
         raise ValueError(f"r: shape {r.shape} is not allowed; expected (3, 3)")
     p = solve_continuous_are(a, b, q, r)
     return np.linalg.solve(r, b.T @ p)
+
+
+@functools.lru_cache(maxsize=256)
+def _paper_gain(n: float, q_scale: float, r_scale: float, q_pos_scale: float, q_vel_scale: float) -> np.ndarray:
+    # Solved once per orbit and weights: a campaign's runs share it, and the LAPACK call
+    # would otherwise run (and spin its threads) in every run.
+    q, r = paper_weights(n, q_scale, r_scale, q_pos_scale=q_pos_scale, q_vel_scale=q_vel_scale)
+    return lqr_gain(n, q, r)
+
+
+def paper_gain(n: float, q_scale: float = 1.0, r_scale: float = 1.0, q_pos_scale: float = 1.0,
+               q_vel_scale: float = 1.0) -> np.ndarray:
+    """The gain (3, 6) of the paper's weights (eq. 20) scaled as given, at mean motion n [rad/s]."""
+    return _paper_gain(float(n), float(q_scale), float(r_scale), float(q_pos_scale), float(q_vel_scale)).copy()

@@ -6,7 +6,6 @@ dict that the Rust core builds its simulation from.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import asdict, dataclass, replace
 
@@ -14,7 +13,7 @@ import numpy as np
 
 from formflight._checks import finite_non_negative, finite_positive
 from formflight.elements import elements_to_state
-from formflight.fiona.lqr import lqr_gain, paper_weights
+from formflight.fiona.lqr import paper_gain
 from formflight.gravity import Drag, Gravity
 
 _G0 = 9.80665
@@ -63,14 +62,6 @@ class FormationSpec:
         if self.reference == "paper":
             return "elliptical"
         return "elliptical" if e >= ATO_ELLIPTICAL_MIN_E else "circular"
-
-
-@functools.lru_cache(maxsize=256)
-def _gain(n: float, q_scale: float, r_scale: float, q_pos_scale: float, q_vel_scale: float) -> np.ndarray:
-    # Solved once per orbit and weights: a campaign's runs share it, and the LAPACK call
-    # would otherwise run (and spin its threads) in every run.
-    q, r = paper_weights(n, q_scale, r_scale, q_pos_scale=q_pos_scale, q_vel_scale=q_vel_scale)
-    return lqr_gain(n, q, r)
 
 
 @dataclass(frozen=True)
@@ -172,8 +163,8 @@ class FionaConfig:
         return 2 * math.pi / self.mean_motion_rad_s
 
     def gain(self) -> np.ndarray:
-        return _gain(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale, self.lqr_q_pos_scale,
-                     self.lqr_q_vel_scale).copy()
+        return paper_gain(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale, self.lqr_q_pos_scale,
+                          self.lqr_q_vel_scale)
 
     def core_dict(self, gain: np.ndarray | None = None) -> dict:
         g = self.gravity

@@ -18,11 +18,28 @@ import contextvars
 import importlib
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 RunnerFn = Callable[[Any, Path, int], dict]
+
+
+@dataclass
+class Result:
+    """What one run computed, in memory: the summary (as `summary.json` has it), the time
+    history and firing log (column name -> array, unit-suffixed), and the kind's own
+    result object in `details` (e.g. a mission's plans)."""
+
+    kind: str
+    summary: dict
+    history: dict = field(default_factory=dict)
+    firings: dict = field(default_factory=dict)
+    details: Any = None
+
+
+ComputeFn = Callable[[Any, int], Result]
+WriteFn = Callable[[Any, Result, Path], None]
 
 
 @dataclass(frozen=True)
@@ -33,6 +50,9 @@ class Runner:
     envelope_column: str | Callable[[Any], str] | None = None
     cli_table: bool = True
     printer: Callable[[dict], None] | None = None
+    # Kinds that run in memory: compute(scenario, seed) -> Result, write(scenario, result, out_dir).
+    compute: ComputeFn | None = None
+    write: WriteFn | None = None
 
     def envelope_column_for(self, scenario: Any) -> str | None:
         c = self.envelope_column
@@ -87,17 +107,24 @@ def progress_reporter(callback: Callable[[float, float, str], None]):
         _PROGRESS.reset(token)
 
 
-def register(kind: str, fn: RunnerFn, *, envelope_file: str | None = None,
+def register(kind: str, fn: RunnerFn | None = None, *, envelope_file: str | None = None,
              envelope_column: str | Callable[[Any], str] | None = None, cli_table: bool = True,
-             printer: Callable[[dict], None] | None = None) -> None:
+             printer: Callable[[dict], None] | None = None, compute: ComputeFn | None = None,
+             write: WriteFn | None = None) -> None:
     """Register the runner of `kind`. envelope_file/envelope_column: the time history a
     Monte Carlo campaign keeps per run for its envelope plot (e.g. the tracking error);
     a column of a Parquet file the runner writes, beside a `t_s` column; envelope_column
     may be a function of the scenario returning the column name. cli_table=False: the runner
-    prints its own table, so `formflight run` does not print the flattened summary."""
+    prints its own table, so `formflight run` does not print the flattened summary.
+    A kind that runs in memory gives `compute` and `write` instead of `fn`."""
+    if fn is None and compute is not None and write is not None:
+        def fn(scenario, out_dir, seed, _compute=compute, _write=write):
+            result = _compute(scenario, seed)
+            _write(scenario, result, Path(out_dir))
+            return result.summary
     if not callable(fn):
         raise ValueError(f"fn = {fn!r}: must be callable as fn(scenario, out_dir, seed)")
-    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table, printer)
+    _REGISTRY[kind] = Runner(kind, fn, envelope_file, envelope_column, cli_table, printer, compute, write)
 
 
 def get_runner(kind: str) -> Runner:
@@ -113,12 +140,45 @@ def registered_kinds() -> list[str]:
     return sorted(set(_REGISTRY) | set(_BUILTIN_MODULES))
 
 
+def _check_seed(seed: Any) -> None:
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0 or seed >= 2**64:
+        from formflight.errors import InputError
+
+        raise InputError(f"seed = {seed!r}: must be a whole number from 0 to 2**64 - 1", "seed", seed,
+                         "a whole number from 0 to 2**64 - 1")
+
+
+def _complete(summary: dict, scenario: Any, seed: int, wall: float) -> dict:
+    summary = dict(summary)
+    summary.setdefault("scenario", scenario.name or scenario.kind)
+    summary.setdefault("seed", seed)
+    summary.setdefault("wall_time_s", wall)
+    return summary
+
+
+def run(scenario: Any, seed: int = 0) -> Result:
+    """Run `scenario` (a scenario model, e.g. `formflight.load("canx45")`) in memory: the
+    summary `formflight run` writes to summary.json, and the records, without writing files.
+    A kind without an in-memory runner runs into a temporary folder whose summary is kept."""
+    import tempfile
+
+    _check_seed(seed)
+    runner = get_runner(scenario.kind)
+    t0 = time.perf_counter()
+    if runner.compute is not None:
+        result = runner.compute(scenario, seed)
+        result.summary = _complete(result.summary, scenario, seed, time.perf_counter() - t0)
+        return result
+    with tempfile.TemporaryDirectory() as tmp, campaign_run():
+        summary = runner.fn(scenario, Path(tmp), seed)
+    return Result(scenario.kind, _complete(summary, scenario, seed, time.perf_counter() - t0))
+
+
 def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
     """Run `scenario` into `out_dir`: histories, summary.json, then manifest.json (last)."""
     from formflight.io.results import write_json, write_manifest
 
-    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0 or seed >= 2**64:
-        raise ValueError(f"seed = {seed!r}: must be a whole number from 0 to 2**64 - 1")
+    _check_seed(seed)
     runner = get_runner(scenario.kind)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -128,10 +188,7 @@ def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
     t0 = time.perf_counter()
     summary = runner.fn(scenario, out, seed)
     wall = time.perf_counter() - t0
-    summary = dict(summary)
-    summary.setdefault("scenario", scenario.name or scenario.kind)
-    summary.setdefault("seed", seed)
-    summary.setdefault("wall_time_s", wall)
+    summary = _complete(summary, scenario, seed, wall)
     write_json(out / "summary.json", summary)
     write_manifest(out, scenario=scenario.model_dump(mode="json"), seed=seed, wall_time_s=wall,
                    extra={"kind": scenario.kind})

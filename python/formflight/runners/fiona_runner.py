@@ -4,17 +4,19 @@ report)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 
+from formflight import _core
+from formflight.fiona.lqr import paper_gain
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
-from formflight.fiona.station_keeping import run_station_keeping
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec
-from formflight.runners import figures_wanted, register, report_progress
+from formflight.runners import Result, figures_wanted, register, report_progress
 from formflight.scenario import station_keeping as sk
 
 _CHIEF = [f"chief_{q}_eci_{a}_{u}" for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"]
@@ -63,16 +65,30 @@ def _ephemerides(out: Path, history: dict) -> None:
     write_ephemerides(out, t, {"chief": chief, "deputy": deputy})
 
 
-def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, seed: int) -> dict:
-    cfg = fiona_config(sc, seed)
-    nav = navigation_config(sc)
+def lqr_gain_of(sc: sk.SpacecraftScenario) -> list[float]:
+    """The LQR gain (row-major (3, 6)) of the scenario's weights at the chief's mean motion."""
+    q = sc.lqr
+    k = paper_gain(sc.chief.mean_motion_rad_s(), 1.0, q.r_scale, q.q_pos_scale, q.q_vel_scale)
+    return [float(v) for v in k.reshape(-1)]
+
+
+def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int = 0) -> Result:
+    """Fly a station-keeping scenario in memory (the core builds the run from `to_core()`)."""
     report_progress(0, 1, f"{sc.orbits} orbits of station keeping")
-    r = run_station_keeping(cfg, sc.formation.spec(), sc.orbits, navigation=nav,
-                            initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()))
+    out = _core.run_station_keeping_config(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
     report_progress(1, 1, "writing results")
-    if r.error:
-        raise RuntimeError(r.error)
-    out = Path(out_dir)
+    s = out["phases"][0]
+    summary = {
+        "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
+        "reference": sc.formation.resolved_reference(sc.chief.e), "orbits": sc.orbits,
+        "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
+        "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
+        "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
+    }
+    return Result("station_keeping", summary, out["history"], out["firings"], details=s)
+
+
+def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -> None:
     if figures_wanted():
         write_table(out / "history.parquet", r.history, metadata={"frames": "eci, hill (chief's: x radial, z normal)"})
         write_table(out / "firings.parquet", r.firings)
@@ -80,14 +96,6 @@ def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, s
     else:
         # A campaign run keeps only its envelope column.
         write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
-    s = r.summary
-    return {
-        "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
-        "reference": sc.formation.resolved_reference(sc.chief.e), "orbits": sc.orbits,
-        "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
-        "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
-        "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
-    }
 
 
 def mission_spec(sc: sk.MissionScenario) -> mspec.MissionSpec:
@@ -108,23 +116,27 @@ def mission_spec(sc: sk.MissionScenario) -> mspec.MissionSpec:
     return mspec.MissionSpec(sc.name or "mission", tuple(phases))
 
 
-def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> dict:
+def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
     from formflight.mission import run_mission
-    from formflight.mission.outputs import write_mission_outputs
 
     cfg = fiona_config(sc, seed)
     spec = mission_spec(sc)
-    n = len(spec.phases)
     r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
                     progress=lambda k, total, name: report_progress(k, total + 1, name))
+    return Result("mission", r.summary(), r.history, r.firings, details=r)
+
+
+def write_mission(sc: sk.MissionScenario, r: Result, out: Path) -> None:
+    from formflight.mission.outputs import write_mission_outputs
+
+    n = len(sc.phases)
     report_progress(n, n + 1, "figures and report")
     if figures_wanted():
-        write_mission_outputs(r, out_dir)
+        write_mission_outputs(r.details, out)
     else:
-        write_table(Path(out_dir) / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
-    _ephemerides(Path(out_dir), r.history)
+        write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
+    _ephemerides(out, r.history)
     report_progress(n + 1, n + 1, "done")
-    return r.summary()
 
 
 def _print_mission(summary: dict) -> None:
@@ -133,7 +145,20 @@ def _print_mission(summary: dict) -> None:
     print_table(summary)
 
 
-register("station_keeping", run_station_keeping_scenario, envelope_file="history.parquet",
-         envelope_column="tracking_error_m")
-register("mission", run_mission_scenario, envelope_file="history.parquet", envelope_column="tracking_error_m",
-         printer=_print_mission)
+register("station_keeping", compute=compute_station_keeping, write=write_station_keeping,
+         envelope_file="history.parquet", envelope_column="tracking_error_m")
+register("mission", compute=compute_mission, write=write_mission, envelope_file="history.parquet",
+         envelope_column="tracking_error_m", printer=_print_mission)
+
+
+def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, seed: int) -> dict:
+    """Run into `out_dir` and return the summary (the registered runner of the kind)."""
+    r = compute_station_keeping(sc, seed)
+    write_station_keeping(sc, r, Path(out_dir))
+    return r.summary
+
+
+def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> dict:
+    r = compute_mission(sc, seed)
+    write_mission(sc, r, Path(out_dir))
+    return r.summary

@@ -32,11 +32,10 @@ from formflight.scenario.station_keeping import (
                                         ReconfigurationPhase,
                                         SeparationPhase,
                                         StationKeepingScenario,
-                                        lqr_weights,
 )
 
 __all__ = ["ScenarioBase", "ClusterScenario", "Satellite", "ChiefOrbit", "Dynamics", "Problem", "RelativeState",
            "KINDS", "Scenario", "ScenarioError", "builtin_names", "get_path", "json_schema", "load_scenario",
            "loads_scenario", "set_path", "validate_scenario", "Dispersion", "MonteCarlo", "DeputyStart",
            "PropagationScenario", "PWM_STABILITY_LIMIT_S", "Formation", "FormationPhase", "Gnc", "MissionScenario",
-           "Navigation", "ReconfigurationPhase", "SeparationPhase", "StationKeepingScenario", "lqr_weights"]
+           "Navigation", "ReconfigurationPhase", "SeparationPhase", "StationKeepingScenario"]

@@ -3,6 +3,7 @@ orbit, the force model settings and the problem type that names field, value and
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -65,9 +66,42 @@ class Strict(BaseModel):
         """Cross-field checks of this table; `path` is the table's dotted location."""
         return iter(())
 
+    def model_copy(self, *, update: dict[str, Any] | None = None, deep: bool = False):
+        """A copy with `update` applied and checked like a file: each key and the rules
+        across keys (pydantic's own model_copy skips validation)."""
+        copy = super().model_copy(update=update, deep=deep)
+        if not update:
+            return copy
+        return type(self).model_validate(copy.model_dump())
+
 
 def join(path: str, key: str | int) -> str:
     return f"{path}.{key}" if path else str(key)
+
+
+def _lookup(data: Any, dotted: str) -> Any:
+    cur = data
+    for part in dotted.split("."):
+        if not isinstance(cur, dict) or part not in cur:
+            return None
+        cur = cur[part]
+    return cur
+
+
+def core_problems(config: dict, path: str, *, skip: str = "", strip: str = "",
+                  check: str = "spacecraft_problems") -> Iterator[Problem]:
+    """The core's cross-key problems of `config` (a `to_core()` dict) as Problems under
+    `path`, each with the value the model holds; keys starting with `skip` are left out,
+    `strip` is cut from the front of the others."""
+    from formflight import _core
+
+    for key, _shown, allowed in getattr(_core, check)(json.dumps(config)):
+        if skip and key.startswith(skip):
+            continue
+        value = _lookup(config, key)
+        if strip and key.startswith(strip):
+            key = key[len(strip):]
+        yield Problem(join(path, key), value, allowed)
 
 
 class ChiefOrbit(Strict):
@@ -90,26 +124,13 @@ class ChiefOrbit(Strict):
         a = self.semi_major_axis_m()
         return 2 * math.pi * math.sqrt(a**3 / EARTH_MU_M3_S2)
 
+    def mean_motion_rad_s(self) -> float:
+        """Mean motion of the osculating semi-major axis [rad/s] (the core's ChiefOrbit too)."""
+        return math.sqrt(EARTH_MU_M3_S2 / self.semi_major_axis_m() ** 3)
+
     def problems(self, path: str) -> Iterator[Problem]:
-        if self.altitude_m is not None and self.a_m is not None:
-            yield Problem(join(path, "a_m"), self.a_m, "only one of altitude_m and a_m")
-            return
-        if self.e >= 1.0:
-            yield Problem(join(path, "e"), self.e, "0 <= e < 1 (closed orbits only)")
-            return
-        a = self.semi_major_axis_m()
-        key = "a_m" if self.a_m is not None else "altitude_m"
-        value = self.a_m if self.a_m is not None else self.altitude_m
-        perigee_alt = a * (1 - self.e) - EARTH_RADIUS_M
-        apogee_alt = a * (1 + self.e) - EARTH_RADIUS_M
-        if perigee_alt < MIN_PERIGEE_ALTITUDE_M:
-            yield Problem(join(path, key), value,
-                          f"perigee altitude >= {MIN_PERIGEE_ALTITUDE_M:.0f} m above the surface "
-                          f"(this orbit's perigee altitude is {perigee_alt:.0f} m)")
-        elif apogee_alt > MAX_APOGEE_ALTITUDE_M:
-            yield Problem(join(path, key), value,
-                          f"apogee altitude <= {MAX_APOGEE_ALTITUDE_M:.0f} m, the LEO range the force models suit "
-                          f"(this orbit's apogee altitude is {apogee_alt:.0f} m)")
+        # The rule is the core's (config/spacecraft.rs), shared by every kind with a chief.
+        yield from core_problems({"chief": self.model_dump()}, path, strip="chief.", check="chief_orbit_problems")
 
 
 class Dynamics(Strict):

@@ -12,6 +12,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
+from formflight.errors import InputError
 from formflight.scenario.cluster import ClusterScenario
 from formflight.scenario.common import Problem, Strict, join
 from formflight.scenario.propagation import PropagationScenario
@@ -24,13 +25,15 @@ _ADAPTER: TypeAdapter = TypeAdapter(Scenario)
 BUILTIN_PACKAGE = "formflight.scenarios_builtin"
 
 
-class ScenarioError(ValueError):
-    """A scenario with problems; `problems` holds one Problem per line of the message."""
+class ScenarioError(InputError):
+    """A scenario with problems; `problems` holds one Problem per line of the message, and
+    `.field`, `.value`, `.allowed` are the first one's."""
 
     def __init__(self, problems: list[Problem], source: str = "") -> None:
         self.problems = problems
         self.source = source
-        super().__init__("\n".join(p.line() for p in problems))
+        first = problems[0] if problems else Problem("", None, "")
+        super().__init__("\n".join(p.line() for p in problems), first.path, first.value, first.allowed)
 
 
 def _allowed(err: dict) -> str:

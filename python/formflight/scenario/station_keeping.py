@@ -18,14 +18,19 @@ from formflight.scenario.common import (
     RelativeState,
     Strict,
     Whole,
+    core_problems,
     join,
 )
 
 # Rocket equation: the propellant that gives 14.22 m/s (section 2.2) to a 7 kg deputy at Isp 35 s.
 CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * 9.80665)))
 
-# Eyer 2010, section 6: the PWM approximation breaks down above this period.
+# Eyer 2010, section 6: the PWM approximation breaks down above this period (the rule
+# itself is the core's, config/spacecraft.rs).
 PWM_STABILITY_LIMIT_S = 155.0
+
+# The tables of a chief-deputy scenario that the core configuration reads.
+SPACECRAFT_TABLES = ("chief", "dynamics", "deputy", "thruster", "gnc", "attitude", "lqr", "navigation")
 
 
 class Deputy(Strict):
@@ -110,14 +115,6 @@ class Gps(Strict):
     slew_threshold_deg: Real = Field(30.0, gt=0, le=180, description=(
         "With tie_to_slews: a slew larger than this starts an outage lasting the slew plus the warm start [deg]."))
 
-    def problems(self, path: str) -> Iterator[Problem]:
-        if self.outages_per_orbit_max < self.outages_per_orbit_min:
-            yield Problem(join(path, "outages_per_orbit_max"), self.outages_per_orbit_max,
-                          f">= outages_per_orbit_min ({self.outages_per_orbit_min})")
-        if self.outage_duration_max_s < self.outage_duration_min_s:
-            yield Problem(join(path, "outage_duration_max_s"), self.outage_duration_max_s,
-                          f">= outage_duration_min_s ({self.outage_duration_min_s!r})")
-
 
 class Ekf(Strict):
     """Extended Kalman filter on both inertial states (12 states), docs/models/formation_ekf.md."""
@@ -158,34 +155,14 @@ class SpacecraftScenario(ScenarioBase):
     dv_budget_m_s: Real | None = Field(None, gt=0, description=(
         "Delta-v budget for the warning [m/s]; default: the rocket equation of thruster.propellant_kg (14.22 m/s)."))
 
+    def to_core(self) -> dict:
+        """The core configuration of this scenario (`formflight._core`), keys as in the file."""
+        return self.model_dump(include=set(SPACECRAFT_TABLES))
+
     def problems(self, path: str) -> Iterator[Problem]:
-        g = self.gnc
-        if g.pwm_period_s >= PWM_STABILITY_LIMIT_S and not g.allow_unstable_pwm:
-            yield Problem("gnc.pwm_period_s", g.pwm_period_s,
-                          f"< {PWM_STABILITY_LIMIT_S:g} s (above it the PWM loop goes unstable, Eyer 2010 section 6; "
-                          "gnc.allow_unstable_pwm = true accepts it for a stability sweep)")
-        ratio = g.pwm_period_s / g.gnc_period_s
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            yield Problem("gnc.pwm_period_s", g.pwm_period_s,
-                          f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s)")
-        gnc_steps = g.gnc_period_s / self.dynamics.step_s
-        if abs(gnc_steps - round(gnc_steps)) > 1e-9 * max(1.0, gnc_steps) or round(gnc_steps) < 1:
-            yield Problem("gnc.gnc_period_s", g.gnc_period_s,
-                          f"a whole multiple of dynamics.step_s ({self.dynamics.step_s:g} s)")
-        if self.attitude.horizon_s >= g.pwm_period_s:
-            yield Problem("attitude.horizon_s", self.attitude.horizon_s,
-                          f"< gnc.pwm_period_s ({g.pwm_period_s:g} s); the thrust must fit in the cycle")
-        if abs(self.navigation.gps.measurement_period_s - g.gnc_period_s) > 1e-9 * g.gnc_period_s:
-            yield Problem("navigation.gps.measurement_period_s", self.navigation.gps.measurement_period_s,
-                          f"= gnc.gnc_period_s ({g.gnc_period_s:g} s): a fix arrives at every GNC step")
-        if self.attitude.horizon_s < g.pwm_period_s:
-            k = self.attitude.horizon_s / g.gnc_period_s
-            if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
-                yield Problem("attitude.horizon_s", self.attitude.horizon_s,
-                              f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s): the thrust starts on a GNC step")
-        if self.thruster.propellant_kg >= self.deputy.wet_mass_kg:
-            yield Problem("thruster.propellant_kg", self.thruster.propellant_kg,
-                          f"< deputy.wet_mass_kg ({self.deputy.wet_mass_kg:g} kg)")
+        # The rules across keys live in the core (config/spacecraft.rs); the chief's own
+        # are reported by its table.
+        yield from core_problems(SpacecraftScenario.to_core(self), path, skip="chief.")
 
 
 class StationKeepingScenario(SpacecraftScenario):
@@ -194,6 +171,9 @@ class StationKeepingScenario(SpacecraftScenario):
     kind: Literal["station_keeping"] = Field("station_keeping", description="Scenario kind (selects the model and the runner).")
     formation: Formation = Field(default_factory=Formation)
     orbits: Whole = Field(50, ge=1, le=100_000, description="Chief orbital periods to simulate [-].")
+
+    def to_core(self) -> dict:
+        return self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"})
 
 
 class SeparationPhase(Strict):
@@ -273,13 +253,6 @@ class MissionScenario(SpacecraftScenario):
         return n
 
 
-def lqr_weights(omega_rad_s: float, lqr: Lqr) -> tuple[list[float], float]:
-    """Diagonal of Q and the scalar of R = r I for the orbit rate (Eyer 2010, eq. 20)."""
-    w2 = omega_rad_s * omega_rad_s
-    q = [lqr.q_pos_scale * w2] * 3 + [lqr.q_vel_scale] * 3
-    return q, lqr.r_scale * 0.01 / w2
-
-
 __all__ = ["StationKeepingScenario", "MissionScenario", "Formation", "Thruster", "Gnc", "Attitude",
            "Lqr", "Navigation", "Gps", "Ekf", "Deputy", "SeparationPhase", "FormationPhase",
-           "ReconfigurationPhase", "PWM_STABILITY_LIMIT_S", "lqr_weights"]
+           "ReconfigurationPhase", "PWM_STABILITY_LIMIT_S"]

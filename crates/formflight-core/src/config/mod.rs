@@ -1,0 +1,10 @@
+//! Typed configurations, one per simulation kind, whose field names are the scenario
+//! file's keys: deserialized from the dict the scenario model produces, checked by
+//! `validate()` (the one home of the rules across keys) and turned into the simulation by
+//! `build()`.
+
+pub mod formation;
+pub mod spacecraft;
+
+pub use formation::{RunInputs, StationKeepingConfig};
+pub use spacecraft::SpacecraftConfig;

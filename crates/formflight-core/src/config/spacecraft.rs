@@ -1,0 +1,373 @@
+//! The settings a chief-deputy scenario shares between station keeping and the mission,
+//! table by table. Field names are the scenario file's keys (`gnc.pwm_period_s`), so an
+//! error names the key a user wrote. Defaults live in the scenario models only: every key
+//! is required here.
+//!
+//! `problems()` is the one home of the rules that join several keys (e.g. the PWM period
+//! a whole multiple of the GNC period); single-key ranges are the scenario models'.
+
+use crate::astro::constants::{EGM2008_GM_M3_S2, EGM2008_RADIUS_M};
+use crate::error::FfError;
+use serde::Deserialize;
+
+/// Eyer et al. (2010), section 6: the PWM approximation breaks down above this period [s].
+pub const PWM_STABILITY_LIMIT_S: f64 = 155.0;
+/// Perigee and apogee altitudes the force models are built for [m]: below ~100 km an orbit
+/// decays within a revolution; above ~2000 km zonal-only gravity and the exponential
+/// atmosphere are no longer the dominant terms.
+pub const MIN_PERIGEE_ALTITUDE_M: f64 = 100e3;
+pub const MAX_APOGEE_ALTITUDE_M: f64 = 2000e3;
+/// Semi-major axis altitude when a file gives neither `altitude_m` nor `a_m` [m].
+pub const DEFAULT_ALTITUDE_M: f64 = 650e3;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChiefOrbit {
+    pub altitude_m: Option<f64>,
+    pub a_m: Option<f64>,
+    pub e: f64,
+    pub inc_deg: f64,
+    pub raan_deg: f64,
+    pub argp_deg: f64,
+    pub nu_deg: f64,
+}
+
+impl ChiefOrbit {
+    pub fn semi_major_axis_m(&self) -> f64 {
+        match (self.a_m, self.altitude_m) {
+            (Some(a), _) => a,
+            (None, h) => EGM2008_RADIUS_M + h.unwrap_or(DEFAULT_ALTITUDE_M),
+        }
+    }
+
+    /// Keplerian period of the osculating semi-major axis [s].
+    pub fn period_s(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.mean_motion_rad_s()
+    }
+
+    /// Mean motion [rad/s].
+    pub fn mean_motion_rad_s(&self) -> f64 {
+        // powf, not powi: the same libm pow the scenario layer's `a**3` uses.
+        (EGM2008_GM_M3_S2 / self.semi_major_axis_m().powf(3.0)).sqrt()
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dynamics {
+    pub gravity_degree: usize,
+    pub drag: bool,
+    pub ballistic_coeff_kg_m2: f64,
+    pub step_s: f64,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RelativeState {
+    pub rel_pos_hill_x_m: f64,
+    pub rel_pos_hill_y_m: f64,
+    pub rel_pos_hill_z_m: f64,
+    pub rel_vel_hill_x_m_s: f64,
+    pub rel_vel_hill_y_m_s: f64,
+    pub rel_vel_hill_z_m_s: f64,
+}
+
+impl RelativeState {
+    pub fn vector(&self) -> crate::State6 {
+        crate::State6::from_column_slice(&[
+            self.rel_pos_hill_x_m,
+            self.rel_pos_hill_y_m,
+            self.rel_pos_hill_z_m,
+            self.rel_vel_hill_x_m_s,
+            self.rel_vel_hill_y_m_s,
+            self.rel_vel_hill_z_m_s,
+        ])
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Deputy {
+    pub wet_mass_kg: f64,
+    pub initial: Option<RelativeState>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Thruster {
+    pub thrust_n: f64,
+    pub isp_s: f64,
+    pub min_on_time_s: f64,
+    pub propellant_kg: f64,
+    pub magnitude_error_sigma_frac: f64,
+    pub direction_error_sigma_deg: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gnc {
+    pub gnc_period_s: f64,
+    pub pwm_period_s: f64,
+    pub allow_unstable_pwm: bool,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Attitude {
+    pub slew_rate_deg_s: f64,
+    pub prediction: bool,
+    pub horizon_s: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lqr {
+    pub q_pos_scale: f64,
+    pub q_vel_scale: f64,
+    pub r_scale: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gps {
+    pub measurement_period_s: f64,
+    pub abs_pos_sigma_m: f64,
+    pub abs_vel_sigma_m_s: f64,
+    pub rel_pos_sigma_m: f64,
+    pub rel_vel_sigma_m_s: f64,
+    pub outages: bool,
+    pub outages_per_orbit_min: u32,
+    pub outages_per_orbit_max: u32,
+    pub outage_duration_min_s: f64,
+    pub outage_duration_max_s: f64,
+    pub warm_start_s: f64,
+    pub tie_to_slews: bool,
+    pub slew_threshold_deg: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ekf {
+    pub chief_accel_noise_m_s2_per_sqrt_hz: f64,
+    pub deputy_accel_noise_m_s2_per_sqrt_hz: f64,
+    pub burn_error_sigma_frac: f64,
+    pub measurement_noise_scale: f64,
+    pub initial_pos_sigma_m: f64,
+    pub initial_vel_sigma_m_s: f64,
+    pub propagator_step_s: f64,
+}
+
+/// Where the controller's relative state comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NavigationMode {
+    Perfect,
+    Gps,
+    Hybrid,
+    Ekf,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Navigation {
+    pub mode: NavigationMode,
+    pub gps: Gps,
+    pub ekf: Ekf,
+}
+
+/// The tables of a chief-deputy scenario, as the scenario file has them.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpacecraftConfig {
+    pub chief: ChiefOrbit,
+    pub dynamics: Dynamics,
+    pub deputy: Deputy,
+    pub thruster: Thruster,
+    pub gnc: Gnc,
+    pub attitude: Attitude,
+    pub lqr: Lqr,
+    pub navigation: Navigation,
+}
+
+/// `k` a whole number >= 1, to a relative tolerance of 1e-9 (periods given in seconds).
+fn whole_multiple(k: f64) -> bool {
+    (k - k.round()).abs() <= 1e-9 * k.max(1.0) && k.round() >= 1.0
+}
+
+fn problem(field: &str, value: f64, allowed: String) -> FfError {
+    FfError::invalid(field, fmt_value(value), &allowed)
+}
+
+/// A value as the scenario layer prints it (Python's repr of a float).
+fn fmt_value(v: f64) -> String {
+    if v.is_finite() && v == v.trunc() && v.abs() < 1e16 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:?}")
+    }
+}
+
+/// A period as the messages print it (Python's `:g`).
+fn g(v: f64) -> String {
+    let s = format!("{v}");
+    s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+impl ChiefOrbit {
+    pub fn problems(&self) -> Vec<FfError> {
+        let mut out = Vec::new();
+        if let (Some(_), Some(a)) = (self.altitude_m, self.a_m) {
+            out.push(problem(
+                "chief.a_m",
+                a,
+                "only one of altitude_m and a_m".into(),
+            ));
+            return out;
+        }
+        if self.e >= 1.0 {
+            out.push(problem(
+                "chief.e",
+                self.e,
+                "0 <= e < 1 (closed orbits only)".into(),
+            ));
+            return out;
+        }
+        let a = self.semi_major_axis_m();
+        let (key, value) = match self.a_m {
+            Some(v) => ("chief.a_m", Some(v)),
+            None => ("chief.altitude_m", self.altitude_m),
+        };
+        let perigee = a * (1.0 - self.e) - EGM2008_RADIUS_M;
+        let apogee = a * (1.0 + self.e) - EGM2008_RADIUS_M;
+        let shown = |v: Option<f64>| v.map(fmt_value).unwrap_or_else(|| "None".into());
+        if perigee < MIN_PERIGEE_ALTITUDE_M {
+            out.push(FfError::invalid(
+                key,
+                shown(value),
+                &format!(
+                    "perigee altitude >= {MIN_PERIGEE_ALTITUDE_M:.0} m above the surface \
+                     (this orbit's perigee altitude is {perigee:.0} m)"
+                ),
+            ));
+        } else if apogee > MAX_APOGEE_ALTITUDE_M {
+            out.push(FfError::invalid(
+                key,
+                shown(value),
+                &format!(
+                    "apogee altitude <= {MAX_APOGEE_ALTITUDE_M:.0} m, the LEO range the force \
+                     models suit (this orbit's apogee altitude is {apogee:.0} m)"
+                ),
+            ));
+        }
+        out
+    }
+}
+
+impl Gps {
+    pub fn problems(&self) -> Vec<FfError> {
+        let mut out = Vec::new();
+        if self.outages_per_orbit_max < self.outages_per_orbit_min {
+            out.push(FfError::invalid(
+                "navigation.gps.outages_per_orbit_max",
+                self.outages_per_orbit_max,
+                &format!(">= outages_per_orbit_min ({})", self.outages_per_orbit_min),
+            ));
+        }
+        if self.outage_duration_max_s < self.outage_duration_min_s {
+            out.push(problem(
+                "navigation.gps.outage_duration_max_s",
+                self.outage_duration_max_s,
+                format!(
+                    ">= outage_duration_min_s ({})",
+                    fmt_value(self.outage_duration_min_s)
+                ),
+            ));
+        }
+        out
+    }
+}
+
+impl SpacecraftConfig {
+    /// Every rule across keys that this configuration breaks, each naming its key.
+    pub fn problems(&self) -> Vec<FfError> {
+        let mut out = self.chief.problems();
+        out.extend(self.navigation.gps.problems());
+        let gn = &self.gnc;
+        let (pwm, gnc) = (gn.pwm_period_s, gn.gnc_period_s);
+        if pwm >= PWM_STABILITY_LIMIT_S && !gn.allow_unstable_pwm {
+            out.push(problem(
+                "gnc.pwm_period_s",
+                pwm,
+                format!(
+                    "< {} s (above it the PWM loop goes unstable, Eyer 2010 section 6; \
+                     gnc.allow_unstable_pwm = true accepts it for a stability sweep)",
+                    g(PWM_STABILITY_LIMIT_S)
+                ),
+            ));
+        }
+        if !whole_multiple(pwm / gnc) {
+            out.push(problem(
+                "gnc.pwm_period_s",
+                pwm,
+                format!("a whole multiple of gnc.gnc_period_s ({} s)", g(gnc)),
+            ));
+        }
+        let step = self.dynamics.step_s;
+        if !whole_multiple(gnc / step) {
+            out.push(problem(
+                "gnc.gnc_period_s",
+                gnc,
+                format!("a whole multiple of dynamics.step_s ({} s)", g(step)),
+            ));
+        }
+        let horizon = self.attitude.horizon_s;
+        if horizon >= pwm {
+            out.push(problem(
+                "attitude.horizon_s",
+                horizon,
+                format!(
+                    "< gnc.pwm_period_s ({} s); the thrust must fit in the cycle",
+                    g(pwm)
+                ),
+            ));
+        }
+        let meas = self.navigation.gps.measurement_period_s;
+        if (meas - gnc).abs() > 1e-9 * gnc {
+            out.push(problem(
+                "navigation.gps.measurement_period_s",
+                meas,
+                format!(
+                    "= gnc.gnc_period_s ({} s): a fix arrives at every GNC step",
+                    g(gnc)
+                ),
+            ));
+        }
+        if horizon < pwm && !whole_multiple(horizon / gnc) {
+            out.push(problem(
+                "attitude.horizon_s",
+                horizon,
+                format!(
+                    "a whole multiple of gnc.gnc_period_s ({} s): the thrust starts on a GNC step",
+                    g(gnc)
+                ),
+            ));
+        }
+        let (prop, wet) = (self.thruster.propellant_kg, self.deputy.wet_mass_kg);
+        if prop >= wet {
+            out.push(problem(
+                "thruster.propellant_kg",
+                prop,
+                format!("< deputy.wet_mass_kg ({} kg)", g(wet)),
+            ));
+        }
+        out
+    }
+
+    /// The first rule this configuration breaks, if any.
+    pub fn validate(&self) -> crate::FfResult<()> {
+        match self.problems().into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
