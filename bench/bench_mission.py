@@ -1,4 +1,5 @@
-"""Benchmark: the whole built-in CanX-4&5 mission (issue 7).
+"""Benchmark: the whole built-in CanX-4&5 mission, `formflight.load("canx45")`: the very
+mission `formflight run canx45` flies (issue 7).
 
 Prints the simulation time of the ~200-orbit mission with navigation, PWM, prediction
 and the maneuvers (`wall_time_s`, target < 2 s on one core), the maneuver optimization
@@ -11,15 +12,14 @@ from __future__ import annotations
 import tempfile
 import time
 
-from formflight.fiona import FionaConfig, NavigationConfig
-from formflight.mission import canx45_mission, run_mission
+import formflight as ff
 from formflight.mission.outputs import write_mission_outputs
 from formflight.mission.table import print_table
 
 
 def main():
     t0 = time.perf_counter()
-    r = run_mission(canx45_mission(50), FionaConfig(), NavigationConfig())
+    r = ff.run(ff.load("canx45")).details
     t_run = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as d:
         t1 = time.perf_counter()

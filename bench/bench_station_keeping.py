@@ -14,7 +14,8 @@ import time
 
 import formflight as ff
 import numpy as np
-from formflight.fiona import FionaConfig, FormationSpec, NavigationConfig, run_station_keeping
+from formflight.elements import elements_to_state
+from formflight.scenario import Formation, Navigation, StationKeepingScenario
 
 
 def best_of(fn, repeats=5):
@@ -27,14 +28,16 @@ def best_of(fn, repeats=5):
 
 
 def main():
-    cfg = FionaConfig()
-    ato = FormationSpec("ato", 1000.0)
-    run_station_keeping(cfg, ato, 2)  # warm up
-    t_perfect = best_of(lambda: run_station_keeping(cfg, ato, 50))
-    t_nav = best_of(lambda: run_station_keeping(cfg, ato, 50, navigation=NavigationConfig()))
-    x0 = cfg.chief_state0()
+    sc = StationKeepingScenario(formation=Formation(kind="ato", separation_m=1000.0), orbits=50)
+    nav = sc.model_copy(update={"navigation": Navigation(mode="hybrid")})
+    ff.run(sc.model_copy(update={"orbits": 2}))  # warm up
+    t_perfect = best_of(lambda: ff.run(sc))
+    t_nav = best_of(lambda: ff.run(nav))
+    c = sc.chief
+    x0 = elements_to_state(c.semi_major_axis_m(), c.e, np.radians(c.inc_deg), 0.0, 0.0, 0.0)
     two = np.vstack([x0, x0 + np.array([0, 1000.0, 0, 0, 0, 0])])
-    t_truth = best_of(lambda: ff.propagate_batch(two, 200 * cfg.period_s, step=1.0, threads=1), repeats=3)
+    t_truth = best_of(lambda: ff.propagate_batch(two, 200 * 2 * np.pi / c.mean_motion_rad_s(), step=1.0, threads=1),
+                      repeats=3)
     print("FIONA station keeping, 1000 m ATO, one core")
     print(f"{'case':<58}{'wall s':>9}{'target s':>10}")
     print(f"{'50 orbits, perfect navigation':<58}{t_perfect:>9.3f}{0.25:>10.2f}")

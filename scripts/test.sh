@@ -16,5 +16,8 @@ python3 -m pip install --quiet -e '.[test]'
 cargo fmt --all --check
 cargo clippy --release -p formflight-core --all-targets -- -D warnings
 python3 -m ruff check python tests bench examples scripts
+# Types: the package (pydantic plugin) and the native module's stub against the module.
+python3 -m mypy
+python3 -m mypy.stubtest formflight._core
 cargo test --release -p formflight-core
 python3 -m pytest -q

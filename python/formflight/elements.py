@@ -46,7 +46,7 @@ def state_to_elements(state, *, gravity: Gravity | None = None) -> Elements:
     return Elements(*_core.state_to_elements(float_array("state", state, (6,)), mu))
 
 
-def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray:
+def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray | float:
     """True anomaly [rad] of ECI states (N, 6) or (6,) from the osculating geometry
     (eqs. 15-16 of Eyer et al. 2010, in the atan2 form that stays defined as e -> 0)."""
     mu, _ = _mu(gravity)

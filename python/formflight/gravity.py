@@ -5,13 +5,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from formflight import _core
 from formflight._checks import finite_non_negative, finite_positive
 
-# EGM2008 (Pavlis et al. 2012), tide-free; J_n = -sqrt(2n+1) * Cbar_n0.
-_EGM2008_GM = 3.986004415e14
-_EGM2008_RADIUS = 6378136.3
-_EGM2008_CBAR = (-4.84165143790815e-4, 9.57161207093473e-7, 5.39965866638991e-7,
-                 6.86702913736681e-8, -1.49953927978527e-7)
+# EGM2008 (Pavlis et al. 2012), tide-free, from the core (astro/constants.rs).
+_EGM2008_GM = _core.EGM2008_GM_M3_S2
+_EGM2008_RADIUS = _core.EGM2008_RADIUS_M
+# Standard gravity, turning a specific impulse into an exhaust velocity [m/s^2].
+STANDARD_GRAVITY_M_S2 = _core.STANDARD_GRAVITY_M_S2
 
 
 @dataclass(frozen=True)
@@ -42,8 +43,7 @@ class Gravity:
         """EGM2008 truncated at zonal degree `degree` (1 = point mass, 6 = J2..J6)."""
         if not isinstance(degree, int) or not 1 <= degree <= 6:
             raise ValueError(f"degree = {degree!r}: must be an integer from 1 (point mass) to 6 (J2..J6)")
-        zonal = tuple(-math.sqrt(2 * n + 1) * c for n, c in zip(range(2, 7), _EGM2008_CBAR))
-        return cls(_EGM2008_GM, _EGM2008_RADIUS, zonal[: degree - 1])
+        return cls(_EGM2008_GM, _EGM2008_RADIUS, tuple(_core.EGM2008_ZONAL)[: degree - 1])
 
     @classmethod
     def point_mass(cls) -> Gravity:

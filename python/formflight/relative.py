@@ -230,7 +230,7 @@ def backward_difference_rate(t, nu, *, interval_s=5.0, rate0=0.0) -> np.ndarray:
                                                     _finite("rate0", rate0))
 
 
-def eq17_rate_of_states(states, *, mu) -> tuple[np.ndarray, np.ndarray]:
+def eq17_rate_of_states(states, *, mu) -> tuple[np.ndarray | float, np.ndarray | float]:
     """Eq. 17 on the osculating elements of ECI state(s) (6,) or (N, 6) [m, m/s].
     Returns (nu [rad] from eqs. 15-16, nu_dot [rad/s] from eq. 17), each () or (N,)."""
     xs, single = _states("states", states)

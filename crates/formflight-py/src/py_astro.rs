@@ -150,6 +150,12 @@ fn validate_chiefs(chiefs: &[formflight_core::State6]) -> PyResult<()> {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    use formflight_core::astro::constants as k;
+    // The constants the Python layer needs, from their one home in the core.
+    m.add("EGM2008_GM_M3_S2", k::EGM2008_GM_M3_S2)?;
+    m.add("EGM2008_RADIUS_M", k::EGM2008_RADIUS_M)?;
+    m.add("EGM2008_ZONAL", k::egm2008_zonal())?;
+    m.add("STANDARD_GRAVITY_M_S2", k::STANDARD_GRAVITY_M_S2)?;
     m.add_function(wrap_pyfunction!(elements_to_state, m)?)?;
     m.add_function(wrap_pyfunction!(state_to_elements, m)?)?;
     m.add_function(wrap_pyfunction!(true_anomaly_of_states, m)?)?;

@@ -7,24 +7,19 @@ import functools
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
+from formflight import relative
 from formflight._checks import finite_positive
 
 
 def hcw_a_matrix(n: float) -> np.ndarray:
-    """HCW system matrix (6, 6) for mean motion n [rad/s], state [x y z vx vy vz] (Hill)."""
-    n = finite_positive("n", n)
-    a = np.zeros((6, 6))
-    a[0:3, 3:6] = np.eye(3)
-    a[3, 0] = 3 * n * n
-    a[3, 4] = 2 * n
-    a[4, 3] = -2 * n
-    a[5, 2] = -n * n
-    return a
+    """HCW system matrix (6, 6) for mean motion n [rad/s], state [x y z vx vy vz] (Hill):
+    the core's (`formflight.relative.hcw_system_matrix`)."""
+    return relative.hcw_system_matrix(n)
 
 
 def hcw_b_matrix() -> np.ndarray:
     """Input matrix B = [0; I] (6, 3): the control is an acceleration [m/s^2]."""
-    return np.vstack([np.zeros((3, 3)), np.eye(3)])
+    return relative.hcw_input_matrix()
 
 
 def paper_weights(n: float, q_scale: float = 1.0, r_scale: float = 1.0, *,

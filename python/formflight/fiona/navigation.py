@@ -11,34 +11,40 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from formflight._checks import finite_non_negative, finite_positive
+from formflight.scenario.station_keeping import Ekf, Gps
 
 CONTROL_STATES = ("gps", "hybrid", "ekf")
 
 
+def _d(table, key: str):
+    # One set of defaults: the scenario model's (formflight.scenario.station_keeping).
+    return table.model_fields[key].default
+
+
 @dataclass(frozen=True)
 class NavigationConfig:
-    abs_pos_sigma_m: float = 3.5
-    abs_vel_sigma_m_s: float = 0.075
-    rel_pos_sigma_m: float = 0.035
-    rel_vel_sigma_m_s: float = 0.02
-    outages: bool = True
-    outage_count_min: int = 20
-    outage_count_max: int = 50
-    outage_duration_min_s: float = 5.0
-    outage_duration_max_s: float = 360.0
-    warm_start_s: float = 30.0
+    abs_pos_sigma_m: float = _d(Gps, "abs_pos_sigma_m")
+    abs_vel_sigma_m_s: float = _d(Gps, "abs_vel_sigma_m_s")
+    rel_pos_sigma_m: float = _d(Gps, "rel_pos_sigma_m")
+    rel_vel_sigma_m_s: float = _d(Gps, "rel_vel_sigma_m_s")
+    outages: bool = _d(Gps, "outages")
+    outage_count_min: int = _d(Gps, "outages_per_orbit_min")
+    outage_count_max: int = _d(Gps, "outages_per_orbit_max")
+    outage_duration_min_s: float = _d(Gps, "outage_duration_min_s")
+    outage_duration_max_s: float = _d(Gps, "outage_duration_max_s")
+    warm_start_s: float = _d(Gps, "warm_start_s")
     # > 0: outages follow slews larger than this instead of the random process [deg].
     slew_threshold_deg: float = 0.0
     # EKF tuning: white-acceleration densities [m/s^2/sqrt(Hz)], assumed burn execution
     # error (relative), and the factor on the measurement sigmas the filter assumes.
-    chief_accel_psd: float = 1e-8
-    deputy_accel_psd: float = 1e-8
-    burn_error_sigma: float = 0.01
-    r_scale: float = 1.0
+    chief_accel_psd: float = _d(Ekf, "chief_accel_noise_m_s2_per_sqrt_hz")
+    deputy_accel_psd: float = _d(Ekf, "deputy_accel_noise_m_s2_per_sqrt_hz")
+    burn_error_sigma: float = _d(Ekf, "burn_error_sigma_frac")
+    r_scale: float = _d(Ekf, "measurement_noise_scale")
     control_state: str = "hybrid"
-    init_pos_sigma_m: float = 1.0
-    init_vel_sigma_m_s: float = 0.01
-    propagator_step_s: float = 5.0
+    init_pos_sigma_m: float = _d(Ekf, "initial_pos_sigma_m")
+    init_vel_sigma_m_s: float = _d(Ekf, "initial_vel_sigma_m_s")
+    propagator_step_s: float = _d(Ekf, "propagator_step_s")
     # Outages at given times, ((start_s, end_s), ...), on top of the random ones.
     scheduled_outages: tuple = ()
 

@@ -7,7 +7,7 @@ dict that the Rust core builds its simulation from.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -15,12 +15,7 @@ from formflight._checks import finite_non_negative, finite_positive
 from formflight.elements import elements_to_state
 from formflight.fiona.lqr import paper_gain
 from formflight.gravity import Drag, Gravity
-
-_G0 = 9.80665
-
-# Propellant that gives the paper's 14.22 m/s on a 7 kg deputy at Isp 35 s (rocket equation).
-CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * _G0)))
-
+from formflight.scenario.station_keeping import CANX45_PROPELLANT_KG
 
 REFERENCE_CHOICES = ("auto", "paper", "circular", "elliptical")
 # Chief eccentricity above which the elliptical ATO reference beats the circular one
@@ -186,6 +181,3 @@ class FionaConfig:
             lqr_gain=[float(v) for v in k.reshape(-1)], record_period_s=self.record_period_s,
             seed=int(self.seed), run=int(self.run), navigation=None,
         )
-
-    def as_dict(self) -> dict:
-        return asdict(self)

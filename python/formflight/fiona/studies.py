@@ -130,10 +130,10 @@ def nees_campaign(runs: int = 50, orbits: int = 10, *, config: FionaConfig | Non
         nees.append(h["nees"])
         pos_err.append(np.sqrt(sum(h[f"est_err_rel_pos_eci_{c}_m"] ** 2 for c in "xyz")))
         t = h["t_s"]
-    nees = np.array(nees)
-    avg = nees.mean(axis=0)
+    avg = np.array(nees).mean(axis=0)
     dof = 12 * runs
     lo, hi = chi2.ppf(0.025, dof) / runs, chi2.ppf(0.975, dof) / runs
+    assert t is not None  # runs >= 1
     keep = t >= skip_orbits * config.period_s
     inside = (avg[keep] >= lo) & (avg[keep] <= hi)
     err = np.array(pos_err)[:, keep]

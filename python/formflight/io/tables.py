@@ -50,4 +50,4 @@ def read_table(path: str | Path) -> dict[str, np.ndarray]:
         t = pq.read_table(path)
         return {n: t.column(n).to_numpy() for n in t.column_names}
     data = np.genfromtxt(path, delimiter=",", names=True)
-    return {n: np.asarray(data[n]) for n in data.dtype.names}
+    return {n: np.asarray(data[n]) for n in data.dtype.names or ()}

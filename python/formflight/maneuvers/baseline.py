@@ -36,7 +36,7 @@ def _centred_fits(p: TransferProblem, t1: float, t2: float, dv1, dv2) -> bool:
     """Both centred burns inside the window and apart."""
     d1 = np.linalg.norm(dv1) / p.u_max_m_s2
     d2 = np.linalg.norm(dv2) / p.u_max_m_s2
-    return t1 - 0.5 * d1 >= 0.0 and t2 + 0.5 * d2 <= p.duration_s and t1 + 0.5 * d1 <= t2 - 0.5 * d2
+    return bool(t1 - 0.5 * d1 >= 0.0 and t2 + 0.5 * d2 <= p.duration_s and t1 + 0.5 * d1 <= t2 - 0.5 * d2)
 
 
 def _impulsive_cost(p: TransferProblem, t) -> float:

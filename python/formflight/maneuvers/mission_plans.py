@@ -103,9 +103,9 @@ def plan_mission_maneuvers(config: FionaConfig, *, orbits_per_formation: float =
         formation_durations_s = [default_duration_s(config, orbits_per_formation)] * len(formations)
     if len(formation_durations_s) != len(formations):
         raise ValueError(f"formation_durations_s: {len(formation_durations_s)} values for {len(formations)} formations")
-    for k, d in enumerate(formation_durations_s):
-        if not (math.isfinite(d) and d > 0 and abs(d / config.step_s - round(d / config.step_s)) < 1e-9):
-            raise ValueError(f"formation_durations_s[{k}] = {d!r}: must be > 0 and a whole multiple of step_s = {config.step_s}")
+    for k, dur in enumerate(formation_durations_s):
+        if not (math.isfinite(dur) and dur > 0 and abs(dur / config.step_s - round(dur / config.step_s)) < 1e-9):
+            raise ValueError(f"formation_durations_s[{k}] = {dur!r}: must be > 0 and a whole multiple of step_s = {config.step_s}")
     core = planning_core_dict(config)
     c0 = config.chief_state0()
     sep = separation_plan(config, c0, target=formations[0], method=method)

@@ -13,6 +13,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -52,7 +53,7 @@ class Burn:
     @classmethod
     def from_dict(cls, d: dict) -> Burn:
         return cls(start_s=float(d["start_s"]), duration_s=float(d["duration_s"]),
-                   direction_hill=tuple(float(v) for v in d["direction_hill"]))
+                   direction_hill=cast(tuple[float, float, float], tuple(float(v) for v in d["direction_hill"])))
 
 
 @dataclass

@@ -27,8 +27,7 @@ from formflight import _core
 from formflight import relative as rel
 from formflight._checks import finite_positive, float_array
 from formflight.fiona.settings import FionaConfig, FormationSpec
-
-_G0 = 9.80665
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 
 
 def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None) -> dict:
@@ -90,7 +89,7 @@ class TransferProblem:
 
     @property
     def mass_flow_kg_s(self) -> float:
-        return self.thrust_n / (float(self.core["isp_s"]) * _G0)
+        return self.thrust_n / (float(self.core["isp_s"]) * STANDARD_GRAVITY_M_S2)
 
     @property
     def u_max_m_s2(self) -> float:

@@ -13,14 +13,13 @@ from formflight import _core
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.mission.spec import (
     FormationPhase,
     MissionSpec,
     ReconfigurationPhase,
     SeparationPhase,
 )
-
-G0 = 9.80665
 
 
 @dataclass
@@ -58,7 +57,7 @@ class MissionResult:
 def dv_budget_from_propellant(config: FionaConfig) -> float:
     """Rocket-equation dV of the deputy's propellant [m/s]."""
     m0 = config.wet_mass_kg
-    return config.isp_s * G0 * math.log(m0 / (m0 - config.propellant_kg))
+    return config.isp_s * STANDARD_GRAVITY_M_S2 * math.log(m0 / (m0 - config.propellant_kg))
 
 
 def _arrival_error(sim, target: FormationSpec, config: FionaConfig) -> tuple[float, float]:
@@ -105,7 +104,9 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         cfg["navigation"] = navigation.core_dict(period, total_s)
     chief0 = config.chief_state0()
     sim = _core.FormationSimulation(cfg, chief0, chief0.copy())
-    rows, plans, warnings = [], [], []
+    rows: list[dict] = []
+    plans: list = []
+    warnings: list[str] = []
     t_sim = 0.0
     t_opt = 0.0
     phases = list(spec.phases)

@@ -94,10 +94,6 @@ class MissionSpec:
                 raise ValueError("phases[1]: a separation must be followed by a formation")
         object.__setattr__(self, "phases", phases)
 
-    @property
-    def formation_orbits(self) -> int:
-        return sum(p.orbits for p in self.phases if isinstance(p, FormationPhase))
-
 
 def canx45_mission(orbits_per_formation: int = 50, method: str = "optimized") -> MissionSpec:
     """Section 3: separation; 1000 m ATO; 500 m ATO; 50 m PCO; 100 m PCO, with a

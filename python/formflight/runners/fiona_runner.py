@@ -99,7 +99,7 @@ def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -
 
 
 def mission_spec(sc: sk.MissionScenario) -> mspec.MissionSpec:
-    phases = []
+    phases: list = []
     for ph in sc.phases:
         if isinstance(ph, sk.SeparationPhase):
             phases.append(mspec.SeparationPhase(name=ph.name, dv_each_m_s=ph.dv_each_m_s,

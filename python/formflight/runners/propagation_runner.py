@@ -33,7 +33,8 @@ def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag):
     h = sc.dynamics.step_s
     every = max(1, int(round(sc.output_step_s / h)))
     chunk = every * h * max(1, int(_RK4_CHUNK_S // (every * h)))
-    times, states = [0.0], [np.asarray(x0, dtype=float)]
+    times: list = [0.0]
+    states = [np.asarray(x0, dtype=float)]
     t0, x = 0.0, np.asarray(x0, dtype=float)
     while duration - t0 > 1e-9 * max(1.0, duration):
         span = min(chunk, duration - t0)

@@ -5,22 +5,24 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
-# EGM2008 values (python/formflight/gravity.py); kept here so checking a file needs no Rust.
-EARTH_RADIUS_M = 6378136.3
-EARTH_MU_M3_S2 = 3.986004415e14
+from formflight import _core
+
+# EGM2008 values, from the core (astro/constants.rs).
+EARTH_RADIUS_M = _core.EGM2008_RADIUS_M
+EARTH_MU_M3_S2 = _core.EGM2008_GM_M3_S2
 # Perigee and apogee altitudes the force models are built for: below ~100 km an orbit decays
 # within a revolution; above ~2000 km the zonal-only gravity and the exponential atmosphere
 # are no longer the dominant terms (third bodies, resonances) and the defaults stop being LEO.
 MIN_PERIGEE_ALTITUDE_M = 100e3
 MAX_APOGEE_ALTITUDE_M = 2000e3
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION: Literal[1] = 1
 
 
 @dataclass(frozen=True)
@@ -66,7 +68,7 @@ class Strict(BaseModel):
         """Cross-field checks of this table; `path` is the table's dotted location."""
         return iter(())
 
-    def model_copy(self, *, update: dict[str, Any] | None = None, deep: bool = False):
+    def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False):
         """A copy with `update` applied and checked like a file: each key and the rules
         across keys (pydantic's own model_copy skips validation)."""
         copy = super().model_copy(update=update, deep=deep)
@@ -93,8 +95,6 @@ def core_problems(config: dict, path: str, *, skip: str = "", strip: str = "",
     """The core's cross-key problems of `config` (a `to_core()` dict) as Problems under
     `path`, each with the value the model holds; keys starting with `skip` are left out,
     `strip` is cut from the front of the others."""
-    from formflight import _core
-
     for key, _shown, allowed in getattr(_core, check)(json.dumps(config)):
         if skip and key.startswith(skip):
             continue

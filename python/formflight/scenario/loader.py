@@ -36,7 +36,7 @@ class ScenarioError(InputError):
         super().__init__("\n".join(p.line() for p in problems), first.path, first.value, first.allowed)
 
 
-def _allowed(err: dict) -> str:
+def _allowed(err: Any) -> str:
     t, ctx = err["type"], err.get("ctx") or {}
     if t in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
         op = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<", "less_than_equal": "<="}[t]

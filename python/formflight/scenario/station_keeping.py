@@ -9,6 +9,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.scenario.base import ScenarioBase
 from formflight.scenario.common import (
     ChiefOrbit,
@@ -23,7 +24,7 @@ from formflight.scenario.common import (
 )
 
 # Rocket equation: the propellant that gives 14.22 m/s (section 2.2) to a 7 kg deputy at Isp 35 s.
-CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * 9.80665)))
+CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * STANDARD_GRAVITY_M_S2)))
 
 # Eyer 2010, section 6: the PWM approximation breaks down above this period (the rule
 # itself is the core's, config/spacecraft.rs).
@@ -98,12 +99,13 @@ class Lqr(Strict):
 
 
 class Gps(Strict):
-    """GPS noise (1-sigma per axis) and blackouts (Eyer 2010, sections 2.3 and 7)."""
+    """GPS noise (1-sigma per axis) and blackouts (Eyer 2010, sections 2.3 and 7); the noise
+    defaults are the middle of the paper's ranges (2-5 m, 5-10 cm/s, 2-5 cm, 1-3 cm/s)."""
 
     measurement_period_s: Real = Field(5.0, gt=0, description="Time between GPS fixes [s].")
-    abs_pos_sigma_m: Real = Field(3.0, ge=0, description="Absolute position noise [m].")
-    abs_vel_sigma_m_s: Real = Field(0.05, ge=0, description="Absolute velocity noise [m/s].")
-    rel_pos_sigma_m: Real = Field(0.03, ge=0, description="Carrier-phase relative position noise [m].")
+    abs_pos_sigma_m: Real = Field(3.5, ge=0, description="Absolute position noise [m].")
+    abs_vel_sigma_m_s: Real = Field(0.075, ge=0, description="Absolute velocity noise [m/s].")
+    rel_pos_sigma_m: Real = Field(0.035, ge=0, description="Carrier-phase relative position noise [m].")
     rel_vel_sigma_m_s: Real = Field(0.02, ge=0, description="Relative velocity noise [m/s].")
     outages: bool = Field(True, description="Simulate GPS blackouts.")
     outages_per_orbit_min: Whole = Field(20, ge=0, description="Fewest outages per orbit [-].")
