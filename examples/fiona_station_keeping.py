@@ -10,23 +10,24 @@ from __future__ import annotations
 
 import sys
 
+import formflight as ff
 import matplotlib.pyplot as plt
 from _common import out_dir
-from formflight.fiona import FionaConfig, FormationSpec, NavigationConfig, run_station_keeping
+from formflight.scenario import Formation, Navigation, StationKeepingScenario
 
 PAPER = {"ato": (0.0595, 0.236), "pco": (0.0275, 0.0165)}  # dV per orbit [m/s], RMS error [m]
 
 
 def main(argv=None, orbits: int = 50):
     d = out_dir(argv)
-    cfg = FionaConfig()
     rows = []
     fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    for spec in (FormationSpec("ato", 1000.0), FormationSpec("pco", 100.0)):
-        for label, nav in (("perfect", None), ("hybrid", NavigationConfig())):
-            r = run_station_keeping(cfg, spec, orbits, navigation=nav)
+    for spec in (Formation(kind="ato", separation_m=1000.0), Formation(kind="pco", separation_m=100.0)):
+        for label in ("perfect", "hybrid"):
+            sc = StationKeepingScenario(formation=spec, orbits=orbits, navigation=Navigation(mode=label))
+            r = ff.run(sc)
             rows.append((spec, label, r))
-            t = r.history["t_s"] / cfg.period_s
+            t = r.history["t_s"] / sc.chief.period_s()
             ax[0 if spec.kind == "ato" else 1].plot(t, r.history["tracking_error_m"], lw=0.4, label=f"{label} navigation")
     for a, spec in zip(ax, ("1000 m ATO", "100 m PCO")):
         a.set_ylabel("tracking_error_m [m]")
@@ -39,9 +40,9 @@ def main(argv=None, orbits: int = 50):
     print(f"{'formation':<12}{'navigation':<12}{'dV/orbit m/s':>14}{'paper':>9}{'RMS err m':>11}{'paper':>9}")
     for spec, label, r in rows:
         pdv, perr = PAPER[spec.kind]
-        print(f"{spec.separation_m:>5.0f} m {spec.kind.upper():<6}{label:<12}{r.dv_per_orbit_m_s:>14.4f}{pdv:>9.4f}"
+        print(f"{spec.separation_m:>5.0f} m {spec.kind.upper():<6}{label:<12}{r.summary['dv_per_orbit_m_s']:>14.4f}{pdv:>9.4f}"
               f"{r.summary['rms_tracking_error_m']:>11.4f}{perr:>9.4f}")
-        assert r.error is None and r.summary["rms_tracking_error_m"] < (0.25 if label == "perfect" else 1.0)
+        assert r.summary["rms_tracking_error_m"] < (0.25 if label == "perfect" else 1.0)
     return rows
 
 
