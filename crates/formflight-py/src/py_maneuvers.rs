@@ -2,11 +2,10 @@
 //! the planner can start from exactly the state the simulation reaches (after a
 //! separation and its coast, or at a maneuver end for the target formation).
 
-use crate::convert::state_to_py;
+use crate::convert::{state_to_py, to_py_err};
 use crate::py_formation::{make_sim, parse_phases, setup, summary_dict, PyFormationConfig};
 use formflight_core::sim::phases::run_phases;
 use numpy::PyReadonlyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -38,7 +37,7 @@ fn maneuver_final_states<'py>(
             summaries,
         ))
     });
-    let (t, c, d, rel, mass, summaries) = res.map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let (t, c, d, rel, mass, summaries) = res.map_err(to_py_err)?;
     let out = PyDict::new_bound(py);
     out.set_item("t_s", t)?;
     out.set_item("chief", state_to_py(py, &c))?;

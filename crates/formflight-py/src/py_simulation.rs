@@ -6,7 +6,6 @@ use crate::py_formation::{make_sim, parse_phases, setup, summary_dict, PyFormati
 use formflight_core::sim::formation_sim::FormationSim;
 use formflight_core::sim::phases::run_phases_indexed;
 use numpy::{PyArray1, PyReadonlyArray1, ToPyArray};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -46,7 +45,9 @@ impl PySimulation {
         let (summaries, err) = py.allow_threads(move || run_phases_indexed(sim, &ph, k));
         self.phases_flown += 1;
         if let Some(e) = err {
-            return Err(PyValueError::new_err(format!("phase {k}: {e}")));
+            // Typed as the core said: InputError for a bad phase, SimulationStopped for a
+            // run that could not go on (the records so far stay in the simulation).
+            return Err(to_py_err(e));
         }
         summary_dict(py, &summaries[0])
     }

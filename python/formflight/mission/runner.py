@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from formflight import _core
+from formflight.errors import SimulationStopped
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
@@ -118,7 +119,11 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         nonlocal t_sim
         sim_phase_row.append(len(rows))
         t0 = time.perf_counter()
-        s = sim.run_phase(phase_dict)
+        try:
+            s = sim.run_phase(phase_dict)
+        except SimulationStopped as stop:
+            history, firings = sim.records()
+            raise stop.with_partial({"history": history, "firings": firings, "phases": rows}) from None
         t_sim += time.perf_counter() - t0
         return s
 
