@@ -371,3 +371,101 @@ impl SpacecraftConfig {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The CanX-4&5 tables as `to_core()` gives them for the default scenario.
+    const CANX45_TABLES: &str = r#"{
+        "chief": {"altitude_m": 650000.0, "a_m": null, "e": 0.001, "inc_deg": 98.0,
+                  "raan_deg": 0.0, "argp_deg": 0.0, "nu_deg": 0.0},
+        "dynamics": {"gravity_degree": 6, "drag": false, "ballistic_coeff_kg_m2": 80.0, "step_s": 1.0},
+        "deputy": {"wet_mass_kg": 7.0, "initial": null},
+        "thruster": {"thrust_n": 0.005, "isp_s": 35.0, "min_on_time_s": 0.02, "propellant_kg": 0.284,
+                     "magnitude_error_sigma_frac": 0.01, "direction_error_sigma_deg": 0.5},
+        "gnc": {"gnc_period_s": 5.0, "pwm_period_s": 65.0, "allow_unstable_pwm": false},
+        "attitude": {"slew_rate_deg_s": 3.0, "prediction": true, "horizon_s": 50.0},
+        "lqr": {"q_pos_scale": 1.0, "q_vel_scale": 1.0, "r_scale": 1.0},
+        "navigation": {"mode": "hybrid",
+            "gps": {"measurement_period_s": 5.0, "abs_pos_sigma_m": 3.5, "abs_vel_sigma_m_s": 0.075,
+                    "rel_pos_sigma_m": 0.035, "rel_vel_sigma_m_s": 0.02, "outages": true,
+                    "outages_per_orbit_min": 20, "outages_per_orbit_max": 50,
+                    "outage_duration_min_s": 5.0, "outage_duration_max_s": 360.0,
+                    "warm_start_s": 30.0, "tie_to_slews": false, "slew_threshold_deg": 30.0},
+            "ekf": {"chief_accel_noise_m_s2_per_sqrt_hz": 1e-8, "deputy_accel_noise_m_s2_per_sqrt_hz": 1e-8,
+                    "burn_error_sigma_frac": 0.01, "measurement_noise_scale": 1.0,
+                    "initial_pos_sigma_m": 1.0, "initial_vel_sigma_m_s": 0.01, "propagator_step_s": 5.0}}
+    }"#;
+
+    fn canx45() -> SpacecraftConfig {
+        serde_json::from_str(CANX45_TABLES).unwrap()
+    }
+
+    fn fields(c: &SpacecraftConfig) -> Vec<String> {
+        c.problems()
+            .into_iter()
+            .map(|e| match e {
+                FfError::InvalidInput { field, .. } => field,
+                other => panic!("{other:?}"),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn paper_settings_break_no_rule() {
+        assert!(canx45().validate().is_ok());
+    }
+
+    #[test]
+    fn each_cross_key_rule_names_its_key() {
+        let mut c = canx45();
+        c.gnc.pwm_period_s = 67.0; // not a multiple of 5 s
+        assert_eq!(fields(&c), ["gnc.pwm_period_s"]);
+        let mut c = canx45();
+        c.gnc.pwm_period_s = 160.0; // a multiple, but above the 155 s stability limit
+        assert_eq!(fields(&c), ["gnc.pwm_period_s"]);
+        c.gnc.allow_unstable_pwm = true;
+        assert!(fields(&c).is_empty());
+        let mut c = canx45();
+        c.dynamics.step_s = 2.0; // 5 s GNC is not a multiple of a 2 s step
+        assert_eq!(fields(&c), ["gnc.gnc_period_s"]);
+        let mut c = canx45();
+        c.attitude.horizon_s = 52.0;
+        assert_eq!(fields(&c), ["attitude.horizon_s"]);
+        let mut c = canx45();
+        c.thruster.propellant_kg = 7.0;
+        assert_eq!(fields(&c), ["thruster.propellant_kg"]);
+        let mut c = canx45();
+        c.navigation.gps.outages_per_orbit_min = 60;
+        assert_eq!(fields(&c), ["navigation.gps.outages_per_orbit_max"]);
+    }
+
+    #[test]
+    fn chief_perigee_below_100_km_is_refused() {
+        // a = R + 400 km, e = 0.05: perigee altitude 400e3 - 0.05 (R + 400e3) = 61 km.
+        let mut c = canx45();
+        c.chief.altitude_m = Some(400e3);
+        c.chief.e = 0.05;
+        assert_eq!(fields(&c), ["chief.altitude_m"]);
+    }
+
+    #[test]
+    fn unknown_and_missing_keys_are_refused() {
+        let extra = CANX45_TABLES.replace("\"step_s\": 1.0", "\"step_s\": 1.0, \"stepsize\": 1.0");
+        let e = serde_json::from_str::<SpacecraftConfig>(&extra).unwrap_err();
+        assert!(e.to_string().contains("unknown field `stepsize`"), "{e}");
+        let missing = CANX45_TABLES.replace("\"isp_s\": 35.0, ", "");
+        let e = serde_json::from_str::<SpacecraftConfig>(&missing).unwrap_err();
+        assert!(e.to_string().contains("missing field `isp_s`"), "{e}");
+    }
+
+    #[test]
+    fn mean_motion_is_keplerian() {
+        let c = canx45();
+        let a: f64 = 6378136.3 + 650e3;
+        let n = (3.986004415e14 / (a * a * a)).sqrt();
+        assert!((c.chief.mean_motion_rad_s() - n).abs() <= 1e-15 * n);
+        assert!((c.chief.period_s() - 2.0 * std::f64::consts::PI / n).abs() < 1e-9);
+    }
+}
