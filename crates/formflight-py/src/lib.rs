@@ -9,6 +9,7 @@ mod convert;
 mod py_astro;
 mod py_cluster;
 mod py_config;
+mod py_environment;
 mod py_formation;
 mod py_maneuvers;
 mod py_propagation;
@@ -26,5 +27,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_simulation::register(m)?;
     py_config::register(m)?;
     py_maneuvers::register(m)?;
+    py_environment::register(m)?;
     Ok(())
 }
