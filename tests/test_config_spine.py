@@ -85,7 +85,8 @@ def test_run_in_memory_gives_the_cli_summary(tmp_path):
     assert res.exit_code == 0, res.stdout + res.stderr
     cli = json.loads((tmp_path / "out" / "summary.json").read_text())
     mem = ff.run(ff.load(path), seed=4).summary
-    for timing in ("wall_time_s", "optimization_time_s"):
+    # Timings (wall and CPU) differ run to run; every figure else must agree.
+    for timing in [k for k in cli if k.endswith(("_time_s", "_cpu_s"))]:
         cli.pop(timing), mem.pop(timing)
     assert json.loads(json.dumps(mem)) == cli
 

@@ -59,6 +59,9 @@ class Gnc(Strict):
     gnc_period_s: Real = Field(5.0, gt=0, description="Navigation/guidance/control step [s].")
     pwm_period_s: Real = Field(65.0, gt=0, description="PWM cycle [s]; a multiple of gnc_period_s below 155 s.")
     allow_unstable_pwm: bool = Field(False, description="Accept pwm_period_s >= 155 s (for stability sweeps only).")
+    record_period_s: Real | None = Field(None, gt=0, description=(
+        "Period of the recorded history rows [s]; a whole multiple of gnc_period_s (default: gnc_period_s). "
+        "The flight does not depend on it; phases are rounded up to whole record periods."))
 
 
 class Attitude(Strict):

@@ -170,7 +170,7 @@ impl SpacecraftConfig {
             slew_rate_rad_s: a.slew_rate_deg_s.to_radians(),
             attitude_prediction: a.prediction,
             lqr: Lqr::from_row_major(&inputs.lqr_gain)?,
-            record_period_s: g.gnc_period_s,
+            record_period_s: g.record_period_s(),
             seed: inputs.seed,
             run: inputs.run,
         })
@@ -252,7 +252,7 @@ impl SpacecraftConfig {
     /// A whole number of record periods covering `orbits` [s]: the segment ends on the
     /// tick grid.
     pub fn duration_s(&self, orbits: f64) -> f64 {
-        let rec = self.gnc.gnc_period_s;
+        let rec = self.gnc.record_period_s();
         (orbits * self.chief.period_s() / rec).ceil() * rec
     }
 }

@@ -109,6 +109,14 @@ pub struct Gnc {
     pub gnc_period_s: f64,
     pub pwm_period_s: f64,
     pub allow_unstable_pwm: bool,
+    /// Record a history row every this many seconds (None: every GNC step).
+    pub record_period_s: Option<f64>,
+}
+
+impl Gnc {
+    pub fn record_period_s(&self) -> f64 {
+        self.record_period_s.unwrap_or(self.gnc_period_s)
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -320,6 +328,15 @@ impl SpacecraftConfig {
                 format!("a whole multiple of dynamics.step_s ({} s)", g(step)),
             ));
         }
+        if let Some(rec) = gn.record_period_s {
+            if !whole_multiple(rec / gnc) {
+                out.push(problem(
+                    "gnc.record_period_s",
+                    rec,
+                    format!("a whole multiple of gnc.gnc_period_s ({} s)", g(gnc)),
+                ));
+            }
+        }
         let horizon = self.attitude.horizon_s;
         if horizon >= pwm {
             out.push(problem(
@@ -384,7 +401,8 @@ mod tests {
         "deputy": {"wet_mass_kg": 7.0, "initial": null},
         "thruster": {"thrust_n": 0.005, "isp_s": 35.0, "min_on_time_s": 0.02, "propellant_kg": 0.284,
                      "magnitude_error_sigma_frac": 0.01, "direction_error_sigma_deg": 0.5},
-        "gnc": {"gnc_period_s": 5.0, "pwm_period_s": 65.0, "allow_unstable_pwm": false},
+        "gnc": {"gnc_period_s": 5.0, "pwm_period_s": 65.0, "allow_unstable_pwm": false,
+                "record_period_s": null},
         "attitude": {"slew_rate_deg_s": 3.0, "prediction": true, "horizon_s": 50.0},
         "lqr": {"q_pos_scale": 1.0, "q_vel_scale": 1.0, "r_scale": 1.0},
         "navigation": {"mode": "hybrid",
