@@ -11,6 +11,7 @@ mod py_cluster;
 mod py_config;
 mod py_environment;
 mod py_formation;
+mod py_gnss;
 mod py_maneuvers;
 mod py_propagation;
 mod py_relative;
@@ -27,6 +28,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_simulation::register(m)?;
     py_config::register(m)?;
     py_maneuvers::register(m)?;
+    py_gnss::register(m)?;
     py_environment::register(m)?;
     Ok(())
 }
