@@ -10,17 +10,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from formflight import _core
+from formflight.errors import SimulationStopped
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.mission.spec import (
     FormationPhase,
     MissionSpec,
     ReconfigurationPhase,
     SeparationPhase,
 )
-
-G0 = 9.80665
 
 
 @dataclass
@@ -64,7 +64,7 @@ class MissionResult:
 def dv_budget_from_propellant(config: FionaConfig) -> float:
     """Rocket-equation dV of the deputy's propellant [m/s]."""
     m0 = config.wet_mass_kg
-    return config.isp_s * G0 * math.log(m0 / (m0 - config.propellant_kg))
+    return config.isp_s * STANDARD_GRAVITY_M_S2 * math.log(m0 / (m0 - config.propellant_kg))
 
 
 def _arrival_error(sim, target: FormationSpec, config: FionaConfig) -> tuple[float, float]:
@@ -111,7 +111,9 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         cfg["navigation"] = navigation.core_dict(period, total_s)
     chief0 = config.chief_state0()
     sim = _core.FormationSimulation(cfg, chief0, chief0.copy())
-    rows, plans, warnings = [], [], []
+    rows: list[dict] = []
+    plans: list = []
+    warnings: list[str] = []
     t_sim = t_opt = c_sim = c_opt = 0.0
     phases = list(spec.phases)
     n_phase = len(phases)
@@ -122,7 +124,11 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         nonlocal t_sim, c_sim
         sim_phase_row.append(len(rows))
         t0, c0 = time.perf_counter(), time.process_time()
-        s = sim.run_phase(phase_dict)
+        try:
+            s = sim.run_phase(phase_dict)
+        except SimulationStopped as stop:
+            history, firings = sim.records()
+            raise stop.with_partial({"history": history, "firings": firings, "phases": rows}) from None
         t_sim += time.perf_counter() - t0
         c_sim += time.process_time() - c0
         return s
