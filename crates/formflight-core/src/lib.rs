@@ -9,6 +9,7 @@ pub mod astro;
 pub mod cluster;
 pub mod control;
 pub mod dynamics;
+pub mod environment;
 pub mod error;
 pub mod frames;
 pub mod guidance;
