@@ -11,6 +11,7 @@ pub mod harris_priester;
 pub mod shadow;
 pub mod third_body;
 pub mod truth_forces;
+pub mod truth_propagation;
 pub mod uniform_rotation_environment;
 #[cfg(test)]
 pub(crate) mod validation_csv;

@@ -1,0 +1,111 @@
+//! Propagating one spacecraft under the truth: a tight adaptive run for references, and
+//! the fixed-step RK4 the simulations use.
+
+use super::truth_forces::{SpacecraftBody, TruthForces, TruthRhs};
+use crate::environment::EnvironmentProvider;
+use crate::error::FfResult;
+use crate::integrators::{dop853_integrate, rk4_step};
+use crate::{State6, Vec3};
+
+/// States at each time of `t_out` [s since the provider's epoch] from `x0` at `t0_s`,
+/// with DOP853 at relative tolerance `rtol` and absolute tolerance `atol`.
+pub fn propagate_truth_dop853(
+    forces: &TruthForces,
+    provider: &dyn EnvironmentProvider,
+    body: SpacecraftBody,
+    t0_s: f64,
+    x0: &State6,
+    t_out: &[f64],
+    rtol: f64,
+    atol: f64,
+) -> FfResult<Vec<State6>> {
+    let rhs = TruthRhs {
+        forces,
+        provider,
+        body,
+        u_gcrf: Vec3::zeros(),
+    };
+    Ok(dop853_integrate(&rhs, t0_s, x0, t_out, rtol, atol, 0.0)?.0)
+}
+
+/// The state after `steps` RK4 steps of `h_s` from `x0` at `t0_s`.
+pub fn propagate_truth_rk4(
+    forces: &TruthForces,
+    provider: &dyn EnvironmentProvider,
+    body: SpacecraftBody,
+    t0_s: f64,
+    x0: &State6,
+    h_s: f64,
+    steps: usize,
+) -> State6 {
+    let rhs = TruthRhs {
+        forces,
+        provider,
+        body,
+        u_gcrf: Vec3::zeros(),
+    };
+    let mut x = *x0;
+    for k in 0..steps {
+        x = rk4_step(&rhs, t0_s + k as f64 * h_s, &x, h_s);
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::truth_forces::{DragModel, TruthForceConfig};
+    use crate::dynamics::validation_csv::rows;
+    use crate::dynamics::{AreaModel, SurfaceCoefficients, UniformRotationEnvironment};
+    use crate::Mat3;
+
+    /// The world and spacecraft of `validation/orekit/make_truth_day_reference.py`.
+    fn orekit_case() -> (TruthForces, UniformRotationEnvironment, SpacecraftBody) {
+        let forces = TruthForces::build(TruthForceConfig {
+            gravity_degree: 20,
+            gravity_order: 20,
+            sun: true,
+            moon: true,
+            drag: DragModel::HarrisPriester { exponent: 6.0 },
+            srp: true,
+            shadow: true,
+            area: AreaModel::Cannonball { area_m2: 0.04 },
+            surface: SurfaceCoefficients {
+                drag_coefficient: 2.2,
+                reflectivity_coefficient: 1.3,
+                specular_reflectivity: 0.0,
+                diffuse_reflectivity: 0.0,
+            },
+        })
+        .unwrap();
+        let world = UniformRotationEnvironment {
+            angle0_rad: 1.0,
+            rate_rad_s: 7.292115e-5,
+            sun_pos_gcrf_m: Vec3::new(1.2e11, -0.8e11, 0.35e11),
+            moon_pos_gcrf_m: Vec3::new(-2.9e8, 2.4e8, -0.9e8),
+        };
+        let body = SpacecraftBody {
+            mass_kg: 6.5,
+            body_from_gcrf: Mat3::identity(),
+        };
+        (forces, world, body)
+    }
+
+    #[test]
+    fn val_one_day_leo_full_truth_matches_orekit_within_1_m() {
+        let reference = rows("orekit/truth_day_leo.csv");
+        let (forces, world, body) = orekit_case();
+        let x0 = State6::from_row_slice(&reference[0][1..7]);
+        let t_out: Vec<f64> = reference.iter().map(|r| r[0]).collect();
+        let states =
+            propagate_truth_dop853(&forces, &world, body, 0.0, &x0, &t_out, 1e-13, 1e-9).unwrap();
+        let mut worst: f64 = 0.0;
+        for (x, r) in states.iter().zip(&reference) {
+            let d =
+                (x.fixed_rows::<3>(0) - State6::from_row_slice(&r[1..7]).fixed_rows::<3>(0)).norm();
+            worst = worst.max(d);
+        }
+        println!("one day, full truth vs Orekit: worst position difference {worst:.4e} m");
+        assert!(worst <= 1.0, "{worst} m");
+    }
+}
