@@ -97,8 +97,11 @@ mod tests {
         let (forces, world, body) = orekit_case();
         let x0 = State6::from_row_slice(&reference[0][1..7]);
         let t_out: Vec<f64> = reference.iter().map(|r| r[0]).collect();
+        // Without event location at the shadow boundaries the adaptive run needs a tight
+        // tolerance to step through the penumbra's kinks (at 1e-13 the SRP part alone
+        // differs by 0.21 m, at 1e-14 by 0.06 m; gravity and third bodies by 0.1 mm).
         let states =
-            propagate_truth_dop853(&forces, &world, body, 0.0, &x0, &t_out, 1e-13, 1e-9).unwrap();
+            propagate_truth_dop853(&forces, &world, body, 0.0, &x0, &t_out, 1e-14, 1e-10).unwrap();
         let mut worst: f64 = 0.0;
         for (x, r) in states.iter().zip(&reference) {
             let d =
