@@ -160,6 +160,7 @@ impl PyFormationConfig {
         let onboard = force_model(self.mu, self.radius_m, self.onboard_zonal.clone(), None)?;
         Ok(FormationConfig {
             truth_model: truth,
+            truth_world: None,
             onboard_model: onboard,
             step_s: self.step_s,
             gnc_period_s: self.gnc_period_s,

@@ -236,17 +236,21 @@ impl Rhs<6> for TruthRhs<'_> {
     }
 }
 
-/// Shared truth of a formation: the model and the world it is evaluated in.
+/// Shared truth of a formation: the model, the world it is evaluated in, and what the
+/// formation's own state does not carry.
 #[derive(Clone)]
 pub struct TruthWorld {
     pub forces: std::sync::Arc<TruthForces>,
     pub provider: std::sync::Arc<dyn EnvironmentProvider>,
+    /// Chief mass [kg] (the chief does not thrust; the deputy's mass is its thruster's).
+    pub chief_mass_kg: f64,
 }
 
 impl std::fmt::Debug for TruthWorld {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("TruthWorld")
             .field("forces", &self.forces.config)
+            .field("chief_mass_kg", &self.chief_mass_kg)
             .finish_non_exhaustive()
     }
 }

@@ -10,8 +10,11 @@ use crate::relative::references::Formation;
 /// Settings that hold for a whole run.
 #[derive(Debug, Clone)]
 pub struct FormationConfig {
-    /// Truth force model of both spacecraft.
+    /// Truth force model of both spacecraft (the zonal path; replaced in the truth
+    /// stepping by `truth_world` when that is set).
     pub truth_model: ForceModel,
+    /// Full truth forces (gravity field, Sun, Moon, drag, SRP) and their environment.
+    pub truth_world: Option<crate::dynamics::TruthWorld>,
     /// Onboard propagator model (attitude prediction, EKF time update).
     pub onboard_model: ForceModel,
     /// Truth integration step [s] (RK4).

@@ -13,6 +13,7 @@ use super::formation_config::{
 use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
+use super::truth_stepping::{pair_bodies, PairTruthRhs};
 use crate::actuators::{SlewModel, Thruster};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
@@ -256,6 +257,11 @@ impl FormationSim {
         let t0 = self.t_s();
         let t1 = s_from_ticks(self.t + self.step);
         let tm = &self.cfg.truth_model;
+        // Full truth: attitude and mass held over the step.
+        let truth = self.cfg.truth_world.as_ref().map(|w| {
+            let (c, d) = pair_bodies(w, &self.chief, &self.slew.axis_eci, self.thruster.mass_kg);
+            (w, c, d)
+        });
         let zero = Vec3::zeros();
         let (mut on_start, mut on_end, mut accel_on) = (f64::INFINITY, f64::NEG_INFINITY, zero);
         if let Some(fi) = &self.firing {
@@ -289,15 +295,28 @@ impl FormationSim {
             } else {
                 zero
             };
-            x = rk4_step(
-                &PairRhs {
-                    model: tm,
-                    u_deputy: u,
-                },
-                a,
-                &x,
-                b - a,
-            );
+            x = match &truth {
+                Some((world, chief, deputy)) => rk4_step(
+                    &PairTruthRhs {
+                        world,
+                        chief: *chief,
+                        deputy: *deputy,
+                        u_deputy: u,
+                    },
+                    a,
+                    &x,
+                    b - a,
+                ),
+                None => rk4_step(
+                    &PairRhs {
+                        model: tm,
+                        u_deputy: u,
+                    },
+                    a,
+                    &x,
+                    b - a,
+                ),
+            };
         }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(FfError::NumericalBlowup {
@@ -509,17 +528,18 @@ impl FormationSim {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::actuators::{PwmSettings, ThrusterSettings};
     use crate::astro::kepler::KeplerElements;
     use crate::control::Lqr;
     use crate::dynamics::{ForceModel, Gravity};
 
-    fn config() -> FormationConfig {
+    pub(in crate::sim) fn config() -> FormationConfig {
         let fm = ForceModel::new(Gravity::egm2008(2).unwrap(), None);
         FormationConfig {
             truth_model: fm.clone(),
+            truth_world: None,
             onboard_model: fm,
             step_s: 1.0,
             gnc_period_s: 5.0,

@@ -7,3 +7,4 @@ pub mod formation_sim;
 pub mod phases;
 pub mod recorder;
 pub mod ticks;
+mod truth_stepping;
