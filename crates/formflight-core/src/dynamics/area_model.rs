@@ -41,6 +41,16 @@ pub struct SurfaceCoefficients {
 }
 
 impl SurfaceCoefficients {
+    /// Coefficients of a cannonball: C_D and C_R, plates non-reflecting.
+    pub fn cannonball(drag_coefficient: f64, reflectivity_coefficient: f64) -> Self {
+        SurfaceCoefficients {
+            drag_coefficient,
+            reflectivity_coefficient,
+            specular_reflectivity: 0.0,
+            diffuse_reflectivity: 0.0,
+        }
+    }
+
     pub fn validate(&self) -> FfResult<()> {
         require_non_negative("drag_coefficient", self.drag_coefficient)?;
         if !(1.0..=2.0).contains(&self.reflectivity_coefficient) {
@@ -157,12 +167,7 @@ mod tests {
     use super::*;
 
     fn absorbing() -> SurfaceCoefficients {
-        SurfaceCoefficients {
-            drag_coefficient: 2.2,
-            reflectivity_coefficient: 1.0,
-            specular_reflectivity: 0.0,
-            diffuse_reflectivity: 0.0,
-        }
+        SurfaceCoefficients::cannonball(2.2, 1.0)
     }
 
     #[test]

@@ -22,12 +22,7 @@ fn cannonball(area_m2: f64, cr: f64, cd: f64) -> TruthForceConfig {
         srp: false,
         shadow: false,
         area: AreaModel::Cannonball { area_m2 },
-        surface: SurfaceCoefficients {
-            drag_coefficient: cd,
-            reflectivity_coefficient: cr,
-            specular_reflectivity: 0.0,
-            diffuse_reflectivity: 0.0,
-        },
+        surface: SurfaceCoefficients::cannonball(cd, cr),
     }
 }
 

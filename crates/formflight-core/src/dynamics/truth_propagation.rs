@@ -7,48 +7,46 @@ use crate::error::FfResult;
 use crate::integrators::{dop853_integrate, rk4_step};
 use crate::{State6, Vec3};
 
-/// States at each time of `t_out` [s since the provider's epoch] from `x0` at `t0_s`,
-/// with DOP853 at relative tolerance `rtol` and absolute tolerance `atol`.
-pub fn propagate_truth_dop853(
-    forces: &TruthForces,
-    provider: &dyn EnvironmentProvider,
-    body: SpacecraftBody,
-    t0_s: f64,
-    x0: &State6,
-    t_out: &[f64],
-    rtol: f64,
-    atol: f64,
-) -> FfResult<Vec<State6>> {
-    let rhs = TruthRhs {
-        forces,
-        provider,
-        body,
-        u_gcrf: Vec3::zeros(),
-    };
-    Ok(dop853_integrate(&rhs, t0_s, x0, t_out, rtol, atol, 0.0)?.0)
+/// One spacecraft in a truth world.
+#[derive(Clone, Copy)]
+pub struct TruthPropagation<'a> {
+    pub forces: &'a TruthForces,
+    pub provider: &'a dyn EnvironmentProvider,
+    pub body: SpacecraftBody,
 }
 
-/// The state after `steps` RK4 steps of `h_s` from `x0` at `t0_s`.
-pub fn propagate_truth_rk4(
-    forces: &TruthForces,
-    provider: &dyn EnvironmentProvider,
-    body: SpacecraftBody,
-    t0_s: f64,
-    x0: &State6,
-    h_s: f64,
-    steps: usize,
-) -> State6 {
-    let rhs = TruthRhs {
-        forces,
-        provider,
-        body,
-        u_gcrf: Vec3::zeros(),
-    };
-    let mut x = *x0;
-    for k in 0..steps {
-        x = rk4_step(&rhs, t0_s + k as f64 * h_s, &x, h_s);
+impl TruthPropagation<'_> {
+    fn rhs(&self) -> TruthRhs<'_> {
+        TruthRhs {
+            forces: self.forces,
+            provider: self.provider,
+            body: self.body,
+            u_gcrf: Vec3::zeros(),
+        }
     }
-    x
+
+    /// States at each time of `t_out` [s since the provider's epoch] from `x0` at `t0_s`,
+    /// with DOP853 at relative tolerance `rtol` and absolute tolerance `atol`.
+    pub fn dop853(
+        &self,
+        t0_s: f64,
+        x0: &State6,
+        t_out: &[f64],
+        rtol: f64,
+        atol: f64,
+    ) -> FfResult<Vec<State6>> {
+        Ok(dop853_integrate(&self.rhs(), t0_s, x0, t_out, rtol, atol, 0.0)?.0)
+    }
+
+    /// The state after `steps` RK4 steps of `h_s` from `x0` at `t0_s`.
+    pub fn rk4(&self, t0_s: f64, x0: &State6, h_s: f64, steps: usize) -> State6 {
+        let rhs = self.rhs();
+        let mut x = *x0;
+        for k in 0..steps {
+            x = rk4_step(&rhs, t0_s + k as f64 * h_s, &x, h_s);
+        }
+        x
+    }
 }
 
 #[cfg(test)]
@@ -70,12 +68,7 @@ mod tests {
             srp: true,
             shadow: true,
             area: AreaModel::Cannonball { area_m2: 0.04 },
-            surface: SurfaceCoefficients {
-                drag_coefficient: 2.2,
-                reflectivity_coefficient: 1.3,
-                specular_reflectivity: 0.0,
-                diffuse_reflectivity: 0.0,
-            },
+            surface: SurfaceCoefficients::cannonball(2.2, 1.3),
         })
         .unwrap();
         let world = UniformRotationEnvironment {
@@ -100,8 +93,12 @@ mod tests {
         // Without event location at the shadow boundaries the adaptive run needs a tight
         // tolerance to step through the penumbra's kinks (at 1e-13 the SRP part alone
         // differs by 0.21 m, at 1e-14 by 0.06 m; gravity and third bodies by 0.1 mm).
-        let states =
-            propagate_truth_dop853(&forces, &world, body, 0.0, &x0, &t_out, 1e-14, 1e-10).unwrap();
+        let prop = TruthPropagation {
+            forces: &forces,
+            provider: &world,
+            body,
+        };
+        let states = prop.dop853(0.0, &x0, &t_out, 1e-14, 1e-10).unwrap();
         let mut worst: f64 = 0.0;
         for (x, r) in states.iter().zip(&reference) {
             let d =

@@ -90,12 +90,7 @@ mod tests {
             srp: false,
             shadow: false,
             area: AreaModel::cube(0.2).unwrap(),
-            surface: SurfaceCoefficients {
-                drag_coefficient: 2.2,
-                reflectivity_coefficient: 1.3,
-                specular_reflectivity: 0.0,
-                diffuse_reflectivity: 0.0,
-            },
+            surface: SurfaceCoefficients::cannonball(2.2, 1.3),
         })
         .unwrap();
         TruthWorld {
