@@ -92,9 +92,11 @@ def main() -> None:
     from org.orekit.forces.drag import DragForce, IsotropicDrag
     from org.orekit.forces.gravity import HolmesFeatherstoneAttractionModel, ThirdBodyAttraction
     from org.orekit.forces.gravity.potential import GravityFieldFactory, ICGEMFormatReader
-    from org.orekit.forces.radiation import (ConicallyShadowedLightFluxModel,
-                                             IsotropicRadiationSingleCoefficient,
-                                             RadiationPressureModel)
+    from org.orekit.forces.radiation import (
+        ConicallyShadowedLightFluxModel,
+        IsotropicRadiationSingleCoefficient,
+        RadiationPressureModel,
+    )
     from org.orekit.frames import Frame, FramesFactory, Transform
     from org.orekit.models.earth.atmosphere import HarrisPriester
     from org.orekit.orbits import KeplerianOrbit, OrbitType, PositionAngleType

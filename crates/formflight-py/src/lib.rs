@@ -13,6 +13,7 @@ mod py_maneuvers;
 mod py_propagation;
 mod py_relative;
 mod py_simulation;
+mod py_truth;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -52,6 +52,8 @@ pub struct PyFormationConfig {
     seed: u64,
     run: u64,
     navigation: Option<PyNavConfig>,
+    /// Full truth forces (`[truth]`); None: the zonal truth.
+    truth: Option<crate::py_truth::PyTruthConfig>,
 }
 
 /// GPS, outage and EKF settings (see formflight.fiona.navigation for units and defaults).
@@ -160,7 +162,7 @@ impl PyFormationConfig {
         let onboard = force_model(self.mu, self.radius_m, self.onboard_zonal.clone(), None)?;
         Ok(FormationConfig {
             truth_model: truth,
-            truth_world: None,
+            truth_world: self.truth.as_ref().map(|t| t.world()).transpose()?,
             onboard_model: onboard,
             step_s: self.step_s,
             gnc_period_s: self.gnc_period_s,

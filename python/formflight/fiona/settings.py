@@ -88,6 +88,8 @@ class FionaConfig:
     gravity_degree: int = 6
     onboard_gravity_degree: int = 6
     drag_ballistic_coeff_kg_m2: float | None = None
+    # Full truth forces (formflight.scenario.truth.Truth.core_dict()); None: the zonal truth.
+    truth: dict | None = None
     # Timing.
     step_s: float = 1.0
     gnc_period_s: float = 5.0
@@ -193,7 +195,7 @@ class FionaConfig:
             slew_rate_rad_s=math.radians(self.slew_rate_deg_s),
             attitude_prediction=bool(self.attitude_prediction),
             lqr_gain=[float(v) for v in k.reshape(-1)], record_period_s=self.record_period_s,
-            seed=int(self.seed), run=int(self.run), navigation=None,
+            seed=int(self.seed), run=int(self.run), navigation=None, truth=self.truth,
         )
 
     def as_dict(self) -> dict:

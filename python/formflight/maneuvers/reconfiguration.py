@@ -117,6 +117,7 @@ def states_after_formation(config: FionaConfig, chief0, formation: FormationSpec
     c0 = float_array("chief0", chief0, (6,))
     dur = finite_positive("duration_s", duration_s)
     cfg = config.core_dict()
+    cfg["truth"] = None  # nominal states for planning: the onboard model
     coast = [dict(kind="coast", duration_s=dur)]
     run = _core.run_formation(cfg, c0, c0.copy(), coast)
     if run["error"]:

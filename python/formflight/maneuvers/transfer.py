@@ -38,6 +38,8 @@ def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None)
     cfg["magnitude_sigma"] = 0.0
     cfg["direction_sigma_rad"] = 0.0
     cfg["navigation"] = None
+    # Planning predicts with the onboard model, never the truth.
+    cfg["truth"] = None
     if deputy_mass_kg is not None:
         m = finite_positive("deputy_mass_kg", deputy_mass_kg)
         used = config.wet_mass_kg - m

@@ -36,7 +36,7 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
         min_on_time_s=t.min_on_time_s, thrust_magnitude_sigma=t.magnitude_error_sigma_frac,
         thrust_direction_sigma_deg=t.direction_error_sigma_deg, slew_rate_deg_s=a.slew_rate_deg_s,
         attitude_prediction=a.prediction, lqr_q_pos_scale=q_pos, lqr_q_vel_scale=q_vel, lqr_r_scale=sc.lqr.r_scale,
-        seed=int(seed), run=int(run))
+        seed=int(seed), run=int(run), truth=sc.truth.core_dict() if sc.truth is not None else None)
 
 
 def navigation_config(sc: sk.SpacecraftScenario) -> NavigationConfig | None:

@@ -20,6 +20,7 @@ from formflight.scenario.common import (
     Whole,
     join,
 )
+from formflight.scenario.truth import Truth
 
 # Rocket equation: the propellant that gives 14.22 m/s (section 2.2) to a 7 kg deputy at Isp 35 s.
 CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * 9.80665)))
@@ -149,6 +150,8 @@ class SpacecraftScenario(ScenarioBase):
 
     chief: ChiefOrbit = Field(default_factory=ChiefOrbit)
     dynamics: Dynamics = Field(default_factory=Dynamics)
+    truth: Truth | None = Field(None, description=(
+        "Truth force model of the simulated world (absent: the [dynamics] zonal model, the onboard one)."))
     deputy: Deputy = Field(default_factory=Deputy)
     thruster: Thruster = Field(default_factory=Thruster)
     gnc: Gnc = Field(default_factory=Gnc)
