@@ -260,7 +260,12 @@ impl GravityField {
     /// Potential per unit mass U (positive, U = GM/r for a point mass) [J/kg].
     pub fn potential(&self, r_itrf: &Vec3) -> f64 {
         let (mut v, mut w) = (Vec::new(), Vec::new());
-        self.vw_into(r_itrf, self.order, &mut v, &mut w);
+        self.vw_into(
+            r_itrf,
+            (self.order + 1).min(self.degree + 1),
+            &mut v,
+            &mut w,
+        );
         let mut u = 0.0;
         for n in 0..=self.degree {
             for m in 0..=n.min(self.order) {
@@ -271,14 +276,16 @@ impl GravityField {
     }
 
     /// Vbar, Wbar for degrees up to degree + 1 and orders up to `mmax`, packed by `idx`
-    /// (entries of higher order left zero).
+    /// (entries of higher order left as they were).
     fn vw_into(&self, r_itrf: &Vec3, mmax: usize, v: &mut Vec<f64>, w: &mut Vec<f64>) {
         let nmax = self.degree + 1;
+        // Every entry read later (orders <= mmax) is written below, so the buffers are only
+        // grown, never cleared: zeroing them cost as much as the recursion.
         let size = idx(nmax, nmax) + 1;
-        v.clear();
-        v.resize(size, 0.0);
-        w.clear();
-        w.resize(size, 0.0);
+        if v.len() < size {
+            v.resize(size, 0.0);
+            w.resize(size, 0.0);
+        }
         let r2 = r_itrf.norm_squared();
         let rho = self.radius_m / r2;
         let (x0, y0, z0) = (r_itrf.x * rho, r_itrf.y * rho, r_itrf.z * rho);

@@ -4,12 +4,7 @@ use crate::dynamics::uniform_rotation_environment::UniformRotationEnvironment;
 use crate::dynamics::validation_csv::rows;
 
 fn world(angle0_rad: f64) -> UniformRotationEnvironment {
-    UniformRotationEnvironment {
-        angle0_rad,
-        rate_rad_s: EARTH_ROTATION_RATE_RAD_S,
-        sun_pos_gcrf_m: Vec3::new(1.2e11, -0.8e11, 0.35e11),
-        moon_pos_gcrf_m: Vec3::new(-2.9e8, 2.4e8, -0.9e8),
-    }
+    UniformRotationEnvironment::validation_world(angle0_rad)
 }
 
 fn cannonball(area_m2: f64, cr: f64, cd: f64) -> TruthForceConfig {

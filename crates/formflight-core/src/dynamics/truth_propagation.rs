@@ -71,12 +71,7 @@ mod tests {
             surface: SurfaceCoefficients::cannonball(2.2, 1.3),
         })
         .unwrap();
-        let world = UniformRotationEnvironment {
-            angle0_rad: 1.0,
-            rate_rad_s: 7.292115e-5,
-            sun_pos_gcrf_m: Vec3::new(1.2e11, -0.8e11, 0.35e11),
-            moon_pos_gcrf_m: Vec3::new(-2.9e8, 2.4e8, -0.9e8),
-        };
+        let world = UniformRotationEnvironment::validation_world(1.0);
         let body = SpacecraftBody {
             mass_kg: 6.5,
             body_from_gcrf: Mat3::identity(),

@@ -14,6 +14,20 @@ pub struct UniformRotationEnvironment {
     pub moon_pos_gcrf_m: Vec3,
 }
 
+impl UniformRotationEnvironment {
+    /// The world of the stored Orekit runs (`validation/orekit/make_truth_day_reference.py`):
+    /// the Earth at `angle0_rad` turning at the IERS mean rate, the Sun at
+    /// (1.2e11, -0.8e11, 0.35e11) m and the Moon at (-2.9e8, 2.4e8, -0.9e8) m.
+    pub fn validation_world(angle0_rad: f64) -> Self {
+        UniformRotationEnvironment {
+            angle0_rad,
+            rate_rad_s: crate::astro::constants::EARTH_ROTATION_RATE_RAD_S,
+            sun_pos_gcrf_m: Vec3::new(1.2e11, -0.8e11, 0.35e11),
+            moon_pos_gcrf_m: Vec3::new(-2.9e8, 2.4e8, -0.9e8),
+        }
+    }
+}
+
 impl EnvironmentProvider for UniformRotationEnvironment {
     fn at(&self, t_s: f64) -> Environment {
         let th = self.angle0_rad + self.rate_rad_s * t_s;
