@@ -32,8 +32,25 @@ pub struct GravityField {
     /// Fully normalized Cbar_nm, Sbar_nm, packed by `idx(n, m)`, for n <= degree.
     cbar: Vec<f64>,
     sbar: Vec<f64>,
-    /// Recursion factors, packed by `idx(n, m)` up to degree + 1.
-    rec: Vec<RecursionFactors>,
+    /// Columns of order m = 0..=degree + 1 of the V, W buffers (n = m..=degree + 1),
+    /// stored one after the other so the recursion and the sums run through memory in order.
+    col_start: Vec<usize>,
+    /// Recursion factors a, b of each V entry, in the column layout.
+    rec_a: Vec<f64>,
+    rec_b: Vec<f64>,
+    /// The acceleration terms (n, m), m <= order, n = m..=degree, column by column.
+    terms: Vec<Term>,
+    term_start: Vec<usize>,
+}
+
+/// One (n, m) term of the acceleration sums: its coefficients and normalization factors.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Term {
+    c: f64,
+    s: f64,
+    up: f64,
+    down: f64,
+    z: f64,
 }
 
 /// Normalization-carrying factors of the recursion and of the acceleration sums.
@@ -211,6 +228,31 @@ impl GravityField {
                 rec[idx(n, m)] = k;
             }
         }
+        let mut col_start = Vec::with_capacity(nmax + 2);
+        let (mut rec_a, mut rec_b) = (Vec::new(), Vec::new());
+        for m in 0..=nmax {
+            col_start.push(rec_a.len());
+            for n in m..=nmax {
+                rec_a.push(rec[idx(n, m)].a);
+                rec_b.push(rec[idx(n, m)].b);
+            }
+        }
+        col_start.push(rec_a.len());
+        let (mut terms, mut term_start) = (Vec::new(), Vec::new());
+        for m in 0..=order {
+            term_start.push(terms.len());
+            for n in m..=degree {
+                let k = rec[idx(n, m)];
+                terms.push(Term {
+                    c: cbar[idx(n, m)],
+                    s: sbar[idx(n, m)],
+                    up: k.up,
+                    down: k.down,
+                    z: k.z,
+                });
+            }
+        }
+        term_start.push(terms.len());
         GravityField {
             mu,
             radius_m,
@@ -218,7 +260,11 @@ impl GravityField {
             order,
             cbar,
             sbar,
-            rec,
+            col_start,
+            rec_a,
+            rec_b,
+            terms,
+            term_start,
         }
     }
 
@@ -233,23 +279,30 @@ impl GravityField {
             let (v, w) = &mut *cell.borrow_mut();
             self.vw_into(r_itrf, (self.order + 1).min(self.degree + 1), v, w);
             let (mut ax, mut ay, mut az) = (0.0, 0.0, 0.0);
-            for n in 0..=self.degree {
-                for m in 0..=n.min(self.order) {
-                    let (c, s) = (self.cbar[idx(n, m)], self.sbar[idx(n, m)]);
-                    let k = self.rec[idx(n, m)];
-                    let up = idx(n + 1, m + 1);
-                    let same = idx(n + 1, m);
-                    if m == 0 {
-                        ax -= k.up * c * v[up];
-                        ay -= k.up * c * w[up];
-                    } else {
-                        let down = idx(n + 1, m - 1);
-                        ax +=
-                            k.up * (-c * v[up] - s * w[up]) + k.down * (c * v[down] + s * w[down]);
-                        ay +=
-                            k.up * (-c * w[up] + s * v[up]) + k.down * (-c * w[down] + s * v[down]);
+            for m in 0..=self.order.min(self.degree) {
+                let terms = &self.terms[self.term_start[m]..self.term_start[m + 1]];
+                // With k = n - m: V_{n+1,m+1} is entry k of column m+1, V_{n+1,m} entry
+                // k+1 of column m, V_{n+1,m-1} entry k+2 of column m-1.
+                let (vu, wu) = (&v[self.col_start[m + 1]..], &w[self.col_start[m + 1]..]);
+                let (vs, ws) = (&v[self.col_start[m] + 1..], &w[self.col_start[m] + 1..]);
+                if m == 0 {
+                    for (k, t) in terms.iter().enumerate() {
+                        ax -= t.up * t.c * vu[k];
+                        ay -= t.up * t.c * wu[k];
+                        az += t.z * (-t.c * vs[k] - t.s * ws[k]);
                     }
-                    az += k.z * (-c * v[same] - s * w[same]);
+                } else {
+                    let (vd, wd) = (
+                        &v[self.col_start[m - 1] + 2..],
+                        &w[self.col_start[m - 1] + 2..],
+                    );
+                    for (k, t) in terms.iter().enumerate() {
+                        ax += t.up * (-t.c * vu[k] - t.s * wu[k])
+                            + t.down * (t.c * vd[k] + t.s * wd[k]);
+                        ay += t.up * (-t.c * wu[k] + t.s * vu[k])
+                            + t.down * (-t.c * wd[k] + t.s * vd[k]);
+                        az += t.z * (-t.c * vs[k] - t.s * ws[k]);
+                    }
                 }
             }
             let g = self.mu / (self.radius_m * self.radius_m);
@@ -267,21 +320,22 @@ impl GravityField {
             &mut w,
         );
         let mut u = 0.0;
-        for n in 0..=self.degree {
-            for m in 0..=n.min(self.order) {
-                u += self.cbar[idx(n, m)] * v[idx(n, m)] + self.sbar[idx(n, m)] * w[idx(n, m)];
+        for m in 0..=self.order.min(self.degree) {
+            let terms = &self.terms[self.term_start[m]..self.term_start[m + 1]];
+            let c0 = self.col_start[m];
+            for (k, t) in terms.iter().enumerate() {
+                u += t.c * v[c0 + k] + t.s * w[c0 + k];
             }
         }
         self.mu / self.radius_m * u
     }
 
-    /// Vbar, Wbar for degrees up to degree + 1 and orders up to `mmax`, packed by `idx`
-    /// (entries of higher order left as they were).
+    /// Vbar, Wbar for degrees up to degree + 1 and orders up to `mmax`, in the column
+    /// layout (columns of higher order left as they were).
     fn vw_into(&self, r_itrf: &Vec3, mmax: usize, v: &mut Vec<f64>, w: &mut Vec<f64>) {
-        let nmax = self.degree + 1;
         // Every entry read later (orders <= mmax) is written below, so the buffers are only
         // grown, never cleared: zeroing them cost as much as the recursion.
-        let size = idx(nmax, nmax) + 1;
+        let size = self.rec_a.len();
         if v.len() < size {
             v.resize(size, 0.0);
             w.resize(size, 0.0);
@@ -290,25 +344,25 @@ impl GravityField {
         let rho = self.radius_m / r2;
         let (x0, y0, z0) = (r_itrf.x * rho, r_itrf.y * rho, r_itrf.z * rho);
         let rho_r = self.radius_m * rho;
-        v[0] = self.radius_m / r2.sqrt();
+        let (mut vd, mut wd) = (self.radius_m / r2.sqrt(), 0.0);
         for m in 0..=mmax {
+            let c = self.col_start[m];
             if m > 0 {
-                let k = self.rec[idx(m, m)].a;
-                let (vp, wp) = (v[idx(m - 1, m - 1)], w[idx(m - 1, m - 1)]);
-                v[idx(m, m)] = k * (x0 * vp - y0 * wp);
-                w[idx(m, m)] = k * (x0 * wp + y0 * vp);
+                let k = self.rec_a[c];
+                (vd, wd) = (k * (x0 * vd - y0 * wd), k * (x0 * wd + y0 * vd));
             }
-            for n in (m + 1)..=nmax {
-                let k = self.rec[idx(n, m)];
-                let i1 = idx(n - 1, m);
-                let (mut vn, mut wn) = (k.a * z0 * v[i1], k.a * z0 * w[i1]);
-                if n >= m + 2 {
-                    let i2 = idx(n - 2, m);
-                    vn -= k.b * rho_r * v[i2];
-                    wn -= k.b * rho_r * w[i2];
-                }
-                v[idx(n, m)] = vn;
-                w[idx(n, m)] = wn;
+            let len = self.col_start[m + 1] - c;
+            let (vc, wc) = (&mut v[c..c + len], &mut w[c..c + len]);
+            let (a, b) = (&self.rec_a[c..c + len], &self.rec_b[c..c + len]);
+            vc[0] = vd;
+            wc[0] = wd;
+            if len > 1 {
+                vc[1] = a[1] * z0 * vd;
+                wc[1] = a[1] * z0 * wd;
+            }
+            for k in 2..len {
+                vc[k] = a[k] * z0 * vc[k - 1] - b[k] * rho_r * vc[k - 2];
+                wc[k] = a[k] * z0 * wc[k - 1] - b[k] * rho_r * wc[k - 2];
             }
         }
     }
