@@ -67,17 +67,8 @@ mod tests {
     /// evaluated with 50-digit decimal arithmetic, which has no cancellation problem.
     #[test]
     fn val_matches_high_precision_direct_difference() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../validation/third_body/high_precision_reference.csv"
-        );
-        let text = std::fs::read_to_string(path).unwrap();
         let mut rows = 0;
-        for line in text
-            .lines()
-            .filter(|l| !l.starts_with('#') && !l.starts_with("gm"))
-        {
-            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        for v in crate::dynamics::validation_csv::rows("third_body/high_precision_reference.csv") {
             let r = Vec3::new(v[1], v[2], v[3]);
             let s = Vec3::new(v[4], v[5], v[6]);
             let reference = Vec3::new(v[7], v[8], v[9]);
