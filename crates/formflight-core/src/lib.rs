@@ -16,6 +16,10 @@ pub mod guidance;
 pub mod integrators;
 pub mod nav;
 pub mod propagation;
+/// The real-world environment provider and what it is built from; its files sit beside the
+/// `environment` contract, in `environment/real_world/`.
+#[path = "environment/real_world/mod.rs"]
+pub mod real_world;
 pub mod relative;
 pub mod rng;
 pub mod sim;
