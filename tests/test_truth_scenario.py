@@ -9,7 +9,7 @@ from formflight.runners.fiona_runner import fiona_config
 from formflight.scenario import StationKeepingScenario
 from formflight.scenario.loader import ScenarioError, validate_scenario
 
-ZONAL_ONLY = dict(gravity_degree=6, gravity_order=0, sun=False, moon=False, drag="none", srp=False)
+POINT_MASS = dict(gravity_degree=0, gravity_order=0, sun=False, moon=False, drag="none", srp=False)
 
 
 def _positions(result) -> np.ndarray:
@@ -17,11 +17,12 @@ def _positions(result) -> np.ndarray:
     return np.column_stack([h[f"deputy_pos_eci_{a}_m"] for a in "xyz"] + [h[f"chief_pos_eci_{a}_m"] for a in "xyz"])
 
 
-def test_a_zonal_cut_truth_flies_like_the_zonal_dynamics():
-    # The truth world's EGM2008 field cut to J2..J6 (order 0) against the closed-form zonal
-    # path of [dynamics]: two implementations of the same physics, with the controller on.
-    base = StationKeepingScenario(orbits=1)
-    cut = StationKeepingScenario(orbits=1, truth=ZONAL_ONLY)
+def test_a_point_mass_truth_flies_like_the_point_mass_dynamics():
+    # The truth world's field cut to its central term, evaluated in ITRF at the scenario
+    # epoch, against the [dynamics] point mass in GCRF: the same physics by two paths (a
+    # point mass does not see the Earth's orientation), with the controller on.
+    base = StationKeepingScenario(orbits=1, dynamics={"gravity_degree": 1})
+    cut = StationKeepingScenario(orbits=1, dynamics={"gravity_degree": 1}, truth=POINT_MASS)
     a = run_station_keeping(fiona_config(base, seed=0), orbits=1, settle_orbits=0.0)
     b = run_station_keeping(fiona_config(cut, seed=0), orbits=1, settle_orbits=0.0)
     assert a.error is None and b.error is None
@@ -32,6 +33,7 @@ def test_full_truth_changes_the_flight_and_keeps_the_onboard_model():
     full = StationKeepingScenario(orbits=1, truth={})
     cfg = fiona_config(full, seed=0)
     assert cfg.truth["gravity_degree"] == 20 and cfg.truth["area_model"] == "cube"
+    assert cfg.truth["epoch"] == full.epoch and cfg.truth["duration_s"] > full.orbits * 5000
     assert cfg.onboard_gravity_degree == 6  # the flight software keeps J2..J6
     a = run_station_keeping(fiona_config(StationKeepingScenario(orbits=1), seed=0), orbits=1, settle_orbits=0.0)
     b = run_station_keeping(cfg, orbits=1, settle_orbits=0.0)

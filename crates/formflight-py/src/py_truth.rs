@@ -1,12 +1,11 @@
 //! The `[truth]` table as the core's truth world (formflight.scenario.truth.Truth).
 
 use crate::convert::to_py_err;
-use formflight_core::astro::constants::EARTH_ROTATION_RATE_RAD_S;
 use formflight_core::dynamics::{
     AreaModel, DragModel, SurfaceCoefficients, TruthForceConfig, TruthForces, TruthWorld,
-    UniformRotationEnvironment,
 };
-use formflight_core::{FfError, Vec3};
+use formflight_core::real_world::EnvironmentConfig;
+use formflight_core::FfError;
 use pyo3::prelude::*;
 use std::sync::Arc;
 
@@ -29,6 +28,12 @@ pub struct PyTruthConfig {
     specular_reflectivity: f64,
     diffuse_reflectivity: f64,
     chief_mass_kg: f64,
+    /// The scenario's `epoch`, `time_scale` and `eop_file`.
+    epoch: String,
+    time_scale: String,
+    eop_file: Option<String>,
+    /// Length of the run the environment is tabulated over [s] (beyond it, computed afresh).
+    duration_s: f64,
 }
 
 impl PyTruthConfig {
@@ -79,15 +84,15 @@ impl PyTruthConfig {
         .map_err(to_py_err)?;
         formflight_core::error::require_positive("truth.chief_mass_kg", self.chief_mass_kg)
             .map_err(to_py_err)?;
-        // The simple world until the epoch-driven Earth orientation and ephemerides are
-        // wired: the Earth turning uniformly, the Sun at 1 AU on +x, the Moon at its mean
-        // distance on +y (documented in docs/models/truth_and_onboard_models.md).
-        let provider = UniformRotationEnvironment {
-            angle0_rad: 0.0,
-            rate_rad_s: EARTH_ROTATION_RATE_RAD_S,
-            sun_pos_gcrf_m: Vec3::new(149_597_870_700.0, 0.0, 0.0),
-            moon_pos_gcrf_m: Vec3::new(0.0, 384_400e3, 0.0),
-        };
+        // The real sky at the scenario's epoch: IAU 2006/2000A Earth orientation with the
+        // EOP file (zeros by default), the Sun and Moon series.
+        let provider = EnvironmentConfig {
+            epoch: self.epoch.clone(),
+            time_scale: self.time_scale.clone(),
+            eop_file: self.eop_file.clone(),
+        }
+        .build(self.duration_s)
+        .map_err(to_py_err)?;
         Ok(TruthWorld {
             forces: Arc::new(forces),
             provider: Arc::new(provider),

@@ -4,6 +4,7 @@ report)."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +37,19 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
         min_on_time_s=t.min_on_time_s, thrust_magnitude_sigma=t.magnitude_error_sigma_frac,
         thrust_direction_sigma_deg=t.direction_error_sigma_deg, slew_rate_deg_s=a.slew_rate_deg_s,
         attitude_prediction=a.prediction, lqr_q_pos_scale=q_pos, lqr_q_vel_scale=q_vel, lqr_r_scale=sc.lqr.r_scale,
-        seed=int(seed), run=int(run), truth=sc.truth.core_dict() if sc.truth is not None else None)
+        seed=int(seed), run=int(run), truth=truth_dict(sc))
+
+
+def truth_dict(sc: sk.SpacecraftScenario) -> dict | None:
+    """The `[truth]` table for the core with the run's place in time: the scenario epoch,
+    and the run length the Earth orientation and ephemerides are tabulated over."""
+    if sc.truth is None:
+        return None
+    o = sc.chief
+    period = 2 * math.pi * math.sqrt(o.semi_major_axis_m() ** 3 / 3.986004415e14)
+    orbits = sc.orbits if isinstance(sc, sk.StationKeepingScenario) else sc.total_orbits()
+    return {**sc.truth.core_dict(), "epoch": sc.epoch, "time_scale": sc.time_scale,
+            "eop_file": sc.eop_file, "duration_s": (float(orbits) + 1.0) * period}
 
 
 def navigation_config(sc: sk.SpacecraftScenario) -> NavigationConfig | None:

@@ -4,7 +4,8 @@ onboard J2..J6 model the flight software carries (EKF prediction, references, pl
 Absent, the truth is the `[dynamics]` zonal model. Present, the truth stepping applies the
 EGM2008 field to `gravity_degree` x `gravity_order`, the Sun and Moon, drag and solar
 radiation pressure on a cannonball or on the 20 cm cube's six facets at the spacecraft's
-attitude, the deputy's mass falling as it spends propellant (docs/models/truth_and_onboard_models.md).
+attitude, the deputy's mass falling as it spends propellant, in the real sky of the
+scenario's `epoch` (docs/models/truth_and_onboard_models.md).
 """
 
 from __future__ import annotations
