@@ -10,6 +10,7 @@ mod py_astro;
 mod py_cluster;
 mod py_environment;
 mod py_formation;
+mod py_gnss;
 mod py_maneuvers;
 mod py_propagation;
 mod py_relative;
@@ -26,6 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_cluster::register(m)?;
     py_simulation::register(m)?;
     py_maneuvers::register(m)?;
+    py_gnss::register(m)?;
     py_environment::register(m)?;
     Ok(())
 }
