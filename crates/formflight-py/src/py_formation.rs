@@ -196,6 +196,18 @@ fn get<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str, ctx: &str) 
     }
 }
 
+/// An optional number: absent or None gives None.
+fn optional_f64(d: &Bound<'_, PyDict>, key: &str, ctx: &str) -> PyResult<Option<f64>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => {
+            Ok(Some(v.extract::<f64>().map_err(|e| {
+                PyValueError::new_err(format!("{ctx}.{key}: {e}"))
+            })?))
+        }
+        _ => Ok(None),
+    }
+}
+
 fn vec3(v: [f64; 3]) -> Vec3 {
     Vec3::new(v[0], v[1], v[2])
 }
@@ -245,6 +257,8 @@ pub fn parse_phases(list: &Bound<'_, PyList>) -> PyResult<Vec<Phase>> {
                         reference,
                         duration_s: get(d, "duration_s", &ctx)?,
                         start_on_reference: get(d, "start_on_reference", &ctx)?,
+                        handoff_saturation_ratio: optional_f64(d, "handoff_saturation_ratio", &ctx)?
+                            .unwrap_or(f64::INFINITY),
                     },
                     settle_s: get(d, "settle_s", &ctx)?,
                 }
@@ -276,6 +290,8 @@ pub fn summary_dict<'py>(py: Python<'py>, s: &SegmentSummary) -> PyResult<Bound<
     d.set_item("rms_tracking_error_m", s.rms_tracking_error_m)?;
     d.set_item("max_tracking_error_m", s.max_tracking_error_m)?;
     d.set_item("firings", s.firings)?;
+    d.set_item("handed_off", s.handed_off)?;
+    d.set_item("max_saturation_ratio", s.max_saturation_ratio)?;
     Ok(d)
 }
 

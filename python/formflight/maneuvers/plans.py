@@ -19,7 +19,7 @@ import numpy as np
 from formflight._checks import finite_non_negative, finite_positive, float_array
 from formflight.fiona.settings import FormationSpec
 
-METHODS = ("optimized", "baseline")
+METHODS = ("optimized", "baseline", "multi_arc")
 
 # Arrival constraints of the paper (section 8): each position component [m] and each
 # velocity component [m/s] of the arrival error.

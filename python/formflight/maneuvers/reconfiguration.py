@@ -35,7 +35,7 @@ MISSION_FORMATIONS = (
 )
 MISSION_RECONFIGURATIONS = (("ATO -> ATO", 0, 1), ("ATO -> PCO", 1, 2), ("PCO -> PCO", 2, 3))
 
-PLAN_METHODS = ("optimized", "baseline")
+PLAN_METHODS = ("optimized", "baseline", "multi_arc")
 
 
 def default_duration_s(config: FionaConfig, orbits: float = 1.0) -> float:
@@ -53,7 +53,8 @@ def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: Formation
     reference state of `target` at the maneuver end.
 
     method: "optimized" (eq. 28 burns, SQP start times, checked in the J2..J6
-    propagation) or "baseline" (impulsive HCW, centred finite burns). duration_s: the
+    propagation), "baseline" (impulsive HCW, centred finite burns) or "multi_arc"
+    (a linear program over many short burns, for corrections too large for two burns). duration_s: the
     maneuver duration [s], one orbit by default. deputy_mass_kg: the deputy's mass at the
     start (default: the wet mass). Further options go to the method (`plan_optimized`).
     """
@@ -65,6 +66,10 @@ def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: Formation
         if options:
             raise ValueError(f"method = 'baseline' takes no options; got {sorted(options)}")
         plan = plan_baseline(p)
+    elif method == "multi_arc":
+        from formflight.maneuvers.multi_arc import plan_multi_arc
+
+        plan = plan_multi_arc(p, **options)
     else:
         plan = plan_optimized(p, **options)
     # Where the plan starts from, so that it can be re-flown or checked later.

@@ -67,6 +67,10 @@ pub struct FormationSegment {
     /// Reset the deputy onto the reference at the start (a station-keeping study);
     /// false in a mission, where the deputy arrives by a maneuver.
     pub start_on_reference: bool,
+    /// End the segment at a PWM period start whose command exceeds the PWM authority by
+    /// more than this factor, for the sequencer to plan a correction
+    /// (control/saturation.rs); infinite: never.
+    pub handoff_saturation_ratio: f64,
 }
 
 /// A planned finite burn of a maneuver, times from the maneuver start.
@@ -95,4 +99,8 @@ pub struct SegmentSummary {
     pub rms_tracking_error_m: f64,
     pub max_tracking_error_m: f64,
     pub firings: usize,
+    /// Station keeping ended early to hand a large error to a planned correction.
+    pub handed_off: bool,
+    /// Largest command over the PWM authority seen at a period start [-].
+    pub max_saturation_ratio: f64,
 }

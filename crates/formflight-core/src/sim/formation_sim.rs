@@ -15,6 +15,9 @@ use super::recorder::Recorder;
 use super::rng::{stream, Component};
 use super::ticks::{s_from_ticks, ticks_from_s, RateGroup};
 use crate::actuators::{on_time_s, SlewModel, Thruster};
+use crate::control::saturation::{
+    limit_keeping_direction, pwm_authority_m_s2, saturation_ratio, validate_handoff_ratio,
+};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -178,6 +181,8 @@ pub struct FormationSim {
     ref_hill: State6,
     tracking_error_m: f64,
     phase_index: usize,
+    /// A navigation update already made at this tick (a segment handed off after it).
+    nav_done_at: Option<i64>,
 }
 
 impl FormationSim {
@@ -263,6 +268,7 @@ impl FormationSim {
             ref_hill: r,
             tracking_error_m: 0.0,
             phase_index: 0,
+            nav_done_at: None,
         })
     }
 
@@ -307,6 +313,9 @@ impl FormationSim {
     }
 
     fn navigate(&mut self) {
+        if self.nav_done_at.take() == Some(self.t) {
+            return;
+        }
         let t = self.t_s();
         // Parts of one firing in consecutive steps merge into one part per interval.
         let mut burns: Vec<KnownBurn> = Vec::with_capacity(self.pending_burns.len());
@@ -579,13 +588,19 @@ impl FormationSim {
     ) -> FfResult<(Vec3, Vec3, State6)> {
         let rel = rel_state_hill_model(&self.cfg.onboard_model, chief, deputy);
         let xref = tracker.state(chief)?;
-        let u = self.cfg.lqr.command(&rel, &xref);
+        // What the PWM can realize, in the LQR's direction (the on-time is the same).
+        let u = limit_keeping_direction(&self.cfg.lqr.command(&rel, &xref), self.authority());
         let dir = if u.norm() > 0.0 {
             eci_from_hill(chief) * u.normalize()
         } else {
             self.slew.target_eci
         };
         Ok((u, dir, xref))
+    }
+
+    /// PWM authority at the deputy's current mass [m/s^2].
+    fn authority(&self) -> f64 {
+        pwm_authority_m_s2(self.thruster.max_accel_m_s2(), &self.cfg.pwm)
     }
 
     /// The control state of eq. 21: what the navigation hands the controller, with the
@@ -625,6 +640,7 @@ impl FormationSim {
             rms_tracking_error_m: rms_m,
             max_tracking_error_m: max_m,
             firings: self.firings.len() - mark.3,
+            ..Default::default()
         }
     }
 
@@ -641,6 +657,7 @@ impl FormationSim {
                 "must be a finite duration > 0 s",
             ));
         }
+        validate_handoff_ratio(seg.handoff_saturation_ratio)?;
         let mu = self.cfg.truth_model.gravity.mu;
         let truth_tracker0 = ReferenceTracker::new(
             seg.formation,
@@ -676,6 +693,7 @@ impl FormationSim {
         let mark = self.mark();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
         let mut planned: Option<(f64, Vec3)> = None;
+        let (mut handed_off, mut max_ratio) = (false, 0.0f64);
         while self.t < end {
             let local = self.t - start;
             if self.gnc.fires(local) {
@@ -709,6 +727,17 @@ impl FormationSim {
                     max_err = max_err.max(self.tracking_error_m);
                 }
                 let in_period = local - pwm.period_start(local);
+                if in_period == 0 && self.firing.is_none() {
+                    let (rel, r) = (self.last_nav.rel_hill, self.ref_hill);
+                    let ratio = saturation_ratio(&self.cfg.lqr.command(&rel, &r), self.authority());
+                    max_ratio = max_ratio.max(ratio);
+                    if ratio > seg.handoff_saturation_ratio {
+                        // The next segment starts at this tick with this navigation update.
+                        handed_off = true;
+                        self.nav_done_at = Some(self.t);
+                        break;
+                    }
+                }
                 if in_period < window && self.firing.is_none() {
                     // Plan (period start) or re-target (while slewing).
                     let horizon = if self.cfg.attitude_prediction {
@@ -754,7 +783,10 @@ impl FormationSim {
         } else {
             f64::NAN
         };
-        Ok(self.summary_since(&mark, start, rms, max_err))
+        let mut s = self.summary_since(&mark, start, rms, max_err);
+        s.handed_off = handed_off;
+        s.max_saturation_ratio = max_ratio;
+        Ok(s)
     }
 
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is

@@ -1,0 +1,177 @@
+"""Station keeping with a hand-off of large errors to a planned two-impulse correction.
+
+The LQR flies an error only while its command stays within `handoff_ratio` times the PWM
+authority U_max T_w / T. Beyond it the saturated loop is unstable in the orbit plane
+(docs/models/saturation_station_keeping.md), so the core ends the station-keeping segment
+at that PWM period start, this sequencer plans a two-burn transfer onto the formation's
+reference (the eq. 28 / SQP planner the mission's reconfigurations use) from the flight
+software's estimates, flies it, and resumes station keeping for the time left.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from dataclasses import dataclass, field
+
+from formflight.fiona.settings import FionaConfig, FormationSpec
+from formflight.fiona.station_keeping import formation_phase
+
+# Command over PWM authority above which the LQR hands off. The loop saturates at 1; the
+# equivalent-gain analysis puts in-plane instability above about 4.8, and the LQR alone
+# was seen to diverge from 4.7 (50 m radial); 2 keeps a factor 2.4 from the analysis
+# (docs/models/saturation_station_keeping.md).
+HANDOFF_SATURATION_RATIO = 2.0
+# Re-plans within one correction, at most.
+_MAX_REPLANS = 10
+
+
+@dataclass
+class HandoffRecord:
+    """One hand-off: when, how saturated the command was, and the correction flown."""
+
+    t_s: float
+    saturation_ratio: float
+    dv_m_s: float
+    duration_s: float
+    following_max_saturation_ratio: float | None = None
+
+
+@dataclass
+class SupervisedSummary:
+    """Totals over every segment of one formation phase; the tracking statistics are those
+    of the last station-keeping segment."""
+
+    start_s: float
+    end_s: float
+    dv_m_s: float
+    rms_tracking_error_m: float
+    max_tracking_error_m: float
+    firings: int
+    handoffs: list = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        return dict(start_s=self.start_s, end_s=self.end_s, dv_m_s=self.dv_m_s,
+                    rms_tracking_error_m=self.rms_tracking_error_m, max_tracking_error_m=self.max_tracking_error_m,
+                    firings=self.firings, handoffs=[vars(h) for h in self.handoffs])
+
+
+def _whole(t_s: float, grid_s: float) -> float:
+    return math.ceil(t_s / grid_s - 1e-9) * grid_s
+
+
+def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec, duration_s: float, settle_s: float,
+                             *, handoff_ratio: float = HANDOFF_SATURATION_RATIO, transfer_orbits: float = 2.0,
+                             method: str = "optimized", max_handoffs: int = 3, max_transfer_orbits: float = 3.0,
+                             planner=None, fly=None) -> SupervisedSummary:
+    """Hold `formation` for `duration_s` [s] on the core simulation `sim`
+    (`_core.FormationSimulation`), handing errors beyond `handoff_ratio` to a planned
+    transfer of `transfer_orbits` orbits (at most `max_handoffs` times; after that the LQR
+    keeps the error). A correction whose burns do not fit in the window is planned over
+    a window 1.5 times longer, up to `max_transfer_orbits`. `fly(phase)` flies one core phase (default `sim.run_phase`);
+    `planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=)` plans
+    a transfer (default `plan_reconfiguration`)."""
+    if not (handoff_ratio > 0):
+        raise ValueError(f"handoff_ratio = {handoff_ratio!r}: must be > 0 (command over PWM authority)")
+    if not (math.isfinite(transfer_orbits) and transfer_orbits > 0):
+        raise ValueError(f"transfer_orbits = {transfer_orbits!r}: must be a finite number of orbits > 0")
+    if planner is None:
+        from formflight.maneuvers import plan_reconfiguration as planner
+    fly = sim.run_phase if fly is None else fly
+    grid = config.record_period_s
+    transfer_s = _whole(transfer_orbits * config.period_s, grid)
+    left = _whole(duration_s, grid)
+    start = float(sim.t_s())
+    dv, firings, handoffs = 0.0, 0, []
+    settle = settle_s
+    while True:
+        # Hand off only while a transfer still fits before the phase ends.
+        ratio = handoff_ratio if (len(handoffs) < max_handoffs and left > config.period_s + grid) else math.inf
+        phase = formation_phase(formation, config.e, left, settle, False)
+        phase["handoff_saturation_ratio"] = ratio
+        s = fly(phase)
+        dv += s["dv_m_s"]
+        firings += s["firings"]
+        left = _whole(left - (s["end_s"] - s["start_s"]), grid)
+        if handoffs and handoffs[-1].following_max_saturation_ratio is None:
+            handoffs[-1].following_max_saturation_ratio = s["max_saturation_ratio"] if s["end_s"] > s["start_s"] else None
+        if not s["handed_off"]:
+            return SupervisedSummary(start, float(s["end_s"]), dv, s["rms_tracking_error_m"],
+                                     s["max_tracking_error_m"], firings, handoffs)
+        window = min(transfer_s, _whole(left - grid, grid))
+        m_dv, m_firings, used_s = _fly_correction(sim, fly, planner, config, formation, method, window,
+                                                  min(left - grid, max_transfer_orbits * config.period_s))
+        dv += m_dv
+        firings += m_firings
+        left = _whole(left - used_s, grid)
+        handoffs.append(HandoffRecord(t_s=float(s["end_s"]), saturation_ratio=float(s["max_saturation_ratio"]),
+                                      dv_m_s=float(m_dv), duration_s=used_s))
+        # The first segment's settle time was spent; settle again after the arrival.
+        settle = min(config.period_s, max(left - grid, 0.0))
+
+
+def _replan_time(plan, grid_s: float, min_gap_s: float = 300.0) -> float | None:
+    """The first time on the GNC grid after a group of burns when the next burn is at
+    least `min_gap_s` [s] away: the flight software re-plans the rest from its estimates
+    there, so each group's execution errors are corrected by the next. None: no later
+    group."""
+    end = 0.0
+    for a, b in zip(plan.burns, plan.burns[1:]):
+        end = max(end, a.start_s + a.duration_s)
+        t = math.ceil(end / grid_s - 1e-9) * grid_s
+        if b.start_s - end >= min_gap_s and t <= b.start_s:
+            return float(t)
+    return None
+
+
+def _plan(planner, config, chief, deputy, formation, methods, dur, mass):
+    """The cheapest (predicted dV) of the methods' plans for a window of `dur` [s], or None."""
+    plans = []
+    for m in dict.fromkeys(methods):
+        try:
+            plans.append(planner(config, chief, deputy, formation, m, duration_s=dur, deputy_mass_kg=mass))
+        except ValueError:
+            continue
+    if not plans:
+        return None
+    # The cheapest plan that arrives within the mission's tolerances, else the most accurate.
+    good = [p for p in plans if p.meets_tolerances()]
+    if good:
+        return min(good, key=lambda p: p.predicted_dv_m_s)
+    return min(plans, key=lambda p: float(np.linalg.norm(p.predicted_error_hill[:3])))
+
+
+def _fly_correction(sim, fly, planner, config: FionaConfig, formation: FormationSpec, method: str, transfer_s: float,
+                    longest_s: float) -> tuple[float, int, float]:
+    """Plan from the estimates and fly a transfer onto the reference: the cheaper of the
+    two-burn plan (`method`) and the multi-arc plan, re-planned (multi-arc) from the
+    estimates after each group of burns; returns (dV [m/s], firings, duration [s])."""
+    grid = config.record_period_s
+    dur = transfer_s
+    chief, deputy = sim.estimate()
+    mass = float(sim.mass_kg())
+    methods = (method, "multi_arc")
+    while (plan := _plan(planner, config, chief, deputy, formation, methods, dur, mass)) is None:
+        # The thrust cannot make the correction in the window: give it more time.
+        longer = _whole(1.5 * dur, grid)
+        if longer > longest_s:
+            raise ValueError(f"hand-off: no correction onto the {formation.kind} reference fits in {dur:.0f} s "
+                             "(max_transfer_orbits); the error is beyond what the thruster can remove")
+        dur = longer
+    dv, firings, t = 0.0, 0, 0.0
+    # Closed-loop guidance: fly to the end of a burn group, re-plan the rest, repeat.
+    for _ in range(_MAX_REPLANS):
+        t_r = _replan_time(plan, config.gnc_period_s)
+        if t_r is None:
+            break
+        m = fly(dict(kind="maneuver", duration_s=float(t_r),
+                     burns=[b for b in plan.to_phase()["burns"] if b["start_s"] + b["duration_s"] <= t_r]))
+        dv, firings, t = dv + m["dv_m_s"], firings + m["firings"], t + t_r
+        chief, deputy = sim.estimate()
+        nxt = _plan(planner, config, chief, deputy, formation, ("multi_arc",), dur - t, float(sim.mass_kg()))
+        if nxt is None:
+            raise ValueError(f"hand-off: the re-plan {t:.0f} s into the correction found no plan")
+        plan = nxt
+    m = fly(plan.to_phase())
+    return dv + float(m["dv_m_s"]), firings + int(m["firings"]), dur
