@@ -11,16 +11,16 @@ software's estimates, flies it, and resumes station keeping for the time left.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
-from dataclasses import dataclass, field
 
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 
-# Command over PWM authority above which the LQR hands off. The loop saturates at 1; the
-# equivalent-gain analysis puts in-plane instability above about 4.8, and the LQR alone
-# was seen to diverge from 4.7 (50 m radial); 2 keeps a factor 2.4 from the analysis
+# Command over PWM authority above which the LQR hands off. The loop saturates at 1; a
+# sustained ratio above 4.55 (4.95 for the 65 s sampled loop) leaves the in-plane loop
+# unstable, and the LQR alone diverged from 4.66 (50 m radial); 2 keeps a factor 2.3
 # (docs/models/saturation_station_keeping.md).
 HANDOFF_SATURATION_RATIO = 2.0
 # Re-plans within one correction, at most.
@@ -64,14 +64,15 @@ def _whole(t_s: float, grid_s: float) -> float:
 def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec, duration_s: float, settle_s: float,
                              *, handoff_ratio: float = HANDOFF_SATURATION_RATIO, transfer_orbits: float = 2.0,
                              method: str = "optimized", max_handoffs: int = 3, max_transfer_orbits: float = 3.0,
-                             planner=None, fly=None) -> SupervisedSummary:
+                             planner=None, fly=None, start_on_reference: bool = False) -> SupervisedSummary:
     """Hold `formation` for `duration_s` [s] on the core simulation `sim`
     (`_core.FormationSimulation`), handing errors beyond `handoff_ratio` to a planned
     transfer of `transfer_orbits` orbits (at most `max_handoffs` times; after that the LQR
     keeps the error). A correction whose burns do not fit in the window is planned over
     a window 1.5 times longer, up to `max_transfer_orbits`. `fly(phase)` flies one core phase (default `sim.run_phase`);
     `planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=)` plans
-    a transfer (default `plan_reconfiguration`)."""
+    a transfer (default `plan_reconfiguration`). `start_on_reference` puts the deputy on
+    the reference at the start (a station-keeping study)."""
     if not (handoff_ratio > 0):
         raise ValueError(f"handoff_ratio = {handoff_ratio!r}: must be > 0 (command over PWM authority)")
     if not (math.isfinite(transfer_orbits) and transfer_orbits > 0):
@@ -88,7 +89,7 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
     while True:
         # Hand off only while a transfer still fits before the phase ends.
         ratio = handoff_ratio if (len(handoffs) < max_handoffs and left > config.period_s + grid) else math.inf
-        phase = formation_phase(formation, config.e, left, settle, False)
+        phase = formation_phase(formation, config.e, left, settle, start_on_reference and not handoffs)
         phase["handoff_saturation_ratio"] = ratio
         s = fly(phase)
         dv += s["dv_m_s"]

@@ -22,7 +22,8 @@ from formflight import _core
 from formflight.fiona.handoff import fly_supervised_formation
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.frames import eci_from_rel_hill
-from formflight.maneuvers.transfer import impulsive_solution, transfer_problem
+from formflight.maneuvers.baseline import impulsive_cost
+from formflight.maneuvers.transfer import transfer_problem
 
 # Grid extremes (issue 14): along-track +-2 km, radial +-500 m, cross-track +-500 m, 0.5 m/s.
 ALONG_TRACK_M = 2000.0
@@ -64,14 +65,7 @@ def two_impulse_optimum_m_s(config: FionaConfig, chief0, deputy0, formation: For
     p = transfer_problem(config, chief0, deputy0, formation, duration_s)
 
     def cost(t):
-        t1, t2 = float(t[0]), float(t[1])
-        if not (0.0 <= t1 < t2 <= p.duration_s):
-            return np.inf
-        try:
-            a, b = impulsive_solution(p, (t1, t2))
-        except ValueError:
-            return np.inf
-        return float(np.linalg.norm(a) + np.linalg.norm(b))
+        return impulsive_cost(p, t, fit=False)
 
     grid = np.linspace(0.0, p.duration_s, 61)
     best = min(((cost((a, b)), a, b) for i, a in enumerate(grid) for b in grid[i + 1:]), key=lambda r: r[0])

@@ -53,13 +53,15 @@ def formation_phase(formation: FormationSpec, e: float, duration_s: float, settl
 def run_station_keeping(config: FionaConfig | None = None, formation: FormationSpec | None = None,
                         orbits: int = 50, *, settle_orbits: float = 1.0, gain=None,
                         navigation: NavigationConfig | None = None,
-                        initial_rel_hill=None) -> StationKeepingResult:
+                        initial_rel_hill=None, handoff: dict | None = None) -> StationKeepingResult:
     """Fly `orbits` whole orbits of station keeping, starting on the reference.
 
     `initial_rel_hill` (6,) [m, m/s, chief Hill frame] starts the deputy there instead of
     on the reference. The tracking statistics in `summary` (RMS and maximum 3D error, truth against the
     reference) skip the first `settle_orbits` orbits, as the deputy settles into its
-    controlled limit cycle.
+    controlled limit cycle. `handoff` (keyword arguments of
+    `formflight.fiona.handoff.fly_supervised_formation`) hands errors too large for the
+    LQR to planned corrections; None leaves every error to the LQR.
     """
     config = FionaConfig() if config is None else config
     formation = FormationSpec() if formation is None else formation
@@ -82,6 +84,9 @@ def run_station_keeping(config: FionaConfig | None = None, formation: FormationS
     cfg = config.core_dict(gain)
     if navigation is not None:
         cfg["navigation"] = navigation.core_dict(period, duration + 10 * period)
+    if handoff is not None:
+        return _run_supervised(config, formation, orbits, cfg, chief0, deputy0, duration, settle_orbits * period,
+                               initial_rel_hill is None, handoff)
     out = _core.run_formation(cfg, chief0, deputy0, [phase])
     if not out["phases"] and out["error"]:
         # Nothing ran: a configuration the core rejects.
@@ -89,3 +94,27 @@ def run_station_keeping(config: FionaConfig | None = None, formation: FormationS
     summary = out["phases"][0] if out["phases"] else {}
     return StationKeepingResult(config=config, formation=formation, orbits=int(orbits), history=out["history"],
                                 firings=out["firings"], summary=summary, error=out["error"])
+
+
+def _run_supervised(config, formation, orbits, cfg, chief0, deputy0, duration, settle_s, on_reference,
+                    handoff) -> StationKeepingResult:
+    """Station keeping with hand-offs (formflight.fiona.handoff), one phase at a time."""
+    from formflight.fiona.handoff import fly_supervised_formation
+
+    try:
+        sim = _core.FormationSimulation(cfg, chief0, deputy0)
+    except ValueError as e:
+        raise ValueError(str(e)) from None
+    error, summary = None, {}
+    try:
+        s = fly_supervised_formation(sim, config, formation, duration, settle_s, start_on_reference=on_reference,
+                                     **handoff)
+        summary = s.as_dict()
+    except ValueError as e:
+        error = str(e)
+    history, firings = sim.records()
+    if summary:
+        summary["propellant_kg"] = config.wet_mass_kg - float(sim.mass_kg())
+        summary["on_time_s"] = float(np.sum(firings.get("on_time_s", [])))
+    return StationKeepingResult(config=config, formation=formation, orbits=int(orbits), history=history,
+                                firings=firings, summary=summary, error=error)

@@ -39,9 +39,9 @@ def _centred_fits(p: TransferProblem, t1: float, t2: float, dv1, dv2) -> bool:
     return t1 - 0.5 * d1 >= 0.0 and t2 + 0.5 * d2 <= p.duration_s and t1 + 0.5 * d1 <= t2 - 0.5 * d2
 
 
-def _impulsive_cost(p: TransferProblem, t) -> float:
-    """Impulsive delta-v [m/s] at times t, or inf where the burns do not fit or the solve
-    is singular."""
+def impulsive_cost(p: TransferProblem, t, fit: bool = True) -> float:
+    """Impulsive delta-v [m/s] at times t, or inf where the solve is singular or (with
+    `fit`) the centred burns do not fit."""
     t1, t2 = float(t[0]), float(t[1])
     if not (0.0 <= t1 < t2 <= p.duration_s):
         return np.inf
@@ -49,7 +49,7 @@ def _impulsive_cost(p: TransferProblem, t) -> float:
         dv1, dv2 = impulsive_solution(p, (t1, t2))
     except ValueError:
         return np.inf
-    if not _centred_fits(p, t1, t2, dv1, dv2):
+    if fit and not _centred_fits(p, t1, t2, dv1, dv2):
         return np.inf
     return float(np.linalg.norm(dv1) + np.linalg.norm(dv2))
 
@@ -62,7 +62,7 @@ def impulse_time_grid(p: TransferProblem) -> list[tuple[float, float, float]]:
     out = []
     for i, t1 in enumerate(grid):
         for t2 in grid[i + 1:]:
-            c = _impulsive_cost(p, (t1, t2))
+            c = impulsive_cost(p, (t1, t2))
             if np.isfinite(c):
                 out.append((c, float(t1), float(t2)))
     if not out:
@@ -75,10 +75,10 @@ def refine_impulse_times(p: TransferProblem, t) -> tuple[float, float]:
     burn touches the window edge)."""
     T = p.duration_s
     t = np.asarray(t, dtype=float)
-    res = minimize(lambda x: _impulsive_cost(p, x), t, method="Nelder-Mead",
+    res = minimize(lambda x: impulsive_cost(p, x), t, method="Nelder-Mead",
                    options=dict(xatol=0.5, fatol=1e-9, maxiter=400,
                                 initial_simplex=t + np.array([[0, 0], [T / 80, 0], [0, T / 80]])))
-    best = res.x if np.isfinite(res.fun) and res.fun <= _impulsive_cost(p, t) else t
+    best = res.x if np.isfinite(res.fun) and res.fun <= impulsive_cost(p, t) else t
     return float(best[0]), float(best[1])
 
 

@@ -90,11 +90,13 @@ def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> floa
 
 def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation: NavigationConfig | None = None, *,
                 progress=None, planner=None, midcourse: bool = True,
-                dv_budget_m_s: float | None = None) -> MissionResult:
+                dv_budget_m_s: float | None = None, handoff: dict | None = None) -> MissionResult:
     """Fly `spec`. `navigation` None flies perfect navigation; pass NavigationConfig() for
     the paper's GPS/EKF. `progress(k, n, name)` is called before each phase. `planner`
     replaces the maneuver planner (a callable (config, chief, deputy, target, method) ->
-    plan with `.burns` and `.duration_s`), e.g. to reuse plans optimized once."""
+    plan with `.burns` and `.duration_s`), e.g. to reuse plans optimized once. `handoff`
+    (keyword arguments of `fly_supervised_formation`) lets each formation phase hand an
+    error too large for the LQR to a planned correction; None leaves it to the LQR."""
     config = FionaConfig() if config is None else config
     if planner is None:
         from formflight.maneuvers import plan_reconfiguration as planner
@@ -166,7 +168,16 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
             maneuver(p.name, "separation", phases[k + 1].formation, p.method, p, orbits_extra=coast / period)
         elif isinstance(p, FormationPhase):
             duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
-            s = fly(formation_phase(p.formation, config.e, duration, period, False))
+            if handoff is None:
+                s = fly(formation_phase(p.formation, config.e, duration, period, False))
+            else:
+                from formflight.fiona.handoff import fly_supervised_formation
+
+                s = fly_supervised_formation(sim, config, p.formation, duration, period, fly=fly,
+                                             **handoff).as_dict()
+                warnings.extend(f"{p.name}: station keeping handed a {h['saturation_ratio']:.1f}x saturated error "
+                                f"to a planned correction at t = {h['t_s']:.0f} s ({h['dv_m_s']:.4f} m/s)"
+                                for h in s["handoffs"])
             rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"], s["max_tracking_error_m"]))
         elif isinstance(p, ReconfigurationPhase):
             a, b = phases[k - 1].formation, phases[k + 1].formation

@@ -68,7 +68,8 @@ def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, s
     nav = navigation_config(sc)
     report_progress(0, 1, f"{sc.orbits} orbits of station keeping")
     r = run_station_keeping(cfg, sc.formation.spec(), sc.orbits, navigation=nav,
-                            initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()))
+                            initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()),
+                            handoff=sc.handoff.options())
     report_progress(1, 1, "writing results")
     if r.error:
         raise RuntimeError(r.error)
@@ -87,6 +88,7 @@ def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, s
         "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
         "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
         "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
+        "handoffs": s.get("handoffs", []),
     }
 
 
@@ -115,7 +117,7 @@ def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> di
     cfg = fiona_config(sc, seed)
     spec = mission_spec(sc)
     n = len(spec.phases)
-    r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
+    r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s, handoff=sc.handoff.options(),
                     progress=lambda k, total, name: report_progress(k, total + 1, name))
     report_progress(n, n + 1, "figures and report")
     if figures_wanted():

@@ -135,6 +135,31 @@ class Ekf(Strict):
     propagator_step_s: Real = Field(5.0, gt=0, le=60, description="Onboard propagator RK4 step [s].")
 
 
+class Handoff(Strict):
+    """Hand-off of errors too large for the LQR to a planned correction
+    (docs/models/saturation_station_keeping.md)."""
+
+    enabled: bool = Field(True, description="Hand large errors to a planned correction; false leaves them to the LQR.")
+    saturation_ratio: Real = Field(2.0, gt=0, le=1000, description=(
+        "Hand off when the LQR command exceeds the PWM authority U_max T_w / T by this factor at a PWM period start [-]."))
+    transfer_orbits: Real = Field(2.0, gt=0, le=10, description="Window of the planned correction [orbits].")
+    max_transfer_orbits: Real = Field(3.0, gt=0, le=20, description=(
+        "Longest window a correction the thrust cannot make in transfer_orbits may be widened to [orbits]."))
+    max_handoffs: Whole = Field(3, ge=0, le=100, description="Hand-offs per formation phase, at most [-].")
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.max_transfer_orbits < self.transfer_orbits:
+            yield Problem(join(path, "max_transfer_orbits"), self.max_transfer_orbits,
+                          f">= transfer_orbits ({self.transfer_orbits:g})")
+
+    def options(self) -> dict | None:
+        """Keyword arguments of `fly_supervised_formation`, or None when disabled."""
+        if not self.enabled:
+            return None
+        return dict(handoff_ratio=self.saturation_ratio, transfer_orbits=self.transfer_orbits,
+                    max_transfer_orbits=self.max_transfer_orbits, max_handoffs=self.max_handoffs)
+
+
 class Navigation(Strict):
     """Where the controller's relative state comes from."""
 
@@ -155,6 +180,7 @@ class SpacecraftScenario(ScenarioBase):
     attitude: Attitude = Field(default_factory=Attitude)
     lqr: Lqr = Field(default_factory=Lqr)
     navigation: Navigation = Field(default_factory=Navigation)
+    handoff: Handoff = Field(default_factory=Handoff)
     dv_budget_m_s: Real | None = Field(None, gt=0, description=(
         "Delta-v budget for the warning [m/s]; default: the rocket equation of thruster.propellant_kg (14.22 m/s)."))
 
