@@ -15,7 +15,9 @@ impulses. Each impulse is a non-negative combination of fixed unit directions d_
 is a linear program (HiGHS). Its cost bounds the flown cost from above: the burn of
 segment k delivers |sum_j m_kj d_j| <= sum_j m_kj. With unlimited thrust the program's
 optimum is the impulsive multi-impulse optimum over the directions, which is at most the
-two-impulse optimum (plus the direction set's covering loss, <= 1 / cos 19.5 deg - 1 = 6 %).
+two-impulse optimum (plus the direction set's covering loss, at most 1 / cos 27.4 deg - 1 =
+12.6 % halfway between a face and a corner direction, none for tangential, radial or normal
+burns).
 The plan is then flown in the J2..J6 propagation and the aim point corrected by the
 arrival error (as `optimized` does), so the J2 and nonlinear errors of the linear model
 do not reach the arrival.
