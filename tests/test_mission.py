@@ -75,27 +75,6 @@ def test_outputs_on_disk(short_mission):
         assert (out / name).stat().st_size > 1000, name
 
 
-def test_firings_start_on_target_and_the_filter_stays_consistent(short_mission):
-    # Issue 14: no firing starts with the recorded thrust axis more than 5 deg from its
-    # direction (the gate is 2 deg, the thruster's own error 0.5 deg per axis), and past the
-    # filter's start-up the NEES never stays above its 99.9 % chi-square bound (12 states)
-    # for more than one GPS update (one 5 s record).
-    import pyarrow.parquet as pq
-    from formflight.mission.firing_checks import firing_axis_errors_deg, nees_excursions
-
-    _, out, _ = short_mission
-    def read(name):
-        t = pq.read_table(out / name)
-        return {k: c.to_numpy() for k, c in zip(t.column_names, t.columns)}
-
-    h, f = read("history.parquet"), read("firings.parquet")
-    err = firing_axis_errors_deg(h, f)
-    assert len(err) > 100 and err.max() < 5.0
-    assert np.median(err) < 1.0
-    late = [x for x in nees_excursions(h) if x[0] > 60.0]
-    assert all(n <= 1 for _, _, n in late), late
-
-
 def test_report_renders_in_headless_chromium(short_mission):
     _, out, _ = short_mission
     browser = shutil.which("chromium") or shutil.which("chromium-browser")

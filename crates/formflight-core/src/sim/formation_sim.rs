@@ -14,7 +14,7 @@ use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
 use crate::actuators::{SlewModel, Thruster};
-use crate::control::saturation::validate_handoff_ratio;
+use crate::control::saturation::{pwm_authority_m_s2, saturation_ratio, validate_handoff_ratio};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -71,12 +71,11 @@ impl crate::integrators::rk4::Rhs<12> for PairRhs<'_> {
 pub struct FormationSim {
     cfg: FormationConfig,
     /// Current time [ticks].
-    pub(super) t: i64,
-    /// Truth step [ticks].
-    pub(super) step: i64,
+    t: i64,
+    step: i64,
     gnc: RateGroup,
     record: RateGroup,
-    pub(super) pwm_schedule: PwmSchedule,
+    pwm_schedule: PwmSchedule,
     pub chief: State6,
     pub deputy: State6,
     pub thruster: Thruster,
@@ -93,7 +92,7 @@ pub struct FormationSim {
     last_nav_t_s: f64,
     pub(super) last_nav: NavEstimate,
     pub(super) u_cmd_hill: Vec3,
-    pub(super) ref_hill: State6,
+    ref_hill: State6,
     tracking_error_m: f64,
     pub(super) phase_index: usize,
     /// A navigation update already made at this tick (a segment handed off after it).
@@ -473,6 +472,25 @@ impl FormationSim {
         Ok(s)
     }
 
+    /// At a PWM period start with no firing on: the LQR command on the navigation estimate
+    /// over the PWM authority (control/saturation.rs).
+    fn saturation_at_period_start(&self, local: i64) -> Option<f64> {
+        let pwm = self.pwm_schedule.pwm;
+        if local != pwm.period_start(local) || self.firing.is_some() {
+            return None;
+        }
+        let u = self
+            .cfg
+            .lqr
+            .command(&self.last_nav.rel_hill, &self.ref_hill);
+        Some(saturation_ratio(&u, self.authority()))
+    }
+
+    /// PWM authority at the deputy's current mass [m/s^2].
+    pub(super) fn authority(&self) -> f64 {
+        pwm_authority_m_s2(self.thruster.max_accel_m_s2(), &self.cfg.pwm)
+    }
+
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is
     /// re-targeted at each GNC tick to the next burn's Hill direction, also during a burn.
     pub fn run_maneuver(
@@ -501,7 +519,27 @@ impl FormationSim {
                     self.record_row();
                 }
             }
-            next = self.start_due_burns(burns, &start_ticks, next, start, end);
+            // Burns start exactly at their time, which need not be a step boundary, once the
+            // axis has turned onto the burn's direction; a burn whose slew is not done
+            // waits for it (from the next step on), its on-time kept within the maneuver.
+            while next < burns.len()
+                && start_ticks[next] < local + self.step
+                && self.firing.is_none()
+            {
+                let b = burns[next];
+                if b.duration_s > 0.0 {
+                    let c_est = self.last_nav.chief_eci;
+                    self.slew
+                        .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
+                    if !self.slew.on_target() {
+                        break;
+                    }
+                    let due = s_from_ticks(start) + b.start_s;
+                    let ts = due.max(self.t_s());
+                    self.start_planned_burn(&b, ts, s_from_ticks(end) - ts);
+                }
+                next += 1;
+            }
             self.integrate_step()?;
             // A long burn holds its Hill direction: the attitude loop re-points every step,
             // and the axis turns with the frame (n = 0.06 deg/s, far below the slew rate).
@@ -519,6 +557,16 @@ impl FormationSim {
         Ok(self.summary_since(&mark, start, f64::NAN, f64::NAN))
     }
 
+    /// Point the thrust axis (and its target) along a Hill direction of the estimated
+    /// chief's frame at once: a plan's evaluation starts with the slew done.
+    pub fn point_axis_hill(&mut self, direction_hill: &Vec3) {
+        if direction_hill.norm() > 0.0 {
+            let d = eci_from_hill(&self.last_nav.chief_eci) * direction_hill.normalize();
+            self.slew.set_target(&d);
+            self.slew.axis_eci = self.slew.target_eci;
+        }
+    }
+
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.
     pub fn coast(&mut self, duration_s: f64) -> FfResult<SegmentSummary> {
         self.run_maneuver(&[], duration_s)
@@ -526,15 +574,14 @@ impl FormationSim {
 }
 
 #[cfg(test)]
-pub(super) mod tests {
+mod tests {
     use super::*;
     use crate::actuators::{PwmSettings, ThrusterSettings};
     use crate::astro::kepler::KeplerElements;
     use crate::control::Lqr;
     use crate::dynamics::{ForceModel, Gravity};
 
-    /// Two-body-plus-J2 settings without thrust errors, for the simulation's unit tests.
-    pub(in crate::sim) fn config() -> FormationConfig {
+    fn config() -> FormationConfig {
         let fm = ForceModel::new(Gravity::egm2008(2).unwrap(), None);
         FormationConfig {
             truth_model: fm.clone(),
