@@ -5,11 +5,6 @@
 use crate::error::{require_positive, FfResult};
 use crate::Vec3;
 
-/// A firing starts only when the thrust axis is within this angle of the direction it is
-/// commanded along [rad] (2 deg: twice the CanX-4&5 ADCS pointing accuracy "better than
-/// 1 deg", section 2.4, so a settled axis always passes and a slewing one never does).
-pub const FIRING_POINTING_TOLERANCE_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
-
 #[derive(Debug, Clone)]
 pub struct SlewModel {
     /// Maximum slew rate [rad/s].
@@ -44,11 +39,6 @@ impl SlewModel {
     /// Angle between axis and target [rad].
     pub fn error_rad(&self) -> f64 {
         angle_between(&self.axis_eci, &self.target_eci)
-    }
-
-    /// The axis is within the firing tolerance of its target.
-    pub fn on_target(&self) -> bool {
-        self.error_rad() <= FIRING_POINTING_TOLERANCE_RAD
     }
 
     /// Advance the slew by dt [s].

@@ -55,9 +55,6 @@ pub(super) struct FionaCycle {
     schedule: PwmSchedule,
     /// Without prediction: (on-time [s], command [m/s^2]) planned at the period start.
     planned: Option<(f64, Vec3)>,
-    /// A firing due at the window start whose axis had not reached its target: it starts
-    /// at the first GNC tick in the window with the axis on target, for what is left.
-    waiting: Option<(f64, Vec3)>,
 }
 
 impl FionaCycle {
@@ -65,7 +62,6 @@ impl FionaCycle {
         FionaCycle {
             schedule,
             planned: None,
-            waiting: None,
         }
     }
 
@@ -111,23 +107,9 @@ impl FionaCycle {
             } else {
                 self.planned.take().unwrap_or((0.0, Vec3::zeros()))
             };
-            self.waiting = (t_on > 0.0).then_some((t_on, u));
-        }
-        // The thrust goes along the axis; one still slewing would put it elsewhere, so the
-        // firing waits (within the window) until the axis is within the tolerance.
-        if in_period >= window && sim.firing.is_none() && sim.slew.on_target() {
-            if let Some((t_on, u)) = self.waiting.take() {
-                let left_s = s_from_ticks(self.schedule.pwm.period - in_period);
-                let t_on = if in_period == window {
-                    t_on
-                } else {
-                    t_on.min(left_s)
-                };
+            if t_on > 0.0 {
                 sim.start_firing(t_on, &u);
             }
-        }
-        if in_period == 0 {
-            self.waiting = None;
         }
         Ok(())
     }
@@ -164,7 +146,6 @@ impl FormationSim {
             direction_eci: f.direction_eci,
             direction_hill: None,
             nominal_dir_eci: nominal,
-            axis_hill: None,
         });
         FiringRow {
             t_start_s: t,
@@ -176,37 +157,32 @@ impl FormationSim {
         .push_to(&mut self.firings);
     }
 
-    /// Start a planned maneuver burn at `ts` [s] for at most `max_s` [s] along the thrust
-    /// axis (with errors), limited by the propellant left. The axis must already be within
-    /// the firing tolerance of the burn's direction (the caller waits for the slew).
-    pub(super) fn start_planned_burn(&mut self, b: &PlannedBurn, ts: f64, max_s: f64) {
+    /// Start a planned maneuver burn at `ts` [s] along its Hill direction (with errors),
+    /// limited by the propellant left.
+    pub(super) fn start_planned_burn(&mut self, b: &PlannedBurn, ts: f64) {
         let c_est = self.last_nav.chief_eci;
+        self.slew
+            .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
         let f = self
             .thruster
-            .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
+            .draw_firing(&self.slew.target_eci, &mut self.thrust_rng);
         let dur = b
             .duration_s
-            .min(max_s)
             .min(self.thruster.burn_time_left_s(f.magnitude_factor));
-        if dur <= 0.0 {
-            return;
-        }
-        // The attitude loop holds the axis (and with it the thrust, errors included) fixed
-        // in the Hill frame it pointed with, so the held direction does not depend on how
-        // old the last navigation fix is; the thrust then acts along it in the true frame
-        // from the first step on.
-        let to_hill = crate::frames::hill_from_eci(&c_est);
-        let dir_hill = to_hill * f.direction_eci;
-        let axis_hill = to_hill * self.slew.axis_eci;
+        // The attitude loop holds the planned Hill direction (with the firing's errors) in
+        // the frame it pointed with, so the held direction does not depend on how old the
+        // last navigation fix is; the thrust then acts along it in the true frame from the
+        // first step on.
+        let dir_hill = crate::frames::hill_from_eci(&c_est) * f.direction_eci;
         let dir_eci = eci_from_hill(&self.chief) * dir_hill;
+        let nominal = self.slew.axis_eci;
         self.firing = Some(ActiveFiring {
             start_s: ts,
             end_s: ts + dur,
             magnitude_factor: f.magnitude_factor,
             direction_eci: dir_eci,
             direction_hill: Some(dir_hill),
-            nominal_dir_eci: eci_from_hill(&self.chief) * axis_hill,
-            axis_hill: Some(axis_hill),
+            nominal_dir_eci: nominal,
         });
         FiringRow {
             t_start_s: ts,

@@ -42,9 +42,6 @@ pub(super) struct ActiveFiring {
     /// the attitude determination knows it, without the thruster's own misalignment and
     /// magnitude errors; with the nominal thrust it is all the filter knows of a burn.
     pub(super) nominal_dir_eci: Vec3,
-    /// Maneuver burns: the thrust axis held in the Hill frame (without the thruster's
-    /// errors), the direction the attitude system knows it thrusts along.
-    pub(super) axis_hill: Option<Vec3>,
 }
 
 /// Chief and deputy stacked in one 12-state, the deputy with a constant thrust
@@ -519,52 +516,30 @@ impl FormationSim {
                     self.record_row();
                 }
             }
-            // Burns start exactly at their time, which need not be a step boundary, once the
-            // axis has turned onto the burn's direction; a burn whose slew is not done
-            // waits for it (from the next step on), its on-time kept within the maneuver.
+            // Burns start exactly at their time, which need not be a step boundary.
             while next < burns.len()
                 && start_ticks[next] < local + self.step
                 && self.firing.is_none()
             {
                 let b = burns[next];
                 if b.duration_s > 0.0 {
-                    let c_est = self.last_nav.chief_eci;
-                    self.slew
-                        .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
-                    if !self.slew.on_target() {
-                        break;
-                    }
-                    let due = s_from_ticks(start) + b.start_s;
-                    let ts = due.max(self.t_s());
-                    self.start_planned_burn(&b, ts, s_from_ticks(end) - ts);
+                    self.start_planned_burn(&b, s_from_ticks(start) + b.start_s);
                 }
                 next += 1;
             }
             self.integrate_step()?;
-            // A long burn holds its Hill direction: the attitude loop re-points every step,
-            // and the axis turns with the frame (n = 0.06 deg/s, far below the slew rate).
+            // A long burn holds its Hill direction: the attitude loop re-points every step.
             let chief = self.chief;
             if let Some(fi) = self.firing.as_mut() {
                 if let Some(h) = fi.direction_hill {
                     fi.direction_eci = eci_from_hill(&chief) * h;
                 }
-                if let Some(a) = fi.axis_hill {
-                    fi.nominal_dir_eci = eci_from_hill(&chief) * a;
-                    self.slew.axis_eci = fi.nominal_dir_eci;
+                if let Some(b) = burns.get(next.saturating_sub(1)) {
+                    fi.nominal_dir_eci = eci_from_hill(&chief) * b.direction_hill.normalize();
                 }
             }
         }
         Ok(self.summary_since(&mark, start, f64::NAN, f64::NAN))
-    }
-
-    /// Point the thrust axis (and its target) along a Hill direction of the estimated
-    /// chief's frame at once: a plan's evaluation starts with the slew done.
-    pub fn point_axis_hill(&mut self, direction_hill: &Vec3) {
-        if direction_hill.norm() > 0.0 {
-            let d = eci_from_hill(&self.last_nav.chief_eci) * direction_hill.normalize();
-            self.slew.set_target(&d);
-            self.slew.axis_eci = self.slew.target_eci;
-        }
     }
 
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.

@@ -88,10 +88,6 @@ where
         .par_iter()
         .map(|burns| {
             let mut sim = make_sim()?;
-            // A plan assumes the spacecraft has turned onto its first burn when it starts.
-            if let Some(b) = burns.first() {
-                sim.point_axis_hill(&b.direction_hill);
-            }
             let s = sim.run_maneuver(burns, duration_s)?;
             Ok((sim.rel_hill(), s.dv_m_s))
         })
