@@ -14,7 +14,7 @@ use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
 use crate::actuators::{SlewModel, Thruster};
-use crate::control::saturation::{pwm_authority_m_s2, saturation_ratio, validate_handoff_ratio};
+use crate::control::saturation::validate_handoff_ratio;
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -72,7 +72,7 @@ pub struct FormationSim {
     step: i64,
     gnc: RateGroup,
     record: RateGroup,
-    pwm_schedule: PwmSchedule,
+    pub(super) pwm_schedule: PwmSchedule,
     pub chief: State6,
     pub deputy: State6,
     pub thruster: Thruster,
@@ -89,10 +89,10 @@ pub struct FormationSim {
     last_nav_t_s: f64,
     pub(super) last_nav: NavEstimate,
     pub(super) u_cmd_hill: Vec3,
-    ref_hill: State6,
+    pub(super) ref_hill: State6,
     tracking_error_m: f64,
     pub(super) phase_index: usize,
-    /// A navigation update already made at this tick (a segment handed off after it).
+    /// A navigation update already made at this tick (by a segment that handed off).
     nav_done_at: Option<i64>,
 }
 
@@ -442,14 +442,12 @@ impl FormationSim {
                     n_err += 1;
                     max_err = max_err.max(self.tracking_error_m);
                 }
-                if let Some(r) = self.saturation_at_period_start(local) {
-                    max_ratio = max_ratio.max(r);
-                    if r > seg.handoff_saturation_ratio {
-                        // The next segment starts at this tick with this navigation update.
-                        handed_off = true;
-                        self.nav_done_at = Some(self.t);
-                        break;
-                    }
+                let r = self.saturation_at_period_start(local).unwrap_or(0.0);
+                max_ratio = max_ratio.max(r);
+                if r > seg.handoff_saturation_ratio {
+                    // The next segment starts at this tick with this navigation update.
+                    (handed_off, self.nav_done_at) = (true, Some(self.t));
+                    break;
                 }
                 cycle.on_gnc_tick(self, tracker, local, &c_est, &d_est)?;
                 if self.record.fires(self.t) {
@@ -467,25 +465,6 @@ impl FormationSim {
         s.handed_off = handed_off;
         s.max_saturation_ratio = max_ratio;
         Ok(s)
-    }
-
-    /// At a PWM period start with no firing on: the LQR command on the navigation estimate
-    /// over the PWM authority (control/saturation.rs).
-    fn saturation_at_period_start(&self, local: i64) -> Option<f64> {
-        let pwm = self.pwm_schedule.pwm;
-        if local != pwm.period_start(local) || self.firing.is_some() {
-            return None;
-        }
-        let u = self
-            .cfg
-            .lqr
-            .command(&self.last_nav.rel_hill, &self.ref_hill);
-        Some(saturation_ratio(&u, self.authority()))
-    }
-
-    /// PWM authority at the deputy's current mass [m/s^2].
-    pub(super) fn authority(&self) -> f64 {
-        pwm_authority_m_s2(self.thruster.max_accel_m_s2(), &self.cfg.pwm)
     }
 
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is

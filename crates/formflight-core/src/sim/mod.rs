@@ -6,4 +6,5 @@ pub mod formation_history;
 pub mod formation_sim;
 pub mod phases;
 pub mod recorder;
+pub mod supervision;
 pub mod ticks;
