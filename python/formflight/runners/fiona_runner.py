@@ -11,9 +11,11 @@ from pathlib import Path
 import numpy as np
 
 from formflight import _core
+from formflight.errors import SimulationStopped
 from formflight.fiona.lqr import paper_gain
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
+from formflight.fiona.station_keeping import run_station_keeping
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec
@@ -88,17 +90,30 @@ def lqr_gain_of(sc: sk.SpacecraftScenario) -> list[float]:
 def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int = 0) -> Result:
     """Fly a station-keeping scenario in memory (the core builds the run from `to_core()`)."""
     report_progress(0, 1, f"{sc.orbits} orbits of station keeping")
-    out = _core.run_station_keeping_config(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
+    if sc.handoff.options() is None and sc.truth is None:
+        out = _core.run_station_keeping_config(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
+        s = out["phases"][0]
+        history, firings = out["history"], out["firings"]
+    else:
+        # The hand-off sequencer (fiona/handoff.py) and the [truth] world still fly through
+        # the station-keeping API's own configuration.
+        r = run_station_keeping(fiona_config(sc, seed, run), sc.formation.spec(), sc.orbits,
+                                navigation=navigation_config(sc),
+                                initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()),
+                                handoff=sc.handoff.options())
+        if r.error:
+            raise SimulationStopped(r.error, partial=r)
+        s, history, firings = r.summary, r.history, r.firings
     report_progress(1, 1, "writing results")
-    s = out["phases"][0]
     summary = {
         "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
         "reference": sc.formation.resolved_reference(sc.chief.e), "orbits": sc.orbits,
         "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
         "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
         "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
+        "handoffs": s.get("handoffs", []),
     }
-    return Result("station_keeping", summary, out["history"], out["firings"], details=s)
+    return Result("station_keeping", summary, history, firings, details=s)
 
 
 def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -> None:
@@ -141,7 +156,8 @@ def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
         report_progress(k, total + 1, name)
 
     try:
-        r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s, progress=progress)
+        r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
+                        handoff=sc.handoff.options(), progress=progress)
     except ValueError as exc:
         # A transfer the planner cannot fit (burns longer than the window): name the file's key.
         ph = sc.phases[current[0]]

@@ -15,6 +15,7 @@ use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
 use super::truth_stepping::{pair_bodies, PairTruthRhs};
 use crate::actuators::{SlewModel, Thruster};
+use crate::control::saturation::validate_handoff_ratio;
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -72,7 +73,7 @@ pub struct FormationSim {
     step: i64,
     gnc: RateGroup,
     record: RateGroup,
-    pwm_schedule: PwmSchedule,
+    pub(super) pwm_schedule: PwmSchedule,
     pub chief: State6,
     pub deputy: State6,
     pub thruster: Thruster,
@@ -89,9 +90,11 @@ pub struct FormationSim {
     last_nav_t_s: f64,
     pub(super) last_nav: NavEstimate,
     pub(super) u_cmd_hill: Vec3,
-    ref_hill: State6,
+    pub(super) ref_hill: State6,
     tracking_error_m: f64,
     pub(super) phase_index: usize,
+    /// A navigation update already made at this tick (by a segment that handed off).
+    nav_done_at: Option<i64>,
 }
 
 impl FormationSim {
@@ -161,6 +164,7 @@ impl FormationSim {
             ref_hill: r,
             tracking_error_m: 0.0,
             phase_index: 0,
+            nav_done_at: None,
         })
     }
 
@@ -199,6 +203,9 @@ impl FormationSim {
     }
 
     fn navigate(&mut self) {
+        if self.nav_done_at.take() == Some(self.t) {
+            return;
+        }
         let t = self.t_s();
         // Parts of one firing in consecutive steps merge into one part per interval.
         let mut burns: Vec<KnownBurn> = Vec::with_capacity(self.pending_burns.len());
@@ -401,6 +408,7 @@ impl FormationSim {
         settle_s: f64,
     ) -> FfResult<SegmentSummary> {
         require_duration(seg.duration_s)?;
+        validate_handoff_ratio(seg.handoff_saturation_ratio)?;
         let mu = self.cfg.truth_model.gravity.mu;
         let truth_tracker0 = ReferenceTracker::new(
             seg.formation,
@@ -432,6 +440,7 @@ impl FormationSim {
         let mut cycle = FionaCycle::new(self.pwm_schedule);
         let mark = self.totals();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
+        let (mut handed_off, mut max_ratio) = (false, 0.0f64);
         while self.t < end {
             let local = self.t - start;
             if self.gnc.fires(local) {
@@ -464,6 +473,13 @@ impl FormationSim {
                     n_err += 1;
                     max_err = max_err.max(self.tracking_error_m);
                 }
+                let r = self.saturation_at_period_start(local).unwrap_or(0.0);
+                max_ratio = max_ratio.max(r);
+                if r > seg.handoff_saturation_ratio {
+                    // The next segment starts at this tick with this navigation update.
+                    (handed_off, self.nav_done_at) = (true, Some(self.t));
+                    break;
+                }
                 cycle.on_gnc_tick(self, tracker, local, &c_est, &d_est)?;
                 if self.record.fires(self.t) {
                     self.record_row();
@@ -476,7 +492,10 @@ impl FormationSim {
         } else {
             f64::NAN
         };
-        Ok(self.summary_since(&mark, start, rms, max_err))
+        let mut s = self.summary_since(&mark, start, rms, max_err);
+        s.handed_off = handed_off;
+        s.max_saturation_ratio = max_ratio;
+        Ok(s)
     }
 
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is
