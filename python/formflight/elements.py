@@ -85,7 +85,7 @@ def state_to_elements(state, *, gravity: Gravity | None = None) -> Elements:
     return Elements(*_core.state_to_elements(float_array("state", state, (6,)), mu))
 
 
-def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray:
+def true_anomaly(states, *, gravity: Gravity | None = None) -> np.ndarray | float:
     """True anomaly of ECI states from the osculating geometry.
 
     Eqs. 15-16 of Eyer et al. (2010), in the atan2 form that stays defined as e -> 0.

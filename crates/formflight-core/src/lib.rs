@@ -7,13 +7,16 @@
 pub mod actuators;
 pub mod astro;
 pub mod cluster;
+pub mod config;
 pub mod control;
 pub mod dynamics;
 pub mod environment;
 pub mod error;
 pub mod frames;
+pub mod gnss;
 pub mod guidance;
 pub mod integrators;
+pub mod limits;
 pub mod nav;
 pub mod propagation;
 pub mod propagation_lanes;

@@ -2,27 +2,24 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
+from formflight import relative
 from formflight._checks import finite_positive
 
 
 def hcw_a_matrix(n: float) -> np.ndarray:
-    """HCW system matrix (6, 6) for mean motion n [rad/s], state [x y z vx vy vz] (Hill)."""
-    n = finite_positive("n", n)
-    a = np.zeros((6, 6))
-    a[0:3, 3:6] = np.eye(3)
-    a[3, 0] = 3 * n * n
-    a[3, 4] = 2 * n
-    a[4, 3] = -2 * n
-    a[5, 2] = -n * n
-    return a
+    """HCW system matrix (6, 6) for mean motion n [rad/s], state [x y z vx vy vz] (Hill):
+    the core's (`formflight.relative.hcw_system_matrix`)."""
+    return relative.hcw_system_matrix(n)
 
 
 def hcw_b_matrix() -> np.ndarray:
     """Input matrix B = [0; I] (6, 3): the control is an acceleration [m/s^2]."""
-    return np.vstack([np.zeros((3, 3)), np.eye(3)])
+    return relative.hcw_input_matrix()
 
 
 def paper_weights(n: float, q_scale: float = 1.0, r_scale: float = 1.0, *,
@@ -54,3 +51,17 @@ def lqr_gain(n: float, q: np.ndarray | None = None, r: np.ndarray | None = None)
         raise ValueError(f"r: shape {r.shape} is not allowed; expected (3, 3)")
     p = solve_continuous_are(a, b, q, r)
     return np.linalg.solve(r, b.T @ p)
+
+
+@functools.lru_cache(maxsize=256)
+def _paper_gain(n: float, q_scale: float, r_scale: float, q_pos_scale: float, q_vel_scale: float) -> np.ndarray:
+    # Solved once per orbit and weights: a campaign's runs share it, and the LAPACK call
+    # would otherwise run (and spin its threads) in every run.
+    q, r = paper_weights(n, q_scale, r_scale, q_pos_scale=q_pos_scale, q_vel_scale=q_vel_scale)
+    return lqr_gain(n, q, r)
+
+
+def paper_gain(n: float, q_scale: float = 1.0, r_scale: float = 1.0, q_pos_scale: float = 1.0,
+               q_vel_scale: float = 1.0) -> np.ndarray:
+    """The gain (3, 6) of the paper's weights (eq. 20) scaled as given, at mean motion n [rad/s]."""
+    return _paper_gain(float(n), float(q_scale), float(r_scale), float(q_pos_scale), float(q_vel_scale)).copy()

@@ -84,3 +84,19 @@ def atomic_write_text(path: str | Path, text: str, encoding: str = "utf-8") -> P
     with atomic_open(path, encoding=encoding) as f:
         f.write(text)
     return Path(path)
+
+
+def durable_replace(tmp: str | Path, path: str | Path) -> None:
+    """Rename the finished file `tmp` to `path` durably: its data reaches the disk before the
+    rename, and the directory entry after it (fsync of the file, then of the folder)."""
+    fd = os.open(tmp, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+    os.replace(tmp, path)
+    dfd = os.open(Path(path).parent, os.O_RDONLY)
+    try:
+        os.fsync(dfd)
+    finally:
+        os.close(dfd)

@@ -27,8 +27,7 @@ from formflight import _core
 from formflight import relative as rel
 from formflight._checks import finite_positive, float_array
 from formflight.fiona.settings import FionaConfig, FormationSpec
-
-_G0 = 9.80665
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 
 
 def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None) -> dict:
@@ -38,6 +37,8 @@ def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None)
     cfg["magnitude_sigma"] = 0.0
     cfg["direction_sigma_rad"] = 0.0
     cfg["navigation"] = None
+    # Planning predicts with the onboard model, never the truth.
+    cfg["truth"] = None
     if deputy_mass_kg is not None:
         m = finite_positive("deputy_mass_kg", deputy_mass_kg)
         used = config.wet_mass_kg - m
@@ -90,7 +91,7 @@ class TransferProblem:
 
     @property
     def mass_flow_kg_s(self) -> float:
-        return self.thrust_n / (float(self.core["isp_s"]) * _G0)
+        return self.thrust_n / (float(self.core["isp_s"]) * STANDARD_GRAVITY_M_S2)
 
     @property
     def u_max_m_s2(self) -> float:

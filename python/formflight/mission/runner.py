@@ -10,17 +10,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from formflight import _core
+from formflight.errors import SimulationStopped
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.mission.spec import (
     FormationPhase,
     MissionSpec,
     ReconfigurationPhase,
     SeparationPhase,
 )
-
-G0 = 9.80665
 
 
 @dataclass
@@ -64,7 +64,7 @@ class MissionResult:
 def dv_budget_from_propellant(config: FionaConfig) -> float:
     """Rocket-equation dV of the deputy's propellant [m/s]."""
     m0 = config.wet_mass_kg
-    return config.isp_s * G0 * math.log(m0 / (m0 - config.propellant_kg))
+    return config.isp_s * STANDARD_GRAVITY_M_S2 * math.log(m0 / (m0 - config.propellant_kg))
 
 
 def _arrival_error(sim, target: FormationSpec, config: FionaConfig) -> tuple[float, float]:
@@ -96,11 +96,13 @@ def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> floa
 
 def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation: NavigationConfig | None = None, *,
                 progress=None, planner=None, midcourse: bool = True,
-                dv_budget_m_s: float | None = None) -> MissionResult:
+                dv_budget_m_s: float | None = None, handoff: dict | None = None) -> MissionResult:
     """Fly `spec`. `navigation` None flies perfect navigation; pass NavigationConfig() for
     the paper's GPS/EKF. `progress(k, n, name)` is called before each phase. `planner`
     replaces the maneuver planner (a callable (config, chief, deputy, target, method) ->
-    plan with `.burns` and `.duration_s`), e.g. to reuse plans optimized once."""
+    plan with `.burns` and `.duration_s`), e.g. to reuse plans optimized once. `handoff`
+    (keyword arguments of `fly_supervised_formation`) lets each formation phase hand an
+    error too large for the LQR to a planned correction; None leaves it to the LQR."""
     config = FionaConfig() if config is None else config
     if planner is None:
         from formflight.maneuvers import plan_reconfiguration as planner
@@ -111,7 +113,9 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         cfg["navigation"] = navigation.core_dict(period, total_s)
     chief0 = config.chief_state0()
     sim = _core.FormationSimulation(cfg, chief0, chief0.copy())
-    rows, plans, warnings = [], [], []
+    rows: list[dict] = []
+    plans: list = []
+    warnings: list[str] = []
     t_sim = t_opt = c_sim = c_opt = 0.0
     phases = list(spec.phases)
     n_phase = len(phases)
@@ -122,7 +126,11 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         nonlocal t_sim, c_sim
         sim_phase_row.append(len(rows))
         t0, c0 = time.perf_counter(), time.process_time()
-        s = sim.run_phase(phase_dict)
+        try:
+            s = sim.run_phase(phase_dict)
+        except SimulationStopped as stop:
+            history, firings = sim.records()
+            raise stop.with_partial({"history": history, "firings": firings, "phases": rows}) from None
         t_sim += time.perf_counter() - t0
         c_sim += time.process_time() - c0
         return s
@@ -173,7 +181,16 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
             maneuver(p.name, "separation", phases[k + 1].formation, p.method, p, orbits_extra=coast / period)
         elif isinstance(p, FormationPhase):
             duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
-            s = fly(formation_phase(p.formation, config.e, duration, period, False))
+            if handoff is None:
+                s = fly(formation_phase(p.formation, config.e, duration, period, False))
+            else:
+                from formflight.fiona.handoff import fly_supervised_formation
+
+                s = fly_supervised_formation(sim, config, p.formation, duration, period, fly=fly,
+                                             **handoff).as_dict()
+                warnings.extend(f"{p.name}: station keeping handed a {h['saturation_ratio']:.1f}x saturated error "
+                                f"to a planned correction at t = {h['t_s']:.0f} s ({h['dv_m_s']:.4f} m/s)"
+                                for h in s["handoffs"])
             rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"], s["max_tracking_error_m"]))
         elif isinstance(p, ReconfigurationPhase):
             a, b = phases[k - 1].formation, phases[k + 1].formation

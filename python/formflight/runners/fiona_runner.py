@@ -4,20 +4,25 @@ report)."""
 
 from __future__ import annotations
 
+import json
+import math
 from pathlib import Path
 
 import numpy as np
 
-from formflight import Gravity
+from formflight import Gravity, _core
+from formflight.errors import SimulationStopped
+from formflight.fiona.lqr import paper_gain
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
 from formflight.fiona.station_keeping import run_station_keeping
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec
-from formflight.runners import figures_wanted, register, report_progress
+from formflight.runners import Result, figures_wanted, register, report_progress
 from formflight.runners.chief_start import chief_start
 from formflight.scenario import station_keeping as sk
+from formflight.scenario.chief_sources import source_of
 
 _CHIEF = [f"chief_{q}_eci_{a}_{u}" for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"]
 _DEPUTY = [c.replace("chief_", "deputy_") for c in _CHIEF]
@@ -39,7 +44,19 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
         min_on_time_s=t.min_on_time_s, thrust_magnitude_sigma=t.magnitude_error_sigma_frac,
         thrust_direction_sigma_deg=t.direction_error_sigma_deg, slew_rate_deg_s=a.slew_rate_deg_s,
         attitude_prediction=a.prediction, lqr_q_pos_scale=q_pos, lqr_q_vel_scale=q_vel, lqr_r_scale=sc.lqr.r_scale,
-        seed=int(seed), run=int(run))
+        seed=int(seed), run=int(run), truth=truth_dict(sc))
+
+
+def truth_dict(sc: sk.SpacecraftScenario) -> dict | None:
+    """The `[truth]` table for the core with the run's place in time: the scenario epoch,
+    and the run length the Earth orientation and ephemerides are tabulated over."""
+    if sc.truth is None:
+        return None
+    o = sc.chief
+    period = 2 * math.pi * math.sqrt(o.semi_major_axis_m() ** 3 / 3.986004415e14)
+    orbits = sc.orbits if isinstance(sc, sk.StationKeepingScenario) else sc.total_orbits()
+    return {**sc.truth.core_dict(), "epoch": sc.epoch, "time_scale": sc.time_scale,
+            "eop_file": sc.eop_file, "duration_s": (float(orbits) + 1.0) * period}
 
 
 def navigation_config(sc: sk.SpacecraftScenario) -> NavigationConfig | None:
@@ -66,16 +83,47 @@ def _ephemerides(out: Path, history: dict) -> None:
     write_ephemerides(out, t, {"chief": chief, "deputy": deputy})
 
 
-def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, seed: int) -> dict:
-    cfg = fiona_config(sc, seed)
-    nav = navigation_config(sc)
+def lqr_gain_of(sc: sk.SpacecraftScenario) -> list[float]:
+    """The LQR gain (row-major (3, 6)) of the scenario's weights at the chief's mean motion."""
+    q = sc.lqr
+    k = paper_gain(sc.chief.mean_motion_rad_s(), 1.0, q.r_scale, q.q_pos_scale, q.q_vel_scale)
+    return [float(v) for v in k.reshape(-1)]
+
+
+def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int = 0) -> Result:
+    """Fly a station-keeping scenario in memory (the core builds the run from `to_core()`)."""
     report_progress(0, 1, f"{sc.orbits} orbits of station keeping")
-    r = run_station_keeping(cfg, sc.formation.spec(), sc.orbits, navigation=nav,
-                            initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()))
+    if sc.handoff.options() is None and sc.truth is None and source_of(sc.chief) is None:
+        out = _core.run_station_keeping_config(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
+        s = out["phases"][0]
+        chief_e = sc.chief.e
+        history, firings = out["history"], out["firings"]
+    else:
+        # The hand-off sequencer (fiona/handoff.py), the [truth] world and a chief started
+        # from a TLE, a GCRF state or an OEM/OPM still fly through the station-keeping API's
+        # own configuration.
+        cfg = fiona_config(sc, seed, run)
+        chief_e = cfg.e
+        r = run_station_keeping(cfg, sc.formation.spec(), sc.orbits,
+                                navigation=navigation_config(sc),
+                                initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()),
+                                handoff=sc.handoff.options())
+        if r.error:
+            raise SimulationStopped(r.error, partial=r)
+        s, history, firings = r.summary, r.history, r.firings
     report_progress(1, 1, "writing results")
-    if r.error:
-        raise RuntimeError(r.error)
-    out = Path(out_dir)
+    summary = {
+        "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
+        "reference": sc.formation.resolved_reference(chief_e), "orbits": sc.orbits,
+        "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
+        "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
+        "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
+        "handoffs": s.get("handoffs", []),
+    }
+    return Result("station_keeping", summary, history, firings, details=s)
+
+
+def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -> None:
     if figures_wanted():
         write_table(out / "history.parquet", r.history, metadata={"frames": "eci, hill (chief's: x radial, z normal)"})
         write_table(out / "firings.parquet", r.firings)
@@ -83,18 +131,10 @@ def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, s
     else:
         # A campaign run keeps only its envelope column.
         write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
-    s = r.summary
-    return {
-        "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
-        "reference": sc.formation.resolved_reference(cfg.e), "orbits": sc.orbits,
-        "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
-        "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
-        "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
-    }
 
 
 def mission_spec(sc: sk.MissionScenario) -> mspec.MissionSpec:
-    phases = []
+    phases: list = []
     for ph in sc.phases:
         if isinstance(ph, sk.SeparationPhase):
             phases.append(mspec.SeparationPhase(name=ph.name, dv_each_m_s=ph.dv_each_m_s,
@@ -111,23 +151,42 @@ def mission_spec(sc: sk.MissionScenario) -> mspec.MissionSpec:
     return mspec.MissionSpec(sc.name or "mission", tuple(phases))
 
 
-def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> dict:
+def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
     from formflight.mission import run_mission
-    from formflight.mission.outputs import write_mission_outputs
 
     cfg = fiona_config(sc, seed)
     spec = mission_spec(sc)
-    n = len(spec.phases)
-    r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
-                    progress=lambda k, total, name: report_progress(k, total + 1, name))
+    current = [0]
+
+    def progress(k, total, name):
+        current[0] = k
+        report_progress(k, total + 1, name)
+
+    try:
+        r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
+                        handoff=sc.handoff.options(), progress=progress)
+    except ValueError as exc:
+        # A transfer the planner cannot fit (burns longer than the window): name the file's key.
+        ph = sc.phases[current[0]]
+        if not isinstance(ph, (sk.ReconfigurationPhase, sk.SeparationPhase)):
+            raise
+        raise ValueError(f"phases.{current[0]}.transfer_orbits = {ph.transfer_orbits!r}: the planner found no "
+                         f"burns that fit this transfer at thruster.thrust_n = {sc.thruster.thrust_n:g} N ({exc}); "
+                         "allowed: a longer transfer, a stronger thruster or a smaller change of formation") from exc
+    return Result("mission", r.summary(), r.history, r.firings, details=r)
+
+
+def write_mission(sc: sk.MissionScenario, r: Result, out: Path) -> None:
+    from formflight.mission.outputs import write_mission_outputs
+
+    n = len(sc.phases)
     report_progress(n, n + 1, "figures and report")
     if figures_wanted():
-        write_mission_outputs(r, out_dir)
+        write_mission_outputs(r.details, out)
     else:
-        write_table(Path(out_dir) / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
-    _ephemerides(Path(out_dir), r.history)
+        write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
+    _ephemerides(out, r.history)
     report_progress(n + 1, n + 1, "done")
-    return r.summary()
 
 
 def _print_mission(summary: dict) -> None:
@@ -136,7 +195,20 @@ def _print_mission(summary: dict) -> None:
     print_table(summary)
 
 
-register("station_keeping", run_station_keeping_scenario, envelope_file="history.parquet",
-         envelope_column="tracking_error_m")
-register("mission", run_mission_scenario, envelope_file="history.parquet", envelope_column="tracking_error_m",
-         printer=_print_mission)
+register("station_keeping", compute=compute_station_keeping, write=write_station_keeping,
+         envelope_file="history.parquet", envelope_column="tracking_error_m")
+register("mission", compute=compute_mission, write=write_mission, envelope_file="history.parquet",
+         envelope_column="tracking_error_m", printer=_print_mission)
+
+
+def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, seed: int) -> dict:
+    """Run into `out_dir` and return the summary (the registered runner of the kind)."""
+    r = compute_station_keeping(sc, seed)
+    write_station_keeping(sc, r, Path(out_dir))
+    return r.summary
+
+
+def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> dict:
+    r = compute_mission(sc, seed)
+    write_mission(sc, r, Path(out_dir))
+    return r.summary

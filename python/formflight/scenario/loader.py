@@ -12,6 +12,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
+from formflight.errors import InputError
 from formflight.scenario.chief_sources import source_problems
 from formflight.scenario.cluster import ClusterScenario
 from formflight.scenario.common import Problem, Strict, join
@@ -28,16 +29,18 @@ _MODELS = {"propagation": PropagationScenario, "station_keeping": StationKeeping
 BUILTIN_PACKAGE = "formflight.scenarios_builtin"
 
 
-class ScenarioError(ValueError):
-    """A scenario with problems; `problems` holds one Problem per line of the message."""
+class ScenarioError(InputError):
+    """A scenario with problems; `problems` holds one Problem per line of the message, and
+    `.field`, `.value`, `.allowed` are the first one's."""
 
     def __init__(self, problems: list[Problem], source: str = "") -> None:
         self.problems = problems
         self.source = source
-        super().__init__("\n".join(p.line() for p in problems))
+        first = problems[0] if problems else Problem("", None, "")
+        super().__init__("\n".join(p.line() for p in problems), first.path, first.value, first.allowed)
 
 
-def _allowed(err: dict) -> str:
+def _allowed(err: Any) -> str:
     t, ctx = err["type"], err.get("ctx") or {}
     if t in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
         op = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<", "less_than_equal": "<="}[t]
@@ -188,9 +191,12 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
 
 def cross_field_problems(model: BaseModel) -> Iterator[Problem]:
     """Checks across keys of a scenario whose keys are each valid on their own."""
-    yield from _walk(model, "")
-    yield from dispersion_problems(model)
-    yield from source_problems(model)
+    found = [*_walk(model, ""), *dispersion_problems(model), *source_problems(model)]
+    yield from found
+    if not found:  # what a run needs of the whole file, once each key makes sense
+        from formflight.scenario.preconditions import precondition_problems
+
+        yield from precondition_problems(model)
 
 
 def builtin_names() -> list[str]:

@@ -9,6 +9,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
+from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.scenario.base import ScenarioBase
 from formflight.scenario.chief_sources import Chief, default_chief
 from formflight.scenario.common import (
@@ -18,14 +19,20 @@ from formflight.scenario.common import (
     RelativeState,
     Strict,
     Whole,
+    core_problems,
     join,
 )
+from formflight.scenario.truth import Truth
 
 # Rocket equation: the propellant that gives 14.22 m/s (section 2.2) to a 7 kg deputy at Isp 35 s.
-CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * 9.80665)))
+CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * STANDARD_GRAVITY_M_S2)))
 
-# Eyer 2010, section 6: the PWM approximation breaks down above this period.
+# Eyer 2010, section 6: the PWM approximation breaks down above this period (the rule
+# itself is the core's, config/spacecraft.rs).
 PWM_STABILITY_LIMIT_S = 155.0
+
+# The tables of a chief-deputy scenario that the core configuration reads.
+SPACECRAFT_TABLES = ("chief", "dynamics", "deputy", "thruster", "gnc", "attitude", "lqr", "navigation")
 
 
 class Deputy(Strict):
@@ -96,12 +103,13 @@ class Lqr(Strict):
 
 
 class Gps(Strict):
-    """GPS noise (1-sigma per axis) and blackouts (Eyer 2010, sections 2.3 and 7)."""
+    """GPS noise (1-sigma per axis) and blackouts (Eyer 2010, sections 2.3 and 7); the noise
+    defaults are the middle of the paper's ranges (2-5 m, 5-10 cm/s, 2-5 cm, 1-3 cm/s)."""
 
     measurement_period_s: Real = Field(5.0, gt=0, description="Time between GPS fixes [s].")
-    abs_pos_sigma_m: Real = Field(3.0, ge=0, description="Absolute position noise [m].")
-    abs_vel_sigma_m_s: Real = Field(0.05, ge=0, description="Absolute velocity noise [m/s].")
-    rel_pos_sigma_m: Real = Field(0.03, ge=0, description="Carrier-phase relative position noise [m].")
+    abs_pos_sigma_m: Real = Field(3.5, ge=0, description="Absolute position noise [m].")
+    abs_vel_sigma_m_s: Real = Field(0.075, ge=0, description="Absolute velocity noise [m/s].")
+    rel_pos_sigma_m: Real = Field(0.035, ge=0, description="Carrier-phase relative position noise [m].")
     rel_vel_sigma_m_s: Real = Field(0.02, ge=0, description="Relative velocity noise [m/s].")
     outages: bool = Field(True, description="Simulate GPS blackouts.")
     outages_per_orbit_min: Whole = Field(20, ge=0, description="Fewest outages per orbit [-].")
@@ -112,14 +120,6 @@ class Gps(Strict):
     tie_to_slews: bool = Field(False, description="Start outages at large slews instead of at random times.")
     slew_threshold_deg: Real = Field(30.0, gt=0, le=180, description=(
         "With tie_to_slews: a slew larger than this starts an outage lasting the slew plus the warm start [deg]."))
-
-    def problems(self, path: str) -> Iterator[Problem]:
-        if self.outages_per_orbit_max < self.outages_per_orbit_min:
-            yield Problem(join(path, "outages_per_orbit_max"), self.outages_per_orbit_max,
-                          f">= outages_per_orbit_min ({self.outages_per_orbit_min})")
-        if self.outage_duration_max_s < self.outage_duration_min_s:
-            yield Problem(join(path, "outage_duration_max_s"), self.outage_duration_max_s,
-                          f">= outage_duration_min_s ({self.outage_duration_min_s!r})")
 
 
 class Ekf(Strict):
@@ -138,6 +138,31 @@ class Ekf(Strict):
     propagator_step_s: Real = Field(5.0, gt=0, le=60, description="Onboard propagator RK4 step [s].")
 
 
+class Handoff(Strict):
+    """Hand-off of errors too large for the LQR to a planned correction
+    (docs/models/saturation_station_keeping.md)."""
+
+    enabled: bool = Field(True, description="Hand large errors to a planned correction; false leaves them to the LQR.")
+    saturation_ratio: Real = Field(2.0, gt=0, le=1000, description=(
+        "Hand off when the LQR command exceeds the PWM authority U_max T_w / T by this factor at a PWM period start [-]."))
+    transfer_orbits: Real = Field(2.0, gt=0, le=10, description="Window of the planned correction [orbits].")
+    max_transfer_orbits: Real = Field(3.0, gt=0, le=20, description=(
+        "Longest window a correction the thrust cannot make in transfer_orbits may be widened to [orbits]."))
+    max_handoffs: Whole = Field(3, ge=0, le=100, description="Hand-offs per formation phase, at most [-].")
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.max_transfer_orbits < self.transfer_orbits:
+            yield Problem(join(path, "max_transfer_orbits"), self.max_transfer_orbits,
+                          f">= transfer_orbits ({self.transfer_orbits:g})")
+
+    def options(self) -> dict | None:
+        """Keyword arguments of `fly_supervised_formation`, or None when disabled."""
+        if not self.enabled:
+            return None
+        return dict(handoff_ratio=self.saturation_ratio, transfer_orbits=self.transfer_orbits,
+                    max_transfer_orbits=self.max_transfer_orbits, max_handoffs=self.max_handoffs)
+
+
 class Navigation(Strict):
     """Where the controller's relative state comes from."""
 
@@ -152,48 +177,26 @@ class SpacecraftScenario(ScenarioBase):
 
     chief: Chief = Field(default_factory=default_chief)
     dynamics: Dynamics = Field(default_factory=Dynamics)
+    truth: Truth | None = Field(None, description=(
+        "Truth force model of the simulated world (absent: the [dynamics] zonal model, the onboard one)."))
     deputy: Deputy = Field(default_factory=Deputy)
     thruster: Thruster = Field(default_factory=Thruster)
     gnc: Gnc = Field(default_factory=Gnc)
     attitude: Attitude = Field(default_factory=Attitude)
     lqr: Lqr = Field(default_factory=Lqr)
     navigation: Navigation = Field(default_factory=Navigation)
+    handoff: Handoff = Field(default_factory=Handoff)
     dv_budget_m_s: Real | None = Field(None, gt=0, description=(
         "Delta-v budget for the warning [m/s]; default: the rocket equation of thruster.propellant_kg (14.22 m/s)."))
 
+    def to_core(self) -> dict:
+        """The core configuration of this scenario (`formflight._core`), keys as in the file."""
+        return self.model_dump(include=set(SPACECRAFT_TABLES))
+
     def problems(self, path: str) -> Iterator[Problem]:
-        g = self.gnc
-        if g.pwm_period_s >= PWM_STABILITY_LIMIT_S and not g.allow_unstable_pwm:
-            yield Problem("gnc.pwm_period_s", g.pwm_period_s,
-                          f"< {PWM_STABILITY_LIMIT_S:g} s (above it the PWM loop goes unstable, Eyer 2010 section 6; "
-                          "gnc.allow_unstable_pwm = true accepts it for a stability sweep)")
-        ratio = g.pwm_period_s / g.gnc_period_s
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            yield Problem("gnc.pwm_period_s", g.pwm_period_s,
-                          f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s)")
-        gnc_steps = g.gnc_period_s / self.dynamics.step_s
-        if abs(gnc_steps - round(gnc_steps)) > 1e-9 * max(1.0, gnc_steps) or round(gnc_steps) < 1:
-            yield Problem("gnc.gnc_period_s", g.gnc_period_s,
-                          f"a whole multiple of dynamics.step_s ({self.dynamics.step_s:g} s)")
-        if g.record_period_s is not None:
-            k = g.record_period_s / g.gnc_period_s
-            if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
-                yield Problem("gnc.record_period_s", g.record_period_s,
-                              f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s)")
-        if self.attitude.horizon_s >= g.pwm_period_s:
-            yield Problem("attitude.horizon_s", self.attitude.horizon_s,
-                          f"< gnc.pwm_period_s ({g.pwm_period_s:g} s); the thrust must fit in the cycle")
-        if abs(self.navigation.gps.measurement_period_s - g.gnc_period_s) > 1e-9 * g.gnc_period_s:
-            yield Problem("navigation.gps.measurement_period_s", self.navigation.gps.measurement_period_s,
-                          f"= gnc.gnc_period_s ({g.gnc_period_s:g} s): a fix arrives at every GNC step")
-        if self.attitude.horizon_s < g.pwm_period_s:
-            k = self.attitude.horizon_s / g.gnc_period_s
-            if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
-                yield Problem("attitude.horizon_s", self.attitude.horizon_s,
-                              f"a whole multiple of gnc.gnc_period_s ({g.gnc_period_s:g} s): the thrust starts on a GNC step")
-        if self.thruster.propellant_kg >= self.deputy.wet_mass_kg:
-            yield Problem("thruster.propellant_kg", self.thruster.propellant_kg,
-                          f"< deputy.wet_mass_kg ({self.deputy.wet_mass_kg:g} kg)")
+        # The rules across keys live in the core (config/spacecraft.rs); the chief's own
+        # are reported by its table.
+        yield from core_problems(SpacecraftScenario.to_core(self), path, skip="chief.")
 
 
 class StationKeepingScenario(SpacecraftScenario):
@@ -201,7 +204,10 @@ class StationKeepingScenario(SpacecraftScenario):
 
     kind: Literal["station_keeping"] = Field("station_keeping", description="Scenario kind (selects the model and the runner).")
     formation: Formation = Field(default_factory=Formation)
-    orbits: Whole = Field(50, ge=1, le=100_000, description="Chief orbital periods to simulate [-].")
+    orbits: Whole = Field(50, ge=2, le=100_000, description="Chief orbital periods to simulate [-]; the first is settling time.")
+
+    def to_core(self) -> dict:
+        return self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"})
 
 
 class SeparationPhase(Strict):
@@ -281,13 +287,6 @@ class MissionScenario(SpacecraftScenario):
         return n
 
 
-def lqr_weights(omega_rad_s: float, lqr: Lqr) -> tuple[list[float], float]:
-    """Diagonal of Q and the scalar of R = r I for the orbit rate (Eyer 2010, eq. 20)."""
-    w2 = omega_rad_s * omega_rad_s
-    q = [lqr.q_pos_scale * w2] * 3 + [lqr.q_vel_scale] * 3
-    return q, lqr.r_scale * 0.01 / w2
-
-
 __all__ = ["StationKeepingScenario", "MissionScenario", "Formation", "Thruster", "Gnc", "Attitude",
            "Lqr", "Navigation", "Gps", "Ekf", "Deputy", "SeparationPhase", "FormationPhase",
-           "ReconfigurationPhase", "PWM_STABILITY_LIMIT_S", "lqr_weights"]
+           "ReconfigurationPhase", "PWM_STABILITY_LIMIT_S"]

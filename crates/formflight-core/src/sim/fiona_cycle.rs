@@ -13,6 +13,7 @@ use super::formation_history::FiringRow;
 use super::formation_sim::{ActiveFiring, FormationSim};
 use super::ticks::{s_from_ticks, ticks_from_s, RateGroup};
 use crate::actuators::on_time_s;
+use crate::control::saturation::limit_keeping_direction;
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -220,7 +221,8 @@ impl FormationSim {
     ) -> FfResult<(Vec3, Vec3, State6)> {
         let rel = rel_state_hill_model(&self.cfg().onboard_model, chief, deputy);
         let xref = tracker.state(chief)?;
-        let u = self.cfg().lqr.command(&rel, &xref);
+        // What the PWM can realize, in the LQR's direction (the on-time is the same).
+        let u = limit_keeping_direction(&self.cfg().lqr.command(&rel, &xref), self.authority());
         let dir = if u.norm() > 0.0 {
             eci_from_hill(chief) * u.normalize()
         } else {

@@ -10,8 +10,11 @@ use crate::relative::references::Formation;
 /// Settings that hold for a whole run.
 #[derive(Debug, Clone)]
 pub struct FormationConfig {
-    /// Truth force model of both spacecraft.
+    /// Truth force model of both spacecraft (the zonal path; replaced in the truth
+    /// stepping by `truth_world` when that is set).
     pub truth_model: ForceModel,
+    /// Full truth forces (gravity field, Sun, Moon, drag, SRP) and their environment.
+    pub truth_world: Option<crate::dynamics::TruthWorld>,
     /// Onboard propagator model (attitude prediction, EKF time update).
     pub onboard_model: ForceModel,
     /// Truth integration step [s] (RK4).
@@ -67,6 +70,10 @@ pub struct FormationSegment {
     /// Reset the deputy onto the reference at the start (a station-keeping study);
     /// false in a mission, where the deputy arrives by a maneuver.
     pub start_on_reference: bool,
+    /// End the segment at a PWM period start whose command exceeds the PWM authority by
+    /// more than this factor, for the sequencer to plan a correction
+    /// (control/saturation.rs); infinite: never.
+    pub handoff_saturation_ratio: f64,
 }
 
 /// A planned finite burn of a maneuver, times from the maneuver start.
@@ -149,6 +156,10 @@ pub struct SegmentSummary {
     pub rms_tracking_error_m: f64,
     pub max_tracking_error_m: f64,
     pub firings: usize,
+    /// Station keeping ended early to hand a large error to a planned correction.
+    pub handed_off: bool,
+    /// Largest command over the PWM authority seen at a period start [-].
+    pub max_saturation_ratio: f64,
 }
 
 impl SegmentSummary {
@@ -170,6 +181,7 @@ impl SegmentSummary {
             rms_tracking_error_m: rms_m,
             max_tracking_error_m: max_m,
             firings: b.firings - a.firings,
+            ..Default::default()
         }
     }
 }

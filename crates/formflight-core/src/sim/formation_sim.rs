@@ -13,7 +13,9 @@ use super::formation_config::{
 use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
+use super::truth_stepping::{pair_bodies, PairTruthRhs};
 use crate::actuators::{SlewModel, Thruster};
+use crate::control::saturation::validate_handoff_ratio;
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -71,7 +73,7 @@ pub struct FormationSim {
     step: i64,
     gnc: RateGroup,
     record: RateGroup,
-    pwm_schedule: PwmSchedule,
+    pub(super) pwm_schedule: PwmSchedule,
     pub chief: State6,
     pub deputy: State6,
     pub thruster: Thruster,
@@ -88,9 +90,11 @@ pub struct FormationSim {
     last_nav_t_s: f64,
     pub(super) last_nav: NavEstimate,
     pub(super) u_cmd_hill: Vec3,
-    ref_hill: State6,
+    pub(super) ref_hill: State6,
     tracking_error_m: f64,
     pub(super) phase_index: usize,
+    /// A navigation update already made at this tick (by a segment that handed off).
+    nav_done_at: Option<i64>,
 }
 
 impl FormationSim {
@@ -160,6 +164,7 @@ impl FormationSim {
             ref_hill: r,
             tracking_error_m: 0.0,
             phase_index: 0,
+            nav_done_at: None,
         })
     }
 
@@ -198,6 +203,9 @@ impl FormationSim {
     }
 
     fn navigate(&mut self) {
+        if self.nav_done_at.take() == Some(self.t) {
+            return;
+        }
         let t = self.t_s();
         // Parts of one firing in consecutive steps merge into one part per interval.
         let mut burns: Vec<KnownBurn> = Vec::with_capacity(self.pending_burns.len());
@@ -256,6 +264,11 @@ impl FormationSim {
         let t0 = self.t_s();
         let t1 = s_from_ticks(self.t + self.step);
         let tm = &self.cfg.truth_model;
+        // Full truth: attitude and mass held over the step.
+        let truth = self.cfg.truth_world.as_ref().map(|w| {
+            let (c, d) = pair_bodies(w, &self.chief, &self.slew.axis_eci, self.thruster.mass_kg);
+            (w, c, d)
+        });
         let zero = Vec3::zeros();
         let (mut on_start, mut on_end, mut accel_on) = (f64::INFINITY, f64::NEG_INFINITY, zero);
         if let Some(fi) = &self.firing {
@@ -289,15 +302,28 @@ impl FormationSim {
             } else {
                 zero
             };
-            x = rk4_step(
-                &PairRhs {
-                    model: tm,
-                    u_deputy: u,
-                },
-                a,
-                &x,
-                b - a,
-            );
+            x = match &truth {
+                Some((world, chief, deputy)) => rk4_step(
+                    &PairTruthRhs {
+                        world,
+                        chief: *chief,
+                        deputy: *deputy,
+                        u_deputy: u,
+                    },
+                    a,
+                    &x,
+                    b - a,
+                ),
+                None => rk4_step(
+                    &PairRhs {
+                        model: tm,
+                        u_deputy: u,
+                    },
+                    a,
+                    &x,
+                    b - a,
+                ),
+            };
         }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(FfError::NumericalBlowup {
@@ -349,6 +375,15 @@ impl FormationSim {
         Ok(())
     }
 
+    /// Refuse a segment of `ticks` above the step or record budget (crate::limits) before
+    /// it runs, and reserve its history rows and its at most `firings` firings fallibly.
+    fn reserve_segment(&mut self, duration_s: f64, ticks: i64, firings: usize) -> FfResult<()> {
+        crate::limits::check_steps("duration_s", duration_s, ticks as f64 / self.step as f64)?;
+        let rows = (ticks / self.record.period + 1) as usize;
+        self.history.try_reserve("duration_s", duration_s, rows)?;
+        self.firings.try_reserve("duration_s", duration_s, firings)
+    }
+
     /// The thruster's totals now, to summarize a segment from.
     fn totals(&self) -> Totals {
         Totals::of(&self.thruster, self.firings.len())
@@ -373,6 +408,7 @@ impl FormationSim {
         settle_s: f64,
     ) -> FfResult<SegmentSummary> {
         require_duration(seg.duration_s)?;
+        validate_handoff_ratio(seg.handoff_saturation_ratio)?;
         let mu = self.cfg.truth_model.gravity.mu;
         let truth_tracker0 = ReferenceTracker::new(
             seg.formation,
@@ -398,10 +434,13 @@ impl FormationSim {
         let mut flight_tracker: Option<ReferenceTracker> = None;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", seg.duration_s)?;
-        self.reserve_records(end - start);
+        // At most one firing per PWM period.
+        let firings = ((end - start) / self.pwm_schedule.pwm.period + 1) as usize;
+        self.reserve_segment(seg.duration_s, end - start, firings)?;
         let mut cycle = FionaCycle::new(self.pwm_schedule);
         let mark = self.totals();
         let (mut sq, mut n_err, mut max_err) = (0.0, 0usize, 0.0f64);
+        let (mut handed_off, mut max_ratio) = (false, 0.0f64);
         while self.t < end {
             let local = self.t - start;
             if self.gnc.fires(local) {
@@ -434,6 +473,13 @@ impl FormationSim {
                     n_err += 1;
                     max_err = max_err.max(self.tracking_error_m);
                 }
+                let r = self.saturation_at_period_start(local).unwrap_or(0.0);
+                max_ratio = max_ratio.max(r);
+                if r > seg.handoff_saturation_ratio {
+                    // The next segment starts at this tick with this navigation update.
+                    (handed_off, self.nav_done_at) = (true, Some(self.t));
+                    break;
+                }
                 cycle.on_gnc_tick(self, tracker, local, &c_est, &d_est)?;
                 if self.record.fires(self.t) {
                     self.record_row();
@@ -446,7 +492,10 @@ impl FormationSim {
         } else {
             f64::NAN
         };
-        Ok(self.summary_since(&mark, start, rms, max_err))
+        let mut s = self.summary_since(&mark, start, rms, max_err);
+        s.handed_off = handed_off;
+        s.max_saturation_ratio = max_ratio;
+        Ok(s)
     }
 
     /// Fly planned burns (times from now) and coast until `duration_s`. The axis is
@@ -459,7 +508,7 @@ impl FormationSim {
         validate_burns(burns, duration_s)?;
         let start = self.t;
         let end = start + ticks_from_s("duration_s", duration_s)?;
-        self.reserve_records(end - start);
+        self.reserve_segment(duration_s, end - start, burns.len())?;
         let mark = self.totals();
         let mut next = 0usize;
         let start_ticks: Vec<i64> = burns.iter().map(|b| ticks_nearest(b.start_s)).collect();
@@ -505,29 +554,24 @@ impl FormationSim {
     }
 
     /// Coast (no thrust, no control) for `duration_s`, recording as usual.
-    /// Room in the history for the rows of a segment of `ticks`.
-    fn reserve_records(&mut self, ticks: i64) {
-        let rows = ticks / self.record.period + 1;
-        self.history.reserve(rows.max(0) as usize);
-    }
-
     pub fn coast(&mut self, duration_s: f64) -> FfResult<SegmentSummary> {
         self.run_maneuver(&[], duration_s)
     }
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::actuators::{PwmSettings, ThrusterSettings};
     use crate::astro::kepler::KeplerElements;
     use crate::control::Lqr;
     use crate::dynamics::{ForceModel, Gravity};
 
-    fn config() -> FormationConfig {
+    pub(in crate::sim) fn config() -> FormationConfig {
         let fm = ForceModel::new(Gravity::egm2008(2).unwrap(), None);
         FormationConfig {
             truth_model: fm.clone(),
+            truth_world: None,
             onboard_model: fm,
             step_s: 1.0,
             gnc_period_s: 5.0,
