@@ -93,6 +93,8 @@ impl FormationTable {
             reference: self.reference_model(e),
             duration_s,
             start_on_reference,
+            // Scenarios with hand-offs fly through the station-keeping API (runners/fiona_runner.py).
+            handoff_saturation_ratio: f64::INFINITY,
         }
     }
 }
@@ -148,6 +150,8 @@ impl SpacecraftConfig {
         let (truth, onboard) = self.force_models()?;
         let (g, a, t) = (&self.gnc, &self.attitude, &self.thruster);
         Ok(FormationConfig {
+            // A [truth] world is not yet part of this configuration (see fiona_runner.py).
+            truth_world: None,
             truth_model: truth,
             onboard_model: onboard,
             step_s: self.dynamics.step_s,
