@@ -40,19 +40,25 @@ nav:
   - Performance: performance.md
   - Design decisions: design_decisions.md
   - Models:
+      - models/atmospheric_drag.md
       - models/attitude_prediction.md
+      - models/carrier_phase_relative_navigation.md
       - models/clohessy_wiltshire.md
       - models/cluster_navigation.md
       - models/drag.md
       - models/earth_orientation.md
       - models/formation_ekf.md
+      - models/fuel_aware_guidance.md
+      - models/gnss_receiver.md
       - models/gps_measurements.md
       - models/gps_outages.md
+      - models/gravity_field.md
       - models/hill_frame_rotation.md
       - models/integrators.md
       - models/kepler_elements.md
       - models/lqr_station_keeping.md
       - models/mission_sequencer.md
+      - models/multi_arc_correction.md
       - models/multirate_scheduler.md
       - models/oem_export.md
       - models/potential_field.md
@@ -61,10 +67,15 @@ nav:
       - models/reconfiguration_stm.md
       - models/reference_tracking.md
       - models/reference_trajectories.md
+      - models/resource_limits.md
+      - models/saturation_station_keeping.md
+      - models/solar_radiation_pressure.md
       - models/sun_moon_ephemerides.md
+      - models/third_body.md
       - models/thruster.md
       - models/time_scales.md
       - models/tle_start.md
+      - models/truth_and_onboard_models.md
       - models/two_impulse_targeting.md
       - models/yamanaka_ankersen.md
       - models/zonal_gravity.md

@@ -108,8 +108,9 @@ def one_line(app: typer.Typer, args: list[str]) -> int:
         if os.environ.get("FORMFLIGHT_DEBUG"):
             raise
         if _is_click_error(exc):
-            typer.echo(f"error: {_flat(exc.format_message())}", err=True)
-            code = exc.exit_code
+            click_exc: Any = exc
+            typer.echo(f"error: {_flat(click_exc.format_message())}", err=True)
+            code = click_exc.exit_code
             return EXIT_ERROR if code in (None, 0, 1) else int(code)
         typer.echo(f"error: {message_of(exc)}", err=True)
         return EXIT_ERROR

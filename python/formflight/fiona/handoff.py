@@ -84,7 +84,8 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
     transfer_s = _whole(transfer_orbits * config.period_s, grid)
     left = _whole(duration_s, grid)
     start = float(sim.t_s())
-    dv, firings, handoffs = 0.0, 0, []
+    dv, firings = 0.0, 0
+    handoffs: list[HandoffRecord] = []
     settle = settle_s
     while True:
         # Hand off only while a transfer still fits before the phase ends.

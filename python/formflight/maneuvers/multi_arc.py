@@ -98,6 +98,7 @@ def plan_multi_arc(p: TransferProblem, *, segment_s: float = 60.0, aim_correctio
         if best is None or np.linalg.norm(err[0][:3]) < np.linalg.norm(best[1][:3]):
             best = (burns, err[0], float(dvs[0]), cost)
         aim = aim - err[0]
+    assert best is not None  # the loop runs at least once
     burns, err, dv, cost = best
     return ManeuverPlan(
         burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="multi_arc", target=p.target,

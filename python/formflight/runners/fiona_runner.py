@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -54,7 +55,7 @@ def truth_dict(sc: sk.SpacecraftScenario) -> dict | None:
         return None
     o = sc.chief
     period = 2 * math.pi * math.sqrt(o.semi_major_axis_m() ** 3 / 3.986004415e14)
-    orbits = sc.orbits if isinstance(sc, sk.StationKeepingScenario) else sc.total_orbits()
+    orbits = sc.orbits if isinstance(sc, sk.StationKeepingScenario) else cast(sk.MissionScenario, sc).total_orbits()
     return {**sc.truth.core_dict(), "epoch": sc.epoch, "time_scale": sc.time_scale,
             "eop_file": sc.eop_file, "duration_s": (float(orbits) + 1.0) * period}
 

@@ -196,7 +196,7 @@ def source_problems(scenario: Any) -> Iterator[Problem]:
         yield Problem(f"chief.{src}", None, "a closed orbit (this state escapes or is radial)")
         return
     a = -EARTH_MU_M3_S2 / (2 * energy)
-    e = float(np.sqrt(max(0.0, 1 - h * h / (EARTH_MU_M3_S2 * a))))
+    e = float(np.sqrt(max(0.0, float(1 - h * h / (EARTH_MU_M3_S2 * a)))))
     perigee, apogee = a * (1 - e) - EARTH_RADIUS_M, a * (1 + e) - EARTH_RADIUS_M
     if perigee < MIN_PERIGEE_ALTITUDE_M:
         yield Problem(f"chief.{src}", None, f"perigee altitude >= {MIN_PERIGEE_ALTITUDE_M:.0f} m (this state's "

@@ -24,7 +24,7 @@ Scenario = Annotated[PropagationScenario | StationKeepingScenario | MissionScena
                      Field(discriminator="kind")]
 KINDS = ("propagation", "station_keeping", "mission", "cluster")
 _ADAPTER: TypeAdapter = TypeAdapter(Scenario)
-_MODELS = {"propagation": PropagationScenario, "station_keeping": StationKeepingScenario,
+_MODELS: dict[str, type[BaseModel]] = {"propagation": PropagationScenario, "station_keeping": StationKeepingScenario,
            "mission": MissionScenario, "cluster": ClusterScenario}
 BUILTIN_PACKAGE = "formflight.scenarios_builtin"
 
@@ -181,7 +181,7 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
             if err["type"] == "missing":
                 p = Problem(p.path, None, p.allowed)
             if err["type"] == "extra_forbidden":
-                p = Problem(p.path, p.value, p.allowed + did_you_mean(_MODELS.get(data.get("kind")), p.path))
+                p = Problem(p.path, p.value, p.allowed + did_you_mean(_MODELS.get(str(data.get("kind"))), p.path))
             if p.line() not in seen:
                 seen.add(p.line())
                 problems.append(p)
