@@ -13,6 +13,8 @@ from formflight import _core
 from formflight.cli.main import app
 from formflight.runners.fiona_runner import lqr_gain_of
 from formflight.scenario import Gnc, RelativeState, StationKeepingScenario
+from formflight.scenario.station_keeping import Handoff
+from pydantic import BaseModel
 from toml_writer import to_toml
 from typer.testing import CliRunner
 
@@ -94,8 +96,11 @@ def test_run_in_memory_gives_the_cli_summary(tmp_path):
 def test_a_stopped_run_raises_simulation_stopped_with_its_records():
     # A deputy thrown down at 1.5 km/s from 650 km crosses the floor 30 km below the
     # surface in about ten minutes (its 5 mN cannot stop it); the records up to then come back.
-    sc = _short_sk()
-    sc = sc.model_copy(update={"deputy": sc.deputy.model_copy(update={
+    # validate refuses this start (its perigee is below the surface), so the copy skips the
+    # checks to reach the run-time stop they guard against; without the hand-off, which
+    # would otherwise report that no correction can stop the fall.
+    sc = _short_sk(handoff=Handoff(enabled=False))
+    sc = BaseModel.model_copy(sc, update={"deputy": BaseModel.model_copy(sc.deputy, update={
         "initial": RelativeState(rel_vel_hill_x_m_s=-1500.0)})})
     with pytest.raises(ff.SimulationStopped) as info:
         ff.run(sc)

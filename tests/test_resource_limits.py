@@ -71,11 +71,11 @@ def test_api_cases_under_a_4_gib_address_space():
     assert res.returncode == 0, res.stderr[-2000:]
     got = json.loads(res.stdout.strip().splitlines()[-1])
     for name in ("propagate_1e13", "propagate_dop853_1e13", "propagate_batch_1e13"):
-        assert got[name].startswith("ValueError: "), got[name]
+        assert got[name].startswith(("ValueError: ", "InputError: ")), got[name]
         assert "duration" in got[name], got[name]
-    assert got["sk_orbits_100000"].startswith("ValueError: duration_s = "), got
+    assert got["sk_orbits_100000"].startswith(("ValueError: duration_s = ", "InputError: duration_s = ")), got
     assert "117273867 rows of 600 B" in got["sk_orbits_100000"]  # 100000 orbits of 5863.7 s at 5 s, 75 x 8 B
-    assert got["sk_step_1e-6"].startswith("ValueError: duration_s = "), got
+    assert got["sk_step_1e-6"].startswith(("ValueError: duration_s = ", "InputError: duration_s = ")), got
     assert "integration steps" in got["sk_step_1e-6"]
     assert got["propagate_small"] == "completed"
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 from typing import cast
 
@@ -110,7 +111,7 @@ def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int =
                                 initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()),
                                 handoff=sc.handoff.options())
         if r.error:
-            raise SimulationStopped(r.error, partial=r)
+            raise _stopped(r.error, {"history": r.history, "firings": r.firings, "summary": r.summary})
         s, history, firings = r.summary, r.history, r.firings
     report_progress(1, 1, "writing results")
     summary = {
@@ -119,9 +120,21 @@ def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int =
         "navigation": sc.navigation.mode, "dv_m_s": s["dv_m_s"], "dv_per_orbit_m_s": s["dv_m_s"] / sc.orbits,
         "rms_tracking_error_m": s["rms_tracking_error_m"], "max_tracking_error_m": s["max_tracking_error_m"],
         "propellant_used_kg": s["propellant_kg"], "on_time_s": s["on_time_s"], "firings": s["firings"],
-        "handoffs": s.get("handoffs", []),
+        # A count, so every run of a campaign has the same figures; the hand-offs
+        # themselves are in the result's details.
+        "handoffs": len(s.get("handoffs", [])),
     }
     return Result("station_keeping", summary, history, firings, details=s)
+
+
+def _stopped(message: str, partial: dict) -> SimulationStopped:
+    """The typed stop of a run whose core error came back as its message (the core's
+    `FfError` text: "<body> below the surface at t = T s: ..." or "numerical blow-up at t = T s")."""
+    m = re.match(r"(?:(\w+) below the surface|numerical blow-up) at t = ([-+0-9.eE]+) s", message)
+    if m is None:
+        return SimulationStopped(message, partial=partial)
+    reason = f"{m.group(1)} below the surface" if m.group(1) else "non-finite state"
+    return SimulationStopped(message, t_s=float(m.group(2)), reason=reason, partial=partial)
 
 
 def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -> None:

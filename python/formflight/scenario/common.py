@@ -131,7 +131,8 @@ class ChiefOrbit(Strict):
 
     def problems(self, path: str) -> Iterator[Problem]:
         # The rule is the core's (config/spacecraft.rs), shared by every kind with a chief.
-        yield from core_problems({"chief": self.model_dump()}, path, strip="chief.", check="chief_orbit_problems")
+        yield from core_problems({"chief": self.model_dump(include=set(ChiefOrbit.model_fields))}, path,
+                                 strip="chief.", check="chief_orbit_problems")
 
 
 class Dynamics(Strict):

@@ -13,6 +13,7 @@ from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.scenario.base import ScenarioBase
 from formflight.scenario.chief_sources import Chief, default_chief
 from formflight.scenario.common import (
+    ChiefOrbit,
     Dynamics,
     Problem,
     Real,
@@ -34,6 +35,13 @@ PWM_STABILITY_LIMIT_S = 155.0
 # The tables of a chief-deputy scenario that the core configuration reads.
 SPACECRAFT_TABLES = ("chief", "dynamics", "deputy", "thruster", "gnc", "attitude", "lqr", "navigation")
 
+
+
+def _without_chief_sources(d: dict) -> dict:
+    """The core reads the chief's elements; a chief started from a TLE, a GCRF state or a
+    CCSDS file is flown through the station-keeping API (runners/fiona_runner.py)."""
+    d["chief"] = {k: v for k, v in d["chief"].items() if k in ChiefOrbit.model_fields}
+    return d
 
 class Deputy(Strict):
     """The thrusting spacecraft."""
@@ -191,7 +199,7 @@ class SpacecraftScenario(ScenarioBase):
 
     def to_core(self) -> dict:
         """The core configuration of this scenario (`formflight._core`), keys as in the file."""
-        return self.model_dump(include=set(SPACECRAFT_TABLES))
+        return _without_chief_sources(self.model_dump(include=set(SPACECRAFT_TABLES)))
 
     def problems(self, path: str) -> Iterator[Problem]:
         # The rules across keys live in the core (config/spacecraft.rs); the chief's own
@@ -207,7 +215,7 @@ class StationKeepingScenario(SpacecraftScenario):
     orbits: Whole = Field(50, ge=2, le=100_000, description="Chief orbital periods to simulate [-]; the first is settling time.")
 
     def to_core(self) -> dict:
-        return self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"})
+        return _without_chief_sources(self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"}))
 
 
 class SeparationPhase(Strict):
