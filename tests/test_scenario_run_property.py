@@ -85,7 +85,9 @@ station_keeping = st.fixed_dictionaries({
 @settings(max_examples=20, **SETTINGS)
 @given(station_keeping)
 def test_accepted_station_keeping_runs(tmp_path_factory, data):
-    _run_or_refused(data, tmp_path_factory)
+    # Without the hand-off: whether a planned correction exists for an extreme start is
+    # found by its planner at run time, like a mission transfer (docs/models/resource_limits.md).
+    _run_or_refused({**data, "handoff": {"enabled": False}}, tmp_path_factory)
 
 
 def _cluster(normal, moves, duration_s):
