@@ -165,3 +165,68 @@ def test_a_run_that_reaches_the_surface_stops_and_keeps_its_states():
     r = np.linalg.norm(part.states[:, :3], axis=1)
     assert len(part.t) == len(part.states) > 100 and part.t[-1] < 4000.0
     assert np.all(r >= g.radius - 30e3) and r[-1] < g.radius - 29e3 + 8e3
+
+
+# A 160 km chief at B = 1 kg/m^2 under drag decays in about a fifth of an orbit; it once
+# fell through the whole atmosphere (the impact floor lies 30 km below the equatorial
+# radius) until RK4's step diverged and flung it to |r| = 7.5e17 m, finite and above the floor.
+DECAYING = {"kind": "propagation", "orbits": 5, "output_step_s": 10.0,
+            "chief": {"altitude_m": 160e3, "e": 0.001, "inc_deg": 98.0},
+            "dynamics": {"gravity_degree": 6, "step_s": 1.0, "drag": True, "ballistic_coeff_kg_m2": 1.0}}
+
+
+def test_a_decaying_orbit_stops_at_reentry_with_its_time(tmp_path):
+    from formflight.runners.chief_start import chief_start
+    from formflight.scenario import validate_scenario
+
+    sc = validate_scenario(DECAYING)  # the checker accepts it: a real orbit that re-enters
+    with pytest.raises(ff.SimulationStopped) as info:
+        ff.run(sc)
+    stop = info.value
+    assert stop.reason == "chief re-entered" and str(stop).startswith("chief re-entered at t = ")
+    # A second integrator (adaptive DOP853, 1e-12) from the same start crosses 100 km at the
+    # same output second as RK4 at 1 s.
+    x0 = chief_start(sc, ff.Gravity.egm2008(6)).state_eci
+    with pytest.raises(ff.SimulationStopped) as dop:
+        ff.propagate(x0, 3000.0, integrator="dop853", step=1.0, drag=ff.Drag(1.0))
+    t_dop = float(str(dop.value).split("at t = ")[1].split(" s")[0])
+    assert stop.t_s == t_dop
+    # Everything before the stop stayed above the re-entry altitude.
+    good = dop.value.partial.states
+    assert np.linalg.norm(good[:, :3], axis=1).min() >= RE + 100e3
+    # Through the CLI: one line, exit 2, nothing written.
+    path = tmp_path / "decay.toml"
+    path.write_text('kind = "propagation"\norbits = 5\noutput_step_s = 10.0\n[chief]\naltitude_m = 160000.0\n'
+                    'e = 0.001\ninc_deg = 98.0\n[dynamics]\nstep_s = 1.0\ndrag = true\nballistic_coeff_kg_m2 = 1.0\n')
+    res = subprocess.run([sys.executable, "-m", "formflight", "run", str(path), "--out", str(tmp_path / "o")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2 and res.stderr.strip().count("\n") == 0, res.stderr
+    assert f"chief re-entered at t = {stop.t_s:.1f} s" in res.stderr
+    assert not (tmp_path / "o" / "summary.json").exists()
+
+
+def test_a_diverging_step_is_a_typed_stop_on_the_bound_orbit_rule(tmp_path):
+    # B = 0.001 kg/m^2 at a 60 s step: h rho |v| / B passes RK4's 2.785 above 100 km, the
+    # step diverges, and the energy rule stops it (the API has no checker in front).
+    x0 = elements_to_state(RE + 300e3, 0.001, 1.7, 0.3, 0.5, 0.1)
+    with pytest.raises(ff.SimulationStopped) as info:
+        ff.propagate(x0, 30000.0, step=60.0, drag=ff.Drag(0.001))
+    stop = info.value
+    assert stop.reason == "spacecraft left every bound Earth orbit" and math.isfinite(stop.t_s)
+    # The states kept are all on bound orbits (two-body energy < 0, the rule's own test)
+    # and above the re-entry altitude: the stop came at the first step that broke it.
+    st = stop.partial.states
+    r = np.linalg.norm(st[:, :3], axis=1)
+    energy = 0.5 * np.sum(st[:, 3:] ** 2, axis=1) - ff.Gravity.egm2008(6).mu / r
+    assert energy.max() < 0 and r.min() >= RE + 100e3
+    # The checker refuses the same settings in a file, naming the key.
+    path = tmp_path / "tiny_b.toml"
+    path.write_text('kind = "propagation"\norbits = 1\noutput_step_s = 60.0\n[chief]\naltitude_m = 300000.0\n'
+                    '[dynamics]\nstep_s = 60.0\ndrag = true\nballistic_coeff_kg_m2 = 0.001\n')
+    res = subprocess.run([sys.executable, "-m", "formflight", "validate", str(path)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and res.stderr.startswith("dynamics.ballistic_coeff_kg_m2: value 0.001"), res.stderr
+    # The bound: 60 s x rho(100 km) x (circular + rotation speed there) / 2.785.
+    r100 = RE + 100e3
+    b_min = 60.0 * 5.297e-7 * (math.sqrt(3.986004415e14 / r100) + 7.292115e-5 * r100) / 2.785
+    assert f">= {b_min:.3g} kg/m^2" in res.stderr

@@ -1,12 +1,18 @@
 """Property: a scenario `validate` accepts never fails at run time on its inputs. Generated
-files of every kind (short runs) with values over and past what the checker allows: either
-the checker refuses them, or the run completes with finite figures."""
+files of every kind (short runs, every default on: the hand-off of station keeping, the
+planned transfers of missions) with values over and past what the checker allows: either
+the checker refuses them, or the run completes with finite figures, or it ends in a typed
+stop documented in docs/models/resource_limits.md ("Stops": a spacecraft below the
+surface, re-entered under drag, off every bound orbit, or a transfer no burns fit) with
+its time and reason."""
 
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 
+from formflight.errors import SimulationStopped
 from formflight.montecarlo.campaign import flatten
 from formflight.runners import campaign_run, run_scenario
 from formflight.scenario import ScenarioError, validate_scenario
@@ -41,16 +47,31 @@ epoch = st.builds(lambda y, m, d, h: f"{y:04d}-{m:02d}-{d:02d}T{h:02d}:00:00", s
                   mostly(st.integers(0, 23), st.integers(0, 24)))
 
 
-def _run_or_refused(data: dict, tmp_path_factory) -> None:
+# The reasons a run may stop (SimulationStopped.reason), each documented.
+STOP_REASONS = re.compile(r"^(\w+|deputy '\w+') (below the surface|re-entered|left every bound Earth orbit)$"
+                          r"|^non-finite state$|^phases\.\d+: no transfer fits$|^hand-off found no correction$")
+
+
+def run_or_refused(data: dict, out_dir) -> str:
+    """"refused", "completed" or "stopped"; anything else fails the property."""
     try:
         model = validate_scenario(data)
     except ScenarioError:
-        return
-    out = tmp_path_factory.mktemp("run")
-    with campaign_run():  # tables only: the property is about the run, not its figures
-        summary = run_scenario(model, out, seed=3)
+        return "refused"
+    try:
+        with campaign_run():  # tables only: the property is about the run, not its figures
+            summary = run_scenario(model, out_dir, seed=3)
+    except SimulationStopped as stop:
+        assert STOP_REASONS.match(stop.reason), (stop.reason, str(stop), data)
+        assert math.isfinite(stop.t_s) and stop.t_s >= 0, (stop.t_s, str(stop), data)
+        return "stopped"
     bad = {k: v for k, v in flatten(summary).items() if not math.isfinite(v)}
     assert not bad, (bad, data)
+    return "completed"
+
+
+def _run_or_refused(data: dict, tmp_path_factory) -> None:
+    run_or_refused(data, tmp_path_factory.mktemp("run"))
 
 
 propagation = st.fixed_dictionaries({
@@ -85,9 +106,37 @@ station_keeping = st.fixed_dictionaries({
 @settings(max_examples=20, **SETTINGS)
 @given(station_keeping)
 def test_accepted_station_keeping_runs(tmp_path_factory, data):
-    # Without the hand-off: whether a planned correction exists for an extreme start is
-    # found by its planner at run time, like a mission transfer (docs/models/resource_limits.md).
-    _run_or_refused({**data, "handoff": {"enabled": False}}, tmp_path_factory)
+    _run_or_refused(data, tmp_path_factory)
+
+
+formation = st.fixed_dictionaries({"kind": st.sampled_from(["ato", "pco"]),
+                                   "separation_m": mostly(st.floats(min_value=50.0, max_value=2000.0),
+                                                          st.floats(min_value=10.0, max_value=100e3))})
+
+
+def _phases(first, second, separation, transfer_orbits, optimize):
+    phases = [{"kind": "separation"}] if separation else []
+    return phases + [{"kind": "formation", "orbits": 1, "formation": first},
+                     {"kind": "reconfiguration", "transfer_orbits": transfer_orbits, "optimize": optimize},
+                     {"kind": "formation", "orbits": 1, "formation": second}]
+
+
+mission = st.fixed_dictionaries({
+    "kind": st.just("mission"), "epoch": epoch, "chief": chief,
+    "navigation": st.fixed_dictionaries({"mode": st.sampled_from(["perfect", "gps", "hybrid", "ekf"])}),
+    "deputy": st.fixed_dictionaries({"wet_mass_kg": st.floats(min_value=1.0, max_value=20.0)},
+                                    optional={"initial": rel_state}),
+    "dynamics": st.fixed_dictionaries({"gravity_degree": st.integers(1, 6), "step_s": st.sampled_from([1.0, 5.0])}),
+    "phases": st.builds(_phases, formation, formation, st.booleans(),
+                        mostly(st.floats(min_value=1.0, max_value=2.0), st.floats(min_value=0.05, max_value=1.0)),
+                        st.booleans()),
+})
+
+
+@settings(max_examples=12, **SETTINGS)
+@given(mission)
+def test_accepted_missions_run(tmp_path_factory, data):
+    _run_or_refused(data, tmp_path_factory)
 
 
 def _cluster(normal, moves, duration_s):
@@ -116,16 +165,20 @@ def test_accepted_clusters_run(tmp_path_factory, data):
     _run_or_refused(data, tmp_path_factory)
 
 
-def test_an_infeasible_transfer_is_named_by_its_key(tmp_path):
-    # Known limit of the checker: whether a reconfiguration's burns fit its window is found
-    # by the planner at run time (it needs the states there). 1000 m ATO -> 100 m PCO in one
-    # orbit at 5 mN does not fit; the error then names the file's key.
+def test_an_infeasible_transfer_is_a_typed_stop_naming_its_key(tmp_path):
+    # Whether a reconfiguration's burns fit its window is found by the planner at run time
+    # (it needs the states there). 1000 m ATO -> 100 m PCO in one orbit at 5 mN does not
+    # fit: a typed stop naming the file's key, at the end of the one-orbit formation phase.
     import pytest
 
     model = validate_scenario({
         "kind": "mission", "deputy": {"initial": {"rel_pos_hill_y_m": 1000.0}},
         "phases": [{"kind": "formation", "orbits": 1}, {"kind": "reconfiguration"},
                    {"kind": "formation", "orbits": 1, "formation": {"kind": "pco", "separation_m": 100.0}}]})
-    with pytest.raises(ValueError, match=r"^phases\.1\.transfer_orbits = 1\.0: the planner found no burns"):
+    with pytest.raises(SimulationStopped, match=r"^phases\.1\.transfer_orbits = 1\.0: the planner found no burns") as info:
         with campaign_run():
             run_scenario(model, tmp_path, seed=1)
+    assert info.value.reason == "phases.1: no transfer fits"
+    # One chief period (Kepler's third law, the default 650 km orbit), on the record grid.
+    record_s = model.gnc.record_period_s or model.gnc.gnc_period_s
+    assert info.value.t_s == math.ceil(model.chief.period_s() / record_s) * record_s

@@ -21,6 +21,15 @@ pub enum FfError {
     /// The integration produced a non-finite state; what was recorded before is kept.
     #[error("numerical blow-up at t = {t_s} s: state {state}")]
     NumericalBlowup { t_s: f64, state: String },
+    /// A body's state left what the models describe (re-entered under drag, or off every
+    /// bound Earth orbit: crate::stop_rule); what was recorded before is kept.
+    #[error("{body} {reason} at t = {t_s} s: {detail}")]
+    Stopped {
+        t_s: f64,
+        body: String,
+        reason: String,
+        detail: String,
+    },
 }
 
 pub type FfResult<T> = Result<T, FfError>;

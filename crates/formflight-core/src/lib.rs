@@ -27,6 +27,7 @@ pub mod real_world;
 pub mod relative;
 pub mod rng;
 pub mod sim;
+pub mod stop_rule;
 
 pub use error::{FfError, FfResult};
 

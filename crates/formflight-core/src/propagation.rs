@@ -4,6 +4,7 @@ use crate::dynamics::{ForceModel, ForceRhs};
 use crate::error::{require_finite, require_positive, FfError, FfResult};
 use crate::integrators::{dop853_integrate, rk4_step};
 use crate::limits::{check_rows, check_steps, reserve, try_vec};
+use crate::stop_rule::StopRule;
 use crate::{State6, Vec3};
 use rayon::prelude::*;
 
@@ -101,24 +102,12 @@ pub fn propagate_keeping(
             let mut states = try_vec("duration", duration_s, times.len())?;
             let mut x = *x0;
             states.push(x);
-            let floor = impact_floor_radius_m(fm);
+            let rule = StopRule::of(fm);
             let mut error = None;
             for w in times.windows(2) {
                 x = rk4_step(&rhs, w[0], &x, w[1] - w[0]);
-                if !x.iter().all(|v| v.is_finite()) {
-                    error = Some(FfError::NumericalBlowup {
-                        t_s: w[1],
-                        state: format!("{:?}", x.as_slice()),
-                    });
-                    break;
-                }
-                let r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
-                if r2 < floor * floor {
-                    error = Some(FfError::Impact {
-                        t_s: w[1],
-                        body: "spacecraft".into(),
-                        radius_m: r2.sqrt(),
-                    });
+                if let Err(e) = rule.check("spacecraft", w[1], &x) {
+                    error = Some(e);
                     break;
                 }
                 states.push(x);
@@ -146,13 +135,26 @@ pub fn propagate_keeping(
                 dop853_integrate(&rhs, 0.0, x0, &times[1..], rtol, atol, 0.0)?;
             reserve(&mut states, "duration", duration_s, 1)?;
             states.insert(0, *x0);
+            // The output samples under the stop rule: the run ends at the first that breaks it.
+            let rule = StopRule::of(fm);
+            let stop = (1..states.len()).find_map(|k| {
+                rule.check("spacecraft", times[k], &states[k])
+                    .err()
+                    .map(|e| (k, e))
+            });
+            let mut t_s = times;
+            let error = stop.map(|(k, e)| {
+                states.truncate(k);
+                t_s.truncate(k);
+                e
+            });
             Ok((
                 Trajectory {
-                    t_s: times,
+                    t_s,
                     states,
                     evaluations: stats.evaluations,
                 },
-                None,
+                error,
             ))
         }
     }
@@ -203,8 +205,9 @@ pub fn propagate_batch_final(
             }
             let mut out =
                 crate::propagation_lanes::propagate_lanes_final(&lanes, chunk, duration_s);
+            let rule = StopRule::of(fm);
             for (i, y) in out.iter_mut().enumerate() {
-                if !y.iter().all(|v| v.is_finite()) {
+                if rule.check("spacecraft", duration_s, y).is_err() {
                     // The one-spacecraft path words the failure.
                     *y = propagate_final(&chunk[i], duration_s, integ, fm)
                         .map_err(|e| batch_error(c * width + i, e))?;
@@ -237,6 +240,7 @@ pub fn propagate_final(
             // computed with the same arithmetic, so both give bit-identical final states.
             check_steps("duration", duration_s, duration_s / step_s)?;
             let n = rk4_step_count(duration_s, step_s);
+            let rule = StopRule::of(fm);
             let mut x = *x0;
             for k in 0..n {
                 let t0 = k as f64 * step_s;
@@ -246,17 +250,13 @@ pub fn propagate_final(
                     (k + 1) as f64 * step_s
                 };
                 x = rk4_step(&rhs, t0, &x, t1 - t0);
-            }
-            if !x.iter().all(|v| v.is_finite()) {
-                return Err(FfError::NumericalBlowup {
-                    t_s: duration_s,
-                    state: format!("{:?}", x.as_slice()),
-                });
+                rule.check("spacecraft", t1, &x)?;
             }
             Ok(x)
         }
         Integrator::Dop853 { rtol, atol, .. } => {
             let (xs, _) = dop853_integrate(&rhs, 0.0, x0, &[duration_s], rtol, atol, 0.0)?;
+            StopRule::of(fm).check("spacecraft", duration_s, &xs[0])?;
             Ok(xs[0])
         }
     }

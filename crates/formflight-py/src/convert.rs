@@ -29,6 +29,13 @@ pub fn to_py_err(e: FfError) -> PyErr {
                 FfError::NumericalBlowup { t_s, .. } => errors
                     .getattr("SimulationStopped")?
                     .call1((&message, *t_s, "non-finite state"))?,
+                FfError::Stopped {
+                    t_s, body, reason, ..
+                } => errors.getattr("SimulationStopped")?.call1((
+                    &message,
+                    *t_s,
+                    format!("{body} {reason}"),
+                ))?,
             };
             Ok(PyErr::from_value_bound(obj))
         };

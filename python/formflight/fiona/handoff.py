@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from formflight.errors import SimulationStopped
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 
@@ -158,8 +159,10 @@ def _fly_correction(sim, fly, planner, config: FionaConfig, formation: Formation
         # The thrust cannot make the correction in the window: give it more time.
         longer = _whole(1.5 * dur, grid)
         if longer > longest_s:
-            raise ValueError(f"hand-off: no correction onto the {formation.kind} reference fits in {dur:.0f} s "
-                             "(max_transfer_orbits); the error is beyond what the thruster can remove")
+            t_s = float(sim.t_s())
+            raise SimulationStopped(f"hand-off found no correction at t = {t_s:.1f} s: none onto the {formation.kind} "
+                                    f"reference fits in {dur:.0f} s (max_transfer_orbits); the error is beyond what "
+                                    "the thruster can remove", t_s=t_s, reason="hand-off found no correction")
         dur = longer
     dv, firings, t = 0.0, 0, 0.0
     # Closed-loop guidance: fly to the end of a burn group, re-plan the rest, repeat.
@@ -173,7 +176,9 @@ def _fly_correction(sim, fly, planner, config: FionaConfig, formation: Formation
         chief, deputy = sim.estimate()
         nxt = _plan(planner, config, chief, deputy, formation, ("multi_arc",), dur - t, float(sim.mass_kg()))
         if nxt is None:
-            raise ValueError(f"hand-off: the re-plan {t:.0f} s into the correction found no plan")
+            t_s = float(sim.t_s())
+            raise SimulationStopped(f"hand-off found no correction at t = {t_s:.1f} s: the re-plan {t:.0f} s into "
+                                    "the correction found no plan", t_s=t_s, reason="hand-off found no correction")
         plan = nxt
     m = fly(plan.to_phase())
     return dv + float(m["dv_m_s"]), firings + int(m["firings"]), dur

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from formflight import _core
+from formflight.errors import SimulationStopped
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 
@@ -112,6 +113,12 @@ def _run_supervised(config, formation, orbits, cfg, chief0, deputy0, duration, s
         summary = s.as_dict()
     except ValueError as e:
         error = str(e)
+    except SimulationStopped as stop:
+        # A hand-off that found no correction: the records up to then come with the stop.
+        if stop.partial is None:
+            history, firings = sim.records()
+            stop.with_partial({"history": history, "firings": firings, "summary": summary})
+        raise
     history, firings = sim.records()
     if summary:
         summary["propellant_kg"] = config.wet_mass_kg - float(sim.mass_kg())

@@ -139,7 +139,14 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
         nonlocal t_opt, c_opt
         t0, c0 = time.perf_counter(), time.process_time()
         chief, deputy = sim.estimate()
-        p = planner(config, chief, deputy, target, method, duration_s=duration_s, deputy_mass_kg=float(sim.mass_kg()))
+        try:
+            p = planner(config, chief, deputy, target, method, duration_s=duration_s,
+                        deputy_mass_kg=float(sim.mass_kg()))
+        except ValueError as exc:
+            # Whether burns fit the window shows only from the states reached: a typed stop.
+            t_s = float(sim.t_s())
+            raise SimulationStopped(f"no transfer fits at t = {t_s:.1f} s: {exc}", t_s=t_s,
+                                    reason="no transfer fits") from exc
         t_opt += time.perf_counter() - t0
         c_opt += time.process_time() - c0
         plans.append(p)
@@ -191,7 +198,10 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
                 warnings.extend(f"{p.name}: station keeping handed a {h['saturation_ratio']:.1f}x saturated error "
                                 f"to a planned correction at t = {h['t_s']:.0f} s ({h['dv_m_s']:.4f} m/s)"
                                 for h in s["handoffs"])
-            rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"], s["max_tracking_error_m"]))
+            # The first orbit settles: a one-orbit phase has no tracking statistics (None, not NaN).
+            settled = p.orbits > 1
+            rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"] if settled else None,
+                             s["max_tracking_error_m"] if settled else None))
         elif isinstance(p, ReconfigurationPhase):
             a, b = phases[k - 1].formation, phases[k + 1].formation
             name = p.name or f"{a.kind.upper()} -> {b.kind.upper()}"

@@ -129,11 +129,13 @@ def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int =
 
 def _stopped(message: str, partial: dict) -> SimulationStopped:
     """The typed stop of a run whose core error came back as its message (the core's
-    `FfError` text: "<body> below the surface at t = T s: ..." or "numerical blow-up at t = T s")."""
-    m = re.match(r"(?:(\w+) below the surface|numerical blow-up) at t = ([-+0-9.eE]+) s", message)
+    `FfError` text: "<body> below the surface at t = T s: ...", "<body> re-entered at t = T s: ...",
+    "<body> left every bound Earth orbit at t = T s: ..." or "numerical blow-up at t = T s")."""
+    m = re.match(r"(?:(\w+ (?:below the surface|re-entered|left every bound Earth orbit))|numerical blow-up)"
+                 r" at t = ([-+0-9.eE]+) s", message)
     if m is None:
         return SimulationStopped(message, partial=partial)
-    reason = f"{m.group(1)} below the surface" if m.group(1) else "non-finite state"
+    reason = m.group(1) or "non-finite state"
     return SimulationStopped(message, t_s=float(m.group(2)), reason=reason, partial=partial)
 
 
@@ -179,14 +181,16 @@ def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
     try:
         r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
                         handoff=sc.handoff.options(), progress=progress)
-    except ValueError as exc:
+    except SimulationStopped as stop:
         # A transfer the planner cannot fit (burns longer than the window): name the file's key.
         ph = sc.phases[current[0]]
-        if not isinstance(ph, (sk.ReconfigurationPhase, sk.SeparationPhase)):
+        if stop.reason != "no transfer fits" or not isinstance(ph, (sk.ReconfigurationPhase, sk.SeparationPhase)):
             raise
-        raise ValueError(f"phases.{current[0]}.transfer_orbits = {ph.transfer_orbits!r}: the planner found no "
-                         f"burns that fit this transfer at thruster.thrust_n = {sc.thruster.thrust_n:g} N ({exc}); "
-                         "allowed: a longer transfer, a stronger thruster or a smaller change of formation") from exc
+        raise SimulationStopped(
+            f"phases.{current[0]}.transfer_orbits = {ph.transfer_orbits!r}: the planner found no burns that fit "
+            f"this transfer at thruster.thrust_n = {sc.thruster.thrust_n:g} N at t = {stop.t_s:.1f} s "
+            f"({str(stop).split(': ', 1)[-1]}); allowed: a longer transfer, a stronger thruster or a smaller change "
+            "of formation", t_s=stop.t_s, reason=f"phases.{current[0]}: no transfer fits", partial=stop.partial) from None
     return Result("mission", r.summary(), r.history, r.firings, details=r)
 
 

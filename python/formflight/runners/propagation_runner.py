@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 
 from formflight import Drag, Gravity, propagate
+from formflight.errors import SimulationStopped
 from formflight.frames import eci_from_rel_hill, rel_state_hill
 from formflight.io.results import state_columns, write_ephemerides
 from formflight.io.tables import write_table
@@ -25,10 +27,25 @@ RELATIVE_FILE = "relative.parquet"
 _RK4_CHUNK_S = 3000.0
 
 
-def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag):
+def _stop_of(body: str, t0: float, stop: SimulationStopped) -> SimulationStopped:
+    """The core's stop of one chunk ("spacecraft re-entered at t = T s: ...") said of `body`
+    at the run's time."""
+    text = str(stop)
+    detail = text.split(": ", 1)[1] if ": " in text else text
+    what = stop.reason.removeprefix("spacecraft ")
+    # The core's time of the step that broke the rule (the stop's t_s is the last good one).
+    m = re.search(r" at t = ([-+0-9.eE]+) s", text)
+    t_s = t0 + (float(m.group(1)) if m else float(stop.t_s))
+    return SimulationStopped(f"{body} {what} at t = {t_s:.1f} s: {detail}", t_s=t_s, reason=f"{body} {what}")
+
+
+def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag, body: str = "chief"):
     if sc.integrator == "dop853":
-        res = propagate(x0, duration, integrator="dop853", step=sc.output_step_s, rtol=sc.rtol,
-                        gravity=gravity, drag=drag)
+        try:
+            res = propagate(x0, duration, integrator="dop853", step=sc.output_step_s, rtol=sc.rtol,
+                            gravity=gravity, drag=drag)
+        except SimulationStopped as stop:
+            raise _stop_of(body, 0.0, stop) from None
         return res.t, res.states
     h = sc.dynamics.step_s
     every = max(1, int(round(sc.output_step_s / h)))
@@ -38,7 +55,10 @@ def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag):
     t0, x = 0.0, np.asarray(x0, dtype=float)
     while duration - t0 > 1e-9 * max(1.0, duration):
         span = min(chunk, duration - t0)
-        res = propagate(x, span, integrator="rk4", step=h, gravity=gravity, drag=drag)
+        try:
+            res = propagate(x, span, integrator="rk4", step=h, gravity=gravity, drag=drag)
+        except SimulationStopped as stop:
+            raise _stop_of(body, t0, stop) from None
         idx = np.arange(every, len(res.t), every)
         if len(idx) == 0 or idx[-1] != len(res.t) - 1:
             idx = np.append(idx, len(res.t) - 1)
@@ -61,7 +81,7 @@ def run_propagation(sc: PropagationScenario, out_dir: Path, seed: int) -> dict:
     deputies = {}
     for d in sc.deputies:
         dep0 = eci_from_rel_hill(chief0, np.array(d.vector()))
-        td, dep = _trajectory(dep0, duration, sc, gravity, drag)
+        td, dep = _trajectory(dep0, duration, sc, gravity, drag, f"deputy {d.name!r}")
         if len(td) != len(t) or not np.array_equal(td, t):
             raise RuntimeError(f"deputies.{d.name}: output times differ from the chief's")
         ephem[d.name] = dep

@@ -30,6 +30,16 @@ FORMATION_HISTORY_COLUMNS = 75
 FIRING_COLUMNS = 9
 
 
+# The core's stop rule (crates/formflight-core/src/stop_rule.rs): with drag on, a run stops
+# when a spacecraft falls below this altitude (re-entered).
+REENTRY_ALTITUDE_M = 100e3
+# Density at the re-entry altitude (Vallado Table 8-4, the [dynamics] atmosphere) [kg/m^3].
+DENSITY_AT_REENTRY_KG_M3 = 5.297e-7
+# Classical RK4 is stable for h * lambda on the negative real axis down to -2.785.
+RK4_STABILITY_LIMIT = 2.785
+EARTH_ROTATION_RATE_RAD_S = 7.292115e-5
+
+
 def _gib(b: float) -> str:
     return f"{b / 2**30:.3g} GiB"
 
@@ -98,6 +108,23 @@ def orbit_problems(key: str, value: float, r: np.ndarray, v: np.ndarray, who: st
                                   f"{who} is {perigee_alt:.0f} m)")
 
 
+def drag_step_problems(dynamics) -> Iterator[Problem]:
+    """With drag on, RK4 must stay stable down to the re-entry altitude: the drag Jacobian's
+    largest eigenvalue rho |v_rel| / B times the step within RK4_STABILITY_LIMIT, at the
+    fastest air speed there (circular, retrograde against the rotating atmosphere). Past it
+    the step diverges instead of decaying the orbit."""
+    if not dynamics.drag:
+        return
+    r = EARTH_RADIUS_M + REENTRY_ALTITUDE_M
+    v_rel = math.sqrt(EARTH_MU_M3_S2 / r) + EARTH_ROTATION_RATE_RAD_S * r
+    b_min = dynamics.step_s * DENSITY_AT_REENTRY_KG_M3 * v_rel / RK4_STABILITY_LIMIT
+    if dynamics.ballistic_coeff_kg_m2 < b_min:
+        yield Problem("dynamics.ballistic_coeff_kg_m2", dynamics.ballistic_coeff_kg_m2,
+                      f">= {b_min:.3g} kg/m^2 at dynamics.step_s = {dynamics.step_s:g} s: above the re-entry altitude "
+                      f"({REENTRY_ALTITUDE_M / 1e3:.0f} km) step_s x rho x |v| / B must stay <= {RK4_STABILITY_LIMIT} "
+                      "for RK4 to decay the orbit instead of diverging; or a shorter dynamics.step_s")
+
+
 def _rel_key(path: str, rel: RelativeState) -> tuple[str, float]:
     # Name the largest position component: the one most likely to be the typo.
     comps = {"rel_pos_hill_x_m": rel.rel_pos_hill_x_m, "rel_pos_hill_y_m": rel.rel_pos_hill_y_m,
@@ -118,6 +145,7 @@ def propagation_problems(sc) -> Iterator[Problem]:
         key, value = _rel_key(f"deputies.{i}", d)
         yield from orbit_problems(key, value, *deputy_state(sc.chief, d), f"deputy {d.name!r}")
     if sc.integrator == "rk4":
+        yield from drag_step_problems(sc.dynamics)
         yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, duration / sc.dynamics.step_s,
                                  f"orbits = {sc.orbits} at this step")
     n_sc = 1 + len(sc.deputies)
@@ -129,6 +157,7 @@ def propagation_problems(sc) -> Iterator[Problem]:
 
 def _formation_run_problems(sc, orbits: float, orbits_key: str, orbits_value) -> Iterator[Problem]:
     duration = orbits * sc.chief.period_s()
+    yield from drag_step_problems(sc.dynamics)
     yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, duration / sc.dynamics.step_s,
                              f"{orbits:g} orbits at this step")
     # The history (one row per record period) and the firing log (at most one firing per
@@ -167,6 +196,7 @@ def cluster_problems(sc) -> Iterator[Problem]:
         elif rn > 0:
             v = np.array([s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s])
             yield from orbit_problems(f"satellites.{i}.vel_x_m_s", s.vel_x_m_s, r, v, f"satellite {s.name!r}")
+    yield from drag_step_problems(sc.dynamics)
     n = len(sc.satellites) + (sc.random.count if sc.random is not None else 0)
     yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, sc.duration_s / sc.dynamics.step_s * max(n, 1),
                              f"duration_s = {sc.duration_s:g} s for {n} satellites")

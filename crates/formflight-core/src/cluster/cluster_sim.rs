@@ -14,8 +14,8 @@ use crate::dynamics::{ForceModel, Gravity};
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::integrators::rk4_step;
-use crate::propagation::impact_floor_radius_m;
 use crate::sim::ticks::{s_from_ticks, RateGroup};
+use crate::stop_rule::StopRule;
 use crate::{State6, Vec3};
 
 /// A chaser that stops maneuvering (the paper's conclusion).
@@ -204,7 +204,7 @@ impl ClusterSim {
         let mut dv_cum = vec![0.0; n];
         let mut failed_applied = false;
         let f = |_t: f64, s: &State6| fm.derivative(s, &Vec3::zeros());
-        let floor_m = impact_floor_radius_m(&fm);
+        let rule = StopRule::of(&fm);
 
         for k in 0..=n_cycles {
             let tick = k as i64 * replan.period;
@@ -309,19 +309,12 @@ impl ClusterSim {
                     out.min_distance_t_s = t1;
                     out.min_distance_pair = (a, b);
                 }
-                for (i, s) in x.iter().enumerate() {
-                    if !s.iter().all(|v| v.is_finite()) {
-                        out.error = Some(FfError::NumericalBlowup {
-                            t_s: t1,
-                            state: format!("satellite {i}: {s:?}"),
-                        });
-                    } else if pos(s).norm() < floor_m {
-                        out.error = Some(FfError::Impact {
-                            t_s: t1,
-                            body: cfg.names[i].clone(),
-                            radius_m: pos(s).norm(),
-                        });
-                    }
+                if let Some(e) = x
+                    .iter()
+                    .enumerate()
+                    .find_map(|(i, s)| rule.check(&cfg.names[i], t1, s).err())
+                {
+                    out.error = Some(e);
                 }
                 if out.error.is_some() {
                     out.finish(&rdv);

@@ -24,6 +24,7 @@ use crate::integrators::rk4_step;
 use crate::nav::{KnownBurn, NavEstimate, Navigator, PerfectNavigation};
 use crate::propagation::impact_floor_radius_m;
 use crate::rng::{stream, Component};
+use crate::stop_rule::StopRule;
 use crate::{State6, Vec3};
 use nalgebra::SVector;
 use rand_pcg::Pcg64Mcg;
@@ -325,25 +326,12 @@ impl FormationSim {
                 ),
             };
         }
-        if !x.iter().all(|v| v.is_finite()) {
-            return Err(FfError::NumericalBlowup {
-                t_s: t0,
-                state: format!("{:?}", self.deputy.as_slice()),
-            });
+        let rule = StopRule::of_truth(&self.cfg.truth_model, self.cfg.truth_world.as_ref());
+        for (body, k) in [("chief", 0), ("deputy", 6)] {
+            rule.check(body, t1, &x.fixed_rows::<6>(k).into_owned())?;
         }
         self.chief = x.fixed_rows::<6>(0).into_owned();
         self.deputy = x.fixed_rows::<6>(6).into_owned();
-        let floor = impact_floor_radius_m(&self.cfg.truth_model);
-        for (body, s) in [("chief", &self.chief), ("deputy", &self.deputy)] {
-            let r = Vec3::new(s[0], s[1], s[2]).norm();
-            if r < floor {
-                return Err(FfError::Impact {
-                    t_s: t1,
-                    body: body.into(),
-                    radius_m: r,
-                });
-            }
-        }
         if let Some(fi) = self.firing {
             let a = on_start.max(t0);
             let b = on_end.min(t1);
