@@ -19,12 +19,15 @@ def mc_cmd(
     retry_failed: bool = typer.Option(False, "--retry-failed", help="On resume, rerun the runs that failed too."),
     scheduler_timeout_s: float = typer.Option(30.0, "--scheduler-timeout-s", min=0.1,
                                               help="How long to wait for the --scheduler to answer [s]."),
+    worker_timeout_s: float = typer.Option(60.0, "--worker-timeout-s", min=0.1,
+                                           help="How long the Dask cluster may have no worker before the campaign stops [s]."),
     allow_failed: bool = typer.Option(False, "--allow-failed", help="Exit 0 even when some runs failed (default: exit 1)."),
 ) -> None:
     """Run (or resume) a campaign; writes runs/, campaign.parquet, statistics.json, plots/ and manifest.json.
 
     Exit 0: every run ok; 1: some runs failed, or the Dask cluster failed (the runs not run are
-    computed on the next start); 2: bad input or a directory in use; 130/143: SIGINT/SIGTERM
+    computed on the next start); 2: bad input, a directory in use, or a Dask scheduler that
+    is unreachable or has no worker within --worker-timeout-s; 130/143: SIGINT/SIGTERM
     (a clean stop; run the same command again to resume)."""
     import os
 
@@ -51,7 +54,7 @@ def mc_cmd(
         with _terminate_as_interrupt():
             res = run_campaign(model, out, runs=runs, threads=n_threads, scheduler=scheduler,
                                local_cluster=local_cluster, retry_failed=retry_failed, progress=True,
-                               scheduler_timeout_s=scheduler_timeout_s)
+                               scheduler_timeout_s=scheduler_timeout_s, worker_timeout_s=worker_timeout_s)
     except KeyboardInterrupt as exc:
         code = 128 + exc.signum if isinstance(exc, Terminated) else 130
         _fail(f"interrupted: the finished runs are in {out}/runs; run the same command again to resume", code)

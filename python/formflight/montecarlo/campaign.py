@@ -200,7 +200,8 @@ def _manifest(out_dir: Path, nominal: dict, root_seed: int, runs: int, executor:
     write_json(out_dir / "manifest.json", {
         "formflight_version": __version__, "kind": nominal["kind"], "scenario": nominal,
         "root_seed": int(root_seed), "runs": int(runs), "executor": executor, "status": status,
-        "completed": int(completed), "failed": int(failed), "wall_time_s": float(wall_time_s),
+        "completed": int(completed), "failed": int(failed), "not_run": int(runs) - int(completed),
+        "wall_time_s": float(wall_time_s),
         "envelope_column": runner.envelope_column_for(model),
         "seeding": "numpy SeedSequence(root_seed, spawn_key=(run,)): child 0 draws the dispersions, child 1 seeds the run",
     })
@@ -221,16 +222,31 @@ class SchedulerUnreachable(RuntimeError):
     """No Dask scheduler answered at the address given."""
 
 
+class NoDaskWorkers(SchedulerUnreachable):
+    """The scheduler answered but no worker joined it within the timeout: nothing was run
+    (the runs stay missing on disk, so the same command computes them once workers exist)."""
+
+
+# While results are awaited and none is ready, the scheduler is asked this often how many
+# workers it has [s], so that a cluster left without workers stops the campaign.
+WORKER_POLL_S = 1.0
+# Longest wait for the result of a finished run [s]; past it, the run is watched again.
+RESULT_FETCH_S = 2.0
+
+
 def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None, threads: int = 1,
                  scheduler: str | None = None, local_cluster: int | None = None, retry_failed: bool = False,
                  progress: bool = False, on_record: Callable[[dict], None] | None = None,
-                 finalize: bool = True, scheduler_timeout_s: float = 30.0) -> CampaignResult:
+                 finalize: bool = True, scheduler_timeout_s: float = 30.0,
+                 worker_timeout_s: float = 60.0) -> CampaignResult:
     """Run (or resume) the campaign of `scenario` into `out_dir`.
 
     runs: number of runs (default: the scenario's montecarlo.runs). threads: local worker
     threads (1 = serial in this thread). scheduler: address of a running Dask scheduler
     ("tcp://host:port"); local_cluster: start a Dask LocalCluster with that many worker
-    processes; scheduler_timeout_s: how long to wait for the scheduler to answer [s].
+    processes; scheduler_timeout_s: how long to wait for the scheduler to answer [s];
+    worker_timeout_s: how long the Dask cluster may have no worker, at the start (then
+    NoDaskWorkers) or mid-campaign (then CampaignIncomplete), before the campaign stops [s].
     Runs already in out_dir/runs are kept (and failed ones too, unless
     retry_failed); only the missing ones are computed."""
     model = validate_scenario(scenario) if isinstance(scenario, dict) else scenario
@@ -244,6 +260,9 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
         raise ValueError(f"threads = {threads!r}: must be a whole number >= 1")
     if scheduler is not None and local_cluster is not None:
         raise ValueError("scheduler and local_cluster: give at most one")
+    for name, value in (("scheduler_timeout_s", scheduler_timeout_s), ("worker_timeout_s", worker_timeout_s)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number of seconds > 0")
     if local_cluster is not None and (not isinstance(local_cluster, int) or local_cluster < 1):
         raise ValueError(f"local_cluster = {local_cluster!r}: must be a whole number >= 1")
     from formflight.runners import get_runner
@@ -256,13 +275,13 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
         remove_temporaries(out)
         remove_dead_scratch(_scratch_dir())
         return _run_locked(out, nominal, mc, runs, threads, scheduler, local_cluster, retry_failed, progress,
-                           on_record, finalize, scheduler_timeout_s)
+                           on_record, finalize, (scheduler_timeout_s, worker_timeout_s))
 
 
 def _run_locked(out: Path, nominal: dict, mc: MonteCarlo, runs: int, threads: int, scheduler: str | None,
                 local_cluster: int | None, retry_failed: bool, progress: bool,
                 on_record: Callable[[dict], None] | None, finalize: bool,
-                scheduler_timeout_s: float = 30.0) -> CampaignResult:
+                timeouts_s: tuple[float, float] = (30.0, 60.0)) -> CampaignResult:
     _check_resume(out, nominal, mc.root_seed)
     done = {r["run"]: r["status"] for r in read_runs(out)}
     todo = [i for i in range(runs) if i not in done or (retry_failed and done[i] != "ok")]
@@ -292,7 +311,7 @@ def _run_locked(out: Path, nominal: dict, mc: MonteCarlo, runs: int, threads: in
     try:
         with bar:
             if scheduler is not None or local_cluster is not None:
-                _run_dask(todo, args, accept, scheduler, local_cluster, scheduler_timeout_s)
+                _run_dask(todo, args, accept, scheduler, local_cluster, timeouts_s)
             elif threads == 1:
                 for i in todo:
                     accept(execute_run(nominal, i, mc.root_seed, mc.envelope_points))
@@ -337,18 +356,15 @@ def _run_threads(todo: list[int], args: tuple, accept: Callable[[dict], None], t
 
 
 def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], scheduler: str | None,
-              local_cluster: int | None, timeout_s: float = 30.0) -> None:
-    import asyncio
-
+              local_cluster: int | None, timeouts_s: tuple[float, float] = (30.0, 60.0)) -> None:
     try:
-        from distributed import Client, LocalCluster, as_completed
-        from distributed.scheduler import KilledWorker
+        from distributed import Client, LocalCluster
     except ImportError:
         raise RuntimeError("--scheduler / --local-cluster: Dask is not installed; allowed: "
                            "pip install 'formflight[dask]', or --threads") from None
 
     one_line_dask_logs()
-    nominal, root_seed, points = args
+    timeout_s, worker_timeout_s = timeouts_s
     cluster = None
     if local_cluster is not None:
         cluster = LocalCluster(n_workers=local_cluster, threads_per_worker=1, processes=True,
@@ -363,16 +379,69 @@ def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], sche
                 f"({type(exc).__name__}); allowed: the address of a running scheduler "
                 "(`dask scheduler` prints it), or --threads / --local-cluster") from None
     try:
-        import uuid
+        try:
+            # Tasks given to a scheduler without workers wait for ever: wait for one, bounded.
+            client.wait_for_workers(1, timeout=worker_timeout_s)
+        except TimeoutError:
+            where = f"--scheduler = {scheduler!r}" if scheduler else f"--local-cluster = {local_cluster}"
+            raise NoDaskWorkers(
+                f"{where}: no Dask worker joined within {worker_timeout_s:g} s (--worker-timeout-s), "
+                f"{len(todo)} runs not run; allowed: a scheduler with workers (`dask worker ADDRESS`), "
+                "a longer --worker-timeout-s, or --threads") from None
+        _collect(client, todo, args, accept, worker_timeout_s)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
-        token = uuid.uuid4().hex[:8]
-        futures = [client.submit(execute_run, nominal, i, root_seed, points, key=f"formflight-run-{i}-{token}",
-                                 pure=False, retries=2) for i in todo]
-        lost: list[str] = []
-        for fut in as_completed(futures):
+
+def _worker_count(client) -> int | None:
+    """How many workers the scheduler has, or None if it did not say within 5 s."""
+    try:
+        return len(client.nthreads(callback_timeout=5))
+    except Exception:  # noqa: BLE001 - a lost scheduler shows in the futures themselves
+        return None
+
+
+def _collect(client, todo: list[int], args: tuple, accept: Callable[[dict], None], worker_timeout_s: float) -> None:
+    """Submit the runs and accept their records as they finish; stop (CampaignIncomplete)
+    when the cluster has had no worker for `worker_timeout_s`."""
+    import asyncio
+    import uuid
+
+    from distributed import as_completed
+    from distributed.scheduler import KilledWorker
+
+    nominal, root_seed, points = args
+    token = uuid.uuid4().hex[:8]
+    futures = [client.submit(execute_run, nominal, i, root_seed, points, key=f"formflight-run-{i}-{token}",
+                             pure=False, retries=2) for i in todo]
+    lost: list[str] = []
+    pending = as_completed(futures)
+    polled = without_workers = time.monotonic()
+    while not pending.is_empty():
+        now = time.monotonic()
+        if now - polled >= WORKER_POLL_S:
+            polled = now
+            if _worker_count(client) != 0:
+                without_workers = now
+            elif now - without_workers > worker_timeout_s:
+                raise CampaignIncomplete(
+                    f"{pending.count()} runs not run: every Dask worker left and none joined within "
+                    f"{worker_timeout_s:g} s (--worker-timeout-s); the finished runs are kept, run the same "
+                    "command again to resume")
+        if not pending.has_ready():
+            time.sleep(0.05)
+            continue
+        for fut in pending.next_batch(block=False):
             i = int(fut.key.split("-")[2])
             try:
-                rec = fut.result()
+                rec = fut.result(timeout=RESULT_FETCH_S)
+            except TimeoutError:
+                # Its result was on a worker that left: the scheduler recomputes it once a
+                # worker is there, so watch it again (the loop stops if none comes).
+                pending.add(fut)
+                continue
             except KilledWorker as exc:
                 # The run took down every worker it was given (retries spent): that is the
                 # run's outcome, kept as failed (`--retry-failed` tries it again).
@@ -385,13 +454,9 @@ def _run_dask(todo: list[int], args: tuple, accept: Callable[[dict], None], sche
                 lost.append(one_line(f"{type(exc).__name__}: {exc}", 200))
                 continue
             accept(rec)
-        if lost:
-            raise CampaignIncomplete(f"{len(lost)} runs not run: the Dask cluster failed ({lost[0]}); "
-                                     "the finished runs are kept, run the same command again to resume")
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+    if lost:
+        raise CampaignIncomplete(f"{len(lost)} runs not run: the Dask cluster failed ({lost[0]}); "
+                                 "the finished runs are kept, run the same command again to resume")
 
 
 class _Progress:
