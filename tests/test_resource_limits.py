@@ -80,6 +80,72 @@ def test_api_cases_under_a_4_gib_address_space():
     assert got["propagate_small"] == "completed"
 
 
+NEWER_API_CASES = textwrap.dedent("""
+    import json
+    import numpy as np
+    import formflight as ff
+    from formflight import gnss
+    out = {}
+    def case(name, fn):
+        try:
+            r = fn()
+            arrays = [v for v in vars(r).values() if isinstance(v, np.ndarray)] if hasattr(r, "__dict__") else [r]
+            bad = any(isinstance(a, np.ndarray) and a.dtype.kind == "f" and not np.isfinite(a).all() for a in arrays)
+            out[name] = "completed with a non-finite value" if bad else "completed"
+        except Exception as exc:
+            out[name] = type(exc).__name__ + ": " + " ".join(str(exc).split())
+    L1 = "1 25544U 98067A   19343.69339541  .00001764  00000-0  38792-4 0  9991"
+    L2 = "2 25544  51.6439 211.2001 0007417  17.6667  85.6398 15.50103472202482"
+    sk = {"kind": "station_keeping", "orbits": 2, "navigation": {"mode": "perfect"}}
+    tle = {"kind": "propagation", "orbits": 1, "epoch": "2019-12-09T18:00:00",
+           "chief": {"tle": {"line1": L1, "line2": L2}}}
+    case("truth_70x70", lambda: ff.run({**sk, "truth": {"gravity_degree": 70, "gravity_order": 70}}))
+    case("truth_feather_chief", lambda: ff.run({**sk, "truth": {"chief_mass_kg": 1e-9, "drag": "exponential",
+                                                                 "area_model": "cannonball", "area_m2": 100.0}}))
+    case("truth_orbits_1e5", lambda: ff.run({**sk, "orbits": 100000, "truth": {}}))
+    case("tle_60_years_later", lambda: ff.run({**tle, "epoch": "2079-12-09T18:00:00"}))
+    case("tle_with_drag", lambda: ff.run({**tle, "dynamics": {"drag": True, "ballistic_coeff_kg_m2": 0.5}}))
+    case("ndm_not_an_ndm", lambda: ff.run({**tle, "chief": {"ndm": {"file": "/bin/ls"}}}))
+    case("run_none", lambda: ff.run(None))
+    case("run_missing_file", lambda: ff.run("/nonexistent/x.toml"))
+    t = np.arange(0.0, 600.0, 10.0)
+    c = np.tile([7.0e6, 0, 0, 0, 7546.05, 0], (len(t), 1))
+    d = c + [0, 100.0, 0, 0, 0, 0]
+    case("gnss_ok", lambda: gnss.relative_navigation(t, c, d))
+    case("gnss_nan_state", lambda: gnss.relative_navigation(t, np.where(np.arange(len(t))[:, None] == 3, np.nan, c), d))
+    case("gnss_time_backwards", lambda: gnss.relative_navigation(t[::-1].copy(), c, d))
+    case("gnss_mask_1e9", lambda: gnss.relative_navigation(t, c, d, receiver={"mask_angle_deg": 1e9}))
+    n = 10**7
+    case("gnss_1e7_epochs", lambda: gnss.relative_navigation(np.arange(0.0, n), np.broadcast_to(c[0], (n, 6)),
+                                                             np.broadcast_to(d[0], (n, 6))))
+    case("gnss_constellation_nan", lambda: gnss.nominal_constellation_gcrf(float("nan")))
+    print(json.dumps(out))
+""")
+
+
+def test_newer_entry_points_under_a_4_gib_address_space():
+    # The [truth] world, TLE/OEM chief sources, formflight.run and formflight.gnss with bad
+    # and extreme inputs, in one process capped at 4 GiB: each a typed error or completion.
+    res = _run_capped([sys.executable, "-c", NEWER_API_CASES])
+    assert res.returncode == 0, res.stderr[-2000:]
+    got = json.loads(res.stdout.strip().splitlines()[-1])
+    for name in ("truth_70x70", "tle_with_drag", "gnss_ok"):
+        assert got[name] == "completed", (name, got[name])
+    # B = 1e-9 kg / (2.2 x 100 m^2): the first step diverges and the bound-orbit rule stops it.
+    assert got["truth_feather_chief"].startswith("SimulationStopped: chief left every bound Earth orbit at t = ")
+    assert got["truth_orbits_1e5"].startswith("ScenarioError: orbits: value 100000")
+    assert got["tle_60_years_later"].startswith("ScenarioError: epoch: ")
+    assert got["ndm_not_an_ndm"].startswith("ScenarioError: chief.ndm: ")
+    assert got["run_none"].startswith("InputError: scenario = NoneType: ")
+    assert got["run_missing_file"].startswith("ScenarioError: <file>: ")
+    assert got["gnss_nan_state"] == "InputError: chief[3] = a non-finite state: finite states [m, m/s]"
+    assert got["gnss_time_backwards"].startswith("InputError: t_s = ")
+    assert got["gnss_mask_1e9"].startswith("InputError: gnss.mask_angle_deg = ")
+    # 1e7 epochs of 424 B (estimate, truth, counts) = 4.24 GB > 1 GiB: refused, once an abort.
+    assert got["gnss_1e7_epochs"].startswith("InputError: t_s = 10000000 epochs: a run whose records fit in 1.07 GB")
+    assert got["gnss_constellation_nan"].startswith("InputError: t_s = nan: ")
+
+
 def _file(tmp: Path, name: str, text: str) -> Path:
     p = tmp / f"{name}.toml"
     p.write_text('schema_version = 1\n' + textwrap.dedent(text), encoding="utf-8")

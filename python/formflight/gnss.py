@@ -35,7 +35,15 @@ def constellation_offset_s(epoch: datetime) -> float:
 def nominal_constellation_gcrf(t_s: float) -> np.ndarray:
     """GCRF positions (24, 3) [m] of the nominal constellation `t_s` seconds after
     1993-07-01T00:00Z."""
-    return _core.gnss_nominal_constellation_gcrf(float(t_s))
+    from formflight._checks import bad
+
+    try:
+        t = float(t_s)
+    except (TypeError, ValueError):
+        raise bad("t_s", t_s, "must be a finite number of seconds") from None
+    if not np.isfinite(t):
+        raise bad("t_s", t_s, "must be a finite number of seconds")
+    return _core.gnss_nominal_constellation_gcrf(t)
 
 
 @dataclass(frozen=True)

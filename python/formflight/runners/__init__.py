@@ -156,13 +156,35 @@ def _complete(summary: dict, scenario: Any, seed: int, wall: float) -> dict:
     return summary
 
 
+def _as_model(scenario: Any) -> Any:
+    """A scenario model from a model, a dict of the file's keys or a file path / built-in name,
+    else an InputError naming the argument."""
+    if isinstance(scenario, dict):
+        from formflight.scenario import validate_scenario
+
+        return validate_scenario(scenario)
+    if isinstance(scenario, (str, Path)):
+        from formflight.scenario import load_scenario
+
+        return load_scenario(scenario)
+    if not isinstance(getattr(scenario, "kind", None), str):
+        from formflight.errors import InputError
+
+        allowed = "a scenario model (formflight.load), a dict of a scenario file's keys, or a file path"
+        raise InputError(f"scenario = {type(scenario).__name__}: allowed: {allowed}", "scenario",
+                         type(scenario).__name__, allowed)
+    return scenario
+
+
 def run(scenario: Any, seed: int = 0) -> Result:
-    """Run `scenario` (a scenario model, e.g. `formflight.load("canx45")`) in memory: the
-    summary `formflight run` writes to summary.json, and the records, without writing files.
-    A kind without an in-memory runner runs into a temporary folder whose summary is kept."""
+    """Run `scenario` (a scenario model, e.g. `formflight.load("canx45")`, a dict of a file's
+    keys or a file path) in memory: the summary `formflight run` writes to summary.json, and
+    the records, without writing files. A kind without an in-memory runner runs into a
+    temporary folder whose summary is kept."""
     import tempfile
 
     _check_seed(seed)
+    scenario = _as_model(scenario)
     runner = get_runner(scenario.kind)
     t0 = time.perf_counter()
     if runner.compute is not None:

@@ -74,6 +74,22 @@ fn check_lengths(inp: &RelativeGnssInputs) -> FfResult<()> {
 pub fn run_relative_gnss(inp: &RelativeGnssInputs) -> FfResult<RelativeGnssRun> {
     check_lengths(inp)?;
     crate::error::require_non_negative("gnss.chief_pos_sigma_m", inp.chief_pos_sigma_m)?;
+    for (name, xs) in [("chief", inp.chief), ("deputy", inp.deputy)] {
+        if let Some(k) = xs.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
+            return Err(FfError::invalid(
+                &format!("{name}[{k}]"),
+                "a non-finite state",
+                "finite states [m, m/s]",
+            ));
+        }
+    }
+    // One estimate, two truth vectors and two counts per epoch: refused above the buffer
+    // limit and reserved fallibly, so a long input is an error rather than an abort.
+    let n = inp.t_s.len();
+    let row = std::mem::size_of::<RelativeEstimate>()
+        + 2 * std::mem::size_of::<Vec3>()
+        + 2 * std::mem::size_of::<usize>();
+    crate::limits::check_rows("t_s", format!("{n} epochs"), n as f64, row)?;
     let c = NominalConstellation::sps_24();
     let n_sats = c.len();
     let mut rng_c = stream(inp.seed, inp.run, Component::GnssChiefReceiver as u64);
@@ -115,6 +131,12 @@ pub fn run_relative_gnss(inp: &RelativeGnssInputs) -> FfResult<RelativeGnssRun> 
     let off = inp.epoch_offset_s;
     let sat_at = |k: usize, t: f64| c.position_gcrf(k, t + off);
     let mut out = RelativeGnssRun::default();
+    let field = ("t_s", format!("{n} epochs"));
+    crate::limits::reserve(&mut out.estimates, field.0, &field.1, n)?;
+    crate::limits::reserve(&mut out.truth_rel_pos_gcrf_m, field.0, &field.1, n)?;
+    crate::limits::reserve(&mut out.truth_rel_vel_gcrf_m_s, field.0, &field.1, n)?;
+    crate::limits::reserve(&mut out.chief_tracked, field.0, &field.1, n)?;
+    crate::limits::reserve(&mut out.deputy_tracked, field.0, &field.1, n)?;
     let (mut sats, mut obs_c, mut obs_d): (Vec<Vec3>, Vec<Observation>, Vec<Observation>) =
         (Vec::new(), Vec::new(), Vec::new());
     let mut sis_now = vec![0.0; n_sats];
