@@ -91,8 +91,9 @@ def test_report_renders_in_headless_chromium(short_mission):
     start = dom.index('<div id="render-check">') + len('<div id="render-check">')
     check = json.loads(dom[start:dom.index("</div>", start)])
     assert check["errors"] == []
-    assert check["figures"] == 4 and check["broken_figures"] == 0
-    assert check["plotly_svgs"] >= 1
+    # The four mission figures and the review sections' three (navigation, tracking per axis, propellant).
+    assert check["figures"] == 7 and check["broken_figures"] == 0
+    assert check["hill3d"]["points_drawn"] > 0
     assert check["table_rows"] == 10
     assert "Uncaught" not in proc.stderr
 

@@ -9,7 +9,7 @@ from formflight.io.results import write_json
 from formflight.io.tables import write_table
 
 
-def write_mission_outputs(result, out_dir: str | Path) -> dict[str, Path]:
+def write_mission_outputs(result, out_dir: str | Path, scenario=None) -> dict[str, Path]:
     from formflight.plotting.mission_figures import all_figures
     from formflight.report.html_report import write_report
 
@@ -29,5 +29,6 @@ def write_mission_outputs(result, out_dir: str | Path) -> dict[str, Path]:
         "GPS outage timeline": figs["outages"],
     }
     files.update(figs)
-    files["report"] = write_report(out / "report.html", summary, captions, result.history)
+    files["report"] = write_report(out / "report.html", summary, captions, result.history, firings=result.firings,
+                                   scenario=scenario)
     return files

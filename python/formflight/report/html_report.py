@@ -1,21 +1,23 @@
-"""One-page HTML report: the summary table, the figures (embedded PNG) and an interactive
-3D Hill-frame path (plotly, library inlined), readable from disk with no server.
+"""One-page HTML report of a mission or a station-keeping run, readable from disk with no
+server and small enough to mail: the summary table, the review sections (configuration and
+provenance, navigation performance, burns, tracking error per Hill axis, propellant;
+report/review_sections.py), an interactive 3D Hill-frame path (report/hill_viewer.py) and
+the figures (embedded PNG).
 
-The page checks itself on load: every figure decoded, the 3D plot drawn, no script error;
-it writes the verdict into the element #render-check (used by the browser test).
+The page checks itself on load: every figure decoded, the 3D path drawn, each review
+section's table rows and figures counted, no script error; it writes the verdict into the
+element #render-check (used by the browser tests).
 """
 
 from __future__ import annotations
 
-import base64
 import html
-import json
 from pathlib import Path
-
-import numpy as np
 
 from formflight.io.atomic import atomic_write_text
 from formflight.mission.table import PAPER_TOTAL_DV_M_S, table_rows
+from formflight.report import review_sections as rs
+from formflight.report.hill_viewer import script_json, viewer_html
 
 _CHECK_JS = """
 <script>
@@ -25,11 +27,17 @@ window.addEventListener('load', function () {
   setTimeout(function () {
     var imgs = Array.prototype.slice.call(document.querySelectorAll('img.figure'));
     var bad = imgs.filter(function (i) { return !(i.complete && i.naturalWidth > 0); }).length;
-    var plots = document.querySelectorAll('.js-plotly-plot .main-svg').length;
     var rows = document.querySelectorAll('table.summary tbody tr').length;
+    var sections = {};
+    document.querySelectorAll('section.review').forEach(function (s) {
+      var im = Array.prototype.slice.call(s.querySelectorAll('img.figure'));
+      sections[s.id] = {table_rows: s.querySelectorAll('tbody tr').length, figures: im.length,
+                        broken_figures: im.filter(function (i) { return !(i.complete && i.naturalWidth > 0); }).length,
+                        text_chars: s.textContent.length};
+    });
     var el = document.getElementById('render-check');
-    el.textContent = JSON.stringify({figures: imgs.length, broken_figures: bad, plotly_svgs: plots,
-                                     table_rows: rows, errors: window.__errors});
+    el.textContent = JSON.stringify({figures: imgs.length, broken_figures: bad, table_rows: rows, sections: sections, hill3d: window.__hill3d || null,
+                                     errors: window.__errors});
   }, 500);
 });
 </script>
@@ -38,9 +46,14 @@ window.addEventListener('load', function () {
 _STYLE = """
 <style>
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
-table.summary { border-collapse: collapse; margin: 1em 0; }
-table.summary th, table.summary td { border: 1px solid #bbb; padding: 4px 10px; text-align: right; }
-table.summary td:first-child, table.summary th:first-child { text-align: left; }
+table.summary, table.review { border-collapse: collapse; margin: 1em 0; }
+table.summary th, table.summary td, table.review th, table.review td { border: 1px solid #bbb; padding: 4px 10px; text-align: right; }
+table.summary td:first-child, table.summary th:first-child, table.review td:first-child, table.review th:first-child { text-align: left; }
+table.review { font-size: 0.9em; }
+table.review td, table.review th { text-align: left; }
+div.scroll { max-height: 420px; overflow-y: auto; border: 1px solid #ddd; }
+canvas#hill3d { border: 1px solid #ddd; cursor: grab; max-width: 100%; }
+.controls label { margin-right: 0.3em; } .controls button { font-size: 0.8em; margin-right: 1em; }
 img.figure { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
 .warn { color: #a60; font-weight: bold; }
 #render-check { display: none; }
@@ -65,51 +78,59 @@ def _table_html(summary: dict) -> str:
     return f'<table class="summary">{head}<tbody>{"".join(rows)}</tbody></table>'
 
 
-def _png(path: Path, alt: str) -> str:
-    data = base64.b64encode(Path(path).read_bytes()).decode("ascii")
-    return f'<figure><img class="figure" alt="{html.escape(alt)}" src="data:image/png;base64,{data}"></figure>'
+def _station_keeping_table(summary: dict) -> str:
+    keys = [("formation", "formation"), ("separation_m", "separation [m]"), ("reference", "reference"),
+            ("orbits", "orbits"), ("navigation", "navigation"), ("dv_m_s", "dV [m/s]"),
+            ("dv_per_orbit_m_s", "dV per orbit [m/s]"),
+            ("rms_tracking_error_m", "RMS tracking error after the first orbit [m]"),
+            ("max_tracking_error_m", "max tracking error [m]"), ("propellant_used_kg", "propellant used [kg]"),
+            ("firings", "firings"), ("handoffs", "hand-offs")]
+    def cell(v):
+        return f"{v:.5g}" if isinstance(v, float) else html.escape(str(v))
+
+    rows = "".join(f"<tr><td>{html.escape(label)}</td><td>{cell(summary.get(k))}</td></tr>"
+                   for k, label in keys if k in summary)
+    return f'<table class="summary"><thead><tr><th>figure</th><th>value</th></tr></thead><tbody>{rows}</tbody></table>'
 
 
-def _hill_path_3d(history: dict, phases: list, max_points: int = 20000) -> str:
-    import plotly.graph_objects as go
-
-    idx = history["phase_row"].astype(int)
-    traces = []
-    for k, p in enumerate(phases):
-        m = np.flatnonzero(idx == k)
-        if len(m) == 0:
-            continue
-        m = m[:: max(1, len(m) * len(phases) // max_points)]
-        traces.append(go.Scatter3d(x=history["rel_pos_hill_x_m"][m], y=history["rel_pos_hill_y_m"][m],
-                                   z=history["rel_pos_hill_z_m"][m], mode="lines", name=p["name"], line=dict(width=2)))
-    fig = go.Figure(traces)
-    fig.update_layout(height=600, margin=dict(l=0, r=0, t=30, b=0), title="Deputy in the chief's Hill frame",
-                      scene=dict(xaxis_title="x radial [m]", yaxis_title="y along-track [m]", zaxis_title="z normal [m]"))
-    return fig.to_html(full_html=False, include_plotlyjs=True, div_id="hill-path-3d")
+def _review(summary: dict, history: dict, firings: dict | None, scenario, out_dir: Path) -> list[str]:
+    if scenario is None:
+        return ["<p class='warn'>No scenario given: the configuration, navigation, burn, tracking and "
+                "propellant sections are left out.</p>"]
+    v = rs.RunView(summary, history, firings or {}, scenario)
+    return [rs.provenance_section(v), rs.navigation_section(v, out_dir), rs.burn_section(v),
+            rs.tracking_section(v, out_dir), rs.propellant_section(v, out_dir),
+            rs.section("hill-path", "Deputy path in the chief's Hill frame (interactive)",
+                       "<p>Drag to turn, wheel to zoom; the boxes show or hide a phase and the view refits to "
+                       "what is shown. All three axes share one scale.</p>" + viewer_html(history, v.phases))]
 
 
-def write_report(path: Path, summary: dict, figures: dict[str, Path], history: dict) -> Path:
-    """Write the report atomically; `figures` maps a caption to a PNG file."""
-    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
-             f"<title>formflight: {html.escape(summary['scenario'])}</title>", _STYLE, _CHECK_JS, "</head><body>",
-             f"<h1>formflight mission report: {html.escape(summary['scenario'])}</h1>",
-             f"<p>Seed {summary['seed']}; simulation {summary['wall_time_s']:.2f} s; maneuver optimization "
-             f"{summary['optimization_time_s']:.2f} s. Formations: dV per orbit and RMS tracking error; maneuvers: "
-             "total dV and arrival position error (overshoot). Paper: Eyer et al. (2010), Table 1.</p>",
-             _table_html(summary)]
+def write_report(path: Path, summary: dict, figures: dict[str, Path], history: dict, *,
+                 firings: dict | None = None, scenario=None) -> Path:
+    """Write the report atomically; `figures` maps a caption to a PNG file. With the
+    scenario (and the firing log) the review sections are written too."""
+    path = Path(path)
+    mission = "phases" in summary
+    name = html.escape(str(summary.get("scenario", "")))
+    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>", f"<title>formflight: {name}</title>",
+             _STYLE, _CHECK_JS, "</head><body>",
+             f"<h1>formflight {'mission' if mission else 'station-keeping'} report: {name}</h1>"]
+    if mission:
+        parts += [f"<p>Seed {summary['seed']}; simulation {summary['wall_time_s']:.2f} s; maneuver optimization "
+                  f"{summary['optimization_time_s']:.2f} s. Formations: dV per orbit and RMS tracking error; maneuvers: "
+                  "total dV and arrival position error (overshoot). Paper: Eyer et al. (2010), Table 1.</p>",
+                  _table_html(summary)]
+    else:
+        parts += [f"<p>Seed {summary.get('seed')}; simulation {summary.get('wall_time_s', float('nan')):.2f} s.</p>",
+                  _station_keeping_table(summary)]
     for w in summary.get("warnings", []):
         parts.append(f'<p class="warn">warning: {html.escape(w)}</p>')
-    parts.append("<h2>Hill-frame path (interactive)</h2>")
-    try:
-        parts.append(_hill_path_3d(history, summary["phases"]))
-    except ImportError:
-        # plotly is the optional `report` extra; the rest of the report needs only matplotlib.
-        parts.append("<p class='warn'>The interactive 3D path needs plotly: pip install 'formflight[report]'.</p>")
+    parts += _review(summary, history, firings, scenario, path.parent)
     for caption, p in figures.items():
         parts.append(f"<h2>{html.escape(caption)}</h2>")
-        parts.append(_png(p, caption))
+        parts.append(rs.png(p, caption))
     parts.append('<div id="render-check"></div>')
-    parts.append(f"<script type='application/json' id='summary-json'>{html.escape(json.dumps(summary))}</script>")
+    parts.append(f"<script type='application/json' id='summary-json'>{script_json(summary, allow_nan=True)}</script>")
     parts.append("</body></html>")
     atomic_write_text(path, "\n".join(parts))
-    return Path(path)
+    return path

@@ -123,6 +123,8 @@ def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int =
         # A count, so every run of a campaign has the same figures; the hand-offs
         # themselves are in the result's details.
         "handoffs": len(s.get("handoffs", [])),
+        # The report written beside the run names its seed (run_scenario adds the rest).
+        "seed": int(seed),
     }
     return Result("station_keeping", summary, history, firings, details=s)
 
@@ -142,6 +144,9 @@ def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -
         write_table(out / "history.parquet", r.history, metadata={"frames": "eci, hill (chief's: x radial, z normal)"})
         write_table(out / "firings.parquet", r.firings)
         _ephemerides(out, r.history)
+        from formflight.report.html_report import write_report
+
+        write_report(out / "report.html", r.summary, {}, r.history, firings=r.firings, scenario=sc)
     else:
         # A campaign run keeps only its envelope column.
         write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
@@ -196,7 +201,7 @@ def write_mission(sc: sk.MissionScenario, r: Result, out: Path) -> None:
     n = len(sc.phases)
     report_progress(n, n + 1, "figures and report")
     if figures_wanted():
-        write_mission_outputs(r.details, out)
+        write_mission_outputs(r.details, out, scenario=sc)
     else:
         write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
     _ephemerides(out, r.history)
