@@ -179,3 +179,28 @@ def test_envelope_keeps_every_extreme():
     assert ye.size <= 1000
     assert ye.max() == y.max() and ye.min() == y.min()
     assert np.all(np.diff(te) >= 0)
+
+
+def test_figures_11_and_12_are_the_papers_formations():
+    """Fig. 11 is the 1000 m ATO and Fig. 12 the 100 m PCO (not the first PCO flown, 50 m)."""
+    from formflight.plotting.attitude_target_figures import pick_formations
+    from formflight.runners.fiona_runner import mission_spec
+
+    spec = mission_spec(formflight.load("canx45"))
+    forms = [(k, ph.formation.kind, float(ph.formation.separation_m)) for k, ph in enumerate(spec.phases)
+             if hasattr(ph, "formation")]
+    names = {k: ph.name for k, ph in enumerate(spec.phases)}
+    assert [(names[row], fig) for row, fig in pick_formations(forms)] == [("1000 m ATO", 11), ("100 m PCO", 12)]
+
+
+def test_hill_path_panels_share_one_scale():
+    import matplotlib.pyplot as plt
+    from formflight.plotting.hill_path_figures import equal_scale
+
+    fig = plt.figure()
+    ax = fig.add_subplot(projection="3d")
+    pts = np.array([[0.0, 0.0, 0.0], [0.1, 1000.0, -0.05]])
+    equal_scale(ax, pts)
+    spans = [np.diff(lim)[0] for lim in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]
+    plt.close(fig)
+    assert spans == pytest.approx([1000.0, 1000.0, 1000.0])

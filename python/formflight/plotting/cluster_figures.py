@@ -26,7 +26,8 @@ def _paper_field_gradient_per_km(r_km: np.ndarray) -> np.ndarray:
     return 6.0 * a / r_km**7 - 1.5 * np.exp(-0.5 * r_km)
 
 
-def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m: float | None = None) -> Path:
+def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m: float | None = None,
+                      continuation_ratio: float | None = None) -> Path:
     """Fig. 1: the field of one satellite (negative values shown as zero, as the paper
     does), and the gradient against distance compared with the paper's constants."""
     plt = _plt()
@@ -50,7 +51,7 @@ def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m:
     a1.legend(loc="upper right", fontsize=7)
     fig.colorbar(im, ax=a1)
     # Gradient against distance: ours at the designed spacing and with the working
-    # spacing stretched to r / 1.3 (the lead-anchored continuation), the paper's.
+    # spacing stretched to r / continuation_ratio (the lead-anchored continuation), the paper's.
     r_km = np.logspace(-1, np.log10(600.0), 400)
     k = field_constants(d, keep_out_m, ridge_length_m)
     lam, c = k["lambda"], k["c"]
@@ -59,11 +60,12 @@ def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m:
         return 6 * c / rho**7 - np.exp(-rho / lam) / lam
 
     ours = dq(r_km * 1e3 / d) / d  # [1/m]
-    s = np.maximum(d, r_km * 1e3 / 1.3)
-    stretched = dq(r_km * 1e3 / s) / s
+    curves = [(ours, f"designed field, d = {d:g} m", "-")]
+    if continuation_ratio:  # the run's field.continuation_ratio; the curve is left out when it is not known
+        s = np.maximum(d, r_km * 1e3 / continuation_ratio)
+        curves.append((dq(r_km * 1e3 / s) / s, f"stretched to s = max(d, r/{continuation_ratio:g})", "-"))
     paper = _paper_field_gradient_per_km(r_km) / 1e3
-    for y, lab, st in [(ours, f"designed field, d = {d:g} m", "-"), (stretched, "stretched to s = max(d, r/1.3)", "-"),
-                       (paper, "paper's constants (its script)", "--")]:
+    for y, lab, st in [*curves, (paper, "paper's constants (its script)", "--")]:
         a2.loglog(r_km[y < 0], -y[y < 0], st, label=f"{lab}: attracts")
         if np.any(y > 0):
             a2.loglog(r_km[y > 0], y[y > 0], ":", label=f"{lab}: repels")
@@ -237,7 +239,8 @@ def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Pa
 def write_all(res: ClusterResults, out_dir, animation_frames: int = 30) -> list[Path]:
     out = Path(out_dir)
     cfg = res
-    files = [plot_field_single(cfg.spacing_m, cfg.keep_out_m, out / "field_single.png", cfg.ridge_length_m),
+    files = [plot_field_single(cfg.spacing_m, cfg.keep_out_m, out / "field_single.png", cfg.ridge_length_m,
+                               getattr(cfg, "continuation_ratio", None)),
              plot_field_cluster(res, out / "field_cluster.png", row=len(res.t_s) - 2),
              plot_distances(res, out / "distances.png")]
     if animation_frames > 0:

@@ -1,5 +1,7 @@
-"""Mission figures: Hill-frame path (Fig. 16), tracking error and cumulative dV, attitude
-target vectors over one orbit (Figs. 11-12), GPS outage timeline."""
+"""Mission figures: the Hill-frame path whole and per phase (Fig. 16;
+plotting/hill_path_figures.py), tracking error and cumulative dV, attitude target vectors
+over one orbit of the 1000 m ATO and the 100 m PCO (Figs. 11-12;
+plotting/attitude_target_figures.py), GPS outage timeline."""
 
 from __future__ import annotations
 
@@ -11,70 +13,29 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def _phase_masks(history, phases):
-    idx = history["phase_row"].astype(int)
-    return [(k, p, idx == k) for k, p in enumerate(phases)]
+from formflight.plotting.attitude_target_figures import attitude_targets  # noqa: E402
+from formflight.plotting.hill_path_figures import hill_path  # noqa: E402
 
 
-def hill_path(history, phases, path: Path) -> Path:
-    fig = plt.figure(figsize=(7, 6))
-    ax = fig.add_subplot(projection="3d")
-    colors = plt.cm.tab10(np.linspace(0, 1, 10))
-    for k, p, m in _phase_masks(history, phases):
-        if m.any():
-            ax.plot(history["rel_pos_hill_x_m"][m], history["rel_pos_hill_y_m"][m], history["rel_pos_hill_z_m"][m],
-                    lw=0.5, color=colors[k % 10], label=p["name"])
-    ax.scatter([0], [0], [0], color="k", s=20, label="chief")
-    ax.set_xlabel("rel_pos_hill_x_m [m]")
-    ax.set_ylabel("rel_pos_hill_y_m [m]")
-    ax.set_zlabel("rel_pos_hill_z_m [m]")
-    ax.set_title("Deputy relative to chief, Hill frame, whole mission")
-    ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def tracking_and_dv(history, period_s, path: Path) -> Path:
+def tracking_and_dv(history, phases, period_s, path: Path) -> Path:
     t = history["t_s"] / period_s
+    rows = np.asarray(history["phase_row"], dtype=float).astype(int)
+    maneuver = np.isin(rows, [k for k, p in enumerate(phases) if p["kind"] != "formation"])
+    err = np.where(maneuver, np.nan, np.maximum(history["tracking_error_m"], 1e-4))
     fig, ax = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    ax[0].semilogy(t, np.maximum(history["tracking_error_m"], 1e-4), lw=0.3)
-    ax[0].set_ylabel("tracking_error_m [m]")
-    ax[0].set_title("Tracking error (formations; 0 during maneuvers) and cumulative dV")
+    ax[0].semilogy(t, err, lw=0.3)
+    for k, p in enumerate(phases):
+        m = np.flatnonzero(rows == k)
+        if p["kind"] != "formation" and m.size:
+            ax[0].axvspan(t[m[0]], t[m[-1]], color="0.88", lw=0)
+    ax[0].set_ylabel("tracking error [m]")
+    ax[0].set_title("Distance of the deputy from its reference (grey: maneuvers, no reference) and cumulative ΔV",
+                    fontsize=10)
     ax[1].plot(t, history["dv_m_s"])
-    ax[1].set_ylabel("dv_m_s [m/s]")
-    ax[1].set_xlabel("t [orbits]")
+    ax[1].set_ylabel("cumulative ΔV [m/s]")
+    ax[1].set_xlabel("time [orbits]")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def attitude_targets(history, phases, period_s, record_s, path: Path) -> Path:
-    """Targets over the second orbit of the first ATO and the first PCO formation."""
-    fig = plt.figure(figsize=(10, 4.6))
-    n = int(round(period_s / record_s))
-    shown = 0
-    for kind in ("ATO", "PCO"):
-        for _k, p, m in _phase_masks(history, phases):
-            if p["kind"] == "formation" and kind in p["name"]:
-                ii = np.flatnonzero(m)[n:2 * n]
-                if len(ii) == 0:
-                    ii = np.flatnonzero(m)[:n]
-                tgt = np.column_stack([history[f"target_eci_{c}"][ii] for c in "xyz"])
-                ax = fig.add_subplot(1, 2, shown + 1, projection="3d")
-                step = max(1, len(tgt) // 120)
-                z = np.zeros(len(tgt[::step]))
-                ax.quiver(z, z, z, *tgt[::step].T, length=1.0, linewidth=0.5,
-                          color=plt.cm.viridis(np.linspace(0, 1, len(z))))
-                ax.set_xlim(-1, 1), ax.set_ylim(-1, 1), ax.set_zlim(-1, 1)
-                ax.set_title(f"{p['name']}: attitude targets (ECI), one orbit", fontsize=9)
-                shown += 1
-                break
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
@@ -86,24 +47,36 @@ def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
     ax.fill_between(t[m] / 60.0, 0, 1 - history["gps_available"][m], step="post", color="tab:red", alpha=0.7,
                     label="GPS outage (incl. warm start)")
     ax.set_yticks([])
-    ax.set_xlabel("t [min]")
+    ax.set_xlabel("time [min]")
     frac = 1 - history["gps_available"].mean()
     ax.set_title(f"GPS outages, first {orbits:g} orbits (whole mission: {100 * frac:.0f} % of the time without data)",
                  fontsize=9)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def _formations(result) -> list[tuple[int, str, float]]:
+    """(summary row, kind, separation [m]) of each formation phase of the mission."""
+    out = []
+    for k, ph in enumerate(result.spec.phases):
+        f = getattr(ph, "formation", None)
+        if f is not None and result.phases[k]["kind"] == "formation":
+            out.append((k, f.kind, float(f.separation_m)))
+    return out
 
 
 def all_figures(result, out_dir: Path) -> dict[str, Path]:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     h, c = result.history, result.config
+    names = [p["name"] for p in result.phases]
     return {
-        "hill_path": hill_path(h, result.phases, out_dir / "hill_path.png"),
-        "tracking_dv": tracking_and_dv(h, c.period_s, out_dir / "tracking_and_dv.png"),
-        "attitude_targets": attitude_targets(h, result.phases, c.period_s, c.record_period_s, out_dir / "attitude_targets.png"),
+        "hill_path": hill_path(h, result.phases, c.period_s, out_dir / "hill_path.png"),
+        "tracking_dv": tracking_and_dv(h, result.phases, c.period_s, out_dir / "tracking_and_dv.png"),
+        "attitude_targets": attitude_targets(h, result.firings, _formations(result), names, c.period_s,
+                                             out_dir / "attitude_targets.png"),
         "outages": outage_timeline(h, c.period_s, out_dir / "outage_timeline.png"),
     }
