@@ -16,6 +16,7 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
 from formflight.frames import hill_from_eci  # noqa: E402
+from formflight.plotting.hill_path_figures import save_with_time_colorbar  # noqa: E402
 
 # The paper's figures: (kind, separation [m], figure number).
 PAPER_FIGURES = (("ato", 1000.0, 11), ("pco", 100.0, 12))
@@ -93,9 +94,6 @@ def attitude_targets(history: dict, firings: dict, formations: list[tuple[int, s
         _hill_angles(b, hill, tt)
         b.set_title(f"{names[row]}: the same targets in the chief's Hill frame", fontsize=9)
     fig.subplots_adjust(left=0.02, right=0.97, top=0.9, bottom=0.08, wspace=0.6, hspace=0.35)
-    sm = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
-    fig.colorbar(sm, cax=fig.add_axes((0.42, 0.15, 0.012, 0.6)), label="time since the formation started [orbits]")
-    fig.suptitle("Attitude target vectors (unit thrust axis) over the first orbit of a formation", fontsize=11)
-    fig.savefig(path, dpi=85)
-    plt.close(fig)
-    return path
+    return save_with_time_colorbar(fig, norm, (0.42, 0.15, 0.012, 0.6), "time since the formation started [orbits]",
+                                   "Attitude target vectors (unit thrust axis) over the first orbit of a formation",
+                                   path, 85)

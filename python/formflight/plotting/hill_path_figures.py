@@ -81,9 +81,15 @@ def hill_path(history: dict, phases: list[dict], period_s: float, path) -> objec
         a.set_title(f"{p['name']}: box {span:.3g} m about\n({centre[0]:.1f}, {centre[1]:.1f}, {centre[2]:.1f}) m",
                     fontsize=8)
     fig.subplots_adjust(left=0.02, right=0.9, top=0.93, bottom=0.03, wspace=0.15, hspace=0.25)
-    sm = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
-    fig.colorbar(sm, cax=fig.add_axes((0.93, 0.08, 0.012, 0.45)), label="time since the phase started [orbits]")
-    fig.suptitle("Deputy relative to the chief in the chief's Hill frame (Fig. 16)", fontsize=12)
-    fig.savefig(path, dpi=80)
+    return save_with_time_colorbar(fig, norm, (0.93, 0.08, 0.012, 0.45), "time since the phase started [orbits]",
+                                   "Deputy relative to the chief in the chief's Hill frame (Fig. 16)", path, 80)
+
+
+def save_with_time_colorbar(fig, norm, rect: tuple[float, float, float, float], label: str, title: str, path,
+                            dpi: int):
+    """Write `fig` with a viridis colorbar of `norm` at `rect` (figure fraction) and close it."""
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=fig.add_axes(rect), label=label)
+    fig.suptitle(title, fontsize=11)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path
