@@ -250,7 +250,8 @@ pub fn parse_phases(list: &Bound<'_, PyList>) -> PyResult<Vec<Phase>> {
                 let reference = match get::<String>(d, "reference", &ctx)?.as_str() {
                     "circular" => ReferenceModel::Circular,
                     "elliptical" => ReferenceModel::Elliptical,
-                    other => return Err(PyValueError::new_err(format!("{ctx}.reference = {other:?}: must be \"circular\" or \"elliptical\""))),
+                    "elliptical_mean" => ReferenceModel::EllipticalMean,
+                    other => return Err(PyValueError::new_err(format!("{ctx}.reference = {other:?}: must be \"circular\", \"elliptical\" or \"elliptical_mean\""))),
                 };
                 Phase::StationKeeping {
                     segment: FormationSegment {
@@ -498,9 +499,10 @@ fn formation_reference_state<'py>(
     let model = match reference {
         "circular" => ReferenceModel::Circular,
         "elliptical" => ReferenceModel::Elliptical,
+        "elliptical_mean" => ReferenceModel::EllipticalMean,
         other => {
             return Err(PyValueError::new_err(format!(
-                "reference = {other:?}: must be \"circular\" or \"elliptical\""
+                "reference = {other:?}: must be \"circular\", \"elliptical\" or \"elliptical_mean\""
             )))
         }
     };

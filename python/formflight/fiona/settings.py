@@ -17,7 +17,7 @@ from formflight.fiona.lqr import paper_gain
 from formflight.gravity import Drag, Gravity
 from formflight.scenario.station_keeping import CANX45_PROPELLANT_KG
 
-REFERENCE_CHOICES = ("auto", "paper", "circular", "elliptical")
+REFERENCE_CHOICES = ("auto", "paper", "circular", "elliptical", "elliptical_mean")
 # Chief eccentricity above which the elliptical ATO reference beats the circular one
 # (measured sweep, docs/validation.md, "Reference selection").
 ATO_ELLIPTICAL_MIN_E = 0.007
@@ -50,7 +50,7 @@ class FormationSpec:
 
     def reference_model(self, e: float) -> str:
         """The reference model flown for a chief of eccentricity e."""
-        if self.reference in ("circular", "elliptical"):
+        if self.reference in ("circular", "elliptical", "elliptical_mean"):
             return self.reference
         if self.kind == "pco":
             return "circular"

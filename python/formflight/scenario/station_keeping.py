@@ -87,10 +87,11 @@ class Formation(Strict):
     kind: Literal["ato", "pco"] = Field("ato", description="ato: along-track orbit; pco: projected circular orbit.")
     separation_m: Real = Field(1000.0, gt=0, le=100e3, description="ATO along-track separation or PCO radius [m].")
     phase_deg: Real = Field(0.0, ge=-360, le=360, description="PCO phase angle at the epoch [deg].")
-    reference: Literal["circular", "elliptical", "auto", "paper"] = Field(
-        "auto", description=("HCW circular or Lawden elliptical reference; paper: elliptical for ATO, circular for PCO "
-                             "(Eyer 2010, 4.4); auto: as paper, but ATO elliptical only for chief e >= 0.007 (measured "
-                             "crossover, docs/validation.md)."))
+    reference: Literal["circular", "elliptical", "elliptical_mean", "auto", "paper"] = Field(
+        "auto", description=("HCW circular or Lawden elliptical reference; elliptical_mean: Lawden on the chief's "
+                             "one-orbit mean eccentricity vector (no J2 short-period terms); paper: elliptical for ATO, "
+                             "circular for PCO (Eyer 2010, 4.4); auto: as paper, but ATO elliptical only for chief "
+                             "e >= 0.007 (measured crossover, docs/validation.md)."))
 
     def resolved_reference(self, e: float) -> str:
         """"circular" or "elliptical" for a chief of eccentricity e."""

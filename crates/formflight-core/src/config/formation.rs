@@ -37,6 +37,9 @@ const MIN_OUTAGE_S: f64 = 1e-3;
 pub enum ReferenceChoice {
     Circular,
     Elliptical,
+    /// Elliptical on the chief's one-orbit mean eccentricity vector (guidance/reference_tracker.rs).
+    #[serde(rename = "elliptical_mean")]
+    EllipticalMean,
     /// The paper's choice (section 4.4): elliptical for ATO, circular for PCO.
     Paper,
     /// As `Paper`, but ATO elliptical only from `ATO_ELLIPTICAL_MIN_E`.
@@ -75,6 +78,7 @@ impl FormationTable {
         match (self.reference, self.kind) {
             (ReferenceChoice::Circular, _) => ReferenceModel::Circular,
             (ReferenceChoice::Elliptical, _) => ReferenceModel::Elliptical,
+            (ReferenceChoice::EllipticalMean, _) => ReferenceModel::EllipticalMean,
             (_, FormationKind::Pco) => ReferenceModel::Circular,
             (ReferenceChoice::Paper, FormationKind::Ato) => ReferenceModel::Elliptical,
             (ReferenceChoice::Auto, FormationKind::Ato) if e >= ATO_ELLIPTICAL_MIN_E => {
