@@ -68,7 +68,8 @@ def navigation_figure(history: dict, period_s: float, path: Path) -> Path:
         lim = np.nanpercentile(np.abs(np.concatenate([e, s])), 99.5)
         ax[k].set_ylim(-1.2 * lim, 1.2 * lim)
     ax[0].legend(fontsize=8, loc="upper right")
-    ax[0].set_title("Relative position estimation error (deputy − chief, ECI axes) against the filter's ±3σ")
+    ax[0].set_title("Relative position estimation error (deputy − chief, ECI axes) against the filter's ±3σ\n"
+                    "(axes span the 99.5th percentile; larger excursions run off them)", fontsize=10)
     nees = np.asarray(history["nees"], dtype=float)
     nees_lo, nees_hi = rd.nees_bounds()
     ok = np.isfinite(nees) & (nees > 0)
