@@ -76,6 +76,7 @@ nav:
       - models/time_scales.md
       - models/tle_start.md
       - models/truth_and_onboard_models.md
+      - models/multirate_truth.md
       - models/two_impulse_targeting.md
       - models/yamanaka_ankersen.md
       - models/zonal_gravity.md

@@ -6,7 +6,8 @@
 //! closed-form J2..J6 truth (`ForceModel`) the formation flew before.
 //!
 //! Run: cargo run --release -p formflight-bench --bin bench_truth_forces [orbits]
-//! Prints wall time of each, the ratio full / J2..J6 (the issue asks <= 3), and the
+//! Prints wall time of each (the full truth both with every force at every RK4 stage and
+//! multirate, `dynamics/slow_forces.rs`), the ratio full / J2..J6 (the issue asks <= 3), and the
 //! time per spacecraft-step for the Orekit comparison in bench/bench_truth_orekit.py.
 
 use formflight_core::astro::kepler::KeplerElements;
@@ -56,23 +57,28 @@ fn main() {
     }
     let t_zonal = t.elapsed().as_secs_f64();
 
-    let forces = TruthForces::build(TruthForceConfig::high_fidelity_cube(0.2).unwrap()).unwrap();
+    let multirate = TruthForces::build(TruthForceConfig::high_fidelity_cube(0.2).unwrap()).unwrap();
+    let single = multirate.clone().with_slow_forces_period(0.0).unwrap();
     let world = UniformRotationEnvironment::validation_world(0.0);
     let body = SpacecraftBody {
         mass_kg: 6.5,
         body_from_gcrf: Mat3::identity(),
     };
-    let prop = TruthPropagation {
-        forces: &forces,
-        provider: &world,
-        body,
+    let run = |forces: &TruthForces| {
+        let prop = TruthPropagation {
+            forces,
+            provider: &world,
+            body,
+        };
+        let t = Instant::now();
+        let ends: Vec<State6> = starts
+            .iter()
+            .map(|x0| black_box(prop.rk4(0.0, x0, 1.0, steps)))
+            .collect();
+        (t.elapsed().as_secs_f64(), ends)
     };
-    let t = Instant::now();
-    let mut end_full = Vec::new();
-    for x0 in &starts {
-        end_full.push(black_box(prop.rk4(0.0, x0, 1.0, steps)));
-    }
-    let t_full = t.elapsed().as_secs_f64();
+    let (t_single, end_single) = run(&single);
+    let (t_full, end_full) = run(&multirate);
 
     let sc_steps = (2 * steps) as f64;
     println!("2 spacecraft x {orbits} orbits, RK4 1 s ({steps} steps each)");
@@ -80,11 +86,22 @@ fn main() {
         "  J2..J6 truth (yardstick): {t_zonal:8.3} s  ({:.3} us per spacecraft-step)",
         1e6 * t_zonal / sc_steps
     );
-    println!("  full truth 20x20+Sun+Moon+HP drag+SRP(cube): {t_full:8.3} s  ({:.3} us per spacecraft-step)", 1e6 * t_full / sc_steps);
     println!(
-        "  ratio full / J2..J6: {:.2}  (asked: <= 3)",
+        "  full truth 20x20+Sun+Moon+HP drag+SRP(cube), every force at every stage: {t_single:8.3} s  ({:.3} us per spacecraft-step, ratio {:.2})",
+        1e6 * t_single / sc_steps,
+        t_single / t_zonal
+    );
+    println!(
+        "  the same, multirate (slow forces sampled every {} s): {t_full:8.3} s  ({:.3} us per spacecraft-step)",
+        multirate.slow_forces_period_s(),
+        1e6 * t_full / sc_steps
+    );
+    println!(
+        "  ratio multirate full / J2..J6: {:.2}  (asked: <= 3)",
         t_full / t_zonal
     );
+    let gap: f64 = (end_full[0] - end_single[0]).fixed_rows::<3>(0).norm();
+    println!("  final chief position multirate vs every-stage: {gap:.2e} m");
     let d: f64 = (end_full[0] - end_zonal[0]).fixed_rows::<3>(0).norm();
     println!("  final chief position full vs J2..J6: {d:.1} m (the forces differ; not an error)");
 }

@@ -28,6 +28,7 @@ pub struct PyTruthConfig {
     specular_reflectivity: f64,
     diffuse_reflectivity: f64,
     chief_mass_kg: f64,
+    slow_forces_period_s: f64,
     /// The scenario's `epoch`, `time_scale` and `eop_file`.
     epoch: String,
     time_scale: String,
@@ -81,6 +82,7 @@ impl PyTruthConfig {
                 diffuse_reflectivity: self.diffuse_reflectivity,
             },
         })
+        .and_then(|f| f.with_slow_forces_period(self.slow_forces_period_s))
         .map_err(to_py_err)?;
         formflight_core::error::require_positive("truth.chief_mass_kg", self.chief_mass_kg)
             .map_err(to_py_err)?;

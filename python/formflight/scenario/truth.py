@@ -41,6 +41,11 @@ class Truth(Strict):
     specular_reflectivity: Real = Field(0.1, ge=0, le=1, description="Facet specular reflectivity [-].")
     diffuse_reflectivity: Real = Field(0.2, ge=0, le=1, description="Facet diffuse reflectivity [-].")
     chief_mass_kg: Real = Field(6.5, gt=0, le=10_000, description="Chief mass (the chief does not thrust) [kg].")
+    slow_forces_period_s: Real = Field(
+        10.0, ge=0, le=60,
+        description="Multirate truth: the field beyond J2..J6, Sun, Moon, density and solar flux sampled "
+                    "every this many seconds and extrapolated between samples; 0 evaluates every force at "
+                    "every RK4 stage [s].")
 
     def problems(self, path: str) -> Iterator[Problem]:
         if self.gravity_order > self.gravity_degree:

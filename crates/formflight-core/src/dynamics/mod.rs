@@ -9,6 +9,7 @@ pub mod gravity;
 pub mod gravity_field;
 pub mod harris_priester;
 pub mod shadow;
+pub mod slow_forces;
 pub mod third_body;
 pub mod truth_forces;
 pub mod truth_propagation;
@@ -21,6 +22,7 @@ pub use drag::{Atmosphere, Drag};
 pub use force_model::{ForceModel, ForceRhs};
 pub use gravity::Gravity;
 pub use gravity_field::GravityField;
+pub use slow_forces::{SlowForceSampler, SlowSample};
 pub use truth_forces::{
     DragModel, SpacecraftBody, TruthForceConfig, TruthForces, TruthRhs, TruthWorld,
 };

@@ -14,14 +14,9 @@ pub const SUN_RADIUS_M: f64 = 6.957e8;
 /// Fraction of the Sun's disk visible from geocentric `r` [m] with the Sun at geocentric
 /// `s` [m], behind an Earth sphere of radius `earth_radius_m`; in [0, 1].
 pub fn sunlit_fraction(r: &Vec3, s: &Vec3, earth_radius_m: f64, sun_radius_m: f64) -> f64 {
-    let to_sun = s - r;
-    let (rn, dn) = (r.norm(), to_sun.norm());
-    if rn <= earth_radius_m {
+    let Some((a, b, c)) = apparent_angles(r, s, earth_radius_m, sun_radius_m) else {
         return 0.0;
-    }
-    let a = (sun_radius_m / dn).asin();
-    let b = (earth_radius_m / rn).asin();
-    let c = (-r.dot(&to_sun) / (rn * dn)).clamp(-1.0, 1.0).acos();
+    };
     if c >= a + b {
         1.0
     } else if c <= b - a {
@@ -36,6 +31,42 @@ pub fn sunlit_fraction(r: &Vec3, s: &Vec3, earth_radius_m: f64, sun_radius_m: f6
             + b * b * ((c - x) / b).clamp(-1.0, 1.0).acos()
             - c * y;
         (1.0 - overlap / (std::f64::consts::PI * a * a)).clamp(0.0, 1.0)
+    }
+}
+
+/// Apparent radii of the Sun (a) and the Earth (b) and their separation (c) [rad] seen
+/// from `r`; `None` inside the Earth.
+fn apparent_angles(
+    r: &Vec3,
+    s: &Vec3,
+    earth_radius_m: f64,
+    sun_radius_m: f64,
+) -> Option<(f64, f64, f64)> {
+    let to_sun = s - r;
+    let (rn, dn) = (r.norm(), to_sun.norm());
+    if rn <= earth_radius_m {
+        return None;
+    }
+    let a = (sun_radius_m / dn).asin();
+    let b = (earth_radius_m / rn).asin();
+    let c = (-r.dot(&to_sun) / (rn * dn)).clamp(-1.0, 1.0).acos();
+    Some((a, b, c))
+}
+
+/// Angular distance [rad] of the apparent Sun-Earth separation from the penumbra band
+/// (b - a <= c <= a + b in the notation above): 0 in the penumbra, positive in full
+/// sunlight or umbra. A spacecraft sweeping omega rad/s reaches the shadow's edge no
+/// sooner than this over omega seconds.
+pub fn shadow_edge_distance_rad(r: &Vec3, s: &Vec3, earth_radius_m: f64, sun_radius_m: f64) -> f64 {
+    let Some((a, b, c)) = apparent_angles(r, s, earth_radius_m, sun_radius_m) else {
+        return 0.0;
+    };
+    if c > a + b {
+        c - (a + b)
+    } else if c < b - a {
+        (b - a) - c
+    } else {
+        0.0
     }
 }
 

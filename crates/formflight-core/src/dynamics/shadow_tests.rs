@@ -89,3 +89,32 @@ fn val_eclipse_entry_and_exit_times_within_1_s_of_brahe() {
     // The requirement is 1 s; the two evaluations of one geometry agree far closer.
     assert!(worst < 1e-3, "{worst}");
 }
+
+/// The edge distance vanishes exactly where the sunlit fraction lies strictly between 0
+/// and 1, and on a circular orbit changes at most by the angle swept (a Lipschitz bound of
+/// 1, which the multirate truth's margin relies on).
+#[test]
+fn edge_distance_is_zero_in_the_penumbra_and_bounded_by_the_angle_swept() {
+    let s = Vec3::new(1.496e11, 0.0, 0.0);
+    let r = 6.9e6;
+    let mut prev: Option<(f64, f64)> = None;
+    for k in 0..200_000 {
+        let th = 2.0 * std::f64::consts::PI * k as f64 / 200_000.0;
+        let p = r * Vec3::new(th.cos(), 0.95 * th.sin(), 0.312_25 * th.sin());
+        let nu = sunlit_fraction(&p, &s, EARTH_R, SUN_RADIUS_M);
+        let d = shadow_edge_distance_rad(&p, &s, EARTH_R, SUN_RADIUS_M);
+        assert_eq!(
+            d == 0.0,
+            nu > 0.0 && nu < 1.0,
+            "theta {th}: nu {nu}, distance {d}"
+        );
+        if let Some((th0, d0)) = prev {
+            let p0 = r * Vec3::new(th0.cos(), 0.95 * th0.sin(), 0.312_25 * th0.sin());
+            let swept = p0.angle(&p);
+            // On a circle b is constant; the Sun's direction from the spacecraft moves by
+            // the parallax r / |s| of the angle swept.
+            assert!((d - d0).abs() <= swept * (1.0 + 1e-4) + 1e-12, "{th}");
+        }
+        prev = Some((th, d));
+    }
+}

@@ -9,14 +9,22 @@
 
 use super::area_model::{AreaModel, SurfaceCoefficients};
 use super::drag::Atmosphere;
+use super::gravity::Gravity;
 use super::gravity_field::GravityField;
 use super::harris_priester::harris_priester_density;
-use super::shadow::{sunlit_fraction, SUN_RADIUS_M};
+use super::shadow::{shadow_edge_distance_rad, sunlit_fraction, SUN_RADIUS_M};
+use super::slow_forces::SlowSample;
 use super::third_body::{third_body_accel, MOON_GM_M3_S2, SUN_GM_M3_S2};
 use crate::environment::{Environment, EnvironmentProvider};
 use crate::error::{require_positive, FfError, FfResult};
 use crate::integrators::Rhs;
 use crate::{Mat3, State6, Vec3};
+
+/// Default period of the multirate truth's slow-force samples [s] (`slow_forces.rs`).
+pub const DEFAULT_SLOW_FORCES_PERIOD_S: f64 = 10.0;
+/// Longest sample period accepted [s]: a quarter of the ~270 s on which the degree-20
+/// field changes, beyond which the extrapolation error grows as (omega T)^4 past 1e-7.
+pub const MAX_SLOW_FORCES_PERIOD_S: f64 = 60.0;
 
 /// Solar radiation pressure at 1 AU [N/m^2] (Montenbruck & Gill 2000, eq. 3.69).
 pub const SOLAR_PRESSURE_1AU_N_M2: f64 = 4.56e-6;
@@ -102,17 +110,116 @@ pub struct TruthForces {
     pub config: TruthForceConfig,
     pub field: GravityField,
     atmosphere_table: Atmosphere,
+    /// The field's closed-form zonal part (J2..J6 at most), evaluated at every stage.
+    zonal: Gravity,
+    /// Sample period of the slow forces [s]; 0: every stage evaluates every force.
+    slow_forces_period_s: f64,
 }
 
 impl TruthForces {
     pub fn build(config: TruthForceConfig) -> FfResult<Self> {
         config.validate()?;
         let field = GravityField::egm2008(config.gravity_degree, config.gravity_order)?;
+        let zonal = Gravity::egm2008(config.gravity_degree.clamp(1, 6))?;
         Ok(TruthForces {
             config,
             field,
             atmosphere_table: Atmosphere::Vallado,
+            zonal,
+            slow_forces_period_s: DEFAULT_SLOW_FORCES_PERIOD_S,
         })
+    }
+
+    /// The same forces with the slow ones sampled every `period_s` [s] (0: all of them
+    /// at every stage, the single-rate truth).
+    pub fn with_slow_forces_period(mut self, period_s: f64) -> FfResult<Self> {
+        if !(period_s.is_finite() && (0.0..=MAX_SLOW_FORCES_PERIOD_S).contains(&period_s)) {
+            return Err(FfError::invalid(
+                "slow_forces_period_s",
+                period_s,
+                &format!(
+                    "must lie in [0, {MAX_SLOW_FORCES_PERIOD_S}] s (0: every force at every stage)"
+                ),
+            ));
+        }
+        self.slow_forces_period_s = period_s;
+        Ok(self)
+    }
+
+    /// Sample period of the slow forces [s] (0: single rate).
+    pub fn slow_forces_period_s(&self) -> f64 {
+        self.slow_forces_period_s
+    }
+
+    /// The slow parts of the truth at state `x` (multirate truth, `slow_forces.rs`).
+    pub fn slow_sample(&self, env: &Environment, x: &State6) -> SlowSample {
+        let r = Vec3::new(x[0], x[1], x[2]);
+        let r_itrf = env.itrf_from_gcrf * r;
+        let remainder = self.field.accel_body(&r_itrf) - self.zonal.accel(&r_itrf);
+        let mut flux = Vec3::zeros();
+        let mut near_edge = false;
+        if self.config.srp {
+            let nu = if self.config.shadow {
+                let speed = Vec3::new(x[3], x[4], x[5]).norm();
+                // The angle swept in four periods (and one more step) with a margin.
+                let sweep = 2.0 * (4.0 * self.slow_forces_period_s + 1.0) * speed / r.norm();
+                near_edge = shadow_edge_distance_rad(
+                    &r,
+                    &env.sun_pos_gcrf_m,
+                    self.field.radius_m,
+                    SUN_RADIUS_M,
+                ) < sweep;
+                sunlit_fraction(&r, &env.sun_pos_gcrf_m, self.field.radius_m, SUN_RADIUS_M)
+            } else {
+                1.0
+            };
+            let to_sun = env.sun_pos_gcrf_m - r;
+            let d = to_sun.norm();
+            flux = nu * SOLAR_PRESSURE_1AU_N_M2 * (ASTRONOMICAL_UNIT_M / d).powi(2) / d * to_sun;
+        }
+        SlowSample {
+            field_remainder_gcrf: env.itrf_from_gcrf.transpose() * remainder,
+            third_body_gcrf: self.third_body_accel(env, &r),
+            density_kg_m3: self.density(env, &r),
+            solar_flux_gcrf: flux,
+            near_shadow_edge: near_edge,
+        }
+    }
+
+    /// Total natural acceleration in GCRF [m/s^2] with the slow parts taken from `slow`:
+    /// the closed-form zonals, and drag and radiation pressure on the spacecraft's facets
+    /// at the stage's attitude, velocity and mass, are evaluated here.
+    pub fn accel_from_sample(
+        &self,
+        env: &Environment,
+        r: &Vec3,
+        v: &Vec3,
+        sc: &SpacecraftBody,
+        slow: &SlowSample,
+    ) -> Vec3 {
+        let r_itrf = env.itrf_from_gcrf * r;
+        let mut a = env.itrf_from_gcrf.transpose() * self.zonal.accel(&r_itrf)
+            + slow.field_remainder_gcrf
+            + slow.third_body_gcrf;
+        if self.config.drag != DragModel::None && slow.density_kg_m3 > 0.0 {
+            a += self.drag_with_density(env, r, v, sc, slow.density_kg_m3);
+        }
+        if !self.config.srp {
+            return a;
+        }
+        if slow.near_shadow_edge {
+            return a + self.srp_accel(env, r, sc);
+        }
+        let p = slow.solar_flux_gcrf.norm();
+        if p > 0.0 {
+            let f = self.config.area.radiation_force_per_pressure(
+                &(slow.solar_flux_gcrf / p),
+                &sc.body_from_gcrf,
+                &self.config.surface,
+            );
+            a += p / sc.mass_kg * f;
+        }
+        a
     }
 
     /// Gravity-field acceleration in GCRF [m/s^2].
@@ -156,6 +263,17 @@ impl TruthForces {
         if rho == 0.0 {
             return Vec3::zeros();
         }
+        self.drag_with_density(env, r, v, sc, rho)
+    }
+
+    fn drag_with_density(
+        &self,
+        env: &Environment,
+        r: &Vec3,
+        v: &Vec3,
+        sc: &SpacecraftBody,
+        rho: f64,
+    ) -> Vec3 {
         let omega_gcrf = env.itrf_from_gcrf.transpose() * env.earth_rate_itrf_rad_s;
         let v_rel = v - omega_gcrf.cross(r);
         let speed = v_rel.norm();
@@ -216,6 +334,45 @@ impl TruthForces {
         let v = Vec3::new(x[3], x[4], x[5]);
         let a = self.accel(env, &r, &v, sc) + u_gcrf;
         State6::new(v.x, v.y, v.z, a.x, a.y, a.z)
+    }
+
+    /// `derivative` with the slow forces from `slow` when given (multirate truth).
+    #[inline]
+    pub fn derivative_sampled(
+        &self,
+        env: &Environment,
+        x: &State6,
+        sc: &SpacecraftBody,
+        u_gcrf: &Vec3,
+        slow: Option<&SlowSample>,
+    ) -> State6 {
+        let Some(slow) = slow else {
+            return self.derivative(env, x, sc, u_gcrf);
+        };
+        let r = Vec3::new(x[0], x[1], x[2]);
+        let v = Vec3::new(x[3], x[4], x[5]);
+        let a = self.accel_from_sample(env, &r, &v, sc, slow) + u_gcrf;
+        State6::new(v.x, v.y, v.z, a.x, a.y, a.z)
+    }
+
+    /// A sampler for one spacecraft at this model's period, or `None` for the single-rate
+    /// truth (period 0).
+    pub fn sampler(&self) -> Option<super::slow_forces::SlowForceSampler> {
+        (self.slow_forces_period_s > 0.0)
+            .then(|| super::slow_forces::SlowForceSampler::new(self.slow_forces_period_s))
+    }
+
+    /// Take a sample at the start `t_s` of a step if one is due.
+    pub fn update_sampler(
+        &self,
+        sampler: &mut super::slow_forces::SlowForceSampler,
+        env: &Environment,
+        t_s: f64,
+        x: &State6,
+    ) {
+        if sampler.due(t_s) {
+            sampler.push(t_s, &self.slow_sample(env, x));
+        }
     }
 }
 

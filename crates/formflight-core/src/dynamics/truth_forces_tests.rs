@@ -60,7 +60,7 @@ fn val_cannonball_srp_and_drag_match_brahe() {
                 drag: DragModel::ExponentialTable,
                 ..forces.config.clone()
             },
-            field: forces.field.clone(),
+            ..forces.clone()
         };
         let drag = exp.drag_accel(&env, &r, &vel, &body(6.5));
         let drag_ref = Vec3::new(v[13], v[14], v[15]);

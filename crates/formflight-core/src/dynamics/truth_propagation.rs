@@ -38,14 +38,49 @@ impl TruthPropagation<'_> {
         Ok(dop853_integrate(&self.rhs(), t0_s, x0, t_out, rtol, atol, 0.0)?.0)
     }
 
-    /// The state after `steps` RK4 steps of `h_s` from `x0` at `t0_s`.
+    /// The state after `steps` RK4 steps of `h_s` from `x0` at `t0_s`: the multirate
+    /// truth at the model's slow-force period (`slow_forces.rs`), or every force at every
+    /// stage when that period is 0.
     pub fn rk4(&self, t0_s: f64, x0: &State6, h_s: f64, steps: usize) -> State6 {
+        let end = t0_s + steps as f64 * h_s;
+        self.rk4_states(t0_s, x0, h_s, &[end])[0]
+    }
+
+    /// States at the times `t_out` (ascending, each a whole number of steps `h_s` after
+    /// `t0_s`) along one RK4 run, its slow-force samples kept from one output to the next.
+    pub fn rk4_states(&self, t0_s: f64, x0: &State6, h_s: f64, t_out: &[f64]) -> Vec<State6> {
         let rhs = self.rhs();
-        let mut x = *x0;
-        for k in 0..steps {
-            x = rk4_step(&rhs, t0_s + k as f64 * h_s, &x, h_s);
+        let zero = Vec3::zeros();
+        let mut sampler = self.forces.sampler();
+        let (mut x, mut k) = (*x0, 0usize);
+        let mut out = Vec::with_capacity(t_out.len());
+        for &t_end in t_out {
+            let k_end = ((t_end - t0_s) / h_s).round().max(0.0) as usize;
+            while k < k_end {
+                let t = t0_s + k as f64 * h_s;
+                x = match sampler.as_mut() {
+                    None => rk4_step(&rhs, t, &x, h_s),
+                    Some(sampler) => {
+                        self.forces
+                            .update_sampler(sampler, &self.provider.at(t), t, &x);
+                        let sampler = &*sampler;
+                        let f = |ts: f64, xs: &State6| {
+                            self.forces.derivative_sampled(
+                                &self.provider.at(ts),
+                                xs,
+                                &self.body,
+                                &zero,
+                                sampler.at(ts).as_ref(),
+                            )
+                        };
+                        rk4_step(&f, t, &x, h_s)
+                    }
+                };
+                k += 1;
+            }
+            out.push(x);
         }
-        x
+        out
     }
 }
 
@@ -102,5 +137,65 @@ mod tests {
         }
         println!("one day, full truth vs Orekit: worst position difference {worst:.4e} m");
         assert!(worst <= 1.0, "{worst} m");
+    }
+
+    /// Worst position difference [m] of two runs sampled at the reference's times.
+    fn worst(a: &[State6], b: &[State6]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x.fixed_rows::<3>(0) - y.fixed_rows::<3>(0)).norm())
+            .fold(0.0, f64::max)
+    }
+
+    fn one_day_rk4(period_s: f64) -> (Vec<State6>, Vec<State6>) {
+        let reference = rows("orekit/truth_day_leo.csv");
+        let (forces, world, body) = orekit_case();
+        let forces = forces.with_slow_forces_period(period_s).unwrap();
+        let x0 = State6::from_row_slice(&reference[0][1..7]);
+        let t_out: Vec<f64> = reference.iter().map(|r| r[0]).collect();
+        let prop = TruthPropagation {
+            forces: &forces,
+            provider: &world,
+            body,
+        };
+        let states = prop.rk4_states(0.0, &x0, 1.0, &t_out);
+        let orekit = reference
+            .iter()
+            .map(|r| State6::from_row_slice(&r[1..7]))
+            .collect();
+        (states, orekit)
+    }
+
+    /// The multirate truth (slow forces sampled every 10 s) against the same RK4 at 1 s
+    /// with every force at every stage, and both against Orekit, over one day.
+    #[test]
+    fn val_multirate_truth_follows_single_rate_and_orekit_over_one_day() {
+        let (single, orekit) = one_day_rk4(0.0);
+        let (multi, _) = one_day_rk4(10.0);
+        let (d_single, d_multi, d_pair) = (
+            worst(&single, &orekit),
+            worst(&multi, &orekit),
+            worst(&multi, &single),
+        );
+        println!(
+            "one day RK4 1 s: single rate vs Orekit {d_single:.3e} m, multirate vs Orekit \
+             {d_multi:.3e} m, multirate vs single rate {d_pair:.3e} m"
+        );
+        assert!(d_single <= 1.0 && d_multi <= 1.0, "{d_single} {d_multi}");
+        // A hundredth of the issue's 1 m agreement with an established tool.
+        assert!(d_pair <= 0.01, "{d_pair} m");
+    }
+
+    #[test]
+    #[ignore = "measurement: cargo test --release slow_forces_period_sweep -- --ignored --nocapture"]
+    fn slow_forces_period_sweep() {
+        let (single, _) = one_day_rk4(0.0);
+        for p in [2.0, 5.0, 10.0, 20.0, 30.0, 60.0] {
+            let (multi, _) = one_day_rk4(p);
+            println!(
+                "period {p:4} s: worst over one day {:.3e} m",
+                worst(&multi, &single)
+            );
+        }
     }
 }

@@ -16,6 +16,7 @@ use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
 use super::truth_stepping::{pair_bodies, PairTruthRhs};
 use crate::actuators::{SlewModel, Thruster};
 use crate::control::saturation::validate_handoff_ratio;
+use crate::dynamics::SlowForceSampler;
 use crate::error::{FfError, FfResult};
 use crate::frames::eci_from_hill;
 use crate::frames::hill_perturbed::{eci_state_from_rel_hill_model, rel_state_hill_model};
@@ -95,6 +96,8 @@ pub struct FormationSim {
     pub(super) phase_index: usize,
     /// A navigation update already made at this tick (by a segment that handed off).
     nav_done_at: Option<i64>,
+    /// Slow-force samples of (chief, deputy) under a multirate truth world.
+    truth_samplers: Option<[SlowForceSampler; 2]>,
 }
 
 impl FormationSim {
@@ -141,6 +144,10 @@ impl FormationSim {
         let slew = SlewModel::new(cfg.slew_rate_rad_s, axis0)?;
         let last_nav = nav.update(0.0, &chief0, &deputy0, &[]);
         let thrust_rng = stream(cfg.seed, cfg.run, Component::ThrustErrors as u64);
+        let truth_samplers = cfg.truth_world.as_ref().and_then(|w| {
+            let s = w.forces.sampler()?;
+            Some([s.clone(), s])
+        });
         Ok(FormationSim {
             cfg,
             t: 0,
@@ -165,6 +172,7 @@ impl FormationSim {
             tracking_error_m: 0.0,
             phase_index: 0,
             nav_done_at: None,
+            truth_samplers,
         })
     }
 
@@ -264,7 +272,12 @@ impl FormationSim {
         let t0 = self.t_s();
         let t1 = s_from_ticks(self.t + self.step);
         let tm = &self.cfg.truth_model;
-        // Full truth: attitude and mass held over the step.
+        // Full truth: attitude and mass held over the step; slow forces sampled at its start.
+        if let (Some(w), Some([sc, sd])) = (&self.cfg.truth_world, &mut self.truth_samplers) {
+            let env = w.provider.at(t0);
+            w.forces.update_sampler(sc, &env, t0, &self.chief);
+            w.forces.update_sampler(sd, &env, t0, &self.deputy);
+        }
         let truth = self.cfg.truth_world.as_ref().map(|w| {
             let (c, d) = pair_bodies(w, &self.chief, &self.slew.axis_eci, self.thruster.mass_kg);
             (w, c, d)
@@ -309,6 +322,7 @@ impl FormationSim {
                         chief: *chief,
                         deputy: *deputy,
                         u_deputy: u,
+                        slow: self.truth_samplers.as_ref(),
                     },
                     a,
                     &x,

@@ -6,7 +6,7 @@
 //! the orbit normal); the deputy's body x is its thrust axis, z the nearest direction to
 //! the chief's orbit normal. For a cannonball it does not matter.
 
-use crate::dynamics::{SpacecraftBody, TruthWorld};
+use crate::dynamics::{SlowForceSampler, SpacecraftBody, TruthWorld};
 use crate::frames::hill::hill_from_eci;
 use crate::integrators::rk4::Rhs;
 use crate::{Mat3, State6, Vec3};
@@ -14,12 +14,14 @@ use crate::{Mat3, State6, Vec3};
 type State12 = nalgebra::SVector<f64, 12>;
 
 /// Chief and deputy stacked in one 12-state under the truth world, the deputy with a
-/// constant thrust acceleration.
+/// constant thrust acceleration; with `slow` (multirate truth) the slow forces come from
+/// the samplers of (chief, deputy).
 pub(super) struct PairTruthRhs<'a> {
     pub world: &'a TruthWorld,
     pub chief: SpacecraftBody,
     pub deputy: SpacecraftBody,
     pub u_deputy: Vec3,
+    pub slow: Option<&'a [SlowForceSampler; 2]>,
 }
 
 impl Rhs<12> for PairTruthRhs<'_> {
@@ -29,8 +31,12 @@ impl Rhs<12> for PairTruthRhs<'_> {
         let f = &self.world.forces;
         let c = x.fixed_rows::<6>(0).into_owned();
         let d = x.fixed_rows::<6>(6).into_owned();
-        let dc = f.derivative(&env, &c, &self.chief, &Vec3::zeros());
-        let dd = f.derivative(&env, &d, &self.deputy, &self.u_deputy);
+        let (sc, sd) = match self.slow {
+            Some([a, b]) => (a.at(t), b.at(t)),
+            None => (None, None),
+        };
+        let dc = f.derivative_sampled(&env, &c, &self.chief, &Vec3::zeros(), sc.as_ref());
+        let dd = f.derivative_sampled(&env, &d, &self.deputy, &self.u_deputy, sd.as_ref());
         let mut out = State12::zeros();
         out.fixed_rows_mut::<6>(0).copy_from(&dc);
         out.fixed_rows_mut::<6>(6).copy_from(&dd);
@@ -158,5 +164,30 @@ mod tests {
         b.coast(6000.0).unwrap();
         let dc = (a.chief - b.chief).fixed_rows::<3>(0).norm();
         assert!(dc > 5.0 && dc < 5e3, "{dc} m");
+    }
+
+    /// The multirate truth (slow forces sampled every 10 s) flies the formation like the
+    /// same truth with every force at every stage (a second method), chief and relative.
+    #[test]
+    fn multirate_truth_world_flies_the_formation_like_every_stage_evaluation() {
+        let (c0, d0) = start();
+        let hifi = TruthForces::build(TruthForceConfig::high_fidelity_cube(0.2).unwrap()).unwrap();
+        let mut sims = Vec::new();
+        for forces in [hifi.clone(), hifi.with_slow_forces_period(0.0).unwrap()] {
+            let mut cfg = config();
+            let mut w = zonal_world(20);
+            w.forces = Arc::new(forces);
+            cfg.truth_world = Some(w);
+            let mut sim = FormationSim::new(cfg, c0, d0).unwrap();
+            sim.coast(12_000.0).unwrap();
+            sims.push(sim);
+        }
+        let (m, e) = (&sims[0], &sims[1]);
+        let dc = (m.chief - e.chief).fixed_rows::<3>(0).norm();
+        let rel = ((m.deputy - m.chief) - (e.deputy - e.chief))
+            .fixed_rows::<3>(0)
+            .norm();
+        println!("two orbits: chief {dc:.3e} m, relative {rel:.3e} m");
+        assert!(dc < 1e-3 && rel < 1e-4, "chief {dc} m, relative {rel} m");
     }
 }
