@@ -15,6 +15,7 @@ python3 -m pip install --quiet -e '.[test,docs]'
 # Hygiene: formatting and lints (the ruff version comes with the test extra).
 cargo fmt --all --check
 cargo clippy --release -p formflight-core --all-targets -- -D warnings
+cargo clippy --release -p formflight-py --all-targets -- -D warnings
 python3 -m ruff check python tests bench examples scripts
 # Types: the package (pydantic plugin) and the native module's stub against the module.
 python3 -m mypy

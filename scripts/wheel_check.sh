@@ -9,7 +9,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 dist="${WHEEL_DIR:-$work/dist}"
 if ! ls "$dist"/formflight-*manylinux*.whl >/dev/null 2>&1; then
-    python3 -m pip install --quiet 'maturin>=1.5,<2' ziglang
+    python3 -m pip install --quiet 'maturin>=1.9.4,<2' ziglang
     python3 -m maturin build --release --zig --compatibility manylinux2014 -o "$dist"
 fi
 wheel="$(ls "$dist"/formflight-*manylinux*.whl | head -n 1)"

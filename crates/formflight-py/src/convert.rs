@@ -12,9 +12,9 @@ use pyo3::prelude::*;
 /// with .t_s/.reason; the structure of the error crosses the boundary.
 pub fn to_py_err(e: FfError) -> PyErr {
     let message = e.to_string();
-    Python::with_gil(|py| {
+    Python::attach(|py| {
         let typed = || -> PyResult<PyErr> {
-            let errors = py.import_bound("formflight.errors")?;
+            let errors = py.import("formflight.errors")?;
             let obj = match &e {
                 FfError::InvalidInput {
                     field,
@@ -30,7 +30,7 @@ pub fn to_py_err(e: FfError) -> PyErr {
                     .getattr("SimulationStopped")?
                     .call1((&message, *t_s, "non-finite state"))?,
             };
-            Ok(PyErr::from_value_bound(obj))
+            Ok(PyErr::from_value(obj))
         };
         typed().unwrap_or_else(|_| match e {
             FfError::InvalidInput { .. } => PyValueError::new_err(message.clone()),
@@ -72,11 +72,11 @@ pub fn states_to_py<'py>(py: Python<'py>, states: &[State6]) -> Bound<'py, PyArr
     for s in states {
         flat.extend_from_slice(s.as_slice());
     }
-    PyArray1::from_vec_bound(py, flat)
+    PyArray1::from_vec(py, flat)
         .reshape([states.len(), 6])
         .expect("6 values per state")
 }
 
 pub fn state_to_py<'py>(py: Python<'py>, s: &State6) -> Bound<'py, PyArray1<f64>> {
-    PyArray1::from_slice_bound(py, s.as_slice())
+    PyArray1::from_slice(py, s.as_slice())
 }

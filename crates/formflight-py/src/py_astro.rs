@@ -57,7 +57,7 @@ fn true_anomaly_of_states<'py>(
         .map(|x| kepler::true_anomaly_of_state(x, mu))
         .collect::<Result<_, _>>()
         .map_err(to_py_err)?;
-    Ok(nu.to_pyarray_bound(py))
+    Ok(nu.to_pyarray(py))
 }
 
 /// True anomaly from mean anomaly (Kepler's equation) [rad].
@@ -84,7 +84,7 @@ fn hill_from_eci<'py>(
     let rows: Vec<Vec<f64>> = (0..3)
         .map(|i| (0..3).map(|j| m[(i, j)]).collect())
         .collect();
-    Ok(PyArray2::from_vec2_bound(py, &rows).expect("3x3"))
+    Ok(PyArray2::from_vec2(py, &rows).expect("3x3"))
 }
 
 /// Deputy states (N, 6) relative to chief states (N, 6), in the chief's Hill frame.

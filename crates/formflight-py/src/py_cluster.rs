@@ -40,7 +40,7 @@ fn flat3<'py>(py: Python<'py>, rows: &[Vec<Vec3>], n: usize) -> PyResult<Bound<'
         .iter()
         .flat_map(|r| r.iter().flat_map(|v| [v.x, v.y, v.z]))
         .collect();
-    Ok(PyArray1::from_vec_bound(py, flat)
+    Ok(PyArray1::from_vec(py, flat)
         .reshape([rows.len(), n, 3])?
         .into_any())
 }
@@ -51,7 +51,7 @@ fn flat1<'py, T: numpy::Element + Copy>(
     n: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<T> = rows.iter().flat_map(|r| r.iter().copied()).collect();
-    Ok(PyArray1::from_vec_bound(py, flat)
+    Ok(PyArray1::from_vec(py, flat)
         .reshape([rows.len(), n])?
         .into_any())
 }
@@ -95,13 +95,13 @@ fn cluster_initial_states<'py>(
 #[pyfunction]
 fn cluster_run<'py>(py: Python<'py>, config_json: &str, seed: u64) -> PyResult<Bound<'py, PyDict>> {
     let sim = parse_config(config_json)?.build(seed).map_err(to_py_err)?;
-    let res = py.allow_threads(|| sim.run()).map_err(to_py_err)?;
+    let res = py.detach(|| sim.run()).map_err(to_py_err)?;
     let n = sim.initial_states_eci.len();
-    let d = PyDict::new_bound(py);
+    let d = PyDict::new(py);
     d.set_item("names", sim.names.clone())?;
     d.set_item("lead", sim.lead)?;
     d.set_item("failed", sim.failure.as_ref().map(|f| f.satellite))?;
-    d.set_item("t_s", res.t_s.to_pyarray_bound(py))?;
+    d.set_item("t_s", res.t_s.to_pyarray(py))?;
     let flat: Vec<f64> = res
         .states
         .iter()
@@ -109,7 +109,7 @@ fn cluster_run<'py>(py: Python<'py>, config_json: &str, seed: u64) -> PyResult<B
         .collect();
     d.set_item(
         "states",
-        PyArray1::from_vec_bound(py, flat).reshape([res.t_s.len(), n, 6])?,
+        PyArray1::from_vec(py, flat).reshape([res.t_s.len(), n, 6])?,
     )?;
     d.set_item("dv_eci_m_s", flat3(py, &res.dv_eci, n)?)?;
     d.set_item("dv_cum_m_s", flat1(py, &res.dv_cum_m_s, n)?)?;
@@ -128,7 +128,7 @@ fn cluster_run<'py>(py: Python<'py>, config_json: &str, seed: u64) -> PyResult<B
         .map(|r| r.iter().map(|&v| v as i64).collect())
         .collect();
     d.set_item("phase", flat1(py, &phase, n)?)?;
-    d.set_item("planned_dv_m_s", res.planned_dv_m_s.to_pyarray_bound(py))?;
+    d.set_item("planned_dv_m_s", res.planned_dv_m_s.to_pyarray(py))?;
     d.set_item("replans", res.replans.clone())?;
     d.set_item("min_distance_m", res.min_distance_m)?;
     d.set_item("min_distance_t_s", res.min_distance_t_s)?;
@@ -147,7 +147,7 @@ fn cluster_field_constants<'py>(
     ridge_length_m: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let k = constants(spacing_m, keep_out_m, ridge_length_m)?;
-    let d = PyDict::new_bound(py);
+    let d = PyDict::new(py);
     d.set_item("lambda", k.lambda)?;
     d.set_item("c", k.c)?;
     d.set_item("a_m6", k.physical_a_k().0)?;
@@ -185,7 +185,7 @@ fn cluster_field<'py>(
     let vals: Vec<f64> = pts.iter().map(|p| f.value(&(p / s))).collect();
     let grads: Vec<Vec<Vec3>> = vec![pts.iter().map(|p| f.gradient(&(p / s)) / s).collect()];
     let g = flat3(py, &grads, pts.len())?.call_method1("reshape", ((pts.len(), 3),))?;
-    Ok((vals.to_pyarray_bound(py), g))
+    Ok((vals.to_pyarray(py), g))
 }
 
 /// The peak reached by climbing the field from `start` [m] (sources (S, 3) [m]).
@@ -223,7 +223,7 @@ fn cluster_field_peak<'py>(
         planar,
     };
     let p = f.ascend(&(Vec3::new(st[0], st[1], st[2]) / s)) * s;
-    Ok(PyArray1::from_slice_bound(py, p.as_slice()))
+    Ok(PyArray1::from_slice(py, p.as_slice()))
 }
 
 /// ECI state (6,) of the circular orbit through `position_m` (3,) with velocity along
@@ -238,7 +238,7 @@ fn cluster_circular_state<'py>(
     let s =
         formflight_core::cluster::circular_state(&Vec3::from(position_m), &Vec3::from(normal), mu)
             .map_err(to_py_err)?;
-    Ok(PyArray1::from_slice_bound(py, s.as_slice()))
+    Ok(PyArray1::from_slice(py, s.as_slice()))
 }
 
 /// Random initial states around a lead (lead first), see `cluster::random_starts`.

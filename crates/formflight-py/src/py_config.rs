@@ -73,7 +73,7 @@ fn run_station_keeping_config<'py>(
         lqr_gain,
     };
     let (sim, phase) = cfg.build(&inputs).map_err(to_py_err)?;
-    let mut out = py.allow_threads(|| fly(Ok(sim), &[phase]));
+    let mut out = py.detach(|| fly(Ok(sim), &[phase]));
     let error = out.error.take();
     let records = output_to_py(py, out)?;
     match error {
@@ -85,7 +85,7 @@ fn run_station_keeping_config<'py>(
 /// The typed error of `e` carrying the records kept up to the stop as `.partial`.
 pub fn stopped_with(py: Python<'_>, e: FfError, records: &Bound<'_, PyDict>) -> PyErr {
     let err = to_py_err(e);
-    let _ = err.value_bound(py).setattr("partial", records);
+    let _ = err.value(py).setattr("partial", records);
     err
 }
 

@@ -88,22 +88,22 @@ fn environment_samples<'py>(
         sun.extend(e.sun_pos_gcrf_m.iter().copied());
         moon.extend(e.moon_pos_gcrf_m.iter().copied());
     }
-    let out = PyDict::new_bound(py);
+    let out = PyDict::new(py);
     out.set_item(
         "itrf_from_gcrf",
-        PyArray1::from_vec_bound(py, rot).reshape([n, 3, 3])?,
+        PyArray1::from_vec(py, rot).reshape([n, 3, 3])?,
     )?;
     out.set_item(
         "earth_rate_itrf_rad_s",
-        PyArray1::from_vec_bound(py, rate).reshape([n, 3])?,
+        PyArray1::from_vec(py, rate).reshape([n, 3])?,
     )?;
     out.set_item(
         "sun_pos_gcrf_m",
-        PyArray1::from_vec_bound(py, sun).reshape([n, 3])?,
+        PyArray1::from_vec(py, sun).reshape([n, 3])?,
     )?;
     out.set_item(
         "moon_pos_gcrf_m",
-        PyArray1::from_vec_bound(py, moon).reshape([n, 3])?,
+        PyArray1::from_vec(py, moon).reshape([n, 3])?,
     )?;
     Ok(out)
 }

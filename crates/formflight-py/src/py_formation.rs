@@ -20,6 +20,7 @@ use formflight_core::sim::formation_sim::FormationSim;
 use formflight_core::sim::phases::{evaluate_maneuvers, run_phases, Phase};
 use formflight_core::{FfError, State6, Vec3};
 use numpy::{PyReadonlyArray1, ToPyArray};
+use pyo3::conversion::FromPyObjectOwned;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -31,7 +32,7 @@ pub struct PyFormationConfig {
     mu: f64,
     radius_m: f64,
     zonal: Vec<f64>,
-    drag: Option<(f64, Option<(f64, f64, f64)>)>,
+    drag: crate::py_propagation::DragSpec,
     onboard_zonal: Vec<f64>,
     step_s: f64,
     gnc_period_s: f64,
@@ -190,11 +191,16 @@ impl PyFormationConfig {
     }
 }
 
-fn get<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, key: &str, ctx: &str) -> PyResult<T> {
+fn get<'py, T: FromPyObjectOwned<'py>>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+    ctx: &str,
+) -> PyResult<T> {
     match d.get_item(key)? {
-        Some(v) => v
-            .extract::<T>()
-            .map_err(|e| PyValueError::new_err(format!("{ctx}.{key}: {e}"))),
+        Some(v) => v.extract::<T>().map_err(|e| {
+            let e: PyErr = e.into();
+            PyValueError::new_err(format!("{ctx}.{key}: {e}"))
+        }),
         None => Err(PyValueError::new_err(format!("{ctx}.{key}: missing"))),
     }
 }
@@ -218,7 +224,7 @@ fn vec3(v: [f64; 3]) -> Vec3 {
 fn parse_burns(list: &Bound<'_, PyList>, ctx: &str) -> PyResult<Vec<PlannedBurn>> {
     let mut out = Vec::with_capacity(list.len());
     for (k, item) in list.iter().enumerate() {
-        let d = item.downcast::<PyDict>()?;
+        let d = item.cast::<PyDict>()?;
         let c = format!("{ctx}[{k}]");
         out.push(PlannedBurn {
             start_s: get(d, "start_s", &c)?,
@@ -232,7 +238,7 @@ fn parse_burns(list: &Bound<'_, PyList>, ctx: &str) -> PyResult<Vec<PlannedBurn>
 pub fn parse_phases(list: &Bound<'_, PyList>) -> PyResult<Vec<Phase>> {
     let mut out = Vec::with_capacity(list.len());
     for (k, item) in list.iter().enumerate() {
-        let d = item.downcast::<PyDict>()?;
+        let d = item.cast::<PyDict>()?;
         let ctx = format!("phases[{k}]");
         let kind: String = get(d, "kind", &ctx)?;
         let p = match kind.as_str() {
@@ -270,7 +276,7 @@ pub fn parse_phases(list: &Bound<'_, PyList>) -> PyResult<Vec<Phase>> {
                 let burns = d
                     .get_item("burns")?
                     .ok_or_else(|| PyValueError::new_err(format!("{ctx}.burns: missing")))?;
-                Phase::Maneuver { burns: parse_burns(burns.downcast::<PyList>()?, &format!("{ctx}.burns"))?, duration_s: get(d, "duration_s", &ctx)? }
+                Phase::Maneuver { burns: parse_burns(burns.cast::<PyList>()?, &format!("{ctx}.burns"))?, duration_s: get(d, "duration_s", &ctx)? }
             }
             other => {
                 return Err(PyValueError::new_err(format!(
@@ -284,7 +290,7 @@ pub fn parse_phases(list: &Bound<'_, PyList>) -> PyResult<Vec<Phase>> {
 }
 
 pub fn summary_dict<'py>(py: Python<'py>, s: &SegmentSummary) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new_bound(py);
+    let d = PyDict::new(py);
     d.set_item("start_s", s.start_s)?;
     d.set_item("end_s", s.end_s)?;
     d.set_item("dv_m_s", s.dv_m_s)?;
@@ -327,16 +333,16 @@ pub fn fly(sim: Result<FormationSim, FfError>, phases: &[Phase]) -> RunOutput {
 }
 
 pub fn output_to_py<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new_bound(py);
-    let h = PyDict::new_bound(py);
+    let d = PyDict::new(py);
+    let h = PyDict::new(py);
     for (k, v) in &out.history {
-        h.set_item(k, v.to_pyarray_bound(py))?;
+        h.set_item(k, v.to_pyarray(py))?;
     }
-    let f = PyDict::new_bound(py);
+    let f = PyDict::new(py);
     for (k, v) in &out.firings {
-        f.set_item(k, v.to_pyarray_bound(py))?;
+        f.set_item(k, v.to_pyarray(py))?;
     }
-    let s = PyList::empty_bound(py);
+    let s = PyList::empty(py);
     for x in &out.summaries {
         s.append(summary_dict(py, x)?)?;
     }
@@ -373,9 +379,16 @@ fn run_formation<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
     let ph = parse_phases(&phases)?;
-    let out = py.allow_threads(|| fly(make_sim(&cfg, &nav, c0, d0), &ph));
+    let out = py.detach(|| fly(make_sim(&cfg, &nav, c0, d0), &ph));
     output_to_py(py, out)
 }
+
+/// Per candidate: final relative state (Hill, (N, 6)), dV (N,) [m/s], error message.
+type Candidates<'py> = (
+    Bound<'py, numpy::PyArray2<f64>>,
+    Bound<'py, numpy::PyArray1<f64>>,
+    Vec<Option<String>>,
+);
 
 /// Final relative state (Hill, (N, 6)) and dV (N,) of candidate burn plans flown from the
 /// same initial states, in parallel with the GIL released. Errors give NaN rows and the
@@ -388,23 +401,19 @@ fn evaluate_maneuver_batch<'py>(
     deputy0: PyReadonlyArray1<f64>,
     candidates: Bound<'py, PyList>,
     duration_s: f64,
-) -> PyResult<(
-    Bound<'py, numpy::PyArray2<f64>>,
-    Bound<'py, numpy::PyArray1<f64>>,
-    Vec<Option<String>>,
-)> {
+) -> PyResult<Candidates<'py>> {
     let cfg = config.build()?;
     let c0 = state6("chief0", &chief0)?;
     let d0 = state6("deputy0", &deputy0)?;
     let mut cands = Vec::with_capacity(candidates.len());
     for (k, c) in candidates.iter().enumerate() {
         cands.push(parse_burns(
-            c.downcast::<PyList>()?,
+            c.cast::<PyList>()?,
             &format!("candidates[{k}]"),
         )?);
     }
     let cfg = formflight_core::sim::phases::unrecorded_config(&cfg, duration_s);
-    let res = py.allow_threads(|| {
+    let res = py.detach(|| {
         evaluate_maneuvers(
             || FormationSim::new(cfg.clone(), c0, d0),
             &cands,
@@ -428,7 +437,7 @@ fn evaluate_maneuver_batch<'py>(
             }
         }
     }
-    Ok((states_to_py(py, &states), dvs.to_pyarray_bound(py), errs))
+    Ok((states_to_py(py, &states), dvs.to_pyarray(py), errs))
 }
 
 /// Many independent runs (e.g. a Monte Carlo campaign) in parallel with the GIL released.
@@ -464,7 +473,7 @@ fn run_formation_batch<'py>(
             .map(|(c, n, c0, d0, ph)| fly(make_sim(c, n, *c0, *d0), ph))
             .collect()
     };
-    let outs = py.allow_threads(|| match threads {
+    let outs = py.detach(|| match threads {
         Some(n) if n > 0 => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build()
@@ -473,7 +482,7 @@ fn run_formation_batch<'py>(
         _ => Ok(work()),
     });
     let outs = outs.map_err(|e| PyValueError::new_err(format!("threads: {e}")))?;
-    let list = PyList::empty_bound(py);
+    let list = PyList::empty(py);
     for o in outs {
         list.append(output_to_py(py, o)?)?;
     }

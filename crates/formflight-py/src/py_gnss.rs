@@ -104,7 +104,7 @@ fn rows3<'py>(
     for x in v {
         flat.extend_from_slice(x.as_slice());
     }
-    PyArray1::from_vec_bound(py, flat)
+    PyArray1::from_vec(py, flat)
         .reshape([n, 3])
         .expect("3 values per row")
 }
@@ -136,7 +136,7 @@ fn gnss_relative_run<'py>(
     let fl = filter_settings(&filter)?;
     let gravity = Gravity::egm2008(6).map_err(to_py_err)?;
     let out = py
-        .allow_threads(|| {
+        .detach(|| {
             run_relative_gnss(&RelativeGnssInputs {
                 t_s: &t,
                 epoch_offset_s,
@@ -155,7 +155,7 @@ fn gnss_relative_run<'py>(
         .map_err(to_py_err)?;
     let n = t.len();
     let e = &out.estimates;
-    let dict = PyDict::new_bound(py);
+    let dict = PyDict::new(py);
     dict.set_item(
         "rel_pos_est_gcrf_m",
         rows3(py, e.iter().map(|x| x.rel_pos_gcrf_m), n),
@@ -173,24 +173,21 @@ fn gnss_relative_run<'py>(
         rows3(py, out.truth_rel_vel_gcrf_m_s.iter().copied(), n),
     )?;
     let cov: Vec<f64> = e.iter().flat_map(|x| x.cov6).collect();
-    dict.set_item(
-        "cov6",
-        PyArray1::from_vec_bound(py, cov).reshape([n, 6, 6])?,
-    )?;
+    dict.set_item("cov6", PyArray1::from_vec(py, cov).reshape([n, 6, 6])?)?;
     let ints = |f: &dyn Fn(usize) -> usize| (0..n).map(f).map(|v| v as i64).collect::<Vec<i64>>();
-    dict.set_item("n_common", ints(&|k| e[k].n_common).to_pyarray_bound(py))?;
+    dict.set_item("n_common", ints(&|k| e[k].n_common).to_pyarray(py))?;
     dict.set_item(
         "n_ambiguities",
-        ints(&|k| e[k].n_ambiguities).to_pyarray_bound(py),
+        ints(&|k| e[k].n_ambiguities).to_pyarray(py),
     )?;
-    dict.set_item("n_fixed", ints(&|k| e[k].n_fixed).to_pyarray_bound(py))?;
+    dict.set_item("n_fixed", ints(&|k| e[k].n_fixed).to_pyarray(py))?;
     dict.set_item(
         "chief_tracked",
-        ints(&|k| out.chief_tracked[k]).to_pyarray_bound(py),
+        ints(&|k| out.chief_tracked[k]).to_pyarray(py),
     )?;
     dict.set_item(
         "deputy_tracked",
-        ints(&|k| out.deputy_tracked[k]).to_pyarray_bound(py),
+        ints(&|k| out.deputy_tracked[k]).to_pyarray(py),
     )?;
     Ok(dict)
 }

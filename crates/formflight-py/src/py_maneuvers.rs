@@ -22,7 +22,7 @@ fn maneuver_final_states<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
     let ph = parse_phases(&phases)?;
-    let res = py.allow_threads(|| -> Result<_, formflight_core::FfError> {
+    let res = py.detach(|| -> Result<_, formflight_core::FfError> {
         let mut sim = make_sim(&cfg, &nav, c0, d0)?;
         let (summaries, err) = run_phases(&mut sim, &ph);
         if let Some(e) = err {
@@ -38,13 +38,13 @@ fn maneuver_final_states<'py>(
         ))
     });
     let (t, c, d, rel, mass, summaries) = res.map_err(to_py_err)?;
-    let out = PyDict::new_bound(py);
+    let out = PyDict::new(py);
     out.set_item("t_s", t)?;
     out.set_item("chief", state_to_py(py, &c))?;
     out.set_item("deputy", state_to_py(py, &d))?;
     out.set_item("rel_hill", state_to_py(py, &rel))?;
     out.set_item("mass_kg", mass)?;
-    let s = PyList::empty_bound(py);
+    let s = PyList::empty(py);
     for x in &summaries {
         s.append(summary_dict(py, x)?)?;
     }

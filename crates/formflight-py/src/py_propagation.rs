@@ -7,6 +7,18 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, ToPyArray};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+/// Drag of a force model: None, or (ballistic_coeff_kg_m2, atmosphere) with atmosphere
+/// None for Vallado's table or (rho0_kg_m3, h0_m, scale_height_m) for an exponential.
+pub type DragSpec = Option<(f64, Option<(f64, f64, f64)>)>;
+
+/// Samples of one propagation: (t (N,), states (N, 6), evaluations, error message).
+type Trajectory<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    usize,
+    Option<String>,
+);
+
 /// Build a force model from plain values (the Python layer validates and documents them).
 /// `drag` is None or (ballistic_coeff_kg_m2, atmosphere) with atmosphere "vallado" or
 /// (rho0_kg_m3, h0_m, scale_height_m).
@@ -14,7 +26,7 @@ pub fn force_model(
     mu: f64,
     radius_m: f64,
     zonal: Vec<f64>,
-    drag: Option<(f64, Option<(f64, f64, f64)>)>,
+    drag: DragSpec,
 ) -> PyResult<ForceModel> {
     let g = Gravity::new(mu, radius_m, zonal).map_err(to_py_err)?;
     let d = match drag {
@@ -71,21 +83,16 @@ fn propagate<'py>(
     mu: f64,
     radius_m: f64,
     zonal: Vec<f64>,
-    drag: Option<(f64, Option<(f64, f64, f64)>)>,
-) -> PyResult<(
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    usize,
-    Option<String>,
-)> {
+    drag: DragSpec,
+) -> PyResult<Trajectory<'py>> {
     let x0 = state6("state0", &state0)?;
     let fm = force_model(mu, radius_m, zonal, drag)?;
     let integ = integrator(integrator_name, step, rtol, atol)?;
     let (traj, error) = py
-        .allow_threads(|| propagation::propagate_keeping(&x0, duration, integ, &fm))
+        .detach(|| propagation::propagate_keeping(&x0, duration, integ, &fm))
         .map_err(to_py_err)?;
     Ok((
-        traj.t_s.to_pyarray_bound(py),
+        traj.t_s.to_pyarray(py),
         states_to_py(py, &traj.states),
         traj.evaluations,
         error.map(|e| e.to_string()),
@@ -107,13 +114,13 @@ fn propagate_batch<'py>(
     mu: f64,
     radius_m: f64,
     zonal: Vec<f64>,
-    drag: Option<(f64, Option<(f64, f64, f64)>)>,
+    drag: DragSpec,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let x0s = states6("states0", &states0)?;
     let fm = force_model(mu, radius_m, zonal, drag)?;
     let integ = integrator(integrator_name, step, rtol, atol)?;
-    let out = py.allow_threads(|| match threads {
+    let out = py.detach(|| match threads {
         None | Some(0) => propagation::propagate_batch_final(&x0s, duration, integ, &fm),
         Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
             Ok(pool) => {
@@ -156,9 +163,9 @@ fn gravity_accel<'py>(
         })
         .collect();
     if rows.is_empty() {
-        return Ok(PyArray2::zeros_bound(py, [0, 3], false));
+        return Ok(PyArray2::zeros(py, [0, 3], false));
     }
-    Ok(PyArray2::from_vec2_bound(py, &rows).expect("rows"))
+    Ok(PyArray2::from_vec2(py, &rows).expect("rows"))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

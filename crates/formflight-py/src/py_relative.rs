@@ -37,7 +37,7 @@ fn mats_to_py<'py, const R: usize, const C: usize>(
             }
         }
     }
-    PyArray1::from_vec_bound(py, flat).reshape([ms.len(), R, C])
+    PyArray1::from_vec(py, flat).reshape([ms.len(), R, C])
 }
 
 fn mat_to_py<'py, const R: usize, const C: usize>(
@@ -47,15 +47,15 @@ fn mat_to_py<'py, const R: usize, const C: usize>(
     let rows: Vec<Vec<f64>> = (0..R)
         .map(|i| (0..C).map(|j| m[(i, j)]).collect())
         .collect();
-    PyArray2::from_vec2_bound(py, &rows).expect("fixed-size rows")
+    PyArray2::from_vec2(py, &rows).expect("fixed-size rows")
 }
 
 fn vec3s_to_py<'py>(py: Python<'py>, vs: &[Vec3]) -> Bound<'py, PyArray2<f64>> {
     if vs.is_empty() {
-        return PyArray2::zeros_bound(py, [0, 3], false);
+        return PyArray2::zeros(py, [0, 3], false);
     }
     let rows: Vec<Vec<f64>> = vs.iter().map(|v| vec![v.x, v.y, v.z]).collect();
-    PyArray2::from_vec2_bound(py, &rows).expect("rows of 3")
+    PyArray2::from_vec2(py, &rows).expect("rows of 3")
 }
 
 fn formation(name: &str) -> PyResult<Formation> {
@@ -167,7 +167,7 @@ fn relative_true_anomaly_after<'py>(
         .map(|&t| ya::true_anomaly_after(e, nu0, n, t))
         .collect::<FfResult<_>>()
         .map_err(to_py_err)?;
-    Ok(out.to_pyarray_bound(py))
+    Ok(out.to_pyarray(py))
 }
 
 /// Circular references (N, 6) at times t (N,) [s].
@@ -258,8 +258,11 @@ fn relative_backward_difference_rates<'py>(
     let nus = vec1("nu", &nu)?;
     let out =
         orbital_rate::backward_difference_rates(&ts, &nus, interval_s, rate0).map_err(to_py_err)?;
-    Ok(out.to_pyarray_bound(py))
+    Ok(out.to_pyarray(py))
 }
+
+/// True anomalies nu (N,) [rad] and their rates nu_dot (N,) [rad/s].
+type AnomalyRates<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// Eq. 17 on the osculating elements of ECI states (N, 6): (nu (N,), nu_dot (N,)).
 #[pyfunction]
@@ -267,7 +270,7 @@ fn relative_eq17_rates_of_states<'py>(
     py: Python<'py>,
     states: PyReadonlyArray2<f64>,
     mu: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<AnomalyRates<'py>> {
     let xs = states6("states", &states)?;
     let pairs: Vec<(f64, f64)> = xs
         .iter()
@@ -277,7 +280,7 @@ fn relative_eq17_rates_of_states<'py>(
         .map_err(to_py_err)?;
     let nu: Vec<f64> = pairs.iter().map(|p| p.0).collect();
     let rate: Vec<f64> = pairs.iter().map(|p| p.1).collect();
-    Ok((nu.to_pyarray_bound(py), rate.to_pyarray_bound(py)))
+    Ok((nu.to_pyarray(py), rate.to_pyarray(py)))
 }
 
 type Impulses<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);

@@ -8,11 +8,23 @@ use formflight_core::sim::phases::run_phases_indexed;
 use numpy::{PyArray1, PyReadonlyArray1, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use std::sync::{Mutex, MutexGuard};
 
 #[pyclass(name = "FormationSimulation", module = "formflight._core")]
 pub struct PySimulation {
-    sim: FormationSim,
+    // A class may be shared between threads; the simulation's navigator is Send, not Sync.
+    sim: Mutex<FormationSim>,
     phases_flown: usize,
+}
+
+impl PySimulation {
+    fn sim(&self) -> MutexGuard<'_, FormationSim> {
+        // After a panic in a phase (raised to Python as PanicException) the records kept
+        // so far stay readable.
+        self.sim
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
 }
 
 #[pymethods]
@@ -26,7 +38,7 @@ impl PySimulation {
         let (cfg, nav, c0, d0) = setup(&config, &chief0, &deputy0)?;
         let sim = make_sim(&cfg, &nav, c0, d0).map_err(to_py_err)?;
         Ok(PySimulation {
-            sim,
+            sim: Mutex::new(sim),
             phases_flown: 0,
         })
     }
@@ -38,11 +50,11 @@ impl PySimulation {
         py: Python<'py>,
         phase: Bound<'py, PyDict>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let list = PyList::new_bound(py, [phase]);
+        let list = PyList::new(py, [phase])?;
         let ph = parse_phases(&list)?;
         let k = self.phases_flown;
-        let sim = &mut self.sim;
-        let (summaries, err) = py.allow_threads(move || run_phases_indexed(sim, &ph, k));
+        let sim = self.sim.get_mut().unwrap_or_else(|p| p.into_inner());
+        let (summaries, err) = py.detach(move || run_phases_indexed(sim, &ph, k));
         self.phases_flown += 1;
         if let Some(e) = err {
             // Typed as the core said: InputError for a bad phase, SimulationStopped for a
@@ -54,22 +66,22 @@ impl PySimulation {
 
     /// Current time since the start [s].
     fn t_s(&self) -> f64 {
-        self.sim.t_s()
+        self.sim().t_s()
     }
 
     /// Truth chief ECI state (6,).
     fn chief<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        state_to_py(py, &self.sim.chief)
+        state_to_py(py, &self.sim().chief)
     }
 
     /// Truth deputy ECI state (6,).
     fn deputy<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        state_to_py(py, &self.sim.deputy)
+        state_to_py(py, &self.sim().deputy)
     }
 
     /// Truth relative state in the chief's Hill frame (6,).
     fn rel_hill<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        state_to_py(py, &self.sim.rel_hill())
+        state_to_py(py, &self.sim().rel_hill())
     }
 
     /// The flight software's estimates of the chief and deputy ECI states at the last
@@ -78,7 +90,8 @@ impl PySimulation {
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-        let e = self.sim.nav_estimate();
+        let sim = self.sim();
+        let e = sim.nav_estimate();
         (
             state_to_py(py, &e.chief_eci),
             state_to_py(py, &e.deputy_eci),
@@ -87,22 +100,23 @@ impl PySimulation {
 
     /// Deputy mass [kg] and the dV delivered so far [m/s].
     fn mass_kg(&self) -> f64 {
-        self.sim.thruster.mass_kg
+        self.sim().thruster.mass_kg
     }
 
     fn dv_m_s(&self) -> f64 {
-        self.sim.thruster.dv_m_s
+        self.sim().thruster.dv_m_s
     }
 
     /// The time history and the firing log recorded so far: two dicts of numpy arrays.
     fn records<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-        let h = PyDict::new_bound(py);
-        for (k, v) in self.sim.history.clone().into_map() {
-            h.set_item(k, v.to_pyarray_bound(py))?;
+        let sim = self.sim();
+        let h = PyDict::new(py);
+        for (k, v) in sim.history.clone().into_map() {
+            h.set_item(k, v.to_pyarray(py))?;
         }
-        let f = PyDict::new_bound(py);
-        for (k, v) in self.sim.firings.clone().into_map() {
-            f.set_item(k, v.to_pyarray_bound(py))?;
+        let f = PyDict::new(py);
+        for (k, v) in sim.firings.clone().into_map() {
+            f.set_item(k, v.to_pyarray(py))?;
         }
         Ok((h, f))
     }
