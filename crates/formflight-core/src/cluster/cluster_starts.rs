@@ -4,7 +4,7 @@
 use crate::error::{require_finite, require_non_negative, require_positive, FfError, FfResult};
 use crate::rng::{stream, Component};
 use crate::{State6, Vec3};
-use rand::Rng;
+use rand::RngExt;
 
 /// A circular orbit through ECI position `r` [m] in the plane normal to `r x (normal x r)`,
 /// i.e. velocity along normal x r, speed sqrt(mu / |r|).
@@ -55,9 +55,9 @@ pub fn random_starts(
             ));
         }
         let mut p = Vec3::new(
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
         );
         if planar {
             p.z = 0.0;

@@ -19,7 +19,7 @@ use super::gauss_markov::GaussMarkov;
 use super::visibility::{antenna_elevation_rad, satellites_in_view, VisibilitySettings};
 use crate::error::{require_non_negative, require_positive, FfResult};
 use crate::Vec3;
-use rand::Rng;
+use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 
 /// Speed of light [m/s].
@@ -193,7 +193,7 @@ impl Receiver {
             settings,
             clock_bias_m: 1.0e3 * n,
             clock_drift_m_s: 0.0,
-            phase_bias_m: rng.gen_range(0.0..L1_WAVELENGTH_M),
+            phase_bias_m: rng.random_range(0.0..L1_WAVELENGTH_M),
             channels,
             last_t_s: None,
             in_view: Vec::new(),
@@ -254,11 +254,11 @@ impl Receiver {
                     continue;
                 }
                 ch.tracked = true;
-                ch.ambiguity_cycles = rng.gen_range(-1_000_000..1_000_000);
+                ch.ambiguity_cycles = crate::rng::uniform_i64(rng, -1_000_000, 1_000_000);
                 new_ambiguity = true;
-            } else if s.slip_probability > 0.0 && rng.gen::<f64>() < s.slip_probability {
+            } else if s.slip_probability > 0.0 && rng.random::<f64>() < s.slip_probability {
                 ch.ambiguity_cycles +=
-                    rng.gen_range(1..20) * if rng.gen::<bool>() { 1 } else { -1 };
+                    crate::rng::uniform_i64(rng, 1, 20) * if rng.random::<bool>() { 1 } else { -1 };
                 new_ambiguity = true;
             }
             let sat_now = sats_now[k];

@@ -99,7 +99,7 @@ pub fn common_view(a: &[usize], b: &[usize], out: &mut Vec<usize>) {
 mod tests {
     use super::*;
     use crate::gnss::constellation::NominalConstellation;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
 
     /// Brute force: march along the line of sight in small steps.
     fn brute_clear(rcv: &Vec3, sat: &Vec3, radius: f64) -> bool {
@@ -115,19 +115,19 @@ mod tests {
         let (mut sats, mut seen) = (Vec::new(), Vec::new());
         let mut checked = 0;
         for _ in 0..200 {
-            c.positions_gcrf(rng.gen_range(0.0..1e7), &mut sats);
+            c.positions_gcrf(rng.random_range(0.0..1e7), &mut sats);
             let dir = Vec3::new(
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
             )
             .normalize();
             let rcv = dir * (BLOCKAGE_EARTH_RADIUS_M + 650e3);
             // Boresight within 60 deg of zenith.
             let tilt = Vec3::new(
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
-                rng.gen_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
             );
             let bore = (dir + tilt * 0.6).normalize();
             satellites_in_view(&rcv, &bore, &sats, &settings, &mut seen);

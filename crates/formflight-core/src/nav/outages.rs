@@ -8,7 +8,7 @@
 //! outages are instead tied to attitude slews larger than a threshold angle.
 
 use crate::error::{require_non_negative, require_positive, FfError, FfResult};
-use rand::Rng;
+use rand::{Rng, RngExt};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutageSettings {
@@ -71,10 +71,10 @@ impl OutageTimeline {
             let orbits = (horizon_s / s.orbit_period_s).ceil() as usize;
             let (lo, hi) = (s.duration_min_s.ln(), s.duration_max_s.ln());
             for k in 0..orbits {
-                let n = rng.gen_range(s.count_min..=s.count_max);
+                let n = crate::rng::uniform_u32_inclusive(rng, s.count_min, s.count_max);
                 for _ in 0..n {
-                    let t0 = (k as f64 + rng.gen::<f64>()) * s.orbit_period_s;
-                    let d = (lo + (hi - lo) * rng.gen::<f64>()).exp();
+                    let t0 = (k as f64 + rng.random::<f64>()) * s.orbit_period_s;
+                    let d = (lo + (hi - lo) * rng.random::<f64>()).exp();
                     iv.push((t0, t0 + d + s.warm_start_s));
                 }
             }
