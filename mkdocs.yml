@@ -80,3 +80,13 @@ nav:
       - models/yamanaka_ankersen.md
       - models/zonal_gravity.md
   - API reference: api.md
+  - Reference:
+      - reference/propagation.md
+      - reference/relative.md
+      - reference/time.md
+      - reference/gnss.md
+      - reference/scenarios.md
+      - reference/montecarlo.md
+      - reference/cluster.md
+      - reference/figures.md
+      - reference/errors.md

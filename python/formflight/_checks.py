@@ -20,6 +20,25 @@ def bad(name: str, value: Any, allowed: str, shown: str | None = None) -> InputE
 
 
 def finite_positive(name: str, value: Any) -> float:
+    """A finite number > 0, or an error naming it.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in errors.
+    value : object
+        The value to read as a float.
+
+    Returns
+    -------
+    float
+        The value.
+
+    Raises
+    ------
+    InputError
+        Not a number, not finite, or <= 0.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -30,6 +49,25 @@ def finite_positive(name: str, value: Any) -> float:
 
 
 def finite_non_negative(name: str, value: Any) -> float:
+    """A finite number >= 0, or an error naming it.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in errors.
+    value : object
+        The value to read as a float.
+
+    Returns
+    -------
+    float
+        The value.
+
+    Raises
+    ------
+    InputError
+        Not a number, not finite, or < 0.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -40,7 +78,27 @@ def finite_non_negative(name: str, value: Any) -> float:
 
 
 def float_array(name: str, value: Any, shape: tuple[int | None, ...]) -> np.ndarray:
-    """Contiguous float64 copy of `value` with the given shape (None = any length)."""
+    """A contiguous float64 copy of `value` with the given shape.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in errors.
+    value : array_like
+        The value to read.
+    shape : tuple of (int or None)
+        Expected shape; None stands for any length.
+
+    Returns
+    -------
+    numpy.ndarray
+        The array, all finite.
+
+    Raises
+    ------
+    InputError
+        Not numbers, the wrong shape, or a NaN or infinity (naming its index).
+    """
     try:
         arr = np.ascontiguousarray(value, dtype=np.float64)
     except (TypeError, ValueError):

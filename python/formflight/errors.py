@@ -33,7 +33,18 @@ class SimulationStopped(FloatingPointError):
         self.partial = partial
 
     def with_partial(self, partial: Any) -> SimulationStopped:
-        """The same stop carrying `partial` (what the caller kept of the run)."""
+        """The same stop carrying what the caller kept of the run.
+
+        Parameters
+        ----------
+        partial : object
+            The results up to the stop (e.g. a result object or a dict of arrays).
+
+        Returns
+        -------
+        SimulationStopped
+            This exception, with `partial` set.
+        """
         self.partial = partial
         return self
 

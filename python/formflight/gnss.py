@@ -24,17 +24,39 @@ CONSTELLATION_EPOCH = datetime(1993, 7, 1, tzinfo=UTC)
 
 
 def constellation_offset_s(epoch: datetime) -> float:
-    """Seconds from the constellation's reference epoch to `epoch` (a timezone-aware
-    datetime; naive ones are taken as UTC). Leap seconds are not counted: the nominal slots
-    are a design, not an ephemeris, so a constant offset of seconds only rotates them."""
+    """Seconds from the constellation's reference epoch (1993-07-01T00:00Z) to `epoch`.
+
+    Leap seconds are not counted: the nominal slots are a design, not an ephemeris, so a
+    constant offset only rotates them.
+
+    Parameters
+    ----------
+    epoch : datetime.datetime
+        Timezone-aware datetime (a naive one is taken as UTC).
+
+    Returns
+    -------
+    float
+        Offset [s].
+    """
     if epoch.tzinfo is None:
         epoch = epoch.replace(tzinfo=UTC)
     return (epoch - CONSTELLATION_EPOCH).total_seconds()
 
 
 def nominal_constellation_gcrf(t_s: float) -> np.ndarray:
-    """GCRF positions (24, 3) [m] of the nominal constellation `t_s` seconds after
-    1993-07-01T00:00Z."""
+    """GCRF positions of the 24-slot nominal GPS constellation.
+
+    Parameters
+    ----------
+    t_s : float
+        Seconds after 1993-07-01T00:00Z [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Positions, shape (24, 3) [m].
+    """
     return _core.gnss_nominal_constellation_gcrf(float(t_s))
 
 
@@ -66,19 +88,49 @@ class RelativeGnssRun:
         return self.rel_pos_est_gcrf_m - self.rel_pos_true_gcrf_m
 
     def rms_pos_error_m(self, after_s: float = 0.0) -> float:
-        """3D RMS of the relative position error over epochs after `after_s` [m]."""
+        """3D RMS of the relative position error after a time.
+
+        Parameters
+        ----------
+        after_s : float
+            Only epochs later than this count [s].
+
+        Returns
+        -------
+        float
+            RMS error [m].
+        """
         m = self.t_s > after_s
         return float(np.sqrt(np.mean(np.sum(self.pos_error_m[m] ** 2, axis=1))))
 
     def nees_pos(self) -> np.ndarray:
-        """Normalized estimation error squared of the relative position (N,) (3 dof)."""
+        """Normalized estimation error squared of the relative position (3 dof).
+
+        Returns
+        -------
+        numpy.ndarray
+            NEES per epoch, shape (N,).
+        """
         e = self.pos_error_m
         p = self.cov6[:, :3, :3]
         return np.einsum("ni,ni->n", e, np.linalg.solve(p, e[..., None])[..., 0])
 
     def reconvergence_times_s(self, threshold_m: float = 0.10) -> list[tuple[float, float]]:
-        """For each gap in common view (fewer than 4 satellites shared), the time it ended
-        and the time after it until the position error stays below `threshold_m` [s]."""
+        """Reconvergence after each gap in common view.
+
+        A gap is an interval with fewer than 4 satellites shared.
+
+        Parameters
+        ----------
+        threshold_m : float
+            Position error the filter must stay below [m].
+
+        Returns
+        -------
+        list of tuple of (float, float)
+            For each gap: the time it ended [s] and the time after it until the error stays below
+            `threshold_m` [s] (infinity if it never does).
+        """
         ok = self.n_common >= 4
         err = np.linalg.norm(self.pos_error_m, axis=1)
         out = []
@@ -116,13 +168,43 @@ def relative_navigation(
 ) -> RelativeGnssRun:
     """Relative navigation from carrier phase over given truth states.
 
-    t_s: epochs [s since `epoch`], shape (N,); chief_states, deputy_states: GCRF states
-    [m, m/s], shape (N, 6); receiver: overrides of the receiver settings (keys of
-    docs/models/gnss_receiver.md, e.g. ``{"mask_angle_deg": 10.0}``); filter: overrides of the
-    relative filter (``accel_psd_m2_s3``, ``init_pos_sigma_m``, ``init_vel_sigma_m_s``,
-    ``fix_ambiguities`` (0/1), ``fix_sigma_cycles``, ``fix_max_fraction``); chief_pos_sigma_m:
-    1-sigma per axis of the chief's absolute position known onboard [m]; boresights: antenna
-    unit vectors (N, 3) in GCRF (zenith when omitted).
+    Parameters
+    ----------
+    t_s : numpy.ndarray
+        Epochs [s since `epoch`], shape (N,).
+    chief_states : numpy.ndarray
+        Chief GCRF states, shape (N, 6) [m, m/s].
+    deputy_states : numpy.ndarray
+        Deputy GCRF states, shape (N, 6) [m, m/s].
+    epoch : datetime.datetime
+        Epoch of t_s = 0.
+    seed : int
+        Root seed of the random streams.
+    run : int
+        Run index within the seed.
+    receiver : dict of str to float, optional
+        Overrides of the receiver settings (keys of docs/models/gnss_receiver.md, e.g.
+        ``{"mask_angle_deg": 10.0}``).
+    filter : dict of str to float, optional
+        Overrides of the relative filter: ``accel_psd_m2_s3``, ``init_pos_sigma_m``,
+        ``init_vel_sigma_m_s``, ``fix_ambiguities`` (0/1), ``fix_sigma_cycles``,
+        ``fix_max_fraction``.
+    chief_pos_sigma_m : float
+        1-sigma per axis of the chief's absolute position known onboard [m].
+    chief_boresight : numpy.ndarray, optional
+        Chief antenna unit vectors in GCRF, shape (N, 3) (default zenith).
+    deputy_boresight : numpy.ndarray, optional
+        Deputy antenna unit vectors in GCRF, shape (N, 3) (default zenith).
+
+    Returns
+    -------
+    RelativeGnssRun
+        Estimates, truth, covariances and tracking counts per epoch.
+
+    Raises
+    ------
+    ValueError
+        An unknown setting or a bad shape, naming it.
     """
     t = np.ascontiguousarray(t_s, dtype=float)
     d = _core.gnss_relative_run(

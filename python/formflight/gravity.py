@@ -40,13 +40,42 @@ class Gravity:
 
     @classmethod
     def egm2008(cls, degree: int = 6) -> Gravity:
-        """EGM2008 truncated at zonal degree `degree` (1 = point mass, 6 = J2..J6)."""
+        """EGM2008 truncated at zonal degree `degree`.
+
+        Parameters
+        ----------
+        degree : int
+            1 (point mass) to 6 (J2..J6).
+
+        Returns
+        -------
+        Gravity
+            GM, radius and zonal coefficients of EGM2008.
+
+        Raises
+        ------
+        ValueError
+            A degree outside 1..6.
+
+        Examples
+        --------
+        >>> from formflight.gravity import Gravity
+        >>> len(Gravity.egm2008(6).zonal)  # J2..J6
+        5
+        """
         if not isinstance(degree, int) or not 1 <= degree <= 6:
             raise ValueError(f"degree = {degree!r}: must be an integer from 1 (point mass) to 6 (J2..J6)")
         return cls(_EGM2008_GM, _EGM2008_RADIUS, tuple(_core.EGM2008_ZONAL)[: degree - 1])
 
     @classmethod
     def point_mass(cls) -> Gravity:
+        """EGM2008's GM and radius with no zonal terms.
+
+        Returns
+        -------
+        Gravity
+            A point-mass Earth.
+        """
         return cls(_EGM2008_GM, _EGM2008_RADIUS, ())
 
 
@@ -74,5 +103,13 @@ class Drag:
             finite_positive("scale_height_m", hs)
 
     def to_core(self):
+        """The drag as the core reads it.
+
+        Returns
+        -------
+        tuple
+            (ballistic_coeff_kg_m2, atmosphere): atmosphere None for Vallado's table, else
+            (rho0_kg_m3, h0_m, scale_height_m).
+        """
         atm = None if isinstance(self.atmosphere, str) else tuple(float(v) for v in self.atmosphere)
         return (float(self.ballistic_coeff_kg_m2), atm)

@@ -56,13 +56,47 @@ def _settings(integrator, step, rtol, atol, gravity, drag):
 
 def propagate(state0, duration, *, integrator="rk4", step=None, rtol=None, atol=None,
               gravity=None, drag=None) -> Propagation:
-    """Propagate an ECI state `state0` (6,) [m, m/s] for `duration` [s].
+    """Propagate one ECI state.
 
-    integrator: "rk4" (fixed `step`, default 1 s; one row per step) or "dop853"
-    (adaptive, `rtol` default 1e-12, `atol` default 1e-6; output every `step`, default 60 s).
-    gravity: a Gravity (default EGM2008 J2..J6); drag: a Drag or None.
-    Raises ValueError for bad input, and PropagationError (a FloatingPointError) when the
-    run stops mid-way, with the states computed up to then in its `partial`.
+    Parameters
+    ----------
+    state0 : array_like
+        Initial ECI state, shape (6,) [m, m/s].
+    duration : float
+        Time to propagate [s], > 0.
+    integrator : {"rk4", "dop853"}
+        "rk4": fixed step, one row per step; "dop853": adaptive, output every `step`.
+    step : float, optional
+        RK4 step [s] (default 1), or DOP853 output interval [s] (default 60).
+    rtol : float, optional
+        DOP853 relative tolerance (default 1e-12).
+    atol : float, optional
+        DOP853 absolute tolerance [m, m/s] (default 1e-6).
+    gravity : Gravity, optional
+        Gravity model (default EGM2008 J2..J6).
+    drag : Drag, optional
+        Drag model (default none).
+
+    Returns
+    -------
+    Propagation
+        Times t (N,) [s], states (N, 6) [m, m/s] and the number of force evaluations.
+
+    Raises
+    ------
+    ValueError
+        Bad input, naming the argument.
+    PropagationError
+        The run stopped mid-way (a FloatingPointError); its `partial` holds the states
+        computed up to then.
+
+    Examples
+    --------
+    >>> import numpy as np, formflight as ff
+    >>> from formflight.elements import elements_to_state
+    >>> x0 = elements_to_state(7.0e6, 0.0, 0.5, 0.0, 0.0, 0.0)
+    >>> ff.propagate(x0, 10.0, step=1.0).states.shape
+    (11, 6)
     """
     x0 = float_array("state0", state0, (6,))
     duration = finite_positive("duration", duration)
@@ -77,9 +111,38 @@ def propagate(state0, duration, *, integrator="rk4", step=None, rtol=None, atol=
 
 def propagate_batch(states0, duration, *, integrator="rk4", step=None, rtol=None, atol=None,
                     gravity=None, drag=None, threads=None) -> np.ndarray:
-    """Propagate many ECI states (N, 6) for `duration` [s] on all cores; final states (N, 6).
+    """Propagate many ECI states in parallel; the final states.
 
-    threads: worker threads (default: all cores).
+    Parameters
+    ----------
+    states0 : array_like
+        Initial ECI states, shape (N, 6) [m, m/s].
+    duration : float
+        Time to propagate [s], > 0.
+    integrator : {"rk4", "dop853"}
+        As in `propagate`.
+    step : float, optional
+        As in `propagate` [s].
+    rtol : float, optional
+        As in `propagate`.
+    atol : float, optional
+        As in `propagate`.
+    gravity : Gravity, optional
+        Gravity model (default EGM2008 J2..J6).
+    drag : Drag, optional
+        Drag model (default none).
+    threads : int, optional
+        Worker threads, >= 1 (default: all cores).
+
+    Returns
+    -------
+    numpy.ndarray
+        Final states, shape (N, 6) [m, m/s].
+
+    Raises
+    ------
+    ValueError
+        Bad input, naming the argument.
     """
     x0s = float_array("states0", states0, (None, 6))
     duration = finite_positive("duration", duration)

@@ -93,20 +93,52 @@ def _broadcast_rows(name: str, arr: np.ndarray, n: int) -> np.ndarray:
 
 
 def hcw_system_matrix(n) -> np.ndarray:
-    """HCW system matrix A (6, 6) of x' = A x + B u for chief mean motion n [rad/s]."""
+    """HCW system matrix A of x' = A x + B u on Hill relative states.
+
+    Parameters
+    ----------
+    n : float
+        Chief mean motion [rad/s], > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        A, shape (6, 6), acting on [x, y, z, vx, vy, vz] [m, m/s].
+
+    Examples
+    --------
+    >>> import formflight.relative as rel
+    >>> float(rel.hcw_system_matrix(1e-3)[3, 0])  # 3 n^2
+    3e-06
+    """
     return _core.relative_hcw_system_matrix(finite_positive("n", n))
 
 
 def hcw_input_matrix() -> np.ndarray:
-    """HCW input matrix B = [0; I] (6, 3): a Hill-frame acceleration [m/s^2] drives velocity."""
+    """HCW input matrix B = [0; I]: a Hill-frame acceleration drives the velocity.
+
+    Returns
+    -------
+    numpy.ndarray
+        B, shape (6, 3); the input is an acceleration [m/s^2].
+    """
     return _core.relative_hcw_input_matrix()
 
 
 def hcw_stm(n, t) -> np.ndarray:
     """HCW state transition matrix exp(A t).
 
-    n: chief mean motion [rad/s]; t: time(s) [s], scalar or (N,), any sign.
-    Returns (6, 6) or (N, 6, 6), acting on Hill relative states [m, m/s].
+    Parameters
+    ----------
+    n : float
+        Chief mean motion [rad/s], > 0.
+    t : float or array_like
+        Time(s) [s], scalar or shape (N,), any sign.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6, 6), or (N, 6, 6) for an array t, acting on Hill relative states [m, m/s].
     """
     ts, scalar = _times("t", t)
     out = _core.relative_hcw_stm(finite_positive("n", n), ts)
@@ -114,8 +146,27 @@ def hcw_stm(n, t) -> np.ndarray:
 
 
 def hcw_burn_input_matrix(n, duration) -> np.ndarray:
-    """G(D) = int_0^D exp(A s) B ds: state [m, m/s] reached from rest after a constant
-    Hill-frame acceleration u [m/s^2] held for D [s] is G u. Returns (6, 3) or (N, 6, 3)."""
+    """Finite-burn input matrix G(D) = int_0^D exp(A s) B ds.
+
+    The state reached from rest after a constant Hill-frame acceleration u held for D is G u.
+
+    Parameters
+    ----------
+    n : float
+        Chief mean motion [rad/s], > 0.
+    duration : float or array_like
+        Burn duration(s) D [s], >= 0, scalar or shape (N,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6, 3), or (N, 6, 3); maps u [m/s^2] to a state [m, m/s].
+
+    Raises
+    ------
+    ValueError
+        A negative duration.
+    """
     ds, scalar = _times("duration", duration)
     if np.any(ds < 0):
         raise ValueError(f"duration = {ds[ds < 0][0]}: must be >= 0")
@@ -124,7 +175,22 @@ def hcw_burn_input_matrix(n, duration) -> np.ndarray:
 
 
 def hcw_propagate(x0, n, t) -> np.ndarray:
-    """HCW relative state(s) at time(s) t [s] from x0 (6,) [m, m/s]; (6,) or (N, 6)."""
+    """HCW relative state(s) after t from x0.
+
+    Parameters
+    ----------
+    x0 : array_like
+        Initial Hill relative state, shape (6,) [m, m/s].
+    n : float
+        Chief mean motion [rad/s], > 0.
+    t : float or array_like
+        Time(s) [s], scalar or shape (N,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,), or (N, 6) [m, m/s].
+    """
     x = float_array("x0", x0, (6,))
     phi = hcw_stm(n, t)
     return phi @ x
@@ -134,12 +200,27 @@ def hcw_propagate(x0, n, t) -> np.ndarray:
 
 
 def ya_stm(e, nu0, a_m, mu, dt) -> np.ndarray:
-    """Yamanaka-Ankersen STM for an elliptic Keplerian chief.
+    """Yamanaka-Ankersen state transition matrix for an elliptic Keplerian chief.
 
-    e: chief eccentricity [-], 0 <= e < 1; nu0: chief true anomaly at the start [rad];
-    a_m: chief semi-major axis [m]; mu: gravitational parameter [m^3/s^2];
-    dt: elapsed time(s) [s], scalar or (N,). Returns (6, 6) or (N, 6, 6) on Hill
-    relative states [m, m/s]. Reduces to the HCW STM at e = 0.
+    Reduces to the HCW STM at e = 0.
+
+    Parameters
+    ----------
+    e : float
+        Chief eccentricity [-], 0 <= e < 1.
+    nu0 : float
+        Chief true anomaly at the start [rad].
+    a_m : float
+        Chief semi-major axis [m].
+    mu : float
+        Gravitational parameter [m^3/s^2].
+    dt : float or array_like
+        Elapsed time(s) [s], scalar or shape (N,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6, 6), or (N, 6, 6), on Hill relative states [m, m/s].
     """
     ts, scalar = _times("dt", dt)
     out = _core.relative_ya_stm(_eccentricity(e), _finite("nu0", nu0), finite_positive("a_m", a_m),
@@ -148,14 +229,51 @@ def ya_stm(e, nu0, a_m, mu, dt) -> np.ndarray:
 
 
 def ya_propagate(x0, e, nu0, a_m, mu, dt) -> np.ndarray:
-    """Yamanaka-Ankersen relative state(s) after dt [s] from x0 (6,) [m, m/s]."""
+    """Yamanaka-Ankersen relative state(s) after dt from x0.
+
+    Parameters
+    ----------
+    x0 : array_like
+        Initial Hill relative state, shape (6,) [m, m/s].
+    e : float
+        Chief eccentricity [-], 0 <= e < 1.
+    nu0 : float
+        Chief true anomaly at the start [rad].
+    a_m : float
+        Chief semi-major axis [m].
+    mu : float
+        Gravitational parameter [m^3/s^2].
+    dt : float or array_like
+        Elapsed time(s) [s], scalar or shape (N,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,), or (N, 6) [m, m/s].
+    """
     x = float_array("x0", x0, (6,))
     return ya_stm(e, nu0, a_m, mu, dt) @ x
 
 
 def lerm_system_matrix(e, nu, a_m, mu) -> np.ndarray:
-    """System matrix A(nu) (6, 6) or (N, 6, 6) of the linearized relative motion about an
-    elliptic Keplerian chief at true anomaly nu [rad] (scalar or (N,))."""
+    """System matrix A(nu) of the linearized relative motion about an elliptic chief.
+
+    Parameters
+    ----------
+    e : float
+        Chief eccentricity [-], 0 <= e < 1.
+    nu : float or array_like
+        Chief true anomaly [rad], scalar or shape (N,).
+    a_m : float
+        Chief semi-major axis [m].
+    mu : float
+        Gravitational parameter [m^3/s^2].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6, 6), or (N, 6, 6), on Hill relative states [m, m/s].
+    """
     nus, scalar = _times("nu", nu)
     out = _core.relative_lerm_system_matrix(_eccentricity(e), nus, finite_positive("a_m", a_m),
                                             finite_positive("mu", mu))
@@ -163,8 +281,24 @@ def lerm_system_matrix(e, nu, a_m, mu) -> np.ndarray:
 
 
 def true_anomaly_after(e, nu0, n, dt) -> np.ndarray | float:
-    """Keplerian true anomaly [rad] after dt [s] (scalar or (N,)) from nu0, for mean
-    motion n [rad/s]; continuous in dt (keeps counting past 2 pi)."""
+    """Keplerian true anomaly after dt, continuous in dt (counts on past 2 pi).
+
+    Parameters
+    ----------
+    e : float
+        Eccentricity [-], 0 <= e < 1.
+    nu0 : float
+        True anomaly at dt = 0 [rad].
+    n : float
+        Chief mean motion [rad/s], > 0.
+    dt : float or array_like
+        Elapsed time(s) [s], scalar or shape (N,).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        True anomaly [rad], a float for a scalar dt, else shape (N,).
+    """
     ts, scalar = _times("dt", dt)
     out = _core.relative_true_anomaly_after(_eccentricity(e), _finite("nu0", nu0), finite_positive("n", n), ts)
     return float(out[0]) if scalar else out
@@ -174,12 +308,32 @@ def true_anomaly_after(e, nu0, n, dt) -> np.ndarray | float:
 
 
 def circular_reference(formation: str, d_m, n, t, *, alpha_rad=0.0) -> np.ndarray:
-    """Circular HCW reference (paper eqs. 9-11) with velocity, Hill frame [m, m/s].
+    """Circular HCW reference (paper eqs. 9-11) with its velocity, Hill frame.
 
-    formation: "ato" (c1 = c2 = 0, c3 = d: constant along-track offset d) or "pco"
-    (c1 = c2 = d, c3 = 0: y^2 + z^2 = d^2); d_m: separation [m]; n: chief mean motion
-    [rad/s]; t: time(s) since the reference epoch [s], scalar or (N,); alpha_rad: phase.
-    Returns (6,) or (N, 6).
+    Parameters
+    ----------
+    formation : {"ato", "pco"}
+        "ato": constant along-track offset d (c1 = c2 = 0, c3 = d); "pco": projected
+        circular orbit y^2 + z^2 = d^2 (c1 = c2 = d, c3 = 0).
+    d_m : float
+        Separation d [m].
+    n : float
+        Chief mean motion [rad/s], > 0.
+    t : float or array_like
+        Time(s) since the reference epoch [s], scalar or shape (N,).
+    alpha_rad : float
+        Phase of the reference [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,), or (N, 6) [m, m/s].
+
+    Examples
+    --------
+    >>> import formflight.relative as rel
+    >>> float(rel.circular_reference("ato", 1000.0, 1e-3, 0.0)[1])
+    1000.0
     """
     ts, scalar = _times("t", t)
     out = _core.relative_circular_reference(_formation(formation), _finite("d_m", d_m),
@@ -188,14 +342,32 @@ def circular_reference(formation: str, d_m, n, t, *, alpha_rad=0.0) -> np.ndarra
 
 
 def elliptical_reference(formation: str, d_m, e, nu, nu_dot, *, alpha_rad=math.pi / 2) -> np.ndarray:
-    """Elliptical (Lawden / Tschauner-Hempel) reference (eqs. 12-14, corrected), Hill frame.
+    """Elliptical (Lawden / Tschauner-Hempel) reference of eqs. 12-14 (corrected), Hill frame.
 
-    e: chief eccentricity; nu: chief true anomaly(s) [rad], scalar or (N,); nu_dot: its
-    rate [rad/s], same shape (e.g. from backward_difference_rate or eq17_rate_of_states).
-    The default alpha_rad = pi/2 gives the paper's form (ATO: y = d / (1 + e cos nu);
-    PCO: x = (d/2) cos nu, z = d cos nu / (1 + e cos nu)); as e -> 0 the result equals
-    circular_reference(formation, d_m, n, nu / n, alpha_rad=alpha_rad).
-    Returns (6,) or (N, 6) [m, m/s].
+    The default alpha_rad = pi/2 gives the paper's form (ATO: y = d / (1 + e cos nu); PCO:
+    x = (d/2) cos nu, z = d cos nu / (1 + e cos nu)); as e -> 0 the result is
+    ``circular_reference(formation, d_m, n, nu / n, alpha_rad=alpha_rad)``.
+
+    Parameters
+    ----------
+    formation : {"ato", "pco"}
+        Formation type, as in `circular_reference`.
+    d_m : float
+        Separation d [m].
+    e : float
+        Chief eccentricity [-], 0 <= e < 1.
+    nu : float or array_like
+        Chief true anomaly [rad], scalar or shape (N,).
+    nu_dot : float or array_like
+        Its rate [rad/s], scalar or shape (N,) (e.g. from `backward_difference_rate` or
+        `eq17_rate_of_states`).
+    alpha_rad : float
+        Phase [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,), or (N, 6) [m, m/s].
     """
     nus, scalar = _times("nu", nu)
     rates, _ = _times("nu_dot", nu_dot)
@@ -206,9 +378,28 @@ def elliptical_reference(formation: str, d_m, e, nu, nu_dot, *, alpha_rad=math.p
 
 
 def elliptical_reference_from_chief(formation: str, d_m, chief, nu_dot, *, mu) -> np.ndarray:
-    """Elliptical reference driven by chief ECI state(s) (6,) or (N, 6) [m, m/s]: e is the
-    osculating eccentricity and nu the true anomaly of eqs. 15-16; nu_dot [rad/s] scalar or
-    (N,). Returns (6,) or (N, 6)."""
+    """Elliptical reference driven by chief ECI state(s).
+
+    The eccentricity is the state's osculating one and nu its true anomaly (eqs. 15-16).
+
+    Parameters
+    ----------
+    formation : {"ato", "pco"}
+        Formation type, as in `circular_reference`.
+    d_m : float
+        Separation d [m].
+    chief : array_like
+        Chief ECI state(s), shape (6,) or (N, 6) [m, m/s].
+    nu_dot : float or array_like
+        True-anomaly rate [rad/s], scalar or shape (N,).
+    mu : float
+        Gravitational parameter [m^3/s^2].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,), or (N, 6) [m, m/s].
+    """
     c, single = _states("chief", chief)
     rates, _ = _times("nu_dot", nu_dot)
     rates = _broadcast_rows("nu_dot", rates, c.shape[0])
@@ -218,10 +409,32 @@ def elliptical_reference_from_chief(formation: str, d_m, chief, nu_dot, *, mu) -
 
 
 def backward_difference_rate(t, nu, *, interval_s=5.0, rate0=0.0) -> np.ndarray:
-    """FIONA's true-anomaly rate estimate (section 4.3): nu [rad] sampled at t [s] (both
-    (N,), t non-decreasing) is differenced once per interval_s [s] (angle differences
-    wrapped to (-pi, pi]); the estimate is held between updates. Returns (N,) [rad/s],
-    equal to rate0 until the first difference."""
+    """FIONA's true-anomaly rate estimate (section 4.3).
+
+    nu is differenced once per interval_s (angle differences wrapped to (-pi, pi]) and the
+    estimate held between updates.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times [s], shape (N,), non-decreasing.
+    nu : array_like
+        True anomaly at t [rad], shape (N,).
+    interval_s : float
+        Differencing interval [s], > 0.
+    rate0 : float
+        Estimate before the first difference [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Rate estimate [rad/s], shape (N,).
+
+    Raises
+    ------
+    ValueError
+        nu and t of different shapes.
+    """
     ts, _ = _times("t", t)
     nus, _ = _times("nu", nu)
     if nus.shape != ts.shape:
@@ -231,8 +444,22 @@ def backward_difference_rate(t, nu, *, interval_s=5.0, rate0=0.0) -> np.ndarray:
 
 
 def eq17_rate_of_states(states, *, mu) -> tuple[np.ndarray | float, np.ndarray | float]:
-    """Eq. 17 on the osculating elements of ECI state(s) (6,) or (N, 6) [m, m/s].
-    Returns (nu [rad] from eqs. 15-16, nu_dot [rad/s] from eq. 17), each () or (N,)."""
+    """True anomaly and its rate (eq. 17) from the osculating elements of ECI states.
+
+    Parameters
+    ----------
+    states : array_like
+        ECI state(s), shape (6,) or (N, 6) [m, m/s].
+    mu : float
+        Gravitational parameter [m^3/s^2].
+
+    Returns
+    -------
+    nu : float or numpy.ndarray
+        True anomaly (eqs. 15-16) [rad], a float or shape (N,).
+    nu_dot : float or numpy.ndarray
+        Its rate (eq. 17) [rad/s], same shape.
+    """
     xs, single = _states("states", states)
     nu, rate = _core.relative_eq17_rates_of_states(xs, finite_positive("mu", mu))
     return (float(nu[0]), float(rate[0])) if single else (nu, rate)
@@ -257,11 +484,29 @@ def _two_impulse_args(rel0, rel_target, tf_s):
 def hcw_two_impulse(rel0, rel_target, n, tf_s) -> tuple[np.ndarray, np.ndarray]:
     """Two-impulse transfer under HCW (Kimmich's deltaV, 3D, moving target).
 
-    rel0, rel_target: Hill relative states (6,) or (N, 6) [m, m/s]; n: chief mean motion
-    [rad/s]; tf_s: transfer time(s) [s], scalar or (N,). Returns (dv1, dv2) [m/s, Hill]:
-    dv1 applied at t = 0, dv2 at t = tf; each (3,) or (N, 3). Raises ValueError for a
-    transfer time at which the target cannot be reached (whole periods in-plane, half
-    periods out-of-plane unless the coast meets the target's z).
+    Parameters
+    ----------
+    rel0 : array_like
+        Hill relative state(s) at t = 0, shape (6,) or (N, 6) [m, m/s].
+    rel_target : array_like
+        Target Hill relative state(s) at t = tf, shape (6,) or (N, 6) [m, m/s].
+    n : float
+        Chief mean motion [rad/s], > 0.
+    tf_s : float or array_like
+        Transfer time(s) tf [s], scalar or shape (N,).
+
+    Returns
+    -------
+    dv1 : numpy.ndarray
+        Velocity change at t = 0 [m/s, Hill], shape (3,) or (N, 3).
+    dv2 : numpy.ndarray
+        Velocity change at t = tf [m/s, Hill], same shape.
+
+    Raises
+    ------
+    ValueError
+        A transfer time at which the target cannot be reached (whole periods in-plane, half
+        periods out-of-plane unless the coast meets the target's z).
     """
     x0, xt, tf, single = _two_impulse_args(rel0, rel_target, tf_s)
     dv1, dv2 = _core.relative_hcw_two_impulse(x0, xt, finite_positive("n", n), tf)
@@ -269,9 +514,32 @@ def hcw_two_impulse(rel0, rel_target, n, tf_s) -> tuple[np.ndarray, np.ndarray]:
 
 
 def ya_two_impulse(rel0, rel_target, e, nu0, a_m, mu, tf_s) -> tuple[np.ndarray, np.ndarray]:
-    """Two-impulse transfer under the Yamanaka-Ankersen model of an elliptic chief (e,
-    true anomaly nu0 [rad] at the first impulse, semi-major axis a_m [m], mu [m^3/s^2]).
-    Shapes and units as hcw_two_impulse."""
+    """Two-impulse transfer under the Yamanaka-Ankersen model of an elliptic chief.
+
+    Parameters
+    ----------
+    rel0 : array_like
+        Hill relative state(s) at the first impulse, shape (6,) or (N, 6) [m, m/s].
+    rel_target : array_like
+        Target Hill relative state(s), shape (6,) or (N, 6) [m, m/s].
+    e : float
+        Chief eccentricity [-], 0 <= e < 1.
+    nu0 : float
+        Chief true anomaly at the first impulse [rad].
+    a_m : float
+        Chief semi-major axis [m].
+    mu : float
+        Gravitational parameter [m^3/s^2].
+    tf_s : float or array_like
+        Transfer time(s) [s], scalar or shape (N,).
+
+    Returns
+    -------
+    dv1 : numpy.ndarray
+        First velocity change [m/s, Hill], shape (3,) or (N, 3).
+    dv2 : numpy.ndarray
+        Second velocity change [m/s, Hill], same shape.
+    """
     x0, xt, tf, single = _two_impulse_args(rel0, rel_target, tf_s)
     dv1, dv2 = _core.relative_ya_two_impulse(x0, xt, _eccentricity(e), _finite("nu0", nu0),
                                              finite_positive("a_m", a_m), finite_positive("mu", mu), tf)
@@ -290,11 +558,28 @@ def _thrust_times(starts_s, durations_s):
 def solve_two_thrusts(x0, x_target, n, t_end_s, starts_s, durations_s) -> tuple[np.ndarray, np.ndarray]:
     """Two-thrust reconfiguration of eq. 28 under HCW.
 
-    x0, x_target: Hill relative states (6,) or (N, 6) [m, m/s]; n [rad/s]; t_end_s [s]:
-    time at which x_target is to be met; starts_s, durations_s: (2,) [s] burn start
-    times and durations (duration 0 = impulse). Returns (u1, u2), each (3,) or (N, 3):
-    constant Hill-frame accelerations [m/s^2] for finite burns or velocity changes [m/s]
-    for impulses.
+    Parameters
+    ----------
+    x0 : array_like
+        Hill relative state(s) at t = 0, shape (6,) or (N, 6) [m, m/s].
+    x_target : array_like
+        Hill relative state(s) to meet at t_end_s, shape (6,) or (N, 6) [m, m/s].
+    n : float
+        Chief mean motion [rad/s], > 0.
+    t_end_s : float
+        Time at which x_target is met [s].
+    starts_s : array_like
+        Burn start times, shape (2,) [s].
+    durations_s : array_like
+        Burn durations, shape (2,) [s]; 0 is an impulse.
+
+    Returns
+    -------
+    u1 : numpy.ndarray
+        First thrust, shape (3,) or (N, 3): a constant Hill-frame acceleration [m/s^2] for a
+        finite burn, a velocity change [m/s] for an impulse.
+    u2 : numpy.ndarray
+        Second thrust, same form.
     """
     a, single = _states("x0", x0)
     b, single_t = _states("x_target", x_target)
@@ -308,8 +593,32 @@ def solve_two_thrusts(x0, x_target, n, t_end_s, starts_s, durations_s) -> tuple[
 
 
 def hcw_state_with_thrusts(x0, n, t, starts_s, durations_s, u1, u2) -> np.ndarray:
-    """HCW relative state(s) at t [s] (scalar or (N,)) from x0 (6,) with the two thrusts of
-    solve_two_thrusts applied (thrusts under way count up to t). Returns (6,) or (N, 6)."""
+    """HCW relative state(s) with the two thrusts of `solve_two_thrusts` applied.
+
+    A thrust under way at t counts up to t.
+
+    Parameters
+    ----------
+    x0 : array_like
+        Hill relative state at t = 0, shape (6,) [m, m/s].
+    n : float
+        Chief mean motion [rad/s], > 0.
+    t : float or array_like
+        Time(s) [s], scalar or shape (N,).
+    starts_s : array_like
+        Burn start times, shape (2,) [s].
+    durations_s : array_like
+        Burn durations, shape (2,) [s]; 0 is an impulse.
+    u1 : array_like
+        First thrust, shape (3,) [m/s^2, or m/s for an impulse].
+    u2 : array_like
+        Second thrust, shape (3,), same units.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,), or (N, 6) [m, m/s].
+    """
     x = float_array("x0", x0, (6,))
     ts, scalar = _times("t", t)
     st, du = _thrust_times(starts_s, durations_s)

@@ -32,12 +32,34 @@ def _utc_parts(epoch_utc) -> tuple[int, int, int, int, int, float]:
 
 
 def julian_utc(epoch_utc) -> tuple[float, float]:
-    """Two-part Julian date (UTC) of an ISO 8601 UTC epoch."""
+    """Two-part Julian date (UTC) of an ISO 8601 UTC epoch.
+
+    Parameters
+    ----------
+    epoch_utc : str or datetime.datetime
+        The epoch, UTC.
+
+    Returns
+    -------
+    tuple of (float, float)
+        The two parts of the Julian date (their sum is the date).
+    """
     return _erfa().dtf2d("UTC", *_utc_parts(epoch_utc))
 
 
 def gcrf_from_teme_matrix(epoch_utc) -> np.ndarray:
-    """The rotation (3, 3) that takes TEME vectors to GCRF at `epoch_utc`."""
+    """The rotation that takes TEME vectors to GCRF.
+
+    Parameters
+    ----------
+    epoch_utc : str or datetime.datetime
+        The epoch, UTC.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rotation matrix, shape (3, 3).
+    """
     erfa = _erfa()
     u1, u2 = julian_utc(epoch_utc)
     a1, a2 = erfa.utctai(u1, u2)
@@ -54,7 +76,20 @@ def gcrf_from_teme_matrix(epoch_utc) -> np.ndarray:
 
 
 def tle_epoch_utc(line1: str, line2: str) -> str:
-    """The epoch of a TLE, ISO 8601 UTC with microseconds."""
+    """The epoch of a TLE.
+
+    Parameters
+    ----------
+    line1 : str
+        First line of the TLE.
+    line2 : str
+        Second line of the TLE.
+
+    Returns
+    -------
+    str
+        ISO 8601 UTC with microseconds.
+    """
     sat = _satrec(line1, line2)
     iy, im, iday, hmsf = _erfa().d2dtf("UTC", 6, sat.jdsatepoch, sat.jdsatepochF)
     hh, mm, ss, frac = (int(v) for v in hmsf)
@@ -78,7 +113,26 @@ def _satrec(line1: str, line2: str):
 
 
 def tle_checksum_ok(line: str) -> bool:
-    """The modulo-10 checksum in column 69 (digits count their value, '-' counts 1)."""
+    """Whether a TLE line's modulo-10 checksum (column 69) holds.
+
+    Digits count their value and '-' counts 1.
+
+    Parameters
+    ----------
+    line : str
+        One TLE line, 69 characters.
+
+    Returns
+    -------
+    bool
+        True when the checksum matches.
+
+    Examples
+    --------
+    >>> from formflight.teme import tle_checksum_ok
+    >>> tle_checksum_ok("1 25544U 98067A   08264.51782528 -.00002182  00000-0 -11606-4 0  2927")
+    True
+    """
     if len(line) != 69 or not line[68].isdigit():
         return False
     total = sum(int(ch) if ch.isdigit() else (1 if ch == "-" else 0) for ch in line[:68])
@@ -86,7 +140,27 @@ def tle_checksum_ok(line: str) -> bool:
 
 
 def tle_state_teme(line1: str, line2: str, epoch_utc) -> np.ndarray:
-    """SGP4 state (6,) [m, m/s] in TEME at `epoch_utc`."""
+    """SGP4 state in TEME at an epoch.
+
+    Parameters
+    ----------
+    line1 : str
+        First line of the TLE.
+    line2 : str
+        Second line of the TLE.
+    epoch_utc : str or datetime.datetime
+        The epoch, UTC.
+
+    Returns
+    -------
+    numpy.ndarray
+        TEME state, shape (6,) [m, m/s].
+
+    Raises
+    ------
+    ValueError
+        SGP4 fails at that epoch (naming ``chief.tle``).
+    """
     sat = _satrec(line1, line2)
     jd, fr = julian_utc(epoch_utc)
     err, r_km, v_km_s = sat.sgp4(jd, fr)

@@ -6,8 +6,18 @@ import typer
 
 
 def describe_builtin(text: str) -> str:
-    """One-line description of a built-in scenario: its `description` key, else the first
-    sentence of its leading comment block."""
+    """One-line description of a built-in scenario.
+
+    Parameters
+    ----------
+    text : str
+        The scenario's TOML.
+
+    Returns
+    -------
+    str
+        Its ``description`` key, else the first sentence of its leading comment block.
+    """
     import tomllib
 
     desc = str(tomllib.loads(text).get("description", "")).strip()

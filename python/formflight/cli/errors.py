@@ -23,7 +23,19 @@ def _flat(text: str) -> str:
 
 
 def message_of(exc: BaseException) -> str:
-    """The one-line message of an exception raised inside a command."""
+    """The one-line message of an exception raised inside a command.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception.
+
+    Returns
+    -------
+    str
+        For an OSError the file and what went wrong; for a ValueError, ArithmeticError or
+        RuntimeError its message on one line; anything else is reported as an internal error.
+    """
     if isinstance(exc, OSError):
         # "[Errno 13] Permission denied: 'x'" -> "permission denied: x"
         where = exc.filename if exc.filename is not None else ""
@@ -56,7 +68,18 @@ def fail(message: str, code: int = EXIT_ERROR) -> None:
 
 
 def guarded(fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Wrap a command so that whatever it raises becomes one line and exit code 2."""
+    """Wrap a command so that whatever it raises becomes one line and exit code 2.
+
+    Parameters
+    ----------
+    fn : callable
+        The command.
+
+    Returns
+    -------
+    callable
+        The wrapped command (same signature, so Typer reads the same options).
+    """
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -79,7 +102,21 @@ def guarded(fn: Callable[..., Any]) -> Callable[..., Any]:
 class OneLineErrorsTyper(typer.Typer):
     """A Typer app whose every command is `guarded`."""
 
-    def command(self, *args: Any, **kwargs: Any):  # noqa: D102 - same as typer.Typer.command
+    def command(self, *args: Any, **kwargs: Any):
+        """Register a command whose failures are one line and exit code 2 (see `guarded`).
+
+        Parameters
+        ----------
+        *args
+            As for ``typer.Typer.command`` (the command's name).
+        **kwargs
+            As for ``typer.Typer.command`` (help, context settings, ...).
+
+        Returns
+        -------
+        callable
+            A decorator registering the guarded command and returning the function unchanged.
+        """
         register = super().command(*args, **kwargs)
 
         def decorator(fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -94,7 +131,20 @@ def _is_click_error(exc: BaseException) -> bool:
 
 
 def one_line(app: typer.Typer, args: list[str]) -> int:
-    """Run `app` on `args` without Click's standalone mode; usage errors become one line."""
+    """Run the CLI without Click's standalone mode; usage errors become one line.
+
+    Parameters
+    ----------
+    app : typer.Typer
+        The application.
+    args : list of str
+        Command-line arguments (none: ``--help``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, 2 for a usage or command error, 130 when interrupted.
+    """
     if not args:
         args = ["--help"]
     try:

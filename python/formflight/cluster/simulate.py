@@ -76,13 +76,29 @@ class ClusterResults:
         return self.dv_cum_m_s[-1].copy()
 
     def pairwise_distances(self) -> np.ndarray:
-        """(K, N, N) distances between satellites [m]."""
+        """Distances between every pair of satellites at every history row.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (K, N, N) [m].
+        """
         p = self.states[:, :, :3]
         return np.linalg.norm(p[:, :, None, :] - p[:, None, :, :], axis=-1)
 
     def nearest_neighbour_distances(self, satellites=None) -> np.ndarray:
-        """(K, M) distance from each of `satellites` (default all) to its nearest other
-        satellite among `satellites` [m]."""
+        """Distance from each satellite to its nearest other one.
+
+        Parameters
+        ----------
+        satellites : array_like of int, optional
+            Indices of the satellites considered (default: all).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (K, M) [m], the nearest among `satellites` only.
+        """
         idx = np.arange(self.states.shape[1]) if satellites is None else np.asarray(satellites)
         d = self.pairwise_distances()[:, idx][:, :, idx]
         k = np.arange(len(idx))
@@ -90,13 +106,36 @@ class ClusterResults:
         return d.min(axis=2)
 
     def formation_error(self, satellites=None) -> np.ndarray:
-        """(K,) largest |nearest-neighbour distance / spacing - 1| over `satellites`."""
+        """Largest relative deviation of a nearest-neighbour distance from the spacing.
+
+        Parameters
+        ----------
+        satellites : array_like of int, optional
+            Indices of the satellites considered (default: all).
+
+        Returns
+        -------
+        numpy.ndarray
+            max |nearest-neighbour distance / spacing - 1| per history row, shape (K,) [-].
+        """
         nn = self.nearest_neighbour_distances(satellites)
         return np.max(np.abs(nn / self.spacing_m - 1.0), axis=1)
 
     def time_to_converge(self, tol: float = 0.05, satellites=None) -> float | None:
-        """First time after which the formation error stays within `tol` [s]; None if
-        the run ends outside it."""
+        """First time after which the formation error stays within a tolerance.
+
+        Parameters
+        ----------
+        tol : float
+            Tolerance on `formation_error` [-].
+        satellites : array_like of int, optional
+            Indices of the satellites considered (default: all).
+
+        Returns
+        -------
+        float or None
+            The time [s], or None if the run ends outside the tolerance.
+        """
         err = self.formation_error(satellites)
         bad = np.flatnonzero(err > tol)
         if bad.size == 0:
@@ -107,8 +146,25 @@ class ClusterResults:
 
 
 def run_cluster(scenario: ClusterScenario, seed: int = 0) -> ClusterResults:
-    """Run a checked cluster scenario for run seed `seed` in the Rust core (GIL released)
-    and return its histories."""
+    """Run a checked cluster scenario in the Rust core (GIL released).
+
+    Parameters
+    ----------
+    scenario : ClusterScenario
+        The scenario.
+    seed : int
+        Run seed, 0 <= seed < 2**64.
+
+    Returns
+    -------
+    ClusterResults
+        Histories of states, dV, peaks and distances.
+
+    Raises
+    ------
+    ValueError
+        Not a cluster scenario, or a bad seed.
+    """
     if not isinstance(scenario, ClusterScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a formflight.scenario.ClusterScenario")
     if not isinstance(seed, int) or seed < 0 or seed >= 2**64:
@@ -128,16 +184,53 @@ def run_cluster(scenario: ClusterScenario, seed: int = 0) -> ClusterResults:
 
 
 def field_constants(spacing_m: float, keep_out_m: float, ridge_length_m: float | None = None) -> dict:
-    """Field constants derived from the spacing and keep-out radius: lambda = L/d,
-    c (dimensionless valley constant), a_m6 (eq. 2's a for k = 1), ridge_length_m,
-    reach (distance, in spacings, out to which the ridge attracts)."""
+    """Field constants derived from the spacing and keep-out radius.
+
+    Parameters
+    ----------
+    spacing_m : float
+        Spacing d of the formation [m].
+    keep_out_m : float
+        Keep-out radius [m].
+    ridge_length_m : float, optional
+        Length of the field's ridge [m] (default: from the spacing).
+
+    Returns
+    -------
+    dict
+        ``lambda`` (L/d), ``c`` (dimensionless valley constant), ``a_m6`` (eq. 2's a for
+        k = 1 [m^6]), ``ridge_length_m`` [m], ``reach`` (distance out to which the ridge
+        attracts, in spacings).
+    """
     return dict(_core.cluster_field_constants(float(spacing_m), float(keep_out_m), ridge_length_m))
 
 
 def field(points_m, sources_m, spacing_m: float, keep_out_m: float, ridge_length_m: float | None = None,
           working_spacing_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Net field value (M,) and gradient (M, 3) [1/m] at points (M, 3) [m] of the
-    satellites at sources (S, 3) [m]."""
+    """Net field value and gradient at points, of satellites at sources.
+
+    Parameters
+    ----------
+    points_m : array_like
+        Points, shape (M, 3) [m].
+    sources_m : array_like
+        Satellite positions, shape (S, 3) [m].
+    spacing_m : float
+        Spacing d of the formation [m].
+    keep_out_m : float
+        Keep-out radius [m].
+    ridge_length_m : float, optional
+        Length of the field's ridge [m] (default: from the spacing).
+    working_spacing_m : float, optional
+        Spacing the field is scaled to [m] (default: `spacing_m`).
+
+    Returns
+    -------
+    value : numpy.ndarray
+        Field value, shape (M,) [-].
+    gradient : numpy.ndarray
+        Its gradient, shape (M, 3) [1/m].
+    """
     from formflight._checks import float_array
 
     pts = float_array("points_m", points_m, (None, 3))
@@ -147,7 +240,30 @@ def field(points_m, sources_m, spacing_m: float, keep_out_m: float, ridge_length
 
 def field_peak(start_m, sources_m, spacing_m: float, keep_out_m: float, ridge_length_m: float | None = None,
                working_spacing_m: float | None = None, planar: bool = False) -> np.ndarray:
-    """The peak reached by climbing the field from `start_m` (3,) [m]."""
+    """The peak reached by climbing the field from a start.
+
+    Parameters
+    ----------
+    start_m : array_like
+        Start, shape (3,) [m].
+    sources_m : array_like
+        Satellite positions, shape (S, 3) [m].
+    spacing_m : float
+        Spacing d of the formation [m].
+    keep_out_m : float
+        Keep-out radius [m].
+    ridge_length_m : float, optional
+        Length of the field's ridge [m] (default: from the spacing).
+    working_spacing_m : float, optional
+        Spacing the field is scaled to [m] (default: `spacing_m`).
+    planar : bool
+        Climb in the x-y plane only.
+
+    Returns
+    -------
+    numpy.ndarray
+        The peak, shape (3,) [m].
+    """
     from formflight._checks import float_array
 
     st = float_array("start_m", start_m, (3,))
@@ -158,9 +274,30 @@ def field_peak(start_m, sources_m, spacing_m: float, keep_out_m: float, ridge_le
 
 def random_starts(lead_state, count: int, radius_m: float, min_separation_m: float, *, planar: bool = False,
                   mu: float | None = None, seed: int = 0) -> np.ndarray:
-    """(count + 1, 6) ECI states: the lead, then `count` satellites uniform in a ball
-    (disk if planar) of `radius_m` around it, pairwise at least `min_separation_m` apart,
-    each on a circular orbit through its position."""
+    """Random starts around a lead, each on a circular orbit through its position.
+
+    Parameters
+    ----------
+    lead_state : array_like
+        Lead ECI state, shape (6,) [m, m/s].
+    count : int
+        Satellites to place besides the lead.
+    radius_m : float
+        Radius of the ball (disk if planar) around the lead [m].
+    min_separation_m : float
+        Smallest distance between any two [m].
+    planar : bool
+        Place them in the lead's orbit plane.
+    mu : float, optional
+        Gravitational parameter [m^3/s^2] (default EGM2008's).
+    seed : int
+        Seed of the draw.
+
+    Returns
+    -------
+    numpy.ndarray
+        ECI states, shape (count + 1, 6) [m, m/s], the lead first.
+    """
     from formflight._checks import finite_non_negative, finite_positive, float_array
     from formflight.gravity import Gravity
 
@@ -173,8 +310,22 @@ def random_starts(lead_state, count: int, radius_m: float, min_separation_m: flo
 
 
 def circular_state(position_m, normal=(0.0, 0.0, 1.0), mu: float | None = None) -> np.ndarray:
-    """ECI state (6,) of the circular orbit through `position_m` [m], velocity along
-    normal x r."""
+    """ECI state of the circular orbit through a position, velocity along normal x r.
+
+    Parameters
+    ----------
+    position_m : array_like
+        Position, shape (3,) [m].
+    normal : array_like
+        Orbit normal, shape (3,) (any length > 0, not parallel to the position).
+    mu : float, optional
+        Gravitational parameter [m^3/s^2] (default EGM2008's).
+
+    Returns
+    -------
+    numpy.ndarray
+        State, shape (6,) [m, m/s].
+    """
     from formflight._checks import finite_positive, float_array
     from formflight.gravity import Gravity
 

@@ -16,7 +16,13 @@ _UMASK: int | None = None
 
 
 def current_umask() -> int:
-    """The process umask, read without changing it (Linux /proc), else by a set-and-restore."""
+    """The process umask, read without changing it (Linux /proc), else by a set-and-restore.
+
+    Returns
+    -------
+    int
+        The umask, e.g. 0o022.
+    """
     global _UMASK
     if _UMASK is None:
         try:
@@ -47,8 +53,21 @@ def _fsync_dir(folder: Path) -> None:
 
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
-    """Yield a temporary path to write `path` through (e.g. by a library that wants a file
-    name); on success it is given the umask's mode, synced and renamed onto `path`."""
+    """A temporary path to write `path` through, renamed onto it on success.
+
+    For libraries that want a file name. On success the file gets the umask's mode, is
+    synced and renamed onto `path`; on failure it is removed and `path` is untouched.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file, in the same directory.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     try:
@@ -74,21 +93,59 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
 @contextlib.contextmanager
 def atomic_open(path: str | Path, encoding: str = "utf-8") -> Iterator[IO[str]]:
-    """A text file to stream into; it appears at `path` only when the block succeeds."""
+    """A text file to stream into; it appears at `path` only when the block succeeds.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write.
+    encoding : str
+        Text encoding.
+
+    Yields
+    ------
+    typing.IO[str]
+        The open temporary file.
+    """
     with atomic_path(path) as tmp, open(tmp, "w", encoding=encoding, newline="\n") as f:
         yield f
 
 
 def atomic_write_text(path: str | Path, text: str, encoding: str = "utf-8") -> Path:
-    """Write `text` to `path` atomically and durably; returns `path`."""
+    """Write text to a file atomically and durably.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write.
+    text : str
+        Its content.
+    encoding : str
+        Text encoding.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     with atomic_open(path, encoding=encoding) as f:
         f.write(text)
     return Path(path)
 
 
 def durable_replace(tmp: str | Path, path: str | Path) -> None:
-    """Rename the finished file `tmp` to `path` durably: its data reaches the disk before the
-    rename, and the directory entry after it (fsync of the file, then of the folder)."""
+    """Rename a finished file onto its name durably.
+
+    Its data reaches the disk before the rename, the directory entry after it (fsync of the
+    file, then of the folder).
+
+    Parameters
+    ----------
+    tmp : str or pathlib.Path
+        The finished file.
+    path : str or pathlib.Path
+        Its final name.
+    """
     fd = os.open(tmp, os.O_RDONLY)
     try:
         os.fsync(fd)

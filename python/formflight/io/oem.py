@@ -94,7 +94,18 @@ def _window(seg: Segment, start_s: float | None, stop_s: float | None, step_s: f
 
 
 def sampling_interval_s(t_s: np.ndarray) -> float:
-    """The results' sampling interval [s] (the most common spacing of the samples)."""
+    """The results' sampling interval: the most common spacing of the samples.
+
+    Parameters
+    ----------
+    t_s : numpy.ndarray
+        Sample times [s], shape (N,).
+
+    Returns
+    -------
+    float
+        Interval [s]; 0 when there are fewer than two distinct times.
+    """
     d = np.diff(np.asarray(t_s, dtype=float))
     d = d[d > 0]
     if not len(d):
@@ -106,29 +117,37 @@ def sampling_interval_s(t_s: np.ndarray) -> float:
 def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *, comment: str = "",
               degree: int = DEFAULT_DEGREE, ref_frame: str = "EME2000",
               progress: Callable[[int], None] | None = None) -> Path:
-    """Stream the OEM of one spacecraft to `path` (atomically).
+    """Stream the OEM of one spacecraft to a file (atomically).
 
     Parameters
     ----------
-    path : Path
+    path : pathlib.Path
         The .oem file to write.
     name : str
         Spacecraft name (OBJECT_NAME, upper-cased).
     segments : list of Segment
-        States [m, m/s], written in km and km/s.
+        States [m, m/s], written in km and km/s; one OEM segment each.
     epoch_utc : str
         The scenario epoch (t_s = 0) as a UTC label; labels count leap seconds from it.
+    comment : str
+        Header COMMENT (default "formflight ephemeris").
     degree : int
         INTERPOLATION_DEGREE of Hermite interpolation (odd; lowered for short segments).
     ref_frame : str
-        REF_FRAME: the realisation of the simulation's inertial frame the initial states
-        were given in (GCRF, ICRF or EME2000).
+        REF_FRAME: the realisation of the simulation's inertial frame the initial states were
+        given in (GCRF, ICRF or EME2000).
     progress : callable, optional
         Called with the number of states written after each chunk.
 
     Returns
     -------
-    Path
+    pathlib.Path
+        `path`.
+
+    Raises
+    ------
+    ValueError
+        NaN or infinite states.
     """
     obj = name.upper()
     with atomic_open(path, encoding="ascii") as f:
@@ -180,7 +199,35 @@ def _time_arg(value: str | float | None, flag: str, epoch_utc: str) -> float | N
 def plan_export(results_dir: str | Path, out: str | Path | None = None, *, spacecraft: str | None = None,
                 step_s: float | None = None, start: str | float | None = None,
                 stop: str | float | None = None) -> Iterator[tuple[Path, str, list[Segment], str, str, str]]:
-    """(file, spacecraft, segments, epoch, comment, REF_FRAME) of each OEM `export_oem` writes."""
+    """What `export_oem` writes: one OEM per spacecraft, split at impulses.
+
+    Parameters
+    ----------
+    results_dir : str or pathlib.Path
+        A results directory (with ephemeris.parquet, and manifest.json for the epoch).
+    out : str or pathlib.Path, optional
+        A directory, or one .oem file when one spacecraft is written (default: results_dir).
+    spacecraft : str, optional
+        Only this spacecraft (default: all).
+    step_s : float, optional
+        Output step [s], a whole multiple of the results' sampling interval (default: every
+        sample).
+    start : str or float, optional
+        First time: a UTC label or seconds after the epoch (default: the first sample).
+    stop : str or float, optional
+        Last time, same forms (default: the last sample).
+
+    Yields
+    ------
+    tuple
+        (file, spacecraft, segments, epoch UTC label, comment, REF_FRAME) per OEM.
+
+    Raises
+    ------
+    ValueError
+        Not a results directory, an unknown spacecraft, a step, start or stop not allowed,
+        naming the flag.
+    """
     results_dir = Path(results_dir)
     if not (results_dir / EPHEMERIS_FILE).is_file():
         raise ValueError(f"DIR = {str(results_dir)!r}: must be a results directory holding ephemeris.parquet "

@@ -41,17 +41,63 @@ def _jsonable(value: Any) -> Any:
 
 
 def write_json(path: str | Path, data: Mapping[str, Any]) -> Path:
-    """JSON file written atomically (temporary file + rename); NaN becomes null."""
+    """A JSON file written atomically (temporary file + rename); NaN becomes null.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    data : mapping
+        JSON-able content (numpy scalars and arrays are converted).
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     return atomic_write_text(path, json.dumps(_jsonable(data), indent=2, allow_nan=False) + "\n")
 
 
 def read_json(path: str | Path) -> dict:
-    """The JSON object in `path` (summary.json, manifest.json, ...)."""
+    """The JSON object in a file (summary.json, manifest.json, ...).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    dict
+        Its content.
+    """
     return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
 def state_columns(prefix: str, frame: str, states: np.ndarray) -> dict[str, np.ndarray]:
-    """Columns `{prefix}_pos_{frame}_x_m` ... `{prefix}_vel_{frame}_z_m_s` of states (N, 6)."""
+    """Table columns of states.
+
+    Parameters
+    ----------
+    prefix : str
+        Spacecraft name ("" for none).
+    frame : str
+        Frame token, e.g. ``"eci"`` or ``"hill"``.
+    states : numpy.ndarray
+        States, shape (N, 6) [m, m/s].
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``{prefix}_pos_{frame}_x_m`` ... ``{prefix}_vel_{frame}_z_m_s``, shape (N,) each.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from formflight.io.results import state_columns
+    >>> list(state_columns("chief", "eci", np.zeros((1, 6))))[:2]
+    ['chief_pos_eci_x_m', 'chief_pos_eci_y_m']
+    """
     states = np.asarray(states, dtype=float)
     cols = {}
     pre = f"{prefix}_" if prefix else ""
@@ -96,15 +142,43 @@ def write_ephemerides(out_dir: str | Path, t_s: np.ndarray, states_eci: Mapping[
 
 
 def read_ephemerides(out_dir: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """(t_s, {name: ECI states (N, 6)}) from a results directory."""
+    """Ephemerides of a results directory.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        A results directory (with ephemeris.parquet).
+
+    Returns
+    -------
+    t_s : numpy.ndarray
+        Sample times [s], shape (N,).
+    states : dict of str to numpy.ndarray
+        ECI states per spacecraft, shape (N, 6) [m, m/s].
+    """
     t, states, _ = read_ephemerides_with_impulses(out_dir)
     return t, states
 
 
 def read_ephemerides_with_impulses(out_dir: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray],
                                                                  dict[str, np.ndarray]]:
-    """(t_s, {name: ECI states (N, 6)}, {name: impulses after each row (N, 3)}) of a results
-    directory; spacecraft without recorded impulses get zeros."""
+    """Ephemerides and impulses of a results directory.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        A results directory (with ephemeris.parquet).
+
+    Returns
+    -------
+    t_s : numpy.ndarray
+        Sample times [s], shape (N,).
+    states : dict of str to numpy.ndarray
+        ECI states per spacecraft, shape (N, 6) [m, m/s].
+    impulses : dict of str to numpy.ndarray
+        Velocity change after each row per spacecraft, shape (N, 3) [m/s, ECI]; zeros for
+        spacecraft without recorded impulses.
+    """
     cols = read_table(Path(out_dir) / EPHEMERIS_FILE)
     names = [c[: -len("_pos_eci_x_m")] for c in cols if c.endswith("_pos_eci_x_m")]
     n = len(cols["t_s"])
@@ -119,7 +193,28 @@ def read_ephemerides_with_impulses(out_dir: str | Path) -> tuple[np.ndarray, dic
 
 def write_manifest(out_dir: str | Path, *, scenario: Mapping[str, Any], seed: int, wall_time_s: float,
                    files: list[str] | None = None, extra: Mapping[str, Any] | None = None) -> Path:
-    """manifest.json: the scenario as run, the seed, the formflight version and the wall time."""
+    """Write manifest.json: the scenario as run, the seed, the version and the wall time.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        The results directory.
+    scenario : mapping
+        The scenario as run (its dump).
+    seed : int
+        Root seed of the run.
+    wall_time_s : float
+        Wall time of the run [s].
+    files : list of str, optional
+        Files to list (default: every visible file in out_dir).
+    extra : mapping, optional
+        More top-level entries.
+
+    Returns
+    -------
+    pathlib.Path
+        The manifest's path.
+    """
     from formflight import __version__
 
     out_dir = Path(out_dir)

@@ -33,7 +33,20 @@ EPOCH_TAI = "epoch_tai_s"
 
 @contextlib.contextmanager
 def result_epoch(epoch, time_scale: str = "UTC") -> Iterator[None]:
-    """Inside: tables with a `t_s` column get absolute epoch columns for `epoch` (in `time_scale`)."""
+    """Give tables written inside the block absolute epoch columns.
+
+    Parameters
+    ----------
+    epoch : str or datetime.datetime or None
+        The scenario epoch (t_s = 0); None writes no epoch columns.
+    time_scale : {"UTC", "TAI", "TT", "GPS", "TDB"}
+        Scale the epoch is written in.
+
+    Yields
+    ------
+    None
+        Tables with a ``t_s`` column written in the block get the epoch columns.
+    """
     token = _EPOCH.set(None if epoch is None else (epoch, time_scale))
     try:
         yield
@@ -42,7 +55,26 @@ def result_epoch(epoch, time_scale: str = "UTC") -> Iterator[None]:
 
 
 def unit_of(name: str, dtype_kind: str = "f") -> str:
-    """The unit of a column from its name suffix (``"1"`` for a dimensionless number)."""
+    """The unit of a column from its name's suffix.
+
+    Parameters
+    ----------
+    name : str
+        Column name, e.g. ``"dv_m_s"``.
+    dtype_kind : str
+        numpy dtype kind of the column (``"f"``, ``"b"``, ...).
+
+    Returns
+    -------
+    str
+        The unit (``"1"`` for a dimensionless number).
+
+    Examples
+    --------
+    >>> from formflight.io.schema import unit_of
+    >>> unit_of("dv_m_s")
+    'm/s'
+    """
     if name == EPOCH_UTC:
         return "UTC"
     for suffix, unit in _UNITS:
@@ -52,7 +84,18 @@ def unit_of(name: str, dtype_kind: str = "f") -> str:
 
 
 def frame_of(name: str) -> str | None:
-    """The frame of a column (``eci`` or ``hill``) from a ``_eci_``/``_hill_`` part of its name."""
+    """The frame of a column from an ``_eci_`` or ``_hill_`` part of its name.
+
+    Parameters
+    ----------
+    name : str
+        Column name.
+
+    Returns
+    -------
+    str or None
+        The frame, or None for a column without one.
+    """
     for token in name.split("_"):
         if token in _FRAMES:
             return _FRAMES[token]

@@ -60,7 +60,18 @@ def write_table(path: str | Path, columns: Mapping[str, np.ndarray], metadata: M
 
 
 def read_table(path: str | Path) -> dict[str, np.ndarray]:
-    """Columns of a ``.parquet`` or ``.csv`` table as numpy arrays, by name."""
+    """Columns of a ``.parquet`` or ``.csv`` table as numpy arrays, by name.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The table.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Column name to values, shape (N,) each.
+    """
     path = Path(path)
     if path.suffix == ".parquet":
         import pyarrow.parquet as pq

@@ -37,11 +37,44 @@ TIMING_SUFFIXES = ("wall_time_s", "optimization_time_s", "_cpu_s")
 
 
 def run_file(out_dir: Path, index: int) -> Path:
+    """Path of a run's record.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+    index : int
+        Run index.
+
+    Returns
+    -------
+    pathlib.Path
+        ``runs/run_NNNNNN.parquet``.
+    """
     return Path(out_dir) / RUNS_DIR / f"run_{index:06d}.parquet"
 
 
 def flatten(summary: Any, prefix: str = "") -> dict[str, float]:
-    """Numeric leaves of a summary as {dotted.key: float} (lists indexed by position)."""
+    """Numeric leaves of a summary (lists indexed by position).
+
+    Parameters
+    ----------
+    summary : object
+        Nested dicts and lists.
+    prefix : str
+        Dotted prefix of the keys.
+
+    Returns
+    -------
+    dict of str to float
+        {dotted.key: value}.
+
+    Examples
+    --------
+    >>> from formflight.montecarlo.campaign import flatten
+    >>> flatten({"dv": {"chaser1": 1.5}, "ok": "yes"})
+    {'dv.chaser1': 1.5}
+    """
     out: dict[str, float] = {}
     if isinstance(summary, dict):
         items: Iterable = summary.items()
@@ -81,9 +114,29 @@ def _scratch_dir() -> str | None:
 
 
 def execute_run(nominal: dict, index: int, root_seed: int, envelope_points: int = 200) -> dict:
-    """Run `index` of a campaign: draw, check, simulate, summarize. Never raises: a failure
-    comes back as status "failed" with its error, so the campaign goes on. A pure function of
-    its arguments, so any thread, process or machine computes the same record."""
+    """Run one member of a campaign: draw, check, simulate, summarize.
+
+    Never raises: a failure comes back as status "failed" with its error, so the campaign
+    goes on. A pure function of its arguments, so any thread, process or machine computes
+    the same record.
+
+    Parameters
+    ----------
+    nominal : dict
+        The nominal scenario (JSON-able dump).
+    index : int
+        Run index, >= 0.
+    root_seed : int
+        The campaign's root seed.
+    envelope_points : int
+        Samples of the run's envelope series kept.
+
+    Returns
+    -------
+    dict
+        The run record: run, seed, status, error, wall_time_s, dispersions, figures, timing
+        and the envelope.
+    """
     from formflight.runners import campaign_run, get_runner
 
     t0 = time.perf_counter()
@@ -138,8 +191,23 @@ def _worker_name() -> str:
 
 
 def write_run(out_dir: Path, record: dict) -> Path:
-    """One row Parquet per run: run, seed, status, error, wall_time_s, disp.*, fig.*,
-    timing.*, and the envelope as two list columns. Written atomically."""
+    """Write a run's record as a one-row Parquet file, atomically.
+
+    Columns run, seed, status, error, wall_time_s, disp.*, fig.*, timing.*, and the
+    envelope as two list columns.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+    record : dict
+        The run record (`execute_run`).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -162,7 +230,18 @@ def write_run(out_dir: Path, record: dict) -> Path:
 
 
 def read_runs(out_dir: Path) -> list[dict]:
-    """Every run record written so far, ordered by run index."""
+    """Every run record written so far, ordered by run index.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+
+    Returns
+    -------
+    list of dict
+        The records.
+    """
     import pyarrow.parquet as pq
 
     out = []
@@ -225,14 +304,48 @@ def run_campaign(scenario: Any, out_dir: str | Path, *, runs: int | None = None,
                  scheduler: str | None = None, local_cluster: int | None = None, retry_failed: bool = False,
                  progress: bool = False, on_record: Callable[[dict], None] | None = None,
                  finalize: bool = True, scheduler_timeout_s: float = 30.0) -> CampaignResult:
-    """Run (or resume) the campaign of `scenario` into `out_dir`.
+    """Run (or resume) the Monte Carlo campaign of a scenario.
 
-    runs: number of runs (default: the scenario's montecarlo.runs). threads: local worker
-    threads (1 = serial in this thread). scheduler: address of a running Dask scheduler
-    ("tcp://host:port"); local_cluster: start a Dask LocalCluster with that many worker
-    processes; scheduler_timeout_s: how long to wait for the scheduler to answer [s].
-    Runs already in out_dir/runs are kept (and failed ones too, unless
-    retry_failed); only the missing ones are computed."""
+    Runs already in ``out_dir/runs`` are kept (failed ones too, unless `retry_failed`); only
+    the missing ones are computed.
+
+    Parameters
+    ----------
+    scenario : ScenarioBase or dict
+        The scenario; its ``[montecarlo]`` table sets the dispersions.
+    out_dir : str or pathlib.Path
+        The campaign directory.
+    runs : int, optional
+        Number of runs (default: ``montecarlo.runs``).
+    threads : int
+        Local worker threads (1: serially in this thread).
+    scheduler : str, optional
+        Address of a running Dask scheduler, ``tcp://host:port``.
+    local_cluster : int, optional
+        Start a Dask LocalCluster with this many worker processes.
+    retry_failed : bool
+        Rerun the runs that failed.
+    progress : bool
+        Show a progress bar.
+    on_record : callable, optional
+        Called with each run record as it arrives.
+    finalize : bool
+        Write campaign.parquet, statistics.json and plots/ at the end.
+    scheduler_timeout_s : float
+        How long to wait for the scheduler to answer [s].
+
+    Returns
+    -------
+    CampaignResult
+        out_dir, runs asked, completed, failed and executed counts, wall_time_s [s], statistics.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, naming them.
+    CampaignMismatch
+        A directory holding another campaign (CampaignLocked: one running now).
+    """
     model = validate_scenario(scenario) if isinstance(scenario, dict) else scenario
     mc = model.montecarlo or MonteCarlo()
     nominal = nominal_dict(model.model_copy(update={"montecarlo": mc}))

@@ -37,9 +37,26 @@ def _holder(path: Path) -> str:
 
 @contextlib.contextmanager
 def campaign_lock(out_dir: Path):
-    """Hold an exclusive lock on `out_dir` for the block, or raise CampaignLocked naming the
-    holder. flock: released by the kernel when the holder dies, even by SIGKILL, so a killed
-    campaign never leaves the directory locked (local file systems; NFS needs lockd)."""
+    """Hold an exclusive lock on the campaign directory for the block.
+
+    flock: released by the kernel when the holder dies, even by SIGKILL, so a killed
+    campaign never leaves the directory locked (local file systems; NFS needs lockd).
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+
+    Yields
+    ------
+    None
+        While the lock is held.
+
+    Raises
+    ------
+    CampaignLocked
+        Another process holds it (naming the holder).
+    """
     import fcntl
 
     path = Path(out_dir) / LOCK_FILE
@@ -61,7 +78,18 @@ def campaign_lock(out_dir: Path):
 
 
 def is_locked(out_dir: Path) -> bool:
-    """True while a campaign holds the lock of `out_dir`."""
+    """Whether a campaign holds the lock of a directory now.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+
+    Returns
+    -------
+    bool
+        True while a campaign holds it.
+    """
     import fcntl
 
     path = Path(out_dir) / LOCK_FILE
@@ -78,8 +106,19 @@ def is_locked(out_dir: Path) -> bool:
 
 
 def campaign_status(out_dir: Path) -> str | None:
-    """The manifest's status, except that "running" without a live holder of the lock (the
-    campaign was killed) reads "interrupted"; None without a manifest."""
+    """The campaign's status from its manifest.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+
+    Returns
+    -------
+    str or None
+        The manifest's status, "interrupted" for "running" with no live holder of the lock
+        (the campaign was killed); None without a manifest.
+    """
     from formflight.io.results import read_json
 
     path = Path(out_dir) / "manifest.json"
@@ -92,8 +131,20 @@ def campaign_status(out_dir: Path) -> str | None:
 
 
 def remove_temporaries(out_dir: Path) -> list[Path]:
-    """Delete the `.NAME.*.tmp` files an atomic write left when its process was killed, in
-    the campaign directory and its runs/ and plots/. Call only while holding the lock."""
+    """Delete the temporary files an atomic write left when its process was killed.
+
+    In the campaign directory and its runs/ and plots/; call only while holding the lock.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files removed.
+    """
     gone = []
     for sub in (Path(out_dir), Path(out_dir) / "runs", Path(out_dir) / "plots"):
         if sub.is_dir():
@@ -105,8 +156,18 @@ def remove_temporaries(out_dir: Path) -> list[Path]:
 
 
 def scratch_prefix(index: int) -> str:
-    """Name prefix of a run's scratch directory: it carries the pid, so the scratch of a
-    killed process can be told from that of a live one."""
+    """Name prefix of a run's scratch directory; it carries the pid.
+
+    Parameters
+    ----------
+    index : int
+        Run index.
+
+    Returns
+    -------
+    str
+        The prefix, so the scratch of a killed process can be told from a live one's.
+    """
     return f"{SCRATCH_PREFIX}{os.getpid()}-run{index}-"
 
 
@@ -121,7 +182,13 @@ def _alive(pid: int) -> bool:
 
 
 def remove_dead_scratch(scratch: str | None) -> None:
-    """Remove run scratch directories of processes that no longer exist (this machine)."""
+    """Remove run scratch directories of processes that no longer exist (this machine).
+
+    Parameters
+    ----------
+    scratch : str or None
+        Directory the scratch directories live in (default: the system's temporary directory).
+    """
     import tempfile
 
     base = Path(scratch or tempfile.gettempdir())
@@ -134,7 +201,20 @@ def remove_dead_scratch(scratch: str | None) -> None:
 
 
 def one_line(text: str, limit: int = 400) -> str:
-    """`text` on one line (any whitespace run becomes one space), cut to `limit` characters."""
+    """Text on one line (whitespace runs become one space), cut to a length.
+
+    Parameters
+    ----------
+    text : str
+        The text.
+    limit : int
+        Largest length [characters].
+
+    Returns
+    -------
+    str
+        The line.
+    """
     flat = " ".join(str(text).split())
     return flat if len(flat) <= limit else f"{flat[:limit - 30]}... ({len(flat)} characters)"
 

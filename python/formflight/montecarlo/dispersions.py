@@ -16,7 +16,27 @@ from formflight.scenario import MonteCarlo, get_path, set_path, validate_scenari
 
 
 def run_seeds(root_seed: int, index: int) -> tuple[np.random.Generator, int]:
-    """(generator for the dispersions, simulation seed) of run `index`."""
+    """Generator for the dispersions and simulation seed of one run.
+
+    Parameters
+    ----------
+    root_seed : int
+        The campaign's root seed.
+    index : int
+        Run index, >= 0.
+
+    Returns
+    -------
+    rng : numpy.random.Generator
+        Draws the run's dispersions.
+    seed : int
+        The run's simulation seed.
+
+    Raises
+    ------
+    ValueError
+        A negative index.
+    """
     if index < 0:
         raise ValueError(f"index = {index}: must be >= 0")
     ss = np.random.SeedSequence(int(root_seed), spawn_key=(int(index),))
@@ -26,7 +46,22 @@ def run_seeds(root_seed: int, index: int) -> tuple[np.random.Generator, int]:
 
 
 def draw(mc: MonteCarlo, rng: np.random.Generator, nominal: dict) -> dict[str, float]:
-    """The dispersed values of one run, in the order of the table: {parameter: value}."""
+    """The dispersed values of one run.
+
+    Parameters
+    ----------
+    mc : MonteCarlo
+        The ``[montecarlo]`` table.
+    rng : numpy.random.Generator
+        The run's dispersion generator (`run_seeds`).
+    nominal : dict
+        The nominal scenario, for relative dispersions.
+
+    Returns
+    -------
+    dict of str to float
+        {parameter: value}, in the order of the table.
+    """
     values: dict[str, float] = {}
     for d in mc.dispersions:
         if d.distribution == "normal":
@@ -43,8 +78,24 @@ def draw(mc: MonteCarlo, rng: np.random.Generator, nominal: dict) -> dict[str, f
 
 
 def apply_values(nominal: dict, values: dict[str, float]) -> tuple[dict, dict[str, float]]:
-    """(scenario table with `values` put in place, the values as used). Whole-number keys
-    (counts) take the rounded draw, which is what the run records."""
+    """A scenario table with dispersed values put in place.
+
+    Whole-number keys (counts) take the rounded draw, which is what the run records.
+
+    Parameters
+    ----------
+    nominal : dict
+        The nominal scenario.
+    values : dict of str to float
+        {dotted key: value}.
+
+    Returns
+    -------
+    table : dict
+        The dispersed scenario.
+    used : dict of str to float
+        The values as used.
+    """
     data = copy.deepcopy(nominal)
     used: dict[str, float] = {}
     for path, v in values.items():
@@ -57,11 +108,39 @@ def apply_values(nominal: dict, values: dict[str, float]) -> tuple[dict, dict[st
 
 
 def dispersed_scenario(nominal: dict, values: dict[str, float]):
-    """The checked scenario model with `values` put in place; ScenarioError if a draw
-    leaves the allowed range (the run then fails with that message)."""
+    """The checked scenario model with dispersed values put in place.
+
+    Parameters
+    ----------
+    nominal : dict
+        The nominal scenario.
+    values : dict of str to float
+        {dotted key: value}.
+
+    Returns
+    -------
+    ScenarioBase
+        The dispersed scenario.
+
+    Raises
+    ------
+    ScenarioError
+        A draw outside the allowed range (the run then fails with that message).
+    """
     return validate_scenario(apply_values(nominal, values)[0])
 
 
 def nominal_dict(scenario: Any) -> dict:
-    """JSON-able dict of a scenario model (what campaigns ship to workers)."""
+    """A scenario model as a JSON-able dict (what campaigns ship to workers).
+
+    Parameters
+    ----------
+    scenario : ScenarioBase
+        The scenario.
+
+    Returns
+    -------
+    dict
+        Its dump.
+    """
     return scenario.model_dump(mode="json")

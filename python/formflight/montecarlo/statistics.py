@@ -15,7 +15,18 @@ MAX_HISTOGRAMS = 16
 
 
 def campaign_table(records: list[dict]) -> dict[str, np.ndarray]:
-    """Columns over runs: run, seed, ok, wall_time_s, disp.*, fig.* (NaN where a run failed)."""
+    """Columns over runs: run, seed, ok, wall_time_s, disp.*, fig.* (NaN where a run failed).
+
+    Parameters
+    ----------
+    records : list of dict
+        Run records (`read_runs`).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Column name to values, one per run.
+    """
     disp = sorted({k for r in records for k in r["dispersions"]})
     figs = sorted({k for r in records for k in r["figures"]})
     cols: dict[str, np.ndarray] = {
@@ -32,6 +43,19 @@ def campaign_table(records: list[dict]) -> dict[str, np.ndarray]:
 
 
 def describe(values: np.ndarray) -> dict[str, float]:
+    """Summary statistics of the finite values.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Values, shape (N,).
+
+    Returns
+    -------
+    dict of str to float
+        ``n``, ``mean``, ``std`` (ddof 1), ``min``, ``max`` and the percentiles (only ``n``
+        when no value is finite).
+    """
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     if len(v) == 0:
@@ -44,7 +68,18 @@ def describe(values: np.ndarray) -> dict[str, float]:
 
 
 def envelope(records: list[dict]) -> tuple[np.ndarray, dict[str, np.ndarray]] | None:
-    """Percentile bands over runs of the per-run envelope series (same grid for every run)."""
+    """Percentile bands over runs of the per-run envelope series.
+
+    Parameters
+    ----------
+    records : list of dict
+        Run records (`read_runs`).
+
+    Returns
+    -------
+    tuple or None
+        (t_s (N,) [s], {band name: values (N,)}), or None without a successful run.
+    """
     series = [r for r in records if r["status"] == "ok" and r["envelope"]]
     if not series:
         return None
@@ -62,6 +97,24 @@ def _slug(name: str) -> str:
 
 
 def plot_campaign(out_dir: Path, cols: dict[str, np.ndarray], env, envelope_column: str | None) -> list[str]:
+    """Histograms of the figures over runs and the envelope bands, as PNGs in plots/.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+    cols : dict of str to numpy.ndarray
+        The campaign table (`campaign_table`).
+    env : tuple or None
+        The envelope bands (`envelope`).
+    envelope_column : str or None
+        Name of the enveloped quantity, for the axis label.
+
+    Returns
+    -------
+    list of str
+        Files written, relative to out_dir.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -106,7 +159,22 @@ def plot_campaign(out_dir: Path, cols: dict[str, np.ndarray], env, envelope_colu
 
 
 def finalize_campaign(out_dir: Path, records: list[dict], nominal: dict) -> dict:
-    """campaign.parquet, statistics.json and plots/ from the run records."""
+    """Write campaign.parquet, statistics.json and plots/ from the run records.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        The campaign directory.
+    records : list of dict
+        Run records (`read_runs`).
+    nominal : dict
+        The nominal scenario.
+
+    Returns
+    -------
+    dict
+        The statistics written to statistics.json.
+    """
     from formflight.runners import get_runner
     from formflight.scenario import validate_scenario
 

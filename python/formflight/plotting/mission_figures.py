@@ -18,6 +18,22 @@ def _phase_masks(history, phases):
 
 
 def hill_path(history, phases, path: Path) -> Path:
+    """The deputy's path in the chief's Hill frame, coloured by phase (3D).
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's history columns.
+    phases : list of dict
+        The mission's phase summaries.
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
     colors = plt.cm.tab10(np.linspace(0, 1, 10))
@@ -38,6 +54,22 @@ def hill_path(history, phases, path: Path) -> Path:
 
 
 def tracking_and_dv(history, period_s, path: Path) -> Path:
+    """Tracking error (log scale) and cumulative dV over the mission.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's history columns.
+    period_s : float
+        The chief's orbital period [s] (the time axis is in orbits).
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     t = history["t_s"] / period_s
     fig, ax = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
     ax[0].semilogy(t, np.maximum(history["tracking_error_m"], 1e-4), lw=0.3)
@@ -53,7 +85,26 @@ def tracking_and_dv(history, period_s, path: Path) -> Path:
 
 
 def attitude_targets(history, phases, period_s, record_s, path: Path) -> Path:
-    """Targets over the second orbit of the first ATO and the first PCO formation."""
+    """Targets over the second orbit of the first ATO and the first PCO formation.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's history columns.
+    phases : list of dict
+        The mission's phase summaries.
+    period_s : float
+        The chief's orbital period [s].
+    record_s : float
+        The history's record period [s].
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     fig = plt.figure(figsize=(10, 4.6))
     n = int(round(period_s / record_s))
     shown = 0
@@ -80,6 +131,24 @@ def attitude_targets(history, phases, period_s, record_s, path: Path) -> Path:
 
 
 def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
+    """GPS outages (with warm starts) over the first orbits.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's history columns.
+    period_s : float
+        The chief's orbital period [s].
+    path : pathlib.Path
+        The PNG file to write.
+    orbits : float
+        Orbits shown.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     t = history["t_s"]
     m = t <= orbits * period_s
     fig, ax = plt.subplots(figsize=(9, 2.2))
@@ -98,6 +167,20 @@ def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
 
 
 def all_figures(result, out_dir: Path) -> dict[str, Path]:
+    """Every mission figure of a result.
+
+    Parameters
+    ----------
+    result : MissionResult
+        A mission run.
+    out_dir : pathlib.Path
+        Directory of the figures.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        Figure name to file.
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     h, c = result.history, result.config

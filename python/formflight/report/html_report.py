@@ -89,7 +89,24 @@ def _hill_path_3d(history: dict, phases: list, max_points: int = 20000) -> str:
 
 
 def write_report(path: Path, summary: dict, figures: dict[str, Path], history: dict) -> Path:
-    """Write the report atomically; `figures` maps a caption to a PNG file."""
+    """Write the mission report (HTML) atomically.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The .html file.
+    summary : dict
+        The mission's summary.json content.
+    figures : dict of str to pathlib.Path
+        Caption to PNG file, embedded in the page.
+    history : dict
+        The history columns the interactive 3D plot draws (numpy arrays by name).
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
              f"<title>formflight: {html.escape(summary['scenario'])}</title>", _STYLE, _CHECK_JS, "</head><body>",
              f"<h1>formflight mission report: {html.escape(summary['scenario'])}</h1>",

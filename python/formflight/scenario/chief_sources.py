@@ -35,6 +35,18 @@ class TleChief(Strict):
     line2: str = Field(..., min_length=69, max_length=69, description="TLE line 2 (69 characters).")
 
     def problems(self, path: str) -> Iterator[Problem]:
+        """Both lines must be TLE lines 1 and 2 with valid checksums.
+
+        Parameters
+        ----------
+        path : str
+            Dotted location of this table in the scenario file ("" at the top).
+
+        Yields
+        ------
+        Problem
+            Each rule broken: the key's path, its value and what is allowed.
+        """
         from formflight.teme import tle_checksum_ok
 
         for key, line, first in (("line1", self.line1, "1"), ("line2", self.line2, "2")):
@@ -55,6 +67,13 @@ class GcrfChief(Strict):
                                                     "the scenario's epoch (states are not propagated).")
 
     def vector(self) -> np.ndarray:
+        """The GCRF state as an array.
+
+        Returns
+        -------
+        numpy.ndarray
+            State, shape (6,) [m, m/s].
+        """
         return np.array([self.pos_gcrf_x_m, self.pos_gcrf_y_m, self.pos_gcrf_z_m,
                          self.vel_gcrf_x_m_s, self.vel_gcrf_y_m_s, self.vel_gcrf_z_m_s])
 
@@ -82,7 +101,18 @@ def _same_instant(a: str, b: str) -> bool:
 
 
 def source_of(chief: Any) -> str | None:
-    """Which of tle/gcrf/ndm gives the chief's state (None: osculating elements)."""
+    """Which source gives the chief's state.
+
+    Parameters
+    ----------
+    chief : Chief
+        The scenario's [chief] table.
+
+    Returns
+    -------
+    {"tle", "gcrf", "ndm"} or None
+        The source table, or None for osculating elements.
+    """
     for name in SOURCES:
         if getattr(chief, name, None) is not None:
             return name
@@ -90,7 +120,19 @@ def source_of(chief: Any) -> str | None:
 
 
 def source_state_gcrf(chief: Any, epoch_utc: str) -> np.ndarray:
-    """GCRF state (6,) [m, m/s] of a chief given by a source, at the scenario epoch.
+    """GCRF state of a chief given by a source, at the scenario epoch.
+
+    Parameters
+    ----------
+    chief : Chief
+        The scenario's [chief] table.
+    epoch_utc : str
+        The scenario epoch as a UTC label.
+
+    Returns
+    -------
+    numpy.ndarray
+        State, shape (6,) [m, m/s].
 
     Raises
     ------
@@ -151,9 +193,23 @@ def _ndm_state(ndm: NdmChief, epoch_utc: str) -> np.ndarray:
 
 
 def source_frame(chief: Any, epoch_utc: str) -> str:
-    """The inertial frame realisation the chief's state is given in: GCRF for a TLE or a
-    GCRF state, the file's REF_FRAME for an OEM/OPM (TEME becomes GCRF), and EME2000 for
-    elements (the realisation formflight's validation data use)."""
+    """The inertial frame realisation the chief's state is given in.
+
+    GCRF for a TLE or a GCRF state, the file's REF_FRAME for an OEM/OPM (TEME becomes GCRF),
+    EME2000 for elements (the realisation formflight's validation data use).
+
+    Parameters
+    ----------
+    chief : Chief
+        The scenario's [chief] table.
+    epoch_utc : str
+        The scenario epoch as a UTC label.
+
+    Returns
+    -------
+    str
+        "GCRF", "ICRF", "EME2000", ...
+    """
     src = source_of(chief)
     if src in ("tle", "gcrf"):
         return "GCRF"
@@ -164,15 +220,38 @@ def source_frame(chief: Any, epoch_utc: str) -> str:
 
 
 def scenario_epoch_utc(scenario: Any) -> str:
-    """The scenario's epoch (`epoch` in `time_scale`) as a UTC label."""
+    """The scenario's epoch (`epoch` in `time_scale`) as a UTC label.
+
+    Parameters
+    ----------
+    scenario : ScenarioBase
+        A scenario with ``epoch`` (and ``time_scale``, default UTC).
+
+    Returns
+    -------
+    str
+        ``YYYY-MM-DDThh:mm:ss.fffffffff``, UTC.
+    """
     from formflight.io.epochs import utc_epoch
 
     return utc_epoch(scenario.epoch, getattr(scenario, "time_scale", "UTC"))
 
 
 def source_problems(scenario: Any) -> Iterator[Problem]:
-    """Checks of a source-given chief that need the scenario epoch: the state resolves, and
-    its orbit lies in the range the force models suit."""
+    """Checks of a source-given chief that need the scenario epoch.
+
+    The state resolves, and its orbit lies in the range the force models suit.
+
+    Parameters
+    ----------
+    scenario : ScenarioBase
+        The scenario.
+
+    Yields
+    ------
+    Problem
+        Each rule broken.
+    """
     chief = getattr(scenario, "chief", None)
     src = source_of(chief) if chief is not None else None
     if src is None:
@@ -218,6 +297,18 @@ class Chief(ChiefOrbit):
                                                    "OEM or OPM file.")
 
     def problems(self, path: str) -> Iterator[Problem]:
+        """Exactly one source of the chief's orbit, and the elements' rules.
+
+        Parameters
+        ----------
+        path : str
+            Dotted location of this table in the scenario file ("" at the top).
+
+        Yields
+        ------
+        Problem
+            Each rule broken: the key's path, its value and what is allowed.
+        """
         given = [k for k in SOURCES if getattr(self, k) is not None]
         sized = self.altitude_m is not None or self.a_m is not None
         if len(given) + int(sized) > 1:
@@ -242,5 +333,11 @@ class Chief(ChiefOrbit):
 
 
 def default_chief() -> Chief:
-    """The chief of a scenario without a [chief] table: 650 km, e = 0.001, i = 98 deg."""
+    """The chief of a scenario without a [chief] table: 650 km, e = 0.001, i = 98 deg.
+
+    Returns
+    -------
+    Chief
+        The default chief.
+    """
     return Chief(altitude_m=650e3)

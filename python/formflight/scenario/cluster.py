@@ -136,27 +136,76 @@ class ClusterScenario(ScenarioBase):
     guidance: Guidance = Field(default_factory=Guidance)
 
     def lead_index(self) -> int:
+        """Index of the lead among the satellites.
+
+        Returns
+        -------
+        int
+            Position of the satellite whose role is "lead".
+        """
         return next(i for i, s in enumerate(self.satellites) if s.role == "lead")
 
     def core_json(self) -> str:
-        """The scenario as the core's cluster configuration reads it (its keys, SI)."""
+        """The scenario as the core's cluster configuration reads it (its keys, SI).
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
         return json.dumps(self.model_dump(mode="json", exclude=set(NOT_SIMULATED)))
 
     def initial_states_eci(self, seed: int = 0) -> np.ndarray:
-        """(N, 6) ECI states [m, m/s] of every satellite for run seed `seed` (the listed
-        ones, then the `[random]` chasers); a satellite without a velocity is on the
-        circular orbit through its position about the orbit normal."""
+        """ECI states of every satellite at the start.
+
+        The listed satellites first, then the ``[random]`` chasers; a satellite without a
+        velocity is on the circular orbit through its position about the orbit normal.
+
+        Parameters
+        ----------
+        seed : int
+            Run seed (draws the random chasers).
+
+        Returns
+        -------
+        numpy.ndarray
+            States, shape (N, 6) [m, m/s].
+        """
         from formflight import _core
 
         return _core.cluster_initial_states(self.core_json(), int(seed))[0]
 
     def satellite_names(self, seed: int = 0) -> list[str]:
+        """Names of every satellite, in the order of `initial_states_eci`.
+
+        Parameters
+        ----------
+        seed : int
+            Run seed (the random chasers are named by their draw).
+
+        Returns
+        -------
+        list of str
+            The names.
+        """
         from formflight import _core
 
         return list(_core.cluster_initial_states(self.core_json(), int(seed))[1])
 
     def problems(self, path: str) -> Iterator[Problem]:
         # The rules across keys live in the core (ClusterConfig::validate), once.
+        """The rules across keys of a cluster scenario (the core's ClusterConfig checks).
+
+        Parameters
+        ----------
+        path : str
+            Dotted location of this table in the scenario file ("" at the top).
+
+        Yields
+        ------
+        Problem
+            Each rule broken: the key's path, its value and what is allowed.
+        """
         from formflight import _core
 
         found = _core.cluster_check(self.core_json())

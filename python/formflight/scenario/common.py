@@ -34,6 +34,13 @@ class Problem:
     allowed: str
 
     def line(self) -> str:
+        """The problem as one line of an error message.
+
+        Returns
+        -------
+        str
+            ``path: value V: allowed: ...``.
+        """
         return f"{self.path or '<file>'}: value {_show(self.value)}: allowed: {self.allowed}"
 
 
@@ -66,12 +73,43 @@ class Strict(BaseModel):
                               validate_assignment=True, validate_default=False)
 
     def problems(self, path: str) -> Iterator[Problem]:
-        """Cross-field checks of this table; `path` is the table's dotted location."""
+        """Cross-field checks of this table (none unless a table adds them).
+
+        Parameters
+        ----------
+        path : str
+            Dotted location of this table in the scenario file ("" at the top).
+
+        Yields
+        ------
+        Problem
+            Each rule broken: the key's path, its value and what is allowed.
+        """
         return iter(())
 
     def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False):
-        """A copy with `update` applied and checked like a file: each key and the rules
-        across keys (pydantic's own model_copy skips validation)."""
+        """A copy with `update` applied and checked like a file.
+
+        Each key and the rules across keys are checked (pydantic's own model_copy skips
+        validation).
+
+        Parameters
+        ----------
+        update : mapping, optional
+            Keys to change and their values.
+        deep : bool
+            Copy nested tables too.
+
+        Returns
+        -------
+        Strict
+            The copy, of the same type.
+
+        Raises
+        ------
+        pydantic.ValidationError
+            An update that breaks a rule, naming its key.
+        """
         copy = super().model_copy(update=update, deep=deep)
         if not update:
             return copy
@@ -79,6 +117,26 @@ class Strict(BaseModel):
 
 
 def join(path: str, key: str | int) -> str:
+    """A dotted key path.
+
+    Parameters
+    ----------
+    path : str
+        Path of the parent ("" at the top).
+    key : str or int
+        Key or index below it.
+
+    Returns
+    -------
+    str
+        ``path.key``, or ``key`` at the top.
+
+    Examples
+    --------
+    >>> from formflight.scenario.common import join
+    >>> join("chief", "a_m")
+    'chief.a_m'
+    """
     return f"{path}.{key}" if path else str(key)
 
 
@@ -93,9 +151,26 @@ def _lookup(data: Any, dotted: str) -> Any:
 
 def core_problems(config: dict, path: str, *, skip: str = "", strip: str = "",
                   check: str = "spacecraft_problems") -> Iterator[Problem]:
-    """The core's cross-key problems of `config` (a `to_core()` dict) as Problems under
-    `path`, each with the value the model holds; keys starting with `skip` are left out,
-    `strip` is cut from the front of the others."""
+    """The core's cross-key problems of a configuration, as Problems.
+
+    Parameters
+    ----------
+    config : dict
+        A ``to_core()`` dict.
+    path : str
+        Dotted location the keys are reported under.
+    skip : str
+        Leave out keys starting with this.
+    strip : str
+        Cut this from the front of the keys.
+    check : str
+        The core's check to call (a ``formflight._core`` function name).
+
+    Yields
+    ------
+    Problem
+        Each rule broken, with the value the model holds.
+    """
     for key, _shown, allowed in getattr(_core, check)(json.dumps(config)):
         if skip and key.startswith(skip):
             continue
@@ -117,20 +192,52 @@ class ChiefOrbit(Strict):
     nu_deg: Real = Field(0.0, ge=-360, le=360, description="True anomaly [deg].")
 
     def semi_major_axis_m(self) -> float:
+        """Osculating semi-major axis: `a_m`, else Earth's radius plus `altitude_m`.
+
+        Returns
+        -------
+        float
+            Semi-major axis [m].
+        """
         if self.a_m is not None:
             return self.a_m
         return EARTH_RADIUS_M + (650e3 if self.altitude_m is None else self.altitude_m)
 
     def period_s(self) -> float:
+        """Keplerian period of the osculating semi-major axis.
+
+        Returns
+        -------
+        float
+            Period [s].
+        """
         a = self.semi_major_axis_m()
         return 2 * math.pi * math.sqrt(a**3 / EARTH_MU_M3_S2)
 
     def mean_motion_rad_s(self) -> float:
-        """Mean motion of the osculating semi-major axis [rad/s] (the core's ChiefOrbit too)."""
+        """Mean motion of the osculating semi-major axis (the core's ChiefOrbit too).
+
+        Returns
+        -------
+        float
+            Mean motion [rad/s].
+        """
         return math.sqrt(EARTH_MU_M3_S2 / self.semi_major_axis_m() ** 3)
 
     def problems(self, path: str) -> Iterator[Problem]:
         # The rule is the core's (config/spacecraft.rs), shared by every kind with a chief.
+        """The core's rules across the chief orbit's keys.
+
+        Parameters
+        ----------
+        path : str
+            Dotted location of this table in the scenario file ("" at the top).
+
+        Yields
+        ------
+        Problem
+            Each rule broken: the key's path, its value and what is allowed.
+        """
         yield from core_problems({"chief": self.model_dump(include=set(ChiefOrbit.model_fields))}, path,
                                  strip="chief.", check="chief_orbit_problems")
 
@@ -156,5 +263,12 @@ class RelativeState(Strict):
     rel_vel_hill_z_m_s: Real = Field(0.0, description="Relative velocity in the rotating Hill frame, z (orbit normal) [m/s].")
 
     def vector(self) -> list[float]:
+        """The relative state as a list.
+
+        Returns
+        -------
+        list of float
+            [x, y, z, vx, vy, vz] in the chief's Hill frame [m, m/s].
+        """
         return [self.rel_pos_hill_x_m, self.rel_pos_hill_y_m, self.rel_pos_hill_z_m,
                 self.rel_vel_hill_x_m_s, self.rel_vel_hill_y_m_s, self.rel_vel_hill_z_m_s]

@@ -14,7 +14,18 @@ DEFAULT_EPOCH = "2010-01-01T00:00:00"
 
 
 def epoch_before(value: Any) -> Any:
-    """A TOML datetime becomes the ISO text the core reads; text passes through."""
+    """A TOML datetime as the ISO text the core reads; text passes through.
+
+    Parameters
+    ----------
+    value : object
+        The ``epoch`` as read from the file.
+
+    Returns
+    -------
+    object
+        ISO text for a datetime, else `value` unchanged.
+    """
     if isinstance(value, datetime):
         from formflight.timescales import epoch_text
 
@@ -25,7 +36,18 @@ def epoch_before(value: Any) -> Any:
 
 
 def legacy_epoch_utc(data: Any) -> Any:
-    """Files written before `epoch` + `time_scale` gave `epoch_utc`; read it as a UTC epoch."""
+    """Read a file's former ``epoch_utc`` key as a UTC ``epoch``.
+
+    Parameters
+    ----------
+    data : object
+        The scenario's raw table.
+
+    Returns
+    -------
+    object
+        The table with ``epoch`` and ``time_scale = "UTC"`` in place of ``epoch_utc``.
+    """
     if isinstance(data, dict) and "epoch_utc" in data and "epoch" not in data:
         data = dict(data)
         data["epoch"] = data.pop("epoch_utc")
@@ -34,8 +56,25 @@ def legacy_epoch_utc(data: Any) -> Any:
 
 
 def epoch_problems(epoch: str, time_scale: str, eop_file: str | None) -> Iterator[Problem]:
-    """The epoch must be a real instant in its scale (no 2024-02-30, 23:59:60 only at a leap
-    second), and the EOP file readable and covering it."""
+    """Problems of a scenario epoch.
+
+    The epoch must be a real instant in its scale (no 2024-02-30, 23:59:60 only at a leap
+    second), and the EOP file readable and covering it.
+
+    Parameters
+    ----------
+    epoch : str
+        The ``epoch`` key.
+    time_scale : str
+        The ``time_scale`` key.
+    eop_file : str or None
+        The ``eop_file`` key.
+
+    Yields
+    ------
+    Problem
+        Each rule broken.
+    """
     from formflight import timescales
 
     try:

@@ -98,7 +98,18 @@ def _walk(model: BaseModel, path: str) -> Iterator[Problem]:
 
 
 def dispersion_problems(model: BaseModel) -> Iterator[Problem]:
-    """Each dispersed parameter must name a numeric key of the scenario."""
+    """Each dispersed parameter must name a numeric key of the scenario.
+
+    Parameters
+    ----------
+    model : pydantic.BaseModel
+        The scenario.
+
+    Yields
+    ------
+    Problem
+        Each ``montecarlo.dispersions`` entry whose parameter is not a numeric key.
+    """
     mc = getattr(model, "montecarlo", None)
     if mc is None:
         return
@@ -117,6 +128,25 @@ def dispersion_problems(model: BaseModel) -> Iterator[Problem]:
 
 
 def get_path(data: Any, path: str) -> Any:
+    """The value at a dotted key path of nested tables.
+
+    Parameters
+    ----------
+    data : object
+        Nested dicts and lists.
+    path : str
+        Dotted path; list items by index (``"deputies.0.name"``).
+
+    Returns
+    -------
+    object
+        The value.
+
+    Raises
+    ------
+    KeyError
+        A part of the path that is not there.
+    """
     cur = data
     for part in path.split("."):
         if isinstance(cur, dict) and part in cur:
@@ -129,6 +159,22 @@ def get_path(data: Any, path: str) -> Any:
 
 
 def set_path(data: Any, path: str, value: Any) -> None:
+    """Set the value at a dotted key path of nested tables.
+
+    Parameters
+    ----------
+    data : object
+        Nested dicts and lists, changed in place.
+    path : str
+        Dotted path; list items by index.
+    value : object
+        The new value.
+
+    Raises
+    ------
+    KeyError
+        A parent that is not there.
+    """
     parts = path.split(".")
     cur = get_path(data, ".".join(parts[:-1])) if len(parts) > 1 else data
     last = parts[-1]
@@ -151,7 +197,25 @@ def _nonfinite(data: Any, path: str = "") -> Iterator[Problem]:
 
 
 def validate_scenario(data: dict | BaseModel, source: str = ""):
-    """The scenario model for a parsed file (dict), or ScenarioError listing every problem."""
+    """The scenario model of a parsed file.
+
+    Parameters
+    ----------
+    data : dict or pydantic.BaseModel
+        The file's tables (or a model, checked again).
+    source : str
+        Where the data came from, for messages.
+
+    Returns
+    -------
+    ScenarioBase
+        The model of the scenario's kind.
+
+    Raises
+    ------
+    ScenarioError
+        Every problem at once.
+    """
     if isinstance(data, BaseModel):
         data = data.model_dump()
     if not isinstance(data, dict):
@@ -190,7 +254,18 @@ def validate_scenario(data: dict | BaseModel, source: str = ""):
 
 
 def cross_field_problems(model: BaseModel) -> Iterator[Problem]:
-    """Checks across keys of a scenario whose keys are each valid on their own."""
+    """Checks across keys of a scenario whose keys are each valid on their own.
+
+    Parameters
+    ----------
+    model : pydantic.BaseModel
+        The scenario.
+
+    Yields
+    ------
+    Problem
+        Each rule broken; the run's preconditions only once every cross-key rule holds.
+    """
     found = [*_walk(model, ""), *dispersion_problems(model), *source_problems(model)]
     yield from found
     if not found:  # what a run needs of the whole file, once each key makes sense
@@ -200,15 +275,52 @@ def cross_field_problems(model: BaseModel) -> Iterator[Problem]:
 
 
 def builtin_names() -> list[str]:
+    """Names of the built-in scenarios.
+
+    Returns
+    -------
+    list of str
+        Sorted names (``formflight list``).
+    """
     return sorted(p.name[:-5] for p in resources.files(BUILTIN_PACKAGE).iterdir() if p.name.endswith(".toml"))
 
 
 def builtin_text(name: str) -> str:
+    """The TOML text of a built-in scenario.
+
+    Parameters
+    ----------
+    name : str
+        A built-in name.
+
+    Returns
+    -------
+    str
+        The file's text.
+    """
     return resources.files(BUILTIN_PACKAGE).joinpath(f"{name}.toml").read_text(encoding="utf-8")
 
 
 def read_scenario_text(path_or_name: str | Path) -> tuple[str, str]:
-    """(TOML text, source label) of a file path or a built-in scenario name."""
+    """The TOML text of a file path or a built-in scenario name.
+
+    Parameters
+    ----------
+    path_or_name : str or pathlib.Path
+        A scenario file, or a built-in name.
+
+    Returns
+    -------
+    text : str
+        The TOML.
+    source : str
+        Its label: the path, or ``builtin:NAME``.
+
+    Raises
+    ------
+    ScenarioError
+        Neither an existing file nor a built-in name.
+    """
     p = Path(path_or_name)
     if p.is_file():
         return p.read_text(encoding="utf-8"), str(p)
@@ -221,6 +333,25 @@ def read_scenario_text(path_or_name: str | Path) -> tuple[str, str]:
 
 
 def parse_toml(text: str, source: str = "") -> dict:
+    """Tables of TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML.
+    source : str
+        Where it came from, for messages.
+
+    Returns
+    -------
+    dict
+        The tables.
+
+    Raises
+    ------
+    ScenarioError
+        Text that is not valid TOML.
+    """
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -228,7 +359,29 @@ def parse_toml(text: str, source: str = "") -> dict:
 
 
 def load_scenario(path_or_name: str | Path):
-    """Scenario model from a TOML file path or a built-in name (e.g. "canx45")."""
+    """The scenario model of a TOML file or a built-in scenario.
+
+    Parameters
+    ----------
+    path_or_name : str or pathlib.Path
+        A scenario file, or a built-in name (``formflight list``), e.g. "canx45".
+
+    Returns
+    -------
+    ScenarioBase
+        The model of the scenario's kind (station keeping, mission, cluster, propagation).
+
+    Raises
+    ------
+    ScenarioError
+        Every problem of the file at once, each naming its key, the value and what is allowed.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> ff.load("sk_pco100").kind
+    'station_keeping'
+    """
     text, source = read_scenario_text(path_or_name)
     data = parse_toml(text, source)
     nonfinite = list(_nonfinite(data))
@@ -242,11 +395,34 @@ def load_scenario(path_or_name: str | Path):
 
 
 def loads_scenario(text: str):
-    """Scenario model from TOML text."""
+    """The scenario model of TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML.
+
+    Returns
+    -------
+    ScenarioBase
+        The model of the scenario's kind.
+
+    Raises
+    ------
+    ScenarioError
+        Every problem at once.
+    """
     return validate_scenario(parse_toml(text))
 
 
 def json_schema() -> dict:
+    """The JSON Schema of a scenario file (every kind).
+
+    Returns
+    -------
+    dict
+        Draft 2020-12 schema.
+    """
     schema = _ADAPTER.json_schema()
     schema["title"] = "formflight scenario"
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"

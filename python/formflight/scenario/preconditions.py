@@ -35,12 +35,52 @@ def _gib(b: float) -> str:
 
 
 def steps_problem(key: str, value: float, steps: float, what: str) -> Iterator[Problem]:
+    """A run that would take more integration steps than allowed.
+
+    Parameters
+    ----------
+    key : str
+        The key to change.
+    value : float
+        Its value.
+    steps : float
+        Integration steps the run needs.
+    what : str
+        What needs them, for the message.
+
+    Yields
+    ------
+    Problem
+        When `steps` exceeds the limit (1e9).
+    """
     if not steps <= MAX_STEPS:
         yield Problem(key, value, f"a step giving at most {MAX_STEPS:.0e} integration steps per run "
                                   f"({what} needs {steps:.3g})")
 
 
 def rows_problem(key: str, value, rows: float, row_bytes: float, what: str, hint: str) -> Iterator[Problem]:
+    """A run whose history would not fit in memory.
+
+    Parameters
+    ----------
+    key : str
+        The key to change.
+    value : object
+        Its value.
+    rows : float
+        Rows the history would hold.
+    row_bytes : float
+        Bytes per row [B].
+    what : str
+        What makes the rows, for the message.
+    hint : str
+        How to fix it, for the message.
+
+    Yields
+    ------
+    Problem
+        When rows x row_bytes exceeds the limit (1 GiB).
+    """
     need = rows * row_bytes
     if not need <= MAX_BUFFER_BYTES:
         yield Problem(key, value, f"a run whose history fits in {_gib(MAX_BUFFER_BYTES)} ({what}: {rows:.3g} rows "
@@ -48,7 +88,20 @@ def rows_problem(key: str, value, rows: float, row_bytes: float, what: str, hint
 
 
 def chief_state(o: ChiefOrbit) -> tuple[np.ndarray, np.ndarray]:
-    """Two-body ECI position and velocity of the chief at the epoch [m, m/s]."""
+    """Two-body ECI position and velocity of the chief at the epoch.
+
+    Parameters
+    ----------
+    o : ChiefOrbit
+        The chief's osculating elements.
+
+    Returns
+    -------
+    r : numpy.ndarray
+        Position, shape (3,) [m].
+    v : numpy.ndarray
+        Velocity, shape (3,) [m/s].
+    """
     a, e = o.semi_major_axis_m(), o.e
     inc, raan, argp, nu = (math.radians(v) for v in (o.inc_deg, o.raan_deg, o.argp_deg, o.nu_deg))
     p = a * (1 - e * e)
@@ -62,8 +115,24 @@ def chief_state(o: ChiefOrbit) -> tuple[np.ndarray, np.ndarray]:
 
 
 def deputy_state(o: ChiefOrbit, rel: RelativeState) -> tuple[np.ndarray, np.ndarray]:
-    """ECI position and velocity of a deputy given relative to the chief in its Hill frame
-    (velocity seen in the rotating frame, docs/frames.md)."""
+    """ECI position and velocity of a deputy given in the chief's Hill frame.
+
+    The relative velocity is the one seen in the rotating frame (docs/frames.md).
+
+    Parameters
+    ----------
+    o : ChiefOrbit
+        The chief's osculating elements.
+    rel : RelativeState
+        The deputy's Hill relative state [m, m/s].
+
+    Returns
+    -------
+    r : numpy.ndarray
+        Position, shape (3,) [m].
+    v : numpy.ndarray
+        Velocity, shape (3,) [m/s].
+    """
     rc, vc = chief_state(o)
     h = np.cross(rc, vc)
     x = rc / np.linalg.norm(rc)
@@ -77,7 +146,26 @@ def deputy_state(o: ChiefOrbit, rel: RelativeState) -> tuple[np.ndarray, np.ndar
 
 
 def orbit_problems(key: str, value: float, r: np.ndarray, v: np.ndarray, who: str) -> Iterator[Problem]:
-    """A start outside the Earth with margin, on a closed orbit whose perigee clears it."""
+    """A start outside the Earth with margin, on a closed orbit whose perigee clears it.
+
+    Parameters
+    ----------
+    key : str
+        The key to change.
+    value : float
+        Its value.
+    r : numpy.ndarray
+        ECI position, shape (3,) [m].
+    v : numpy.ndarray
+        ECI velocity, shape (3,) [m/s].
+    who : str
+        The spacecraft, for the message.
+
+    Yields
+    ------
+    Problem
+        A start too low, an open orbit, or a perigee too low.
+    """
     rn = float(np.linalg.norm(r))
     alt = rn - EARTH_RADIUS_M
     if alt < MIN_PERIGEE_ALTITUDE_M:
@@ -112,6 +200,18 @@ def _rel_key(path: str, rel: RelativeState) -> tuple[str, float]:
 
 
 def propagation_problems(sc) -> Iterator[Problem]:
+    """What a propagation scenario's run needs: every start on a closed orbit, a bounded number of steps and memory.
+
+    Parameters
+    ----------
+    sc : ScenarioBase
+        The scenario, its keys each valid.
+
+    Yields
+    ------
+    Problem
+        Each rule broken, under the key to change.
+    """
     period = sc.chief.period_s()
     duration = sc.orbits * period
     for i, d in enumerate(sc.deputies):
@@ -144,15 +244,51 @@ def _formation_run_problems(sc, orbits: float, orbits_key: str, orbits_value) ->
 
 
 def station_keeping_problems(sc) -> Iterator[Problem]:
+    """What a station-keeping run needs: bounded steps and memory over its orbits.
+
+    Parameters
+    ----------
+    sc : ScenarioBase
+        The scenario, its keys each valid.
+
+    Yields
+    ------
+    Problem
+        Each rule broken, under the key to change.
+    """
     yield from _formation_run_problems(sc, sc.orbits, "orbits", sc.orbits)
 
 
 def mission_problems(sc) -> Iterator[Problem]:
+    """What a mission run needs: bounded steps and memory over all its phases.
+
+    Parameters
+    ----------
+    sc : ScenarioBase
+        The scenario, its keys each valid.
+
+    Yields
+    ------
+    Problem
+        Each rule broken, under the key to change.
+    """
     total = sc.total_orbits() + sum(getattr(p, "coast_orbits", 0.0) for p in sc.phases)
     yield from _formation_run_problems(sc, total, "phases", f"{len(sc.phases)} phases, {total:g} orbits")
 
 
 def cluster_problems(sc) -> Iterator[Problem]:
+    """What a cluster run needs: circular starts off the orbit normal, closed orbits, bounded steps.
+
+    Parameters
+    ----------
+    sc : ScenarioBase
+        The scenario, its keys each valid.
+
+    Yields
+    ------
+    Problem
+        Each rule broken, under the key to change.
+    """
     normal = np.array([sc.orbit_normal_eci_x, sc.orbit_normal_eci_y, sc.orbit_normal_eci_z])
     nn = float(np.linalg.norm(normal))
     for i, s in enumerate(sc.satellites):
@@ -180,7 +316,18 @@ _BY_KIND = {"propagation": propagation_problems, "station_keeping": station_keep
 
 
 def precondition_problems(model) -> Iterator[Problem]:
-    """Everything a run of `model` relies on that no single key's range says."""
+    """Everything a run relies on that no single key's range says.
+
+    Parameters
+    ----------
+    model : ScenarioBase
+        The scenario.
+
+    Yields
+    ------
+    Problem
+        Each rule broken, under the key to change.
+    """
     fn = _BY_KIND.get(getattr(model, "kind", ""))
     if fn is not None:
         yield from fn(model)

@@ -23,7 +23,20 @@ def _models_in(annotation: Any) -> list[type[BaseModel]]:
 
 
 def known_keys(root: type[BaseModel], path: list[str]) -> set[str]:
-    """Keys allowed in the table at dotted `path` below the model `root`."""
+    """Keys allowed in a table of a scenario model.
+
+    Parameters
+    ----------
+    root : type of pydantic.BaseModel
+        The scenario model.
+    path : list of str
+        Dotted path of the table, split (list indices are skipped).
+
+    Returns
+    -------
+    set of str
+        The table's keys.
+    """
     models = [root]
     for part in path:
         if part.isdigit():
@@ -38,7 +51,20 @@ def known_keys(root: type[BaseModel], path: list[str]) -> set[str]:
 
 
 def did_you_mean(root: type[BaseModel] | None, dotted: str) -> str:
-    """' (did you mean `x`?)' for the unknown key at `dotted`, or '' if nothing is close."""
+    """A suggestion for an unknown key.
+
+    Parameters
+    ----------
+    root : type of pydantic.BaseModel or None
+        The scenario model the key was read into.
+    dotted : str
+        Dotted path of the unknown key.
+
+    Returns
+    -------
+    str
+        `` (did you mean `x`?)`` for the closest known key, or "" if none is close.
+    """
     if root is None or not dotted:
         return ""
     parts = dotted.split(".")

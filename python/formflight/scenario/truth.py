@@ -51,5 +51,11 @@ class Truth(Strict):
                           f"specular + diffuse <= 1 (diffuse_reflectivity is {self.diffuse_reflectivity:g})")
 
     def core_dict(self) -> dict:
-        """The plain dict the core's truth config is built from."""
+        """The plain dict the core's truth configuration is built from.
+
+        Returns
+        -------
+        dict
+            The ``[truth]`` table's keys and values.
+        """
         return self.model_dump()
