@@ -60,6 +60,7 @@ nav:
       - models/mission_sequencer.md
       - models/multi_arc_correction.md
       - models/multirate_scheduler.md
+      - models/natural_formations.md
       - models/oem_export.md
       - models/potential_field.md
       - models/pwm_thrusting.md

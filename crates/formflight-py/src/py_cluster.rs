@@ -56,7 +56,7 @@ fn flat1<'py, T: numpy::Element + Copy>(
         .into_any())
 }
 
-fn parse_config(config_json: &str) -> PyResult<ClusterConfig> {
+pub(crate) fn parse_config(config_json: &str) -> PyResult<ClusterConfig> {
     serde_json::from_str(config_json).map_err(|e| {
         PyValueError::new_err(format!(
             "cluster scenario: {e}: allowed: the keys and values of formflight.scenario.ClusterScenario"

@@ -94,6 +94,22 @@ class ClusterResults:
         nn = self.nearest_neighbour_distances(satellites)
         return np.max(np.abs(nn / self.spacing_m - 1.0), axis=1)
 
+    def orbit_period_s(self) -> float:
+        """The lead's orbital period from its angular rate at the start, 2 pi r^2 / |r x v|
+        [s] (exact for a circular orbit, under J2 too, where the two-body period is not)."""
+        s = self.states[0, self.lead]
+        return float(2.0 * np.pi * (s[:3] @ s[:3]) / np.linalg.norm(np.cross(s[:3], s[3:])))
+
+    def dv_per_orbit_m_s(self) -> np.ndarray:
+        """(M, N) |dv| each satellite spent in each whole orbit of the lead (the period of
+        `orbit_period_s`, counted from t = 0) [m/s]; M = 0 for runs under one orbit."""
+        period = self.orbit_period_s()
+        m = int(self.t_s[-1] // period + 1e-9)
+        cum = np.vstack([np.zeros(self.n_satellites), self.dv_cum_m_s])
+        # Row k's impulse is applied at t_s[k]: the spend up to time t is cum[rows with t_s < t].
+        idx = np.searchsorted(self.t_s, period * np.arange(m + 1), side="left")
+        return np.diff(cum[idx], axis=0)
+
     def time_to_converge(self, tol: float = 0.05, satellites=None) -> float | None:
         """First time after which the formation error stays within `tol` [s]; None if
         the run ends outside it."""

@@ -4,13 +4,13 @@
 `formflight.scenario.load_scenario` (a file path or a built-in name) and writes into out_dir:
   summary.json           final pairwise distances, smallest distance ever, time to
                          converge, dV per satellite (and per planned rendezvous), the
-                         field constants
+                         field constants; a held formation's dV per orbit (`hold`)
   manifest.json          the scenario as run, the seed, the version, the wall time
   ephemeris.parquet      t_s and, per satellite, {name}_pos/vel_eci_{x,y,z}_m(_s)
   distances.parquet      t_s, dist_{a}_{b}_m for every pair, min_pair_distance_m
   guidance.parquet       t_s and, per satellite, dv_cum_m_s; per chaser dv_eci_*_m_s,
                          step_eci_*_m, peak_eci_*_m, working_spacing_m, ignored_count,
-                         phase_count (0 gather, 1 wait, 2 coast, 3 field)
+                         phase_count (0 gather, 1 wait, 2 coast, 3 field, 4 hold)
   field_single.png       potential field of one satellite (the paper's Fig. 1)
   field_cluster.png      net field seen by a chaser (Fig. 2)
   distances.png          pairwise distances and dV over time
@@ -80,7 +80,25 @@ def summarize(res: ClusterResults) -> dict:
         "field": {"ridge_length_m": k["ridge_length_m"], "lambda": k["lambda"], "valley_a_m6": k["a_m6"],
                   "reach_spacings": k["reach"]},
         "error": res.error,
+        **_hold_summary(res),
     }
+
+
+def _hold_summary(res: ClusterResults) -> dict:
+    """A held formation's figures: |dv| per chaser per orbit (worst and mean over the whole
+    orbits) and the corrections flown; nothing for the other guidance modes."""
+    if res.scenario.guidance.mode != "hold" or res.scenario.formation is None:
+        return {}
+    per = res.dv_per_orbit_m_s()
+    chasers = [i for i in range(res.n_satellites) if i != res.lead]
+    return {"hold": {
+        "shape": res.scenario.formation.shape,
+        "orbit_period_s": res.orbit_period_s(),
+        "orbits": int(per.shape[0]),
+        "dv_per_orbit_max_m_s": {res.names[i]: float(per[:, i].max()) if per.size else None for i in chasers},
+        "dv_per_orbit_mean_m_s": {res.names[i]: float(per[:, i].mean()) if per.size else None for i in chasers},
+        "corrections": {res.names[i]: int(res.replans[i]) for i in chasers},
+    }}
 
 
 def write_histories(res: ClusterResults, out_dir: Path) -> list[Path]:

@@ -81,8 +81,9 @@ class Guidance(Strict):
     """Which guidance the chasers fly: the paper's field from the start, or a planned
     two-impulse rendezvous to each chaser's slot with the field for the last kilometres."""
 
-    mode: Literal["field", "fuel_aware"] = Field("field", description="field: the paper's potential-field guidance; "
-                                                 "fuel_aware: Lambert rendezvous to the slot, then the field.")
+    mode: Literal["field", "fuel_aware", "hold"] = Field(
+        "field", description="field: the paper's potential-field guidance; fuel_aware: Lambert rendezvous to the slot, "
+        "then the field; hold: station keeping of the [formation] table's shape from the start.")
     field_range_m: Real = Field(5000.0, gt=0, description="Another satellite this close hands a chaser not on a "
                                 "planned arc over to the field [m]; > spacing_m.")
     replan_error_m: Real = Field(100.0, gt=0, description="Re-plan when the sensed lead is this far from the plan's "
@@ -92,6 +93,25 @@ class Guidance(Strict):
     search_step_s: Real = Field(120.0, gt=0, description="Grid of the departure / flight-time search [s]; a multiple "
                                 "of replan_s.")
     max_revolutions: Whole = Field(1, ge=0, le=5, description="Whole revolutions of the transfer arcs searched [-].")
+
+
+class Formation(Strict):
+    """The formation held under guidance.mode = "hold" (docs/models/natural_formations.md): the
+    satellites, lead first in phase, on passive relative orbits designed with the onboard J2
+    model, or at fixed slots; each chaser corrects with two impulses past a deadband."""
+
+    shape: Literal["circular", "ei_separated", "rigid"] = Field(
+        "circular", description="circular: one circle about a virtual centre, phased 360/N deg (constant sides); "
+        "ei_separated: 2:1 ellipses with parallel e/i vectors (sides d to sqrt(5) d, passively safe); "
+        "rigid: fixed slots (slot_hill_*_m of every chaser), held by thrust.")
+    phase_deg: Real = Field(0.0, description="The lead's phase on the natural shapes at t = 0 [deg].")
+    control_period_s: Real = Field(600.0, gt=0, description="Interval between deadband checks [s]; a multiple of replan_s.")
+    deadband_m: Real = Field(10.0, gt=0, description="Largest predicted position error left uncorrected [m].")
+    correction_time_s: Real = Field(1200.0, gt=0, description="First impulse to second of a correction [s]; a multiple "
+                                    "of replan_s, at most 0.4 of the lead's period.")
+    fit_samples: Whole = Field(20, ge=3, le=200, description="Sensed positions in each relative-state fit (one per "
+                               "replan_s) [-].")
+    onboard_gravity_degree: Whole = Field(2, ge=1, le=2, description="The chasers' onboard model: 1 point mass, 2 J2 [-].")
 
 
 class Failure(Strict):
@@ -134,6 +154,7 @@ class ClusterScenario(ScenarioBase):
     guard: Guard | None = Field(None, description="Guidance that does not follow a failed chaser.")
 
     guidance: Guidance = Field(default_factory=Guidance)
+    formation: Formation | None = Field(None, description="The formation held under guidance.mode = \"hold\".")
 
     def lead_index(self) -> int:
         return next(i for i, s in enumerate(self.satellites) if s.role == "lead")
@@ -154,6 +175,14 @@ class ClusterScenario(ScenarioBase):
         from formflight import _core
 
         return list(_core.cluster_initial_states(self.core_json(), int(seed))[1])
+
+    def formation_design(self) -> dict:
+        """The `[formation]` design for the lead's listed start: `states` (N, 6) ECI starts on
+        the designed relative orbits [m, m/s], `rates` (omega, kappa, nu) [rad/s], `size_m`,
+        and `ei_separation_m` (N, N), each pair's smallest radial/cross-track distance [m]."""
+        from formflight import _core
+
+        return dict(_core.cluster_formation_design(self.core_json()))
 
     def problems(self, path: str) -> Iterator[Problem]:
         # The rules across keys live in the core (ClusterConfig::validate), once.

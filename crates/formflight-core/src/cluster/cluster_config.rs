@@ -7,6 +7,7 @@
 
 use super::cluster_sim::ClusterSim;
 use super::cluster_starts::{circular_state, random_starts};
+use super::formation_config::FormationConfig;
 use super::fuel_aware::FuelAwareParams;
 use super::potential_field::FieldConstants;
 use crate::dynamics::Gravity;
@@ -50,6 +51,9 @@ pub enum GuidanceMode {
     /// A planned two-impulse rendezvous to the chaser's slot, the field for the last
     /// kilometres and for mutual avoidance (`docs/models/fuel_aware_guidance.md`).
     FuelAware,
+    /// Station keeping of the `[formation]` table's shape from the start
+    /// (`docs/models/natural_formations.md`).
+    Hold,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -171,6 +175,7 @@ pub struct ClusterConfig {
     pub guidance: GuidanceConfig,
     pub failure: Option<FailureConfig>,
     pub guard: Option<GuardConfig>,
+    pub formation: Option<FormationConfig>,
 }
 
 /// Lowest altitude a cluster start may have (the scenario framework's perigee floor) [m].
@@ -307,6 +312,7 @@ impl ClusterConfig {
         }
         self.validate_guidance()?;
         self.validate_satellites()?;
+        self.validate_formation()?;
         if let Some(g) = &self.guard {
             require_positive("guard.bound_m", g.bound_m)?;
         }
@@ -518,7 +524,15 @@ impl ClusterConfig {
             dv_hill_m_s: Vec3::new(f.dv_hill_x_m_s, f.dv_hill_y_m_s, f.dv_hill_z_m_s),
         });
         let g = &self.guidance;
+        let formation = match (self.formation_design(&states)?, &self.formation) {
+            (Some(design), Some(f)) => Some(super::cluster_sim::HeldFormation {
+                design,
+                keeping: f.keeping(),
+            }),
+            _ => None,
+        };
         Ok(ClusterSim {
+            formation,
             initial_states_eci: states,
             names,
             lead,

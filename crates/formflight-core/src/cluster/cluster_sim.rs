@@ -8,7 +8,9 @@
 use super::cluster_config::{ClusterConfig, ContinuationAnchor, GuidanceMode, TargetVelocity};
 use super::cluster_guidance::{ChaserGuidance, GuidanceParams};
 use super::cluster_sensors::{GpsSensor, RelativePositionSensor};
+use super::formation_keeping::{FormationKeeper, KeepingParams};
 use super::fuel_aware::{FuelAwareParams, Phase, PlanContext, RendezvousChaser};
+use super::natural_formation::FormationDesign;
 use super::potential_field::FieldConstants;
 use crate::dynamics::{ForceModel, Gravity};
 use crate::error::{FfError, FfResult};
@@ -27,6 +29,13 @@ pub struct Failure {
     pub t_s: f64,
     /// One last impulse at the failure, in its own Hill frame [m/s].
     pub dv_hill_m_s: Vec3,
+}
+
+/// The formation held under `guidance.mode = "hold"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldFormation {
+    pub design: FormationDesign,
+    pub keeping: KeepingParams,
 }
 
 /// A resolved cluster scenario, ready to run (built by `ClusterConfig::build`).
@@ -62,6 +71,7 @@ pub struct ClusterSim {
     pub guard_bound_m: Option<f64>,
     pub mode: GuidanceMode,
     pub fuel_aware: FuelAwareParams,
+    pub formation: Option<HeldFormation>,
 }
 
 /// Time histories, one row per planning instant (plus the final time).
@@ -84,11 +94,12 @@ pub struct ClusterResults {
     /// Satellites each planner ignores (guard), per row.
     pub ignored_count: Vec<Vec<usize>>,
     /// Guidance phase per row and satellite: 0 gather, 1 wait, 2 coast (fuel-aware
-    /// rendezvous), 3 field (the paper's mode always; the lead and a failed chaser too).
+    /// rendezvous), 3 field (the paper's mode always; the lead and a failed chaser too),
+    /// 4 hold (station keeping of a formation).
     pub phase: Vec<Vec<u8>>,
     /// Planned two-impulse cost of each satellite's rendezvous [m/s] (0 without one).
     pub planned_dv_m_s: Vec<f64>,
-    /// Re-plans of each satellite's rendezvous after its first plan.
+    /// Re-plans of each satellite's rendezvous after its first plan (hold: corrections).
     pub replans: Vec<usize>,
     /// Smallest distance between any two satellites over the run [m], its time, the pair.
     pub min_distance_m: f64,
@@ -173,11 +184,17 @@ impl ClusterSim {
             )?);
             guid.push(ChaserGuidance::new(i, n));
         }
+        let mut keepers = vec![FormationKeeper::new(); n];
         for (i, r) in rdv.iter_mut().enumerate() {
             if cfg.mode == GuidanceMode::Field || i == cfg.lead {
                 r.phase = Phase::Field;
+            } else if cfg.mode == GuidanceMode::Hold {
+                r.phase = Phase::Hold;
             }
         }
+        let control_every = cfg.formation.as_ref().map_or(1, |h| {
+            (h.keeping.control_period_s / cfg.guidance_period_s).round() as usize
+        });
         let n_cycles = (cfg.duration_s / cfg.guidance_period_s - 1e-9)
             .ceil()
             .max(1.0) as usize;
@@ -238,7 +255,20 @@ impl ClusterSim {
                             }
                         }
                     }
+                    if let Some(h) = &cfg.formation {
+                        let lead_rel = sensed.iter().find(|(j, _)| *j == cfg.lead).map(|p| &p.1);
+                        let control = k % control_every.max(1) == 0;
+                        let period = cfg.guidance_period_s;
+                        match keepers[i].step(
+                            i, t, &meas_gps, lead_rel, &h.design, &h.keeping, control, period,
+                        ) {
+                            Ok(d) => dv[i] = d,
+                            Err(e) => out.error = Some(e),
+                        }
+                        continue;
+                    }
                     let view = match cfg.mode {
+                        GuidanceMode::Hold => sensed.clone(),
                         GuidanceMode::FuelAware => {
                             let guard = 2.0 * cfg.constants.keep_out_m;
                             rdv[i].field_view(t, &sensed, cfg.lead, guard)
@@ -324,23 +354,26 @@ impl ClusterSim {
                     }
                 }
                 if out.error.is_some() {
-                    out.finish(&rdv);
+                    out.finish(&rdv, &keepers, cfg.mode);
                     return Ok(out);
                 }
             }
         }
-        out.finish(&rdv);
+        out.finish(&rdv, &keepers, cfg.mode);
         Ok(out)
     }
 }
 
 impl ClusterResults {
-    fn finish(&mut self, rdv: &[RendezvousChaser]) {
+    fn finish(&mut self, rdv: &[RendezvousChaser], keep: &[FormationKeeper], mode: GuidanceMode) {
         self.planned_dv_m_s = rdv
             .iter()
             .map(|r| r.plan.as_ref().map_or(0.0, |p| p.dv_planned_m_s))
             .collect();
-        self.replans = rdv.iter().map(|r| r.replans).collect();
+        self.replans = match mode {
+            GuidanceMode::Hold => keep.iter().map(|k| k.corrections).collect(),
+            _ => rdv.iter().map(|r| r.replans).collect(),
+        };
     }
 }
 

@@ -61,6 +61,8 @@ pub enum Phase {
     Coast = 2,
     /// Guided by the potential field.
     Field = 3,
+    /// Holding its place in the formation (`formation_keeping`).
+    Hold = 4,
 }
 
 /// A planned transfer.

@@ -7,7 +7,10 @@ pub mod cluster_guidance;
 pub mod cluster_sensors;
 pub mod cluster_sim;
 pub mod cluster_starts;
+pub mod formation_config;
+pub mod formation_keeping;
 pub mod fuel_aware;
+pub mod natural_formation;
 pub mod potential_field;
 #[cfg(test)]
 pub(crate) mod test_support;

@@ -75,5 +75,6 @@ pub fn table1(mode: GuidanceMode) -> ClusterConfig {
         },
         failure: None,
         guard: None,
+        formation: None,
     }
 }
