@@ -15,6 +15,7 @@ import tempfile
 import time
 
 import numpy as np
+from _machine import load_average
 from formflight.cluster import circular_state, run_cluster
 from formflight.runners.cluster_runner import run_scenario
 from formflight.scenario import load_scenario
@@ -45,6 +46,10 @@ def table1(repeat: int) -> None:
     best, med = _best(lambda: run_cluster(fuel), repeat)
     print(f"  fuel-aware (Lambert plan + field)     best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms"
           f"   (target <= 1000 ms; the paper's mode above is the yardstick of the same run)")
+    for name in ("cluster_hold_circular", "cluster_hold_rigid"):
+        hold = load_scenario(name)
+        best, med = _best(lambda: run_cluster(hold), repeat)
+        print(f"  {name:22s} (3 sats, 20 orbits J2..J6, RK4 5 s)  best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms")
     with tempfile.TemporaryDirectory() as tmp:
         best, med = _best(lambda: run_scenario("kimmich2009", tmp, animation=False), max(1, repeat // 5))
         print(f"  run_scenario without the GIF          best {best:8.3f} s    median {med:8.3f} s")
@@ -72,7 +77,9 @@ def campaign(n_satellites: int, seeds: int) -> None:
         lead_far.append(np.linalg.norm(r.states[-1, :, :3] - r.states[-1, 0, :3], axis=1).max())
     dv = np.concatenate(dv)
     print(f"3D, {n_satellites} satellites, {seeds} seeds, random starts within 50 km, 15000 s:")
-    print(f"  wall per run            median {statistics.median(walls) * 1e3:7.1f} ms   max {max(walls) * 1e3:7.1f} ms")
+    target = "   (target <= 2000 ms)" if n_satellites == 12 else ""
+    print(f"  wall per run            median {statistics.median(walls) * 1e3:7.1f} ms   max {max(walls) * 1e3:7.1f} ms"
+          + target)
     print(f"  worst final |nn/d - 1|  {max(nn_err):.3f}    closest approach {min(dmin):.0f} m")
     print(f"  time to converge (10 %) median {np.nanmedian(conv):.0f} s   max {np.nanmax(conv):.0f} s   "
           f"never {int(np.isnan(conv).sum())}")
@@ -85,7 +92,8 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--repeat", type=int, default=20)
     a = ap.parse_args()
-    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cpus, Python {platform.python_version()}")
+    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cpus, Python {platform.python_version()}, "
+          f"load {load_average()}")
     table1(a.repeat)
     if not a.quick:
         campaign(6, 20)

@@ -9,6 +9,7 @@ mod convert;
 mod py_astro;
 mod py_cluster;
 mod py_cluster_formation;
+mod py_cluster_safety;
 mod py_config;
 mod py_environment;
 mod py_formation;
@@ -28,6 +29,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_relative::register(m)?;
     py_cluster::register(m)?;
     py_cluster_formation::register(m)?;
+    py_cluster_safety::register(m)?;
     py_simulation::register(m)?;
     py_config::register(m)?;
     py_maneuvers::register(m)?;

@@ -7,6 +7,8 @@ pub mod cluster_guidance;
 pub mod cluster_sensors;
 pub mod cluster_sim;
 pub mod cluster_starts;
+pub mod collision_check;
+pub mod collision_monte_carlo;
 pub mod formation_config;
 pub mod formation_keeping;
 pub mod fuel_aware;
