@@ -91,3 +91,17 @@ def test_guard_excludes_the_failed_chaser_when_hcw_says_it_leaves_the_bound(runs
     t_guard = res.t_s[np.flatnonzero(res.ignored_count[:, 1] > 0)[0]]
     assert t_hcw - 30.0 <= t_guard <= t_hcw + 60.0, (t_guard, t_hcw)
     assert t_guard - res.failure.t_s < 1500.0
+
+
+def test_failure_figure_shows_both_ways(runs, tmp_path):
+    from formflight.plotting.cluster_figures import detection_time_s, plot_failure_both_ways
+
+    blind, guarded = runs["kimmich2009_failure"], runs["kimmich2009_failure_guarded"]
+    # The detection time the figure marks is the guard's first exclusion (the test above
+    # checks it against the HCW coast); the blind run never excludes.
+    assert detection_time_s(blind, 1) is None
+    assert detection_time_s(guarded, 1) == guarded.t_s[np.flatnonzero(guarded.ignored_count[:, 1] > 0)[0]]
+    p = plot_failure_both_ways(blind, guarded, tmp_path / "failure_both_ways.png")
+    assert p.stat().st_size > 10_000
+    with pytest.raises(ValueError, match="failure"):
+        plot_failure_both_ways(blind, run_cluster(load_scenario("kimmich2009")), tmp_path / "x.png")

@@ -166,6 +166,50 @@ def plot_distances(res: ClusterResults, path) -> Path:
     return path
 
 
+def detection_time_s(res: ClusterResults, watcher: int) -> float | None:
+    """First time at which `watcher`'s guard ignores a satellite [s]; None if never."""
+    rows = np.flatnonzero(res.ignored_count[:, watcher] > 0)
+    return float(res.t_s[rows[0]]) if rows.size else None
+
+
+def plot_failure_both_ways(blind: ClusterResults, guarded: ClusterResults, path, watcher: int = 1) -> Path:
+    """The failed-satellite case both ways: the watching chaser's distance to the lead
+    and to the failed satellite, and its cumulative dV, when it follows the failed one
+    blindly and when its guard detects and excludes it (the detection time marked)."""
+    plt = _plt()
+    f = guarded.failure
+    if f is None or blind.failure is None:
+        raise ValueError("blind, guarded: both runs must have a [failure] table")
+    t_det = detection_time_s(guarded, watcher)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for res, style, label in ((blind, "-", "followed blindly"), (guarded, "--", "detected and excluded")):
+        d = res.pairwise_distances()
+        a1.semilogy(res.t_s, d[:, res.lead, watcher], "C0" + style, lw=1.0,
+                    label=f"{res.names[watcher]} to {res.names[res.lead]}, {label}")
+        a1.semilogy(res.t_s, d[:, f.satellite, watcher], "C1" + style, lw=1.0,
+                    label=f"{res.names[watcher]} to {res.names[f.satellite]}, {label}")
+        a2.plot(res.t_s, res.dv_cum_m_s[:, watcher], "C0" + style, label=f"{res.names[watcher]}, {label}")
+    for ax in (a1, a2):
+        ax.axvline(f.t_s, color="m", lw=0.8)
+        if t_det is not None:
+            ax.axvline(t_det, color="g", lw=0.8)
+    a1.axhline(guarded.spacing_m, color="k", ls=":", lw=0.8)
+    if guarded.scenario.guard is not None:
+        a1.axhline(guarded.scenario.guard.bound_m, color="g", ls=":", lw=0.8, label="guard bound")
+    det = "never" if t_det is None else f"{t_det - f.t_s:.0f} s after"
+    a1.set_title(f"{guarded.names[f.satellite]} fails at t = {f.t_s:.0f} s; excluded {det}")
+    a1.set_ylabel("distance_m")
+    a1.legend(fontsize=7)
+    a2.set_xlabel("t_s")
+    a2.set_ylabel("cumulative dv_m_s")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Path:
     """Fig. 4 as a GIF: the satellites in ECI (x, y of the orbit plane, km) beside their
     positions relative to the lead in the lead's Hill frame (km)."""
