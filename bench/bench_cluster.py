@@ -57,9 +57,20 @@ def table1(repeat: int) -> None:
         print(f"  run_scenario with the GIF (30 frames) {best:8.3f} s")
 
 
+def _yardsticks(n_satellites: int) -> dict[int, np.ndarray]:
+    """Seed -> each chaser's stored two-impulse yardstick (validation/cluster_3d) [m/s]."""
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "validation" / "cluster_3d" / "lambert_yardstick.json"
+    runs = json.loads(path.read_text())["campaigns"].get(str(n_satellites), [])
+    return {r["seed"]: np.array([s["best_dv_m_s"] for s in r["satellites"]]) for r in runs}
+
+
 def campaign(n_satellites: int, seeds: int) -> None:
     lead = circular_state([6878e3, 0.0, 0.0])
-    walls, conv, dv, nn_err, dmin, lead_far = [], [], [], [], [], []
+    walls, conv, dv, nn_err, dmin, lead_far, ratio = [], [], [], [], [], [], []
+    yard = _yardsticks(n_satellites)
     for seed in range(seeds):
         sc = ClusterScenario(
             dims=3, duration_s=15000.0,
@@ -72,6 +83,8 @@ def campaign(n_satellites: int, seeds: int) -> None:
         c = r.time_to_converge(0.10)
         conv.append(np.nan if c is None else c)
         dv.append(r.dv_total_m_s[1:])
+        if seed in yard:
+            ratio.append(r.dv_total_m_s[1:] / yard[seed])
         nn_err.append(np.abs(r.nearest_neighbour_distances()[-1] / 1000.0 - 1).max())
         dmin.append(r.min_distance_m)
         lead_far.append(np.linalg.norm(r.states[-1, :, :3] - r.states[-1, 0, :3], axis=1).max())
@@ -85,6 +98,10 @@ def campaign(n_satellites: int, seeds: int) -> None:
           f"never {int(np.isnan(conv).sum())}")
     print(f"  dV per chaser           median {np.median(dv):.0f} m/s   max {dv.max():.0f} m/s")
     print(f"  farthest from the lead  median {np.median(lead_far):.0f} m   max {max(lead_far):.0f} m")
+    if ratio:
+        rr = np.concatenate(ratio)
+        print(f"  dV / own two-impulse yardstick (validation/cluster_3d)  min {rr.min():.1f}   "
+              f"median {np.median(rr):.1f}   max {rr.max():.1f}")
 
 
 def main() -> None:
