@@ -42,6 +42,8 @@ def test_natural_triangle_is_kept_20_orbits_under_j2_to_j6(shape):
     assert per.shape[0] == 20
     assert per[:, 1:].max() <= 1.0, per.max(axis=0)
     assert res.min_distance_m > sc.keep_out_m
+    # Every correction passed the 3-sigma collision-risk check (the others stay ~1 km off).
+    assert sc.formation.safety_n_sigma == 3.0 and np.all(res.safety_vetoes == 0)
     # The designed sides (closed forms): the circle's stay d, the e/i ellipses' breathe
     # between d and sqrt(5) d; the station keeping holds them within 2 %.
     d = res.pairwise_distances()[:, [0, 0, 1], [1, 2, 2]]
@@ -101,6 +103,7 @@ HOLD = (SCENARIOS / "cluster_hold_circular.toml").read_text()
     ("correction_time_s = 1200.0", "correction_time_s = 2400.0", "formation.correction_time_s"),
     ("deadband_m = 10.0", "deadband_m = 0.0", "formation.deadband_m"),
     ('shape = "circular"', 'shape = "rigid"', "satellites.1.slot_hill_x_m"),
+    ("safety_n_sigma = 3.0", "safety_n_sigma = -1.0", "formation.safety_n_sigma"),
 ])
 def test_bad_formation_keys_name_the_field(old, new, path):
     text = HOLD.replace(old, new)

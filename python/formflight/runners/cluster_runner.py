@@ -98,6 +98,8 @@ def _hold_summary(res: ClusterResults) -> dict:
         "dv_per_orbit_max_m_s": {res.names[i]: float(per[:, i].max()) if per.size else None for i in chasers},
         "dv_per_orbit_mean_m_s": {res.names[i]: float(per[:, i].mean()) if per.size else None for i in chasers},
         "corrections": {res.names[i]: int(res.replans[i]) for i in chasers},
+        "safety_vetoes": {res.names[i]: int(res.safety_vetoes[i]) for i in chasers}
+        if res.safety_vetoes is not None else None,
     }}
 
 

@@ -112,6 +112,9 @@ class Formation(Strict):
     fit_samples: Whole = Field(20, ge=3, le=200, description="Sensed positions in each relative-state fit (one per "
                                "replan_s) [-].")
     onboard_gravity_degree: Whole = Field(2, ge=1, le=2, description="The chasers' onboard model: 1 point mass, 2 J2 [-].")
+    safety_n_sigma: Real = Field(3.0, ge=0, description="A correction arc must keep the keep-out radius from the lead "
+                                 "and the others' predictions at this many sigma of their fits, or is not flown; "
+                                 "0 = no check [-].")
 
 
 class Failure(Strict):

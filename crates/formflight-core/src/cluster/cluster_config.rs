@@ -527,7 +527,7 @@ impl ClusterConfig {
         let formation = match (self.formation_design(&states)?, &self.formation) {
             (Some(design), Some(f)) => Some(super::cluster_sim::HeldFormation {
                 design,
-                keeping: f.keeping(),
+                keeping: f.keeping(self.keep_out_m, self.sensing.rel_pos_sigma_m),
             }),
             _ => None,
         };

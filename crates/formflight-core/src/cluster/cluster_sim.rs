@@ -101,6 +101,8 @@ pub struct ClusterResults {
     pub planned_dv_m_s: Vec<f64>,
     /// Re-plans of each satellite's rendezvous after its first plan (hold: corrections).
     pub replans: Vec<usize>,
+    /// Hold: corrections vetoed by the collision-risk check, per satellite.
+    pub safety_vetoes: Vec<usize>,
     /// Smallest distance between any two satellites over the run [m], its time, the pair.
     pub min_distance_m: f64,
     pub min_distance_t_s: f64,
@@ -256,11 +258,11 @@ impl ClusterSim {
                         }
                     }
                     if let Some(h) = &cfg.formation {
-                        let lead_rel = sensed.iter().find(|(j, _)| *j == cfg.lead).map(|p| &p.1);
                         let control = k % control_every.max(1) == 0;
                         let period = cfg.guidance_period_s;
                         match keepers[i].step(
-                            i, t, &meas_gps, lead_rel, &h.design, &h.keeping, control, period,
+                            i, cfg.lead, t, &meas_gps, &sensed, &h.design, &h.keeping, control,
+                            period,
                         ) {
                             Ok(d) => dv[i] = d,
                             Err(e) => out.error = Some(e),
@@ -370,6 +372,7 @@ impl ClusterResults {
             .iter()
             .map(|r| r.plan.as_ref().map_or(0.0, |p| p.dv_planned_m_s))
             .collect();
+        self.safety_vetoes = keep.iter().map(|k| k.vetoes).collect();
         self.replans = match mode {
             GuidanceMode::Hold => keep.iter().map(|k| k.corrections).collect(),
             _ => rdv.iter().map(|r| r.replans).collect(),

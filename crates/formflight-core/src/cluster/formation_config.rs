@@ -28,6 +28,8 @@ pub struct FormationConfig {
     pub fit_samples: usize,
     /// Zonal degree of the chasers' onboard model (1 point mass, 2 J2) [-].
     pub onboard_gravity_degree: usize,
+    /// Distance at N sigma a correction arc must keep beyond the keep-out; 0 = off [-].
+    pub safety_n_sigma: f64,
 }
 
 /// Largest correction time, as a fraction of the lead's orbital period: the two-impulse
@@ -46,12 +48,16 @@ impl FormationConfig {
         Gravity::egm2008(self.onboard_gravity_degree)
     }
 
-    pub fn keeping(&self) -> KeepingParams {
+    /// The station keeping's settings, with the scenario's keep-out and sensing noise.
+    pub fn keeping(&self, keep_out_m: f64, sensing_sigma_m: f64) -> KeepingParams {
         KeepingParams {
             control_period_s: self.control_period_s,
             deadband_m: self.deadband_m,
             correction_time_s: self.correction_time_s,
             fit_samples: self.fit_samples,
+            safety_n_sigma: self.safety_n_sigma,
+            keep_out_m,
+            sensing_sigma_m,
         }
     }
 }
@@ -100,6 +106,7 @@ impl ClusterConfig {
         let control = RateGroup::new("formation.control_period_s", f.control_period_s)?;
         require_multiple("formation.control_period_s", control, replan)?;
         require_positive("formation.deadband_m", f.deadband_m)?;
+        crate::error::require_non_negative("formation.safety_n_sigma", f.safety_n_sigma)?;
         let corr = RateGroup::new("formation.correction_time_s", f.correction_time_s)?;
         require_multiple("formation.correction_time_s", corr, replan)?;
         if !(3..=200).contains(&f.fit_samples) {
