@@ -28,7 +28,8 @@ class ClusterResults:
     chaser [m] (field guidance); working_spacing_m (K, N) [m]; ignored_count (K, N)
     satellites ignored by the guard; phase (K, N) guidance phase (0 gather, 1 wait,
     2 coast on a planned arc, 3 field); planned_dv_m_s (N,) each planned rendezvous'
-    two-impulse cost; replans (N,); min_distance_m (smallest distance between any two
+    two-impulse cost; replans (N,) (hold: corrections); safety_vetoes (N,) hold corrections
+    the collision-risk check refused; min_distance_m (smallest distance between any two
     satellites, checked at every truth step) with its time and pair; error (why the run
     stopped early, or None).
     """
@@ -53,6 +54,7 @@ class ClusterResults:
     min_distance_pair: tuple[int, int]
     error: str | None
     failure: FailedSatellite | None = None
+    safety_vetoes: np.ndarray | None = None
 
     @property
     def n_satellites(self) -> int:
@@ -121,6 +123,22 @@ class ClusterResults:
         nn = self.nearest_neighbour_distances(satellites)
         return np.max(np.abs(nn / self.spacing_m - 1.0), axis=1)
 
+    def orbit_period_s(self) -> float:
+        """The lead's orbital period from its angular rate at the start, 2 pi r^2 / |r x v|
+        [s] (exact for a circular orbit, under J2 too, where the two-body period is not)."""
+        s = self.states[0, self.lead]
+        return float(2.0 * np.pi * (s[:3] @ s[:3]) / np.linalg.norm(np.cross(s[:3], s[3:])))
+
+    def dv_per_orbit_m_s(self) -> np.ndarray:
+        """(M, N) |dv| each satellite spent in each whole orbit of the lead (the period of
+        `orbit_period_s`, counted from t = 0) [m/s]; M = 0 for runs under one orbit."""
+        period = self.orbit_period_s()
+        m = int(self.t_s[-1] // period + 1e-9)
+        cum = np.vstack([np.zeros(self.n_satellites), self.dv_cum_m_s])
+        # Row k's impulse is applied at t_s[k]: the spend up to time t is cum[rows with t_s < t].
+        idx = np.searchsorted(self.t_s, period * np.arange(m + 1), side="left")
+        return np.diff(cum[idx], axis=0)
+
     def time_to_converge(self, tol: float = 0.05, satellites=None) -> float | None:
         """First time after which the formation error stays within a tolerance.
 
@@ -180,6 +198,7 @@ def run_cluster(scenario: ClusterScenario, seed: int = 0) -> ClusterResults:
         min_distance_t_s=float(out["min_distance_t_s"]),
         min_distance_pair=tuple(int(i) for i in out["min_distance_pair"]), error=out["error"],
         failure=None if failed is None else FailedSatellite(int(failed), float(scenario.failure.t_s)),
+        safety_vetoes=np.asarray(out["safety_vetoes"]),
     )
 
 
