@@ -7,7 +7,7 @@ use formflight_core::dynamics::{
     Gravity, SpacecraftBody, TruthForceConfig, TruthForces, UniformRotationEnvironment,
 };
 use formflight_core::environment::EnvironmentProvider;
-use formflight_core::{Mat3, Vec3};
+use formflight_core::{Mat3, State6, Vec3};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -37,6 +37,9 @@ fn main() {
     let r = |k: usize| Vec3::new(6.9e6 + k as f64, 1.0e5, 2.0e5 + 0.5 * k as f64);
     let v = Vec3::new(0.0, 7.5e3, 1.0e3);
     let env = world.at(0.0);
+    let x0 = State6::new(6.9e6, 1.0e5, 2.0e5, 0.0, 7.5e3, 1.0e3);
+    let sample = forces.slow_sample(&env, &x0);
+    let surface = forces.step_surface(&body, &sample);
     let yardstick = per_call(n, |k| black_box(&grav).accel(&r(k)).x);
     let rows = [
         ("J2..J6 closed form (yardstick)", yardstick),
@@ -65,6 +68,21 @@ fn main() {
         (
             "all (accel)",
             per_call(n, |k| black_box(&forces).accel(&env, &r(k), &v, &body).x),
+        ),
+        (
+            "multirate: slow sample",
+            per_call(n, |k| {
+                let x = State6::new(6.9e6 + k as f64, 1.0e5, 2.0e5, 0.0, 7.5e3, 1.0e3);
+                black_box(&forces).slow_sample(&env, &x).density_kg_m3
+            }),
+        ),
+        (
+            "multirate: fast part (one stage)",
+            per_call(n, |k| {
+                black_box(&forces)
+                    .accel_from_sample(&env, &r(k), &v, &body, &sample, &surface)
+                    .x
+            }),
         ),
     ];
     for (name, ns) in rows {

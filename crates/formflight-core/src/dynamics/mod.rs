@@ -24,6 +24,6 @@ pub use gravity::Gravity;
 pub use gravity_field::GravityField;
 pub use slow_forces::{SlowForceSampler, SlowSample};
 pub use truth_forces::{
-    DragModel, SpacecraftBody, TruthForceConfig, TruthForces, TruthRhs, TruthWorld,
+    DragModel, SpacecraftBody, StepSurface, TruthForceConfig, TruthForces, TruthRhs, TruthWorld,
 };
 pub use uniform_rotation_environment::UniformRotationEnvironment;

@@ -96,6 +96,13 @@ impl TruthForceConfig {
     }
 }
 
+/// The facets' response held over one truth step (`TruthForces::step_surface`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSurface {
+    /// Radiation force per unit pressure, GCRF [m^2].
+    pub radiation_force_per_pressure_m2: Vec3,
+}
+
 /// What the truth needs to know of one spacecraft at an instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpacecraftBody {
@@ -186,9 +193,31 @@ impl TruthForces {
         }
     }
 
-    /// Total natural acceleration in GCRF [m/s^2] with the slow parts taken from `slow`:
-    /// the closed-form zonals, and drag and radiation pressure on the spacecraft's facets
-    /// at the stage's attitude, velocity and mass, are evaluated here.
+    /// The facets' radiation response over one step (attitude held over the step): the
+    /// force per unit pressure along the sampled flux. The Sun's direction turns by 5e-8 rad
+    /// within a 1 s step. (The drag area is not held: the air-relative velocity turns by
+    /// 1e-3 rad per step, and holding the cube's area over the step moved a one-day orbit
+    /// at 500 km by 8 cm, against 0.8 mm evaluated at every stage.)
+    pub fn step_surface(&self, sc: &SpacecraftBody, slow: &SlowSample) -> StepSurface {
+        let p = slow.solar_flux_gcrf.norm();
+        let radiation_force_per_pressure_m2 = if p > 0.0 {
+            self.config.area.radiation_force_per_pressure(
+                &(slow.solar_flux_gcrf / p),
+                &sc.body_from_gcrf,
+                &self.config.surface,
+            )
+        } else {
+            Vec3::zeros()
+        };
+        StepSurface {
+            radiation_force_per_pressure_m2,
+        }
+    }
+
+    /// Total natural acceleration in GCRF [m/s^2] with the slow parts taken from `slow`
+    /// and the facets' response from `surface`: the closed-form zonals, and drag and
+    /// radiation pressure at the stage's velocity, density, flux and mass, are evaluated
+    /// here.
     pub fn accel_from_sample(
         &self,
         env: &Environment,
@@ -196,6 +225,7 @@ impl TruthForces {
         v: &Vec3,
         sc: &SpacecraftBody,
         slow: &SlowSample,
+        surface: &StepSurface,
     ) -> Vec3 {
         let r_itrf = env.itrf_from_gcrf * r;
         let mut a = env.itrf_from_gcrf.transpose() * self.zonal.accel(&r_itrf)
@@ -210,16 +240,7 @@ impl TruthForces {
         if slow.near_shadow_edge {
             return a + self.srp_accel(env, r, sc);
         }
-        let p = slow.solar_flux_gcrf.norm();
-        if p > 0.0 {
-            let f = self.config.area.radiation_force_per_pressure(
-                &(slow.solar_flux_gcrf / p),
-                &sc.body_from_gcrf,
-                &self.config.surface,
-            );
-            a += p / sc.mass_kg * f;
-        }
-        a
+        a + slow.solar_flux_gcrf.norm() / sc.mass_kg * surface.radiation_force_per_pressure_m2
     }
 
     /// Gravity-field acceleration in GCRF [m/s^2].
@@ -336,7 +357,8 @@ impl TruthForces {
         State6::new(v.x, v.y, v.z, a.x, a.y, a.z)
     }
 
-    /// `derivative` with the slow forces from `slow` when given (multirate truth).
+    /// `derivative` with the slow forces from `slow` and the facets' response from
+    /// `surface` when given (multirate truth).
     #[inline]
     pub fn derivative_sampled(
         &self,
@@ -344,14 +366,14 @@ impl TruthForces {
         x: &State6,
         sc: &SpacecraftBody,
         u_gcrf: &Vec3,
-        slow: Option<&SlowSample>,
+        slow: Option<(&SlowSample, &StepSurface)>,
     ) -> State6 {
-        let Some(slow) = slow else {
+        let Some((slow, surface)) = slow else {
             return self.derivative(env, x, sc, u_gcrf);
         };
         let r = Vec3::new(x[0], x[1], x[2]);
         let v = Vec3::new(x[3], x[4], x[5]);
-        let a = self.accel_from_sample(env, &r, &v, sc, slow) + u_gcrf;
+        let a = self.accel_from_sample(env, &r, &v, sc, slow, surface) + u_gcrf;
         State6::new(v.x, v.y, v.z, a.x, a.y, a.z)
     }
 
@@ -362,17 +384,21 @@ impl TruthForces {
             .then(|| super::slow_forces::SlowForceSampler::new(self.slow_forces_period_s))
     }
 
-    /// Take a sample at the start `t_s` of a step if one is due.
-    pub fn update_sampler(
+    /// At the start `t_s` of a step: take a sample if one is due, and return the facets'
+    /// response for the step (`None` while the sampler has too few samples, when every
+    /// force is evaluated afresh).
+    pub fn start_step(
         &self,
         sampler: &mut super::slow_forces::SlowForceSampler,
         env: &Environment,
         t_s: f64,
         x: &State6,
-    ) {
+        sc: &SpacecraftBody,
+    ) -> Option<StepSurface> {
         if sampler.due(t_s) {
             sampler.push(t_s, &self.slow_sample(env, x));
         }
+        sampler.at(t_s).map(|slow| self.step_surface(sc, &slow))
     }
 }
 

@@ -149,3 +149,31 @@ fn srp_vanishes_in_umbra_and_bad_settings_are_refused() {
     .unwrap_err();
     assert!(e.to_string().contains("harris_priester_exponent"), "{e}");
 }
+
+/// At the state a sample was taken from, the multirate acceleration (closed-form zonals +
+/// sampled slow parts + facets' response) is the full truth's, to rounding: the split
+/// loses nothing, whatever the attitude.
+#[test]
+fn multirate_split_reproduces_the_full_truth_at_the_sample() {
+    use crate::dynamics::UniformRotationEnvironment;
+    use crate::environment::EnvironmentProvider;
+    let forces = TruthForces::build(TruthForceConfig::high_fidelity_cube(0.2).unwrap()).unwrap();
+    let env = UniformRotationEnvironment::validation_world(0.7).at(100.0);
+    let att = *nalgebra::Rotation3::from_euler_angles(0.3, -0.5, 1.1).matrix();
+    let sc = SpacecraftBody {
+        mass_kg: 6.1,
+        body_from_gcrf: att,
+    };
+    for x in [
+        State6::new(6.9e6, 1.0e5, 2.0e5, 10.0, 7.5e3, 1.0e3),
+        State6::new(-1.0e6, 6.6e6, -1.5e6, -7.0e3, -1.0e3, 2.0e3),
+    ] {
+        let r = Vec3::new(x[0], x[1], x[2]);
+        let v = Vec3::new(x[3], x[4], x[5]);
+        let exact = forces.accel(&env, &r, &v, &sc);
+        let slow = forces.slow_sample(&env, &x);
+        let surface = forces.step_surface(&sc, &slow);
+        let split = forces.accel_from_sample(&env, &r, &v, &sc, &slow, &surface);
+        assert!((split - exact).norm() < 1e-14, "{split} vs {exact}");
+    }
+}

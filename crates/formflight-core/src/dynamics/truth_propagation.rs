@@ -61,16 +61,22 @@ impl TruthPropagation<'_> {
                 x = match sampler.as_mut() {
                     None => rk4_step(&rhs, t, &x, h_s),
                     Some(sampler) => {
-                        self.forces
-                            .update_sampler(sampler, &self.provider.at(t), t, &x);
+                        let surface = self.forces.start_step(
+                            sampler,
+                            &self.provider.at(t),
+                            t,
+                            &x,
+                            &self.body,
+                        );
                         let sampler = &*sampler;
                         let f = |ts: f64, xs: &State6| {
+                            let slow = surface.and_then(|s| Some((sampler.at(ts)?, s)));
                             self.forces.derivative_sampled(
                                 &self.provider.at(ts),
                                 xs,
                                 &self.body,
                                 &zero,
-                                sampler.at(ts).as_ref(),
+                                slow.as_ref().map(|(a, b)| (a, b)),
                             )
                         };
                         rk4_step(&f, t, &x, h_s)

@@ -273,15 +273,18 @@ impl FormationSim {
         let t1 = s_from_ticks(self.t + self.step);
         let tm = &self.cfg.truth_model;
         // Full truth: attitude and mass held over the step; slow forces sampled at its start.
-        if let (Some(w), Some([sc, sd])) = (&self.cfg.truth_world, &mut self.truth_samplers) {
-            let env = w.provider.at(t0);
-            w.forces.update_sampler(sc, &env, t0, &self.chief);
-            w.forces.update_sampler(sd, &env, t0, &self.deputy);
-        }
         let truth = self.cfg.truth_world.as_ref().map(|w| {
             let (c, d) = pair_bodies(w, &self.chief, &self.slew.axis_eci, self.thruster.mass_kg);
             (w, c, d)
         });
+        let mut surfaces = [None, None];
+        if let (Some((w, c, d)), Some([sc, sd])) = (&truth, &mut self.truth_samplers) {
+            let env = w.provider.at(t0);
+            surfaces = [
+                w.forces.start_step(sc, &env, t0, &self.chief, c),
+                w.forces.start_step(sd, &env, t0, &self.deputy, d),
+            ];
+        }
         let zero = Vec3::zeros();
         let (mut on_start, mut on_end, mut accel_on) = (f64::INFINITY, f64::NEG_INFINITY, zero);
         if let Some(fi) = &self.firing {
@@ -323,6 +326,7 @@ impl FormationSim {
                         deputy: *deputy,
                         u_deputy: u,
                         slow: self.truth_samplers.as_ref(),
+                        surfaces,
                     },
                     a,
                     &x,

@@ -6,7 +6,7 @@
 //! the orbit normal); the deputy's body x is its thrust axis, z the nearest direction to
 //! the chief's orbit normal. For a cannonball it does not matter.
 
-use crate::dynamics::{SlowForceSampler, SpacecraftBody, TruthWorld};
+use crate::dynamics::{SlowForceSampler, SpacecraftBody, StepSurface, TruthWorld};
 use crate::frames::hill::hill_from_eci;
 use crate::integrators::rk4::Rhs;
 use crate::{Mat3, State6, Vec3};
@@ -22,6 +22,8 @@ pub(super) struct PairTruthRhs<'a> {
     pub deputy: SpacecraftBody,
     pub u_deputy: Vec3,
     pub slow: Option<&'a [SlowForceSampler; 2]>,
+    /// The facets' response of (chief, deputy) over the step.
+    pub surfaces: [Option<StepSurface>; 2],
 }
 
 impl Rhs<12> for PairTruthRhs<'_> {
@@ -32,11 +34,23 @@ impl Rhs<12> for PairTruthRhs<'_> {
         let c = x.fixed_rows::<6>(0).into_owned();
         let d = x.fixed_rows::<6>(6).into_owned();
         let (sc, sd) = match self.slow {
-            Some([a, b]) => (a.at(t), b.at(t)),
+            Some([a, b]) => (a.at(t).zip(self.surfaces[0]), b.at(t).zip(self.surfaces[1])),
             None => (None, None),
         };
-        let dc = f.derivative_sampled(&env, &c, &self.chief, &Vec3::zeros(), sc.as_ref());
-        let dd = f.derivative_sampled(&env, &d, &self.deputy, &self.u_deputy, sd.as_ref());
+        let dc = f.derivative_sampled(
+            &env,
+            &c,
+            &self.chief,
+            &Vec3::zeros(),
+            sc.as_ref().map(|(a, b)| (a, b)),
+        );
+        let dd = f.derivative_sampled(
+            &env,
+            &d,
+            &self.deputy,
+            &self.u_deputy,
+            sd.as_ref().map(|(a, b)| (a, b)),
+        );
         let mut out = State12::zeros();
         out.fixed_rows_mut::<6>(0).copy_from(&dc);
         out.fixed_rows_mut::<6>(6).copy_from(&dd);
