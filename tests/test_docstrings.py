@@ -19,9 +19,8 @@ EXEMPT_UNTIL_CONFIG_SPINE_MERGE = (
     "formflight.maneuvers",
     "formflight.runners",
     "formflight.scenario.station_keeping",
-    # The review report and its figures, merged with their docstrings still to be written.
-    "formflight.report",
-    "formflight.plotting",
+    # Being edited on another branch; its docstrings come with that change.
+    "formflight.plotting.cluster_figures",
 )
 
 

@@ -24,7 +24,26 @@ PAPER_FIGURES = (("ato", 1000.0, 11), ("pco", 100.0, 12))
 
 def pick_formations(formations: list[tuple[int, str, float]]) -> list[tuple[int, int]]:
     """(phase row, figure number) of the paper's two formations among (row, kind,
-    separation): the one of the paper's separation, else the largest of that kind."""
+    separation): the one of the paper's separation, else the largest of that kind.
+
+    Parameters
+    ----------
+    formations : list of tuple of (int, str, float)
+        Summary row, kind (``"ato"``, ``"pco"``, ...) and separation [m] of each formation
+        phase.
+
+    Returns
+    -------
+    list of tuple of (int, int)
+        Summary row and figure number: the ATO's (11), then the PCO's (12); a kind the list
+        lacks is left out.
+
+    Examples
+    --------
+    >>> from formflight.plotting.attitude_target_figures import pick_formations
+    >>> pick_formations([(1, "pco", 50.0), (3, "ato", 1000.0), (5, "pco", 200.0)])
+    [(3, 11), (5, 12)]
+    """
     out = []
     for kind, sep, fig_no in PAPER_FIGURES:
         same = [f for f in formations if f[1] == kind]
@@ -82,6 +101,36 @@ def _hill_angles(ax, hill: np.ndarray, tt: np.ndarray) -> None:
 
 def attitude_targets(history: dict, firings: dict, formations: list[tuple[int, str, float]], names: list[str],
                      period_s: float, path):
+    """Attitude target vectors over the first orbit of the paper's ATO and PCO (Figs. 11-12).
+
+    One row per formation `pick_formations` finds: left, the unit thrust axis asked for at
+    each firing of the formation's first orbit, drawn from the origin in ECI and coloured by
+    time since the formation started [orbits]; right, the same vectors' in-plane angle from
+    the radial axis toward along-track and their angle out of the orbit plane in the chief's
+    Hill frame [deg], against time. A firing's target is the record's at or before its start.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's time history, columns of shape (N,): ``t_s`` [s], ``phase_row``,
+        ``target_eci_{x,y,z}`` (unit thrust axis, ECI) [-], ``chief_pos_eci_{x,y,z}_m`` [m],
+        ``chief_vel_eci_{x,y,z}_m_s`` [m/s].
+    firings : dict of str to numpy.ndarray
+        The firing log, columns of shape (F,): ``t_start_s`` [s] and ``phase_row``.
+    formations : list of tuple of (int, str, float)
+        Summary row, kind and separation [m] of each formation phase.
+    names : list of str
+        Phase names by summary row, for the titles.
+    period_s : float
+        The chief's orbital period [s]: the span drawn and the time unit.
+    path : pathlib.Path or str
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path or str
+        `path`, as given.
+    """
     picks = pick_formations(formations)
     fig = plt.figure(figsize=(11, 4.6 * max(len(picks), 1)))
     norm = plt.Normalize(0.0, 1.0)

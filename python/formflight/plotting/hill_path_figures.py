@@ -20,7 +20,17 @@ MAX_SEGMENTS = 3000
 
 
 def equal_scale(ax, pts: np.ndarray) -> None:
-    """A cube around the points: the same metres per unit length on every axis."""
+    """A cube around the points: the same metres per unit length on every axis.
+
+    The cube's side is the largest span of the points (at least 2 mm), its centre theirs.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        The 3D axes to set the limits and box aspect of.
+    pts : numpy.ndarray, shape (N, 3)
+        The points [m]; NaN is ignored.
+    """
     lo, hi = np.nanmin(pts, axis=0), np.nanmax(pts, axis=0)
     c, r = 0.5 * (lo + hi), max(0.5 * float(np.max(hi - lo)), 1e-3)
     ax.set_xlim(c[0] - r, c[0] + r)
@@ -42,6 +52,31 @@ def _thin(idx: np.ndarray, n: int = MAX_SEGMENTS) -> np.ndarray:
 
 
 def hill_path(history: dict, phases: list[dict], period_s: float, path) -> object:
+    """The deputy's path in the chief's Hill frame: the whole mission, then each phase.
+
+    The first panel draws the whole mission, a colour per phase, the chief at the origin;
+    below it, four to a row, one panel per phase about the centre of its own box (named in
+    its title with the box's size), coloured by time since the phase started [orbits]. Every
+    panel has one scale on its three axes; a phase with fewer than two records is not drawn,
+    and each is thinned to at most `MAX_SEGMENTS` points.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's time history, columns of shape (N,): ``t_s`` [s], ``phase_row`` (each
+        record's summary row), ``rel_pos_hill_{x,y,z}_m`` [m].
+    phases : list of dict
+        The summary's phase rows; ``"name"`` labels each.
+    period_s : float
+        The chief's orbital period [s], the colour scale's unit.
+    path : pathlib.Path or str
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path or str
+        `path`, as given.
+    """
     pos = np.column_stack([history[f"rel_pos_hill_{a}_m"] for a in "xyz"])
     rows = np.asarray(history["phase_row"], dtype=float).astype(int)
     t = np.asarray(history["t_s"], dtype=float)
@@ -87,7 +122,30 @@ def hill_path(history: dict, phases: list[dict], period_s: float, path) -> objec
 
 def save_with_time_colorbar(fig, norm, rect: tuple[float, float, float, float], label: str, title: str, path,
                             dpi: int):
-    """Write `fig` with a viridis colorbar of `norm` at `rect` (figure fraction) and close it."""
+    """Write `fig` with a viridis colorbar of `norm` at `rect` (figure fraction) and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    norm : matplotlib.colors.Normalize
+        The range of the colour scale (the one the figure's time-coloured lines use).
+    rect : tuple of (float, float, float, float)
+        Left, bottom, width and height of the colorbar, as fractions of the figure.
+    label : str
+        The colorbar's label.
+    title : str
+        The figure's overall title.
+    path : pathlib.Path or str
+        The PNG file to write.
+    dpi : int
+        Resolution [dots per inch].
+
+    Returns
+    -------
+    pathlib.Path or str
+        `path`, as given.
+    """
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=fig.add_axes(rect), label=label)
     fig.suptitle(title, fontsize=11)
     fig.savefig(path, dpi=dpi)

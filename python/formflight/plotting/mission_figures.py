@@ -18,6 +18,29 @@ from formflight.plotting.hill_path_figures import hill_path  # noqa: E402
 
 
 def tracking_and_dv(history, phases, period_s, path: Path) -> Path:
+    """Tracking error and cumulative dV against time, in two panels.
+
+    Top: the deputy's distance from its reference [m] on a log scale (floored at 0.1 mm),
+    left blank over the maneuvers, which are shaded grey. Bottom: cumulative dV [m/s].
+    Time in orbits.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The mission's time history, columns of shape (N,): ``t_s`` [s], ``phase_row`` (each
+        record's summary row), ``tracking_error_m`` [m], ``dv_m_s`` [m/s].
+    phases : list of dict
+        The summary's phase rows; a ``"kind"`` other than ``"formation"`` is a maneuver.
+    period_s : float
+        The chief's orbital period [s], the time axis's unit.
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     t = history["t_s"] / period_s
     rows = np.asarray(history["phase_row"], dtype=float).astype(int)
     maneuver = np.isin(rows, [k for k, p in enumerate(phases) if p["kind"] != "formation"])
@@ -41,6 +64,27 @@ def tracking_and_dv(history, phases, period_s, path: Path) -> Path:
 
 
 def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
+    """GPS outages over the first orbits, against time in minutes.
+
+    The title gives the share of the whole run spent without GPS data.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s] and ``gps_available``
+        (1 with GPS data, 0 in an outage, a receiver's warm start included).
+    period_s : float
+        The chief's orbital period [s].
+    path : pathlib.Path
+        The PNG file to write.
+    orbits : float
+        How many orbits from the start to draw [-].
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     t = history["t_s"]
     m = t <= orbits * period_s
     fig, ax = plt.subplots(figsize=(9, 2.2))
@@ -69,6 +113,23 @@ def _formations(result) -> list[tuple[int, str, float]]:
 
 
 def all_figures(result, out_dir: Path) -> dict[str, Path]:
+    """Write every mission figure into `out_dir` (made if missing).
+
+    Parameters
+    ----------
+    result : MissionResult
+        A flown mission (`formflight.mission.run_mission`): its history, firing log, phase
+        rows, spec (for the formations' kind and separation) and ``config.period_s`` are read.
+    out_dir : pathlib.Path
+        Folder of the PNG files (a str is taken too).
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        ``"hill_path"``, ``"tracking_dv"``, ``"attitude_targets"`` and ``"outages"`` to
+        ``hill_path.png``, ``tracking_and_dv.png``, ``attitude_targets.png`` and
+        ``outage_timeline.png`` in `out_dir`.
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     h, c = result.history, result.config

@@ -100,13 +100,52 @@ _SCRIPT = """
 
 
 def script_json(obj, allow_nan: bool = False) -> str:
-    """JSON to place inside a <script> element (its text is not HTML-decoded, so only a
-    closing tag has to be kept out)."""
+    r"""JSON to place inside a <script> element (its text is not HTML-decoded, so only a
+    closing tag has to be kept out).
+
+    Parameters
+    ----------
+    obj : object
+        What to write; an object JSON does not know is written as its ``str``.
+    allow_nan : bool
+        Write NaN and infinities as ``NaN`` and ``Infinity`` (not strict JSON); when False
+        they raise ValueError.
+
+    Returns
+    -------
+    str
+        The JSON text, every ``</`` written ``<\/``.
+
+    Examples
+    --------
+    >>> from formflight.report.hill_viewer import script_json
+    >>> print(script_json({"name": "</script>", "n": 2}))
+    {"name": "<\/script>", "n": 2}
+    """
     return json.dumps(obj, allow_nan=allow_nan, default=str).replace("</", "<\\/")
 
 
 def viewer_html(history: dict, phases: list[dict], max_points: int = MAX_POINTS_PER_PHASE) -> str:
-    """The canvas, its phase boxes and its data (positions rounded to the millimetre)."""
+    """The canvas, its phase boxes and its data (positions rounded to the millimetre).
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s],
+        ``rel_pos_hill_{x,y,z}_m`` (the deputy relative to the chief, Hill frame) [m] and,
+        when present, ``phase_row`` (each record's summary row; all are row 0 without it).
+    phases : list of dict
+        The summary's phase rows; row k's ``"name"`` labels its box, and its records are
+        drawn in the k-th palette colour. A phase with no record is left out.
+    max_points : int
+        Points kept per phase, evenly spaced over its records.
+
+    Returns
+    -------
+    str
+        HTML: the phase boxes, a 1000 x 620 canvas, the data as a JSON script element and the
+        script that draws it.
+    """
     rows = np.asarray(history.get("phase_row", np.zeros(len(history["t_s"]))), dtype=float).astype(int)
     pos = np.column_stack([history[f"rel_pos_hill_{a}_m"] for a in "xyz"])
     out = []

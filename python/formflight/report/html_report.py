@@ -108,7 +108,35 @@ def _review(summary: dict, history: dict, firings: dict | None, scenario, out_di
 def write_report(path: Path, summary: dict, figures: dict[str, Path], history: dict, *,
                  firings: dict | None = None, scenario=None) -> Path:
     """Write the report atomically; `figures` maps a caption to a PNG file. With the
-    scenario (and the firing log) the review sections are written too."""
+    scenario (and the firing log) the review sections are written too.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The HTML file to write (a str is taken too); the review sections' figures are
+        written in its folder.
+    summary : dict
+        The run's summary (``summary.json``). A mission's (it has ``"phases"``) gives the
+        per-phase table against the paper, from ``"seed"``, ``"wall_time_s"``,
+        ``"optimization_time_s"``, ``"total_dv_m_s"`` and ``"dv_budget_m_s"``; a
+        station-keeping run's gives a table of those of its keys that the report knows.
+        Each of its ``"warnings"`` is printed; the whole is embedded as JSON.
+    figures : dict of str to pathlib.Path
+        Caption to PNG file, embedded in this order after the review sections.
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,), read by the review sections and the
+        3D Hill-frame path.
+    firings : dict of str to numpy.ndarray or None
+        The firing log, for the burn section; None is an empty log.
+    scenario : StationKeepingScenario or MissionScenario or None
+        The scenario run; None leaves the review sections and the 3D path out, with a
+        paragraph saying so.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     path = Path(path)
     mission = "phases" in summary
     name = html.escape(str(summary.get("scenario", "")))

@@ -24,7 +24,29 @@ NEES_PROBABILITY = 0.95
 
 def flatten(d: Any, prefix: str = "") -> dict[str, Any]:
     """Dotted keys of a nested dict/list (scenario-file spelling: `navigation.gps.rel_pos_sigma_m`,
-    `phases.3.formation.separation_m`)."""
+    `phases.3.formation.separation_m`).
+
+    A list is walked by index only when it holds a dict or a list; a list of plain values
+    (a vector such as a position) stays one leaf.
+
+    Parameters
+    ----------
+    d : object
+        Nested dicts and lists (a scenario's ``model_dump``), or a leaf value.
+    prefix : str
+        Put before every key: the path walked so far, ending with a dot when not empty.
+
+    Returns
+    -------
+    dict of str to object
+        Dotted key to leaf value.
+
+    Examples
+    --------
+    >>> from formflight.report.review_data import flatten
+    >>> flatten({"navigation": {"gps": {"rel_pos_sigma_m": 0.02}}, "phases": [{"orbits": 3}], "v": [1, 2]})
+    {'navigation.gps.rel_pos_sigma_m': 0.02, 'phases.0.orbits': 3, 'v': [1, 2]}
+    """
     out: dict[str, Any] = {}
     if isinstance(d, dict):
         for k, v in d.items():
@@ -38,7 +60,18 @@ def flatten(d: Any, prefix: str = "") -> dict[str, Any]:
 
 
 def non_default_settings(scenario) -> dict[str, Any]:
-    """Every setting of `scenario` whose value differs from the scenario model's default."""
+    """Every setting of `scenario` whose value differs from the scenario model's default.
+
+    Parameters
+    ----------
+    scenario : ScenarioBase
+        A loaded scenario (a pydantic model).
+
+    Returns
+    -------
+    dict of str to object
+        Dotted key in the scenario file's spelling (see `flatten`) to its value in JSON form.
+    """
     return {k: v for k, v in flatten(scenario.model_dump(mode="json", exclude_defaults=True)).items()
             if not (isinstance(v, dict) and not v)}
 
@@ -50,7 +83,22 @@ def _described(model, keys: tuple[str, ...], prefix: str) -> list[tuple[str, Any
 
 def noise_and_errors(scenario) -> list[tuple[str, Any, str]]:
     """(key, value, description) of every noise and error size the run drew from, and of the
-    two worlds (truth and onboard models)."""
+    two worlds (truth and onboard models).
+
+    Parameters
+    ----------
+    scenario : StationKeepingScenario or MissionScenario
+        The scenario run; its ``navigation`` (the mode, and the GPS and EKF settings unless
+        the mode is ``"perfect"``), ``thruster`` (magnitude and direction error sigmas, minimum
+        on-time), ``dynamics`` (gravity degree, drag, step) and ``truth`` are read when present.
+
+    Returns
+    -------
+    list of tuple of (str, object, str)
+        Dotted key, value and the field's description, in that order; the last row, key
+        ``"truth"``, gives the truth force model's settings, or says that the truth is the
+        onboard model when the scenario has none.
+    """
     rows: list[tuple[str, Any, str]] = []
     nav = getattr(scenario, "navigation", None)
     if nav is not None:
@@ -73,7 +121,19 @@ def noise_and_errors(scenario) -> list[tuple[str, Any, str]]:
 
 
 def caveats(scenario) -> list[str]:
-    """Conditions a reader must know before comparing the figures with a flight or a paper."""
+    """Conditions a reader must know before comparing the figures with a flight or a paper.
+
+    Parameters
+    ----------
+    scenario : StationKeepingScenario or MissionScenario
+        The scenario run: a ``truth`` of None (the truth world is the onboard model) and
+        perfect navigation each give a caveat.
+
+    Returns
+    -------
+    list of str
+        One sentence per caveat; empty when none applies.
+    """
     out = []
     if getattr(scenario, "truth", "absent") is None:
         out.append("The truth world is the onboard model ([dynamics] zonal gravity): the flight software "
@@ -99,6 +159,28 @@ class NavigationStats:
 
 
 def nees_bounds(dof: int = NEES_DOF, probability: float = NEES_PROBABILITY) -> tuple[float, float]:
+    """Two-sided, equal-tailed interval of the chi-square distribution holding `probability`
+    of the NEES samples of a consistent filter.
+
+    Parameters
+    ----------
+    dof : int
+        Degrees of freedom: the filter's state dimension (12: chief and deputy ECI position
+        and velocity).
+    probability : float
+        Probability inside the interval [-], between 0 and 1.
+
+    Returns
+    -------
+    tuple of (float, float)
+        Lower and upper bound [-].
+
+    Examples
+    --------
+    >>> from formflight.report.review_data import nees_bounds
+    >>> tuple(round(b, 3) for b in nees_bounds(12, 0.95))
+    (4.404, 23.337)
+    """
     from scipy.stats import chi2
 
     tail = 0.5 * (1.0 - probability)
@@ -106,7 +188,24 @@ def nees_bounds(dof: int = NEES_DOF, probability: float = NEES_PROBABILITY) -> t
 
 
 def navigation_stats(history: dict) -> NavigationStats | None:
-    """None when the run had no filter (perfect navigation records no sigma)."""
+    """Estimation error of the relative position against the filter's sigma, and NEES
+    consistency; None when the run had no filter (perfect navigation records no sigma).
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``est_err_rel_pos_eci_{x,y,z}_m``
+        (estimate minus truth, deputy minus chief) [m], ``est_sigma_rel_pos_eci_{x,y,z}_m``
+        (the filter's standard deviation) [m] and ``nees`` [-].
+
+    Returns
+    -------
+    NavigationStats or None
+        RMS error per ECI axis [m] and the fraction of samples within 3 sigma, over the
+        records whose error is finite and whose three sigmas are positive; the NEES mean and
+        the fraction inside `nees_bounds`, over the finite NEES samples (NaN when there is
+        none). None when no sigma column is recorded or none is positive.
+    """
     sig = np.column_stack([history.get(f"est_sigma_rel_pos_eci_{a}_m", np.zeros(0)) for a in AXES])
     if sig.size == 0 or not np.any(sig > 0):
         return None
@@ -125,7 +224,30 @@ def navigation_stats(history: dict) -> NavigationStats | None:
 
 
 def hill_axes(chief_pos: np.ndarray, chief_vel: np.ndarray) -> np.ndarray:
-    """(N, 3, 3) rows x radial, y = z x x, z along r x v: hill_from_eci per state."""
+    """(N, 3, 3) rows x radial, y = z x x, z along r x v: hill_from_eci per state.
+
+    Parameters
+    ----------
+    chief_pos : numpy.ndarray, shape (N, 3)
+        The chief's ECI position [m].
+    chief_vel : numpy.ndarray, shape (N, 3)
+        The chief's ECI velocity [m/s].
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, 3, 3)
+        Per state the rotation from ECI to the chief's Hill frame [-]: its rows are the Hill
+        unit vectors in ECI, so ``R @ v_eci`` gives a vector's Hill components.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from formflight.report.review_data import hill_axes
+    >>> hill_axes(np.array([[7.0e6, 0.0, 0.0]]), np.array([[0.0, 7.5e3, 0.0]]))[0]
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
+    """
     x = chief_pos / np.linalg.norm(chief_pos, axis=1, keepdims=True)
     h = np.cross(chief_pos, chief_vel)
     z = h / np.linalg.norm(h, axis=1, keepdims=True)
@@ -152,7 +274,30 @@ class BurnLog:
 
 def burn_log(history: dict, firings: dict, thrust_n: float) -> BurnLog:
     """The firing log in the chief's Hill frame (the true chief at the record the firing
-    started on); dV = thrust * on-time / mass at the start (nominal thrust magnitude)."""
+    started on); dV = thrust * on-time / mass at the start (nominal thrust magnitude).
+
+    The record a firing started on is the last one at or before its start time.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s],
+        ``chief_pos_eci_{x,y,z}_m`` [m], ``chief_vel_eci_{x,y,z}_m_s`` [m/s], ``mass_kg``
+        (the deputy's) [kg].
+    firings : dict of str to numpy.ndarray
+        The firing log, columns of shape (F,): ``t_start_s`` [s], ``on_time_s`` [s],
+        ``dir_eci_{x,y,z}`` (the thrust direction as fired, ECI) [-],
+        ``cmd_hill_{x,y,z}_m_s2`` (the commanded acceleration, Hill frame) [m/s^2] and,
+        when present, ``phase_row`` (the summary row of each firing; 0 when absent).
+    thrust_n : float
+        The thruster's nominal thrust [N].
+
+    Returns
+    -------
+    BurnLog
+        One row per firing (empty arrays when the log has none); the angle to the command
+        is NaN where the commanded acceleration is zero.
+    """
     t0 = np.asarray(firings.get("t_start_s", np.zeros(0)), dtype=float)
     n = t0.size
     if n == 0:
@@ -175,19 +320,50 @@ def burn_log(history: dict, firings: dict, thrust_n: float) -> BurnLog:
 
 
 def tracking_by_axis(history: dict) -> np.ndarray:
-    """(N, 3) deputy position minus reference in the Hill frame [m]."""
+    """(N, 3) deputy position minus reference in the Hill frame [m].
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``rel_pos_hill_{x,y,z}_m`` and
+        ``ref_pos_hill_{x,y,z}_m`` [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, 3)
+        Tracking error per Hill axis (x radial, y along-track, z orbit normal) [m].
+    """
     return np.column_stack([history[f"rel_pos_hill_{a}_m"] - history[f"ref_pos_hill_{a}_m"] for a in AXES])
 
 
 @dataclass
 class AxisRms:
+    """RMS tracking error per Hill axis of one formation [m], keyed by axis letter."""
+
     name: str
     rms_all_m: dict[str, float]         # over the whole formation
     rms_after_entry_m: dict[str, float]  # first orbit skipped (the summary's convention)
 
 
 def tracking_rms_by_axis(history: dict, formations: list[tuple[str, np.ndarray]], period_s: float) -> list[AxisRms]:
-    """Per formation (name, record mask): RMS per Hill axis over all of it and after its first orbit."""
+    """Per formation (name, record mask): RMS per Hill axis over all of it and after its first orbit.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s],
+        ``rel_pos_hill_{x,y,z}_m`` and ``ref_pos_hill_{x,y,z}_m`` [m].
+    formations : list of tuple of (str, numpy.ndarray)
+        Each formation's name and boolean mask over the records, shape (N,).
+    period_s : float
+        The chief's orbital period [s]: the span skipped after a formation's first record.
+
+    Returns
+    -------
+    list of AxisRms
+        One per formation with at least one record, in the given order; a formation shorter
+        than one orbit has its "after entry" RMS over all its records.
+    """
     e = tracking_by_axis(history)
     t = np.asarray(history["t_s"], dtype=float)
     out = []
@@ -203,5 +379,17 @@ def tracking_rms_by_axis(history: dict, formations: list[tuple[str, np.ndarray]]
 
 
 def vehicle(scenario) -> tuple[float, float, float]:
-    """(thrust [N], wet mass [kg], propellant [kg]) of the deputy."""
+    """(thrust [N], wet mass [kg], propellant [kg]) of the deputy.
+
+    Parameters
+    ----------
+    scenario : StationKeepingScenario or MissionScenario
+        The scenario run (``thruster.thrust_n``, ``deputy.wet_mass_kg``,
+        ``thruster.propellant_kg``).
+
+    Returns
+    -------
+    tuple of (float, float, float)
+        Thrust [N], wet mass [kg] and propellant mass at the start [kg].
+    """
     return float(scenario.thruster.thrust_n), float(scenario.deputy.wet_mass_kg), float(scenario.thruster.propellant_kg)

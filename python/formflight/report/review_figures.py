@@ -20,7 +20,32 @@ MAX_BUCKETS = 1500
 
 
 def envelope(t: np.ndarray, y: np.ndarray, buckets: int = MAX_BUCKETS) -> tuple[np.ndarray, np.ndarray]:
-    """Minimum and maximum of `y` per bucket of samples, in time order (NaN kept as gaps)."""
+    """Minimum and maximum of `y` per bucket of samples, in time order (NaN kept as gaps).
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (N,)
+        Sample times, in any unit (returned in the same).
+    y : numpy.ndarray, shape (N,)
+        Sample values.
+    buckets : int
+        Number of equal runs of samples; a series of at most ``2 * buckets`` samples is
+        returned unchanged.
+
+    Returns
+    -------
+    tuple of (numpy.ndarray, numpy.ndarray)
+        Times and values, each of shape (M,) with M <= 2 * buckets: per bucket its minimum
+        and maximum sample in time order, or, for a bucket with no finite value, NaN at its
+        first and last time.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from formflight.report.review_figures import envelope
+    >>> envelope(np.arange(8.0), np.array([0.0, 5.0, 1.0, 2.0, -3.0, 4.0, 0.0, 1.0]), buckets=2)
+    (array([0., 1., 4., 5.]), array([ 0.,  5., -3.,  4.]))
+    """
     n = t.size
     if n <= 2 * buckets:
         return t, y
@@ -56,6 +81,30 @@ def _save(fig, path: Path) -> Path:
 
 
 def navigation_figure(history: dict, period_s: float, path: Path) -> Path:
+    """Relative position estimation error per ECI axis against the filter's +-3 sigma, and
+    the NEES against its chi-square bounds.
+
+    Three panels of estimate minus truth (deputy minus chief) per ECI axis [cm] over the
+    filter's +-3 sigma band, each spanning 1.2 times the 99.5th percentile of both; a fourth
+    of the NEES [-] on a log scale with the `review_data.nees_bounds` interval (dashed) and
+    the expected mean (the 12 states). Time in orbits; every curve thinned by `envelope`.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s],
+        ``est_err_rel_pos_eci_{x,y,z}_m`` and ``est_sigma_rel_pos_eci_{x,y,z}_m`` [m],
+        ``nees`` [-].
+    period_s : float
+        The chief's orbital period [s], the time axis's unit.
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     t = history["t_s"] / period_s
     fig, ax = plt.subplots(4, 1, figsize=(9, 8.5), sharex=True)
     for k, a in enumerate(rd.AXES):
@@ -86,6 +135,28 @@ def navigation_figure(history: dict, period_s: float, path: Path) -> Path:
 
 
 def tracking_axes_figure(history: dict, maneuver: np.ndarray, period_s: float, path: Path) -> Path:
+    """Tracking error (deputy minus reference) per Hill axis against time, one panel per axis.
+
+    The error [m] is left blank over the maneuvers, which are shaded grey (no reference is
+    tracked there); time in orbits; curves thinned by `envelope`.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s],
+        ``rel_pos_hill_{x,y,z}_m`` and ``ref_pos_hill_{x,y,z}_m`` [m].
+    maneuver : numpy.ndarray of bool, shape (N,)
+        The records flown in a maneuver phase.
+    period_s : float
+        The chief's orbital period [s], the time axis's unit.
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     t = history["t_s"] / period_s
     e = rd.tracking_by_axis(history)
     e[maneuver] = np.nan
@@ -102,6 +173,32 @@ def tracking_axes_figure(history: dict, maneuver: np.ndarray, period_s: float, p
 
 def propellant_figure(history: dict, dry_mass_kg: float, dv_budget_m_s: float | None, period_s: float,
                       path: Path) -> Path:
+    """Propellant left and the deputy's mass, and cumulative dV against the budget, over time.
+
+    Top: propellant left (mass minus dry mass) [g], with the deputy's mass [kg] on the
+    right-hand axis. Bottom: cumulative dV [m/s]; the budget is drawn as a dashed line once
+    the dV used reaches 20 % of it, and otherwise named in the panel's title with the share
+    used. Time in orbits.
+
+    Parameters
+    ----------
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,): ``t_s`` [s], ``mass_kg`` (the
+        deputy's) [kg], ``dv_m_s`` (cumulative) [m/s].
+    dry_mass_kg : float
+        The deputy's mass without propellant [kg].
+    dv_budget_m_s : float or None
+        The dV budget [m/s]; None (or 0) shows no budget.
+    period_s : float
+        The chief's orbital period [s], the time axis's unit.
+    path : pathlib.Path
+        The PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     t = history["t_s"] / period_s
     fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     m = np.asarray(history["mass_kg"], dtype=float)

@@ -30,7 +30,28 @@ def _num(v, nd: int = 4) -> str:
 
 
 def table(head: list[str] | None, rows: list[list[str]], cls: str = "review") -> str:
-    """A table; head None: rows of (label, value) without a header row."""
+    """A table; head None: rows of (label, value) without a header row.
+
+    Parameters
+    ----------
+    head : list of str or None
+        Header cells (HTML, placed as given), or None for no header row.
+    rows : list of list of str
+        The body's cells, row by row (HTML, placed as given: escape text first).
+    cls : str
+        The table's class attribute (the page's style sheet knows "review" and "summary").
+
+    Returns
+    -------
+    str
+        The ``<table>`` element.
+
+    Examples
+    --------
+    >>> from formflight.report.review_sections import table
+    >>> table(["key", "value"], [["seed", "3"]])
+    '<table class="review"><thead><tr><th>key</th><th>value</th></tr></thead><tbody><tr><td>seed</td><td>3</td></tr></tbody></table>'
+    """
     if head is None:
         return f'<table class="{cls}"><tbody>' + "".join(
             "<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows) + "</tbody></table>"
@@ -40,17 +61,67 @@ def table(head: list[str] | None, rows: list[list[str]], cls: str = "review") ->
 
 
 def png(path: Path, alt: str) -> str:
+    """A PNG file embedded in the page (a base64 data URI), as a ``<figure>``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The PNG file to embed (read whole).
+    alt : str
+        The image's alternative text (escaped here).
+
+    Returns
+    -------
+    str
+        The ``<figure>`` element holding an ``<img class="figure">``, the class the page's
+        self-check counts.
+    """
     data = base64.b64encode(Path(path).read_bytes()).decode("ascii")
     return f'<figure><img class="figure" alt="{_e(alt)}" src="data:image/png;base64,{data}"></figure>'
 
 
 def section(sid: str, title: str, body: str) -> str:
+    """A review section: ``<section class="review">`` with its id, its heading and its body.
+
+    Parameters
+    ----------
+    sid : str
+        The element id, under which the page's self-check reports the section (placed as
+        given).
+    title : str
+        The heading's text (escaped here).
+    body : str
+        The section's HTML (placed as given).
+
+    Returns
+    -------
+    str
+        The ``<section>`` element.
+    """
     return f'<section class="review" id="{sid}"><h2>{_e(title)}</h2>{body}</section>'
 
 
 class RunView:
     """What the sections read: the history, the firing log, the summary's phase rows (a
-    station-keeping run is one formation phase), the scenario and the orbital period."""
+    station-keeping run is one formation phase), the scenario and the orbital period.
+
+    Also derived: each record's phase row and maneuver flag, the deputy's thrust, wet, dry
+    and propellant mass, and the dV budget (the summary's, else the scenario's, else the
+    rocket equation's from the propellant).
+
+    Parameters
+    ----------
+    summary : dict
+        The run's summary (``summary.json``): a mission's has ``"phases"``; a station-keeping
+        run's ``"separation_m"`` and ``"formation"`` name its one phase.
+    history : dict of str to numpy.ndarray
+        The run's time history, columns of shape (N,) (``phase_row`` gives each record's
+        summary row; all records are row 0 without it).
+    firings : dict of str to numpy.ndarray
+        The firing log (see `review_data.burn_log`).
+    scenario : StationKeepingScenario or MissionScenario
+        The scenario run.
+    """
 
     def __init__(self, summary: dict, history: dict, firings: dict, scenario):
         self.summary, self.history, self.firings, self.scenario = summary, history, firings, scenario
@@ -71,10 +142,35 @@ class RunView:
         self.dv_budget_m_s = budget
 
     def formations(self) -> list[tuple[str, np.ndarray]]:
+        """The formation phases and the records each was flown in.
+
+        Returns
+        -------
+        list of tuple of (str, numpy.ndarray)
+            Each formation phase's name and boolean mask over the records, shape (N,), in
+            phase order.
+        """
         return [(p["name"], self.rows == k) for k, p in enumerate(self.phases) if p["kind"] == "formation"]
 
 
 def provenance_section(v: RunView) -> str:
+    """The configuration and provenance section (id ``provenance``).
+
+    The formflight version, scenario, kind, seed, description and chief orbit (semi-major
+    axis [km], eccentricity, inclination [deg], period [s]); the caveats of
+    `review_data.caveats`; every setting that differs from the scenario defaults; and the
+    noise and error sizes of the truth and onboard models.
+
+    Parameters
+    ----------
+    v : RunView
+        The run.
+
+    Returns
+    -------
+    str
+        The section's HTML.
+    """
     import formflight
 
     sc, s = v.scenario, v.summary
@@ -94,6 +190,25 @@ def provenance_section(v: RunView) -> str:
 
 
 def navigation_section(v: RunView, out_dir: Path) -> str:
+    """The navigation performance section (id ``navigation``).
+
+    RMS relative position error per ECI axis [cm] and the share of samples inside the
+    filter's +-3 sigma, the NEES table (samples, mean, expected mean, chi-square bounds,
+    share inside) and the figure of `review_figures.navigation_figure`. With perfect
+    navigation a note says there is nothing to show, and no figure is written.
+
+    Parameters
+    ----------
+    v : RunView
+        The run.
+    out_dir : pathlib.Path
+        Folder the figure is written to, as ``review_navigation.png``.
+
+    Returns
+    -------
+    str
+        The section's HTML.
+    """
     st = rd.navigation_stats(v.history)
     if st is None:
         return section("navigation", "Navigation performance",
@@ -115,6 +230,24 @@ def navigation_section(v: RunView, out_dir: Path) -> str:
 
 
 def burn_section(v: RunView) -> str:
+    """The burns section (id ``burns``): the firing log in the chief's Hill frame.
+
+    The number of firings, total on-time [s] and nominal dV [m/s]; per phase the firings,
+    on-time [s], dV [m/s] and the median and largest angle between the thrust as fired and
+    the command [deg]; then a burn table of at most `MAX_BURN_ROWS` rows: every maneuver
+    burn, and formation firings evenly spread over the run in the rows left. A run with no
+    firing gets one sentence saying so.
+
+    Parameters
+    ----------
+    v : RunView
+        The run.
+
+    Returns
+    -------
+    str
+        The section's HTML.
+    """
     b = rd.burn_log(v.history, v.firings, v.thrust_n)
     if b.t_start_s.size == 0:
         return section("burns", "Burns", "<p>No firing in this run.</p>")
@@ -152,6 +285,24 @@ def burn_section(v: RunView) -> str:
 
 
 def tracking_section(v: RunView, out_dir: Path) -> str:
+    """The tracking error per Hill axis section (id ``tracking-axes``).
+
+    Per formation the RMS of deputy minus reference per Hill axis [m], after its first orbit
+    and over all of it (`review_data.tracking_rms_by_axis`), and the figure of
+    `review_figures.tracking_axes_figure`.
+
+    Parameters
+    ----------
+    v : RunView
+        The run.
+    out_dir : pathlib.Path
+        Folder the figure is written to, as ``review_tracking_axes.png``.
+
+    Returns
+    -------
+    str
+        The section's HTML.
+    """
     rms = rd.tracking_rms_by_axis(v.history, v.formations(), v.period_s)
     rows = [[_e(r.name)] + [_num(r.rms_after_entry_m[a], 4) for a in rd.AXES]
             + [_num(r.rms_all_m[a], 4) for a in rd.AXES] for r in rms]
@@ -165,6 +316,23 @@ def tracking_section(v: RunView, out_dir: Path) -> str:
 
 
 def propellant_section(v: RunView, out_dir: Path) -> str:
+    """The propellant and mass section (id ``propellant``).
+
+    Propellant at the start, used (wet mass minus the last recorded mass) and left [g], the
+    dV used and the dV budget [m/s], and the figure of `review_figures.propellant_figure`.
+
+    Parameters
+    ----------
+    v : RunView
+        The run.
+    out_dir : pathlib.Path
+        Folder the figure is written to, as ``review_propellant.png``.
+
+    Returns
+    -------
+    str
+        The section's HTML.
+    """
     m = np.asarray(v.history["mass_kg"], dtype=float)
     used = v.wet_kg - float(m[-1])
     rows = [["propellant at the start [g]", f"{1000 * v.prop_kg:.2f}"], ["propellant used [g]", f"{1000 * used:.3f}"],
