@@ -44,14 +44,14 @@ fn cluster_formation_design<'py>(
             }
         }
     }
-    let d = PyDict::new_bound(py);
+    let d = PyDict::new(py);
     d.set_item("states", states_to_py(py, &states))?;
     let r = design.rates;
     d.set_item("rates", (r.omega, r.kappa, r.nu))?;
     d.set_item("size_m", design.size_m)?;
     d.set_item(
         "ei_separation_m",
-        PyArray1::from_vec_bound(py, sep).reshape([n, n])?,
+        PyArray1::from_vec(py, sep).reshape([n, n])?,
     )?;
     Ok(d)
 }

@@ -43,8 +43,8 @@ fn cluster_collision_monte_carlo<'py>(
         geometries,
         draws,
     };
-    let c = py.allow_threads(|| mc.run(seed)).map_err(to_py_err)?;
-    let d = PyDict::new_bound(py);
+    let c = py.detach(|| mc.run(seed)).map_err(to_py_err)?;
+    let d = PyDict::new(py);
     d.set_item("unsafe_total", c.unsafe_total)?;
     d.set_item("unsafe_passed", c.unsafe_passed)?;
     d.set_item("safe_total", c.safe_total)?;

@@ -8,7 +8,7 @@ use crate::error::{require_positive, FfError, FfResult};
 use crate::relative::Mat6;
 use crate::rng::{stream, Component};
 use crate::State6;
-use rand::Rng;
+use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 
 /// Encounters counted: true closest approach within this many keep-out radii.
@@ -87,14 +87,14 @@ impl CollisionMonteCarlo {
                     "fewer close encounters (too few found)",
                 ));
             }
-            let x0 = rng.gen_range(-300.0..300.0);
+            let x0 = rng.random_range(-300.0..300.0);
             let a = State6::new(
                 x0,
-                rng.gen_range(500.0..3000.0),
-                rng.gen_range(-300.0..300.0),
-                rng.gen_range(-0.3..0.3),
-                -2.0 * w * x0 + rng.gen_range(-1.0..0.2),
-                rng.gen_range(-0.3..0.3),
+                rng.random_range(500.0..3000.0),
+                rng.random_range(-300.0..300.0),
+                rng.random_range(-0.3..0.3),
+                -2.0 * w * x0 + rng.random_range(-1.0..0.2),
+                rng.random_range(-0.3..0.3),
             );
             let b = State6::zeros();
             let truth = clearance(
