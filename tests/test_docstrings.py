@@ -19,8 +19,6 @@ EXEMPT_UNTIL_CONFIG_SPINE_MERGE = (
     "formflight.maneuvers",
     "formflight.runners",
     "formflight.scenario.station_keeping",
-    # Being edited on another branch; its docstrings come with that change.
-    "formflight.plotting.cluster_figures",
 )
 
 

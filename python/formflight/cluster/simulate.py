@@ -124,14 +124,29 @@ class ClusterResults:
         return np.max(np.abs(nn / self.spacing_m - 1.0), axis=1)
 
     def orbit_period_s(self) -> float:
-        """The lead's orbital period from its angular rate at the start, 2 pi r^2 / |r x v|
-        [s] (exact for a circular orbit, under J2 too, where the two-body period is not)."""
+        """The lead's orbital period from its angular rate at the start.
+
+        2 pi r^2 / |r x v|: exact for a circular orbit, under J2 too, where the two-body
+        period is not.
+
+        Returns
+        -------
+        float
+            The period [s].
+        """
         s = self.states[0, self.lead]
         return float(2.0 * np.pi * (s[:3] @ s[:3]) / np.linalg.norm(np.cross(s[:3], s[3:])))
 
     def dv_per_orbit_m_s(self) -> np.ndarray:
-        """(M, N) |dv| each satellite spent in each whole orbit of the lead (the period of
-        `orbit_period_s`, counted from t = 0) [m/s]; M = 0 for runs under one orbit."""
+        """The |dv| each satellite spent in each whole orbit of the lead.
+
+        Orbits are of the period of `orbit_period_s`, counted from t = 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            (M, N) dV per orbit and satellite [m/s]; M = 0 for runs under one orbit.
+        """
         period = self.orbit_period_s()
         m = int(self.t_s[-1] // period + 1e-9)
         cum = np.vstack([np.zeros(self.n_satellites), self.dv_cum_m_s])

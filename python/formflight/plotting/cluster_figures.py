@@ -28,8 +28,30 @@ def _paper_field_gradient_per_km(r_km: np.ndarray) -> np.ndarray:
 
 def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m: float | None = None,
                       continuation_ratio: float | None = None) -> Path:
-    """Fig. 1: the field of one satellite (negative values shown as zero, as the paper
-    does), and the gradient against distance compared with the paper's constants."""
+    """Fig. 1: the field of one satellite and its gradient against distance.
+
+    Negative values are shown as zero, as the paper does; the gradient is compared with the
+    paper's constants.
+
+    Parameters
+    ----------
+    spacing_m : float
+        Spacing d of the formation [m].
+    keep_out_m : float
+        Keep-out radius [m].
+    path : str or pathlib.Path
+        The image file to write.
+    ridge_length_m : float, optional
+        Length of the field's ridge [m] (default: from the spacing).
+    continuation_ratio : float, optional
+        The run's continuation ratio of the field beyond the ridge; without it the stretched
+        curve is left out.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     d = spacing_m
     n = 241
@@ -84,9 +106,27 @@ def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m:
 
 
 def plot_field_cluster(res: ClusterResults, path, chaser: int | None = None, row: int = -1) -> Path:
-    """Fig. 2: the net field of the other satellites seen by `chaser` at history row
-    `row`, in the chaser's orbit plane (chaser at the origin, green), with the final
-    target (highest peak on the grid, red) and the peak the chaser climbs to (orange)."""
+    """Fig. 2: the net field of the other satellites seen by a chaser.
+
+    In the chaser's orbit plane (chaser at the origin, green), with the final target (the
+    highest peak on the grid, red) and the peak the chaser climbs to (orange).
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    path : str or pathlib.Path
+        The image file to write.
+    chaser : int, optional
+        Index of the chaser (default: the first that is not the lead).
+    row : int
+        History row shown.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     cfg = res
     i = chaser if chaser is not None else next(j for j in range(cfg.n_satellites) if j != cfg.lead)
@@ -136,7 +176,20 @@ def plot_field_cluster(res: ClusterResults, path, chaser: int | None = None, row
 
 
 def plot_distances(res: ClusterResults, path) -> Path:
-    """Pairwise distances (log scale) with the spacing and keep-out, and dV over time."""
+    """Pairwise distances (log scale) with the spacing and keep-out, and dV over time.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    path : str or pathlib.Path
+        The image file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     cfg = res
     D = res.pairwise_distances()
@@ -169,15 +222,52 @@ def plot_distances(res: ClusterResults, path) -> Path:
 
 
 def detection_time_s(res: ClusterResults, watcher: int) -> float | None:
-    """First time at which `watcher`'s guard ignores a satellite [s]; None if never."""
+    """First time at which `watcher`'s guard ignores a satellite.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run with a failed satellite.
+    watcher : int
+        Index of the watching chaser.
+
+    Returns
+    -------
+    float or None
+        The time [s]; None if the guard never excluded a satellite.
+    """
     rows = np.flatnonzero(res.ignored_count[:, watcher] > 0)
     return float(res.t_s[rows[0]]) if rows.size else None
 
 
 def plot_failure_both_ways(blind: ClusterResults, guarded: ClusterResults, path, watcher: int = 1) -> Path:
-    """The failed-satellite case both ways: the watching chaser's distance to the lead
-    and to the failed satellite, and its cumulative dV, when it follows the failed one
-    blindly and when its guard detects and excludes it (the detection time marked)."""
+    """The failed-satellite case both ways.
+
+    The watching chaser's distance to the lead and to the failed satellite, and its
+    cumulative dV, when it follows the failed one blindly and when its guard detects and
+    excludes it (the detection time marked).
+
+    Parameters
+    ----------
+    blind : ClusterResults
+        The run without the guard.
+    guarded : ClusterResults
+        The same run with the guard.
+    path : str or pathlib.Path
+        The image file to write.
+    watcher : int
+        Index of the watching chaser.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        When either run has no `[failure]` table.
+    """
     plt = _plt()
     f = guarded.failure
     if f is None or blind.failure is None:
@@ -213,8 +303,24 @@ def plot_failure_both_ways(blind: ClusterResults, guarded: ClusterResults, path,
 
 
 def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Path:
-    """Fig. 4 as a GIF: the satellites in ECI (x, y of the orbit plane, km) beside their
-    positions relative to the lead in the lead's Hill frame (km)."""
+    """Fig. 4 as a GIF: the satellites in ECI beside their positions in the lead's Hill frame.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    path : str or pathlib.Path
+        The .gif file to write.
+    frames : int
+        Frames of the animation.
+    fps : int
+        Frames per second.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     from matplotlib.animation import PillowWriter
 
@@ -281,6 +387,22 @@ def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Pa
 
 
 def write_all(res: ClusterResults, out_dir, animation_frames: int = 30) -> list[Path]:
+    """Every cluster figure of a run.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    out_dir : str or pathlib.Path
+        Directory of the figures.
+    animation_frames : int
+        Frames of the ECI animation (0: none).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     out = Path(out_dir)
     cfg = res
     files = [plot_field_single(cfg.spacing_m, cfg.keep_out_m, out / "field_single.png", cfg.ridge_length_m,

@@ -217,9 +217,15 @@ class ClusterScenario(ScenarioBase):
         return list(_core.cluster_initial_states(self.core_json(), int(seed))[1])
 
     def formation_design(self) -> dict:
-        """The `[formation]` design for the lead's listed start: `states` (N, 6) ECI starts on
-        the designed relative orbits [m, m/s], `rates` (omega, kappa, nu) [rad/s], `size_m`,
-        and `ei_separation_m` (N, N), each pair's smallest radial/cross-track distance [m]."""
+        """The `[formation]` design for the lead's listed start.
+
+        Returns
+        -------
+        dict
+            `states` (N, 6) ECI starts on the designed relative orbits [m, m/s], `rates`
+            (omega, kappa, nu) [rad/s], `size_m` [m], and `ei_separation_m` (N, N), each
+            pair's smallest radial/cross-track distance [m].
+        """
         from formflight import _core
 
         return dict(_core.cluster_formation_design(self.core_json()))
