@@ -13,7 +13,7 @@ from formflight import _core
 from formflight.cli.main import app
 from formflight.runners.fiona_runner import lqr_gain_of
 from formflight.scenario import Gnc, RelativeState, StationKeepingScenario
-from formflight.scenario.station_keeping import Handoff
+from formflight.scenario.station_keeping import Deputy, Handoff
 from pydantic import BaseModel
 from toml_writer import to_toml
 from typer.testing import CliRunner
@@ -29,6 +29,34 @@ def test_regression_pin_station_keeping_through_the_core_config():
     r = ff.run(_short_sk(), seed=3)
     assert r.summary["dv_m_s"] == 0.005978909154860233
     assert r.summary["firings"] == len(r.firings["t_start_s"])
+
+
+def test_regression_pin_hand_off_through_the_core_config():
+    # Pinned from the run before the hand-off's simulation was built from the core config
+    # (the then FionaConfig path gave the same bits): 700 m along-track off the 1000 m
+    # ATO, 4 orbits, seed 0; one hand-off at the start.
+    sc = ff.load("sk_ato1000").model_copy(update={
+        "orbits": 4, "deputy": Deputy(initial=RelativeState(rel_pos_hill_y_m=700.0))})
+    r = ff.run(sc, seed=0)
+    assert r.summary["handoffs"] == 1 and r.details["handoffs"][0]["t_s"] == 0.0
+    assert r.summary["dv_m_s"] == 0.08260493421197057
+
+
+def test_a_gcrf_chief_reaches_the_simulation_as_given():
+    # The state a source resolves to is the simulation's start, bit for bit (no round
+    # trip through elements): the first history row is the file's state.
+    x = [7.0e6, 0.0, 0.0, 0.0, -1.05e3, 7.47e3]  # ~620 km, i ~ 98 deg
+    keys = ("pos_gcrf_x_m", "pos_gcrf_y_m", "pos_gcrf_z_m", "vel_gcrf_x_m_s", "vel_gcrf_y_m_s", "vel_gcrf_z_m_s")
+    sc = StationKeepingScenario(orbits=2, chief={"gcrf": dict(zip(keys, x))}, handoff=Handoff(enabled=False))
+    assert sc.to_core()["chief"]["gcrf"]["epoch_utc"].startswith("2010-01-01T00:00:00")
+    h = ff.run(sc).history
+    cols = [f"chief_{q}_eci_{a}_{u}" for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"]
+    assert [float(h[c][0]) for c in cols] == x
+
+
+def test_hand_off_rule_lives_in_the_core():
+    with pytest.raises(ValueError, match=r"handoff\.max_transfer_orbits.*>= transfer_orbits \(2\)"):
+        StationKeepingScenario(handoff=Handoff(transfer_orbits=2.0, max_transfer_orbits=1.5))
 
 
 def test_the_pwm_rule_lives_once_and_names_the_file_key():

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import formflight as ff
 import numpy as np
 import pytest
-from formflight.fiona.station_keeping import run_station_keeping
-from formflight.runners.fiona_runner import fiona_config
 from formflight.scenario import StationKeepingScenario
 from formflight.scenario.loader import ScenarioError, validate_scenario
+from formflight.scenario.station_keeping import Handoff
+from formflight.scenario.truth import Truth
 
 POINT_MASS = dict(gravity_degree=0, gravity_order=0, sun=False, moon=False, drag="none", srp=False)
 
@@ -21,23 +22,20 @@ def test_a_point_mass_truth_flies_like_the_point_mass_dynamics():
     # The truth world's field cut to its central term, evaluated in ITRF at the scenario
     # epoch, against the [dynamics] point mass in GCRF: the same physics by two paths (a
     # point mass does not see the Earth's orientation), with the controller on.
-    base = StationKeepingScenario(orbits=2, dynamics={"gravity_degree": 1})
-    cut = StationKeepingScenario(orbits=2, dynamics={"gravity_degree": 1}, truth=POINT_MASS)
-    a = run_station_keeping(fiona_config(base, seed=0), orbits=2, settle_orbits=0.0)
-    b = run_station_keeping(fiona_config(cut, seed=0), orbits=2, settle_orbits=0.0)
-    assert a.error is None and b.error is None
+    base = StationKeepingScenario(orbits=2, dynamics={"gravity_degree": 1}, handoff=Handoff(enabled=False))
+    cut = base.model_copy(update={"truth": Truth(**POINT_MASS)})
+    a, b = ff.run(base), ff.run(cut)
     assert np.abs(_positions(a) - _positions(b)).max() < 1e-4
 
 
 def test_full_truth_changes_the_flight_and_keeps_the_onboard_model():
     full = StationKeepingScenario(orbits=2, truth={})
-    cfg = fiona_config(full, seed=0)
-    assert cfg.truth["gravity_degree"] == 20 and cfg.truth["area_model"] == "cube"
-    assert cfg.truth["epoch"] == full.epoch and cfg.truth["duration_s"] > full.orbits * 5000
-    assert cfg.onboard_gravity_degree == 6  # the flight software keeps J2..J6
-    a = run_station_keeping(fiona_config(StationKeepingScenario(orbits=2), seed=0), orbits=2, settle_orbits=0.0)
-    b = run_station_keeping(cfg, orbits=2, settle_orbits=0.0)
-    assert b.error is None
+    core = full.to_core()
+    # The truth table reaches the core under the file's keys, beside the sky's.
+    assert core["truth"]["gravity_degree"] == 20 and core["truth"]["area_model"] == "cube"
+    assert core["epoch"] == full.epoch and core["time_scale"] == "UTC"
+    assert core["dynamics"]["gravity_degree"] == 6  # the flight software keeps J2..J6
+    a, b = ff.run(StationKeepingScenario(orbits=2)), ff.run(full)
     # 20 x 20 tesserals, Sun, Moon, drag and SRP move the chief by metres to kilometres in an orbit.
     d = np.abs(_positions(a) - _positions(b))[:, 3:].max()
     assert 1.0 < d < 5e3, d

@@ -9,6 +9,7 @@ mod convert;
 mod py_astro;
 mod py_cluster;
 mod py_config;
+mod py_config_sim;
 mod py_environment;
 mod py_formation;
 mod py_gnss;
@@ -28,6 +29,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_cluster::register(m)?;
     py_simulation::register(m)?;
     py_config::register(m)?;
+    py_config_sim::register(m)?;
     py_maneuvers::register(m)?;
     py_gnss::register(m)?;
     py_environment::register(m)?;

@@ -9,7 +9,7 @@ use formflight_core::FfError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-fn parse<T: serde::de::DeserializeOwned>(what: &str, json: &str) -> PyResult<T> {
+pub(crate) fn parse<T: serde::de::DeserializeOwned>(what: &str, json: &str) -> PyResult<T> {
     serde_json::from_str(json).map_err(|e| {
         to_py_err(FfError::invalid(
             what,

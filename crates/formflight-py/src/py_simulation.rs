@@ -15,6 +15,16 @@ pub struct PySimulation {
     phases_flown: usize,
 }
 
+impl PySimulation {
+    /// A simulation built elsewhere (from a scenario's core configuration).
+    pub fn from_sim(sim: FormationSim) -> Self {
+        PySimulation {
+            sim,
+            phases_flown: 0,
+        }
+    }
+}
+
 #[pymethods]
 impl PySimulation {
     #[new]

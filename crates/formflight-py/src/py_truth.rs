@@ -1,13 +1,10 @@
 //! The `[truth]` table as the core's truth world (formflight.scenario.truth.Truth).
 
 use crate::convert::to_py_err;
-use formflight_core::dynamics::{
-    AreaModel, DragModel, SurfaceCoefficients, TruthForceConfig, TruthForces, TruthWorld,
-};
+use formflight_core::config::truth::TruthTable;
+use formflight_core::dynamics::TruthWorld;
 use formflight_core::real_world::EnvironmentConfig;
-use formflight_core::FfError;
 use pyo3::prelude::*;
-use std::sync::Arc;
 
 #[derive(FromPyObject, Clone)]
 #[pyo3(from_item_all)]
@@ -37,66 +34,31 @@ pub struct PyTruthConfig {
 }
 
 impl PyTruthConfig {
+    /// The core's `[truth]` table and sky from these keys (the one builder of the world).
     pub fn world(&self) -> PyResult<TruthWorld> {
-        let drag = match self.drag.as_str() {
-            "none" => DragModel::None,
-            "harris_priester" => DragModel::HarrisPriester {
-                exponent: self.harris_priester_exponent,
-            },
-            "exponential" => DragModel::ExponentialTable,
-            other => {
-                return Err(to_py_err(FfError::invalid(
-                    "truth.drag",
-                    other,
-                    "\"none\", \"harris_priester\" or \"exponential\"",
-                )))
-            }
-        };
-        let area = match self.area_model.as_str() {
-            "cube" => AreaModel::cube(self.cube_edge_m).map_err(to_py_err)?,
-            "cannonball" => AreaModel::Cannonball {
-                area_m2: self.area_m2,
-            },
-            other => {
-                return Err(to_py_err(FfError::invalid(
-                    "truth.area_model",
-                    other,
-                    "\"cube\" or \"cannonball\"",
-                )))
-            }
-        };
-        let forces = TruthForces::build(TruthForceConfig {
+        let table = TruthTable {
             gravity_degree: self.gravity_degree,
             gravity_order: self.gravity_order,
             sun: self.sun,
             moon: self.moon,
-            drag,
+            drag: self.drag.parse().map_err(to_py_err)?,
+            harris_priester_exponent: self.harris_priester_exponent,
             srp: self.srp,
             shadow: self.shadow,
-            area,
-            surface: SurfaceCoefficients {
-                drag_coefficient: self.drag_coefficient,
-                reflectivity_coefficient: self.reflectivity_coefficient,
-                specular_reflectivity: self.specular_reflectivity,
-                diffuse_reflectivity: self.diffuse_reflectivity,
-            },
-        })
-        .map_err(to_py_err)?;
-        formflight_core::error::require_positive("truth.chief_mass_kg", self.chief_mass_kg)
-            .map_err(to_py_err)?;
-        // The real sky at the scenario's epoch: IAU 2006/2000A Earth orientation with the
-        // EOP file (zeros by default), the Sun and Moon series.
-        let provider = EnvironmentConfig {
+            area_model: self.area_model.parse().map_err(to_py_err)?,
+            cube_edge_m: self.cube_edge_m,
+            area_m2: self.area_m2,
+            drag_coefficient: self.drag_coefficient,
+            reflectivity_coefficient: self.reflectivity_coefficient,
+            specular_reflectivity: self.specular_reflectivity,
+            diffuse_reflectivity: self.diffuse_reflectivity,
+            chief_mass_kg: self.chief_mass_kg,
+        };
+        let sky = EnvironmentConfig {
             epoch: self.epoch.clone(),
             time_scale: self.time_scale.clone(),
             eop_file: self.eop_file.clone(),
-        }
-        .build(self.duration_s)
-        .map_err(to_py_err)?;
-        Ok(TruthWorld {
-            forces: Arc::new(forces),
-            provider: Arc::new(provider),
-            chief_mass_kg: self.chief_mass_kg,
-        })
+        };
+        table.world(&sky, self.duration_s).map_err(to_py_err)
     }
 }

@@ -13,11 +13,11 @@ from typing import cast
 import numpy as np
 
 from formflight import Gravity, _core
-from formflight.errors import SimulationStopped
+from formflight.errors import InputError, SimulationStopped
+from formflight.fiona.handoff import fly_supervised_formation
 from formflight.fiona.lqr import paper_gain
 from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
-from formflight.fiona.station_keeping import run_station_keeping
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
 from formflight.mission import spec as mspec
@@ -25,6 +25,7 @@ from formflight.runners import Result, figures_wanted, register, report_progress
 from formflight.runners.chief_start import chief_start
 from formflight.scenario import station_keeping as sk
 from formflight.scenario.chief_sources import source_of
+from formflight.scenario.common import EARTH_MU_M3_S2
 
 _CHIEF = [f"chief_{q}_eci_{a}_{u}" for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"]
 _DEPUTY = [c.replace("chief_", "deputy_") for c in _CHIEF]
@@ -85,35 +86,87 @@ def _ephemerides(out: Path, history: dict) -> None:
     write_ephemerides(out, t, {"chief": chief, "deputy": deputy})
 
 
+def _chief_elements(sc: sk.SpacecraftScenario) -> tuple[float, float]:
+    """(semi-major axis [m], eccentricity [-]) of the chief at the start: its elements, or
+    the osculating ones of the state its source gives (as the core computes them)."""
+    if source_of(sc.chief) is None:
+        return sc.chief.semi_major_axis_m(), sc.chief.e
+    o = chief_start(sc, Gravity.egm2008(sc.dynamics.gravity_degree))
+    return o.a_m, o.e
+
+
 def lqr_gain_of(sc: sk.SpacecraftScenario) -> list[float]:
-    """The LQR gain (row-major (3, 6)) of the scenario's weights at the chief's mean motion."""
+    """The LQR gain of the scenario's `[lqr]` weights at the chief's mean motion.
+
+    Parameters
+    ----------
+    sc : StationKeepingScenario or MissionScenario
+        The scenario; its chief gives the mean motion n = sqrt(mu / a^3) [rad/s].
+
+    Returns
+    -------
+    list of float, length 18
+        The (3, 6) gain, row-major, from the Hill relative state [m, m/s] to the commanded
+        acceleration [m/s^2].
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> len(lqr_gain_of(ff.load("sk_pco100")))
+    18
+    """
     q = sc.lqr
-    k = paper_gain(sc.chief.mean_motion_rad_s(), 1.0, q.r_scale, q.q_pos_scale, q.q_vel_scale)
+    a_m, _ = _chief_elements(sc)
+    n = sc.chief.mean_motion_rad_s() if source_of(sc.chief) is None else math.sqrt(EARTH_MU_M3_S2 / a_m**3)
+    k = paper_gain(n, 1.0, q.r_scale, q.q_pos_scale, q.q_vel_scale)
     return [float(v) for v in k.reshape(-1)]
 
 
 def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int = 0) -> Result:
-    """Fly a station-keeping scenario in memory (the core builds the run from `to_core()`)."""
+    """Fly a station-keeping scenario in memory.
+
+    The core builds the simulation from the scenario's `to_core()` (its truth world, the
+    chief from its elements or its source's GCRF state, the hand-off ratio); with
+    `[handoff]` enabled the sequencer of `formflight.fiona.handoff` plans the corrections
+    between its phases.
+
+    Parameters
+    ----------
+    sc : StationKeepingScenario
+        The scenario.
+    seed, run : int
+        Random streams: the campaign seed and the run's index in it.
+
+    Returns
+    -------
+    Result
+        The summary (dV [m/s], tracking errors [m], propellant [kg], ...), the history and
+        firing tables, and the phase summary in `details`.
+
+    Raises
+    ------
+    SimulationStopped
+        A run that could not go on (a spacecraft below the surface, a correction the
+        thruster cannot make), with the records up to the stop in `.partial`.
+    """
     report_progress(0, 1, f"{sc.orbits} orbits of station keeping")
-    if sc.handoff.options() is None and sc.truth is None and source_of(sc.chief) is None:
-        out = _core.run_station_keeping_config(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
-        s = out["phases"][0]
-        chief_e = sc.chief.e
-        history, firings = out["history"], out["firings"]
-    else:
-        # The hand-off sequencer (fiona/handoff.py), the [truth] world and a chief started
-        # from a TLE, a GCRF state or an OEM/OPM still fly through the station-keeping API's
-        # own configuration.
-        cfg = fiona_config(sc, seed, run)
-        chief_e = cfg.e
-        r = run_station_keeping(cfg, sc.formation.spec(), sc.orbits,
-                                navigation=navigation_config(sc),
-                                initial_rel_hill=None if sc.deputy.initial is None else list(sc.deputy.initial.vector()),
-                                handoff=sc.handoff.options())
-        if r.error:
-            raise _stopped(r.error, {"history": r.history, "firings": r.firings, "summary": r.summary})
-        s, history, firings = r.summary, r.history, r.firings
+    sim, phase = _core.station_keeping_simulation(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
+    options = sc.handoff.options()
+    try:
+        if options is None:
+            s = sim.run_phase(phase)
+        else:
+            s = _fly_with_handoffs(sc, sim, phase, seed, run, options)
+    except SimulationStopped as exc:
+        raise exc.with_partial(_partial(sim, {})) from None
+    except InputError:
+        raise
+    except ValueError as exc:
+        # A correction the planner found no way to make: the run stops there.
+        raise _stopped(str(exc), _partial(sim, {})) from exc
+    history, firings = sim.records()
     report_progress(1, 1, "writing results")
+    _, chief_e = _chief_elements(sc)
     summary = {
         "formation": sc.formation.kind, "separation_m": sc.formation.separation_m,
         "reference": sc.formation.resolved_reference(chief_e), "orbits": sc.orbits,
@@ -125,6 +178,26 @@ def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int =
         "handoffs": len(s.get("handoffs", [])),
     }
     return Result("station_keeping", summary, history, firings, details=s)
+
+
+def _fly_with_handoffs(sc: sk.StationKeepingScenario, sim, phase: dict, seed: int, run: int, options: dict) -> dict:
+    """The configuration's phase flown by the hand-off sequencer; its summary with the
+    propellant and on-time of the whole run."""
+    # The planner reads its settings (thruster, timing, onboard model) from the FIONA
+    # settings of the same scenario; the simulation is the core configuration's.
+    planning = fiona_config(sc, seed, run)
+    s = fly_supervised_formation(sim, planning, sc.formation.spec(), phase["duration_s"], phase["settle_s"],
+                                 start_on_reference=phase["start_on_reference"], **options).as_dict()
+    _, firings = sim.records()
+    s["propellant_kg"] = sc.deputy.wet_mass_kg - float(sim.mass_kg())
+    s["on_time_s"] = float(np.sum(firings.get("on_time_s", [])))
+    return s
+
+
+def _partial(sim, summary: dict) -> dict:
+    """What a stopped run keeps: its records up to the stop."""
+    history, firings = sim.records()
+    return {"history": history, "firings": firings, "summary": summary}
 
 
 def _stopped(message: str, partial: dict) -> SimulationStopped:

@@ -11,7 +11,13 @@ from pydantic import Field
 
 from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.scenario.base import ScenarioBase
-from formflight.scenario.chief_sources import Chief, default_chief
+from formflight.scenario.chief_sources import (
+    Chief,
+    default_chief,
+    scenario_epoch_utc,
+    source_of,
+    source_state_gcrf,
+)
 from formflight.scenario.common import (
     ChiefOrbit,
     Dynamics,
@@ -32,16 +38,29 @@ CANX45_PROPELLANT_KG = 7.0 * (1.0 - math.exp(-14.22 / (35.0 * STANDARD_GRAVITY_M
 # itself is the core's, config/spacecraft.rs).
 PWM_STABILITY_LIMIT_S = 155.0
 
-# The tables of a chief-deputy scenario that the core configuration reads.
-SPACECRAFT_TABLES = ("chief", "dynamics", "deputy", "thruster", "gnc", "attitude", "lqr", "navigation")
+# The tables and keys of a chief-deputy scenario that the core configuration reads.
+SPACECRAFT_TABLES = ("chief", "dynamics", "deputy", "thruster", "gnc", "attitude", "lqr", "navigation", "truth",
+                     "handoff", "epoch", "time_scale", "eop_file")
+_GCRF_KEYS = ("pos_gcrf_x_m", "pos_gcrf_y_m", "pos_gcrf_z_m", "vel_gcrf_x_m_s", "vel_gcrf_y_m_s", "vel_gcrf_z_m_s")
 
 
-
-def _without_chief_sources(d: dict) -> dict:
-    """The core reads the chief's elements; a chief started from a TLE, a GCRF state or a
-    CCSDS file is flown through the station-keeping API (runners/fiona_runner.py)."""
+def _chief_elements_only(d: dict) -> dict:
+    """The tables with the chief's elements only (the cross-key checks: a source's state
+    is resolved, and checked, by formflight.scenario.chief_sources)."""
     d["chief"] = {k: v for k, v in d["chief"].items() if k in ChiefOrbit.model_fields}
     return d
+
+
+def _with_resolved_chief(sc: SpacecraftScenario, d: dict) -> dict:
+    """The tables with a source-given chief (TLE, GCRF state, OEM/OPM) as the GCRF state it
+    resolves to at the scenario epoch, under the `[chief.gcrf]` keys."""
+    d = _chief_elements_only(d)
+    if source_of(sc.chief) is not None:
+        epoch_utc = scenario_epoch_utc(sc)
+        x = source_state_gcrf(sc.chief, epoch_utc)
+        d["chief"]["gcrf"] = {**{k: float(v) for k, v in zip(_GCRF_KEYS, x)}, "epoch_utc": epoch_utc}
+    return d
+
 
 class Deputy(Strict):
     """The thrusting spacecraft."""
@@ -158,11 +177,6 @@ class Handoff(Strict):
         "Longest window a correction the thrust cannot make in transfer_orbits may be widened to [orbits]."))
     max_handoffs: Whole = Field(3, ge=0, le=100, description="Hand-offs per formation phase, at most [-].")
 
-    def problems(self, path: str) -> Iterator[Problem]:
-        if self.max_transfer_orbits < self.transfer_orbits:
-            yield Problem(join(path, "max_transfer_orbits"), self.max_transfer_orbits,
-                          f">= transfer_orbits ({self.transfer_orbits:g})")
-
     def options(self) -> dict | None:
         """Keyword arguments of `fly_supervised_formation`, or None when disabled."""
         if not self.enabled:
@@ -198,13 +212,28 @@ class SpacecraftScenario(ScenarioBase):
         "Delta-v budget for the warning [m/s]; default: the rocket equation of thruster.propellant_kg (14.22 m/s)."))
 
     def to_core(self) -> dict:
-        """The core configuration of this scenario (`formflight._core`), keys as in the file."""
-        return _without_chief_sources(self.model_dump(include=set(SPACECRAFT_TABLES)))
+        """The core configuration of this scenario, keys as in the file.
+
+        Returns
+        -------
+        dict
+            The tables the core's configuration of this kind reads (`config/spacecraft.rs`,
+            `config/formation.rs`), a chief given by a TLE, a GCRF state or an OEM/OPM as
+            the GCRF state [m, m/s] it gives at the scenario epoch (`chief.gcrf`).
+
+        Examples
+        --------
+        >>> import formflight as ff
+        >>> ff.load("sk_pco100").to_core()["gnc"]["pwm_period_s"]
+        65.0
+        """
+        return _with_resolved_chief(self, self.model_dump(include=set(SPACECRAFT_TABLES)))
 
     def problems(self, path: str) -> Iterator[Problem]:
         # The rules across keys live in the core (config/spacecraft.rs); the chief's own
         # are reported by its table.
-        yield from core_problems(SpacecraftScenario.to_core(self), path, skip="chief.")
+        tables = _chief_elements_only(self.model_dump(include=set(SPACECRAFT_TABLES)))
+        yield from core_problems(tables, path, skip="chief.")
 
 
 class StationKeepingScenario(SpacecraftScenario):
@@ -215,7 +244,9 @@ class StationKeepingScenario(SpacecraftScenario):
     orbits: Whole = Field(50, ge=2, le=100_000, description="Chief orbital periods to simulate [-]; the first is settling time.")
 
     def to_core(self) -> dict:
-        return _without_chief_sources(self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"}))
+        """The core's station-keeping configuration: the spacecraft tables, `formation`
+        and `orbits` (see `SpacecraftScenario.to_core`)."""
+        return _with_resolved_chief(self, self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"}))
 
 
 class SeparationPhase(Strict):

@@ -10,12 +10,11 @@ scenario's `epoch` (docs/models/truth_and_onboard_models.md).
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from typing import Literal
 
 from pydantic import Field
 
-from formflight.scenario.common import Problem, Real, Strict, Whole, join
+from formflight.scenario.common import Real, Strict, Whole
 
 # Highest degree of the EGM2008 coefficients shipped in the core.
 EGM2008_MAX_DEGREE = 70
@@ -42,13 +41,7 @@ class Truth(Strict):
     diffuse_reflectivity: Real = Field(0.2, ge=0, le=1, description="Facet diffuse reflectivity [-].")
     chief_mass_kg: Real = Field(6.5, gt=0, le=10_000, description="Chief mass (the chief does not thrust) [kg].")
 
-    def problems(self, path: str) -> Iterator[Problem]:
-        if self.gravity_order > self.gravity_degree:
-            yield Problem(join(path, "gravity_order"), self.gravity_order,
-                          f"<= gravity_degree ({self.gravity_degree})")
-        if self.specular_reflectivity + self.diffuse_reflectivity > 1.0:
-            yield Problem(join(path, "specular_reflectivity"), self.specular_reflectivity,
-                          f"specular + diffuse <= 1 (diffuse_reflectivity is {self.diffuse_reflectivity:g})")
+    # The rules across its keys are the core's (config/truth.rs), asked by the scenario.
 
     def core_dict(self) -> dict:
         """The plain dict the core's truth config is built from."""

@@ -3,16 +3,16 @@
 
 use super::spacecraft::{NavigationMode, SpacecraftConfig};
 use crate::actuators::{PwmSettings, ThrusterSettings};
-use crate::astro::constants::{EGM2008_GM_M3_S2, EGM2008_RADIUS_M};
-use crate::astro::kepler::KeplerElements;
+use crate::astro::constants::EGM2008_GM_M3_S2;
 use crate::control::Lqr;
-use crate::dynamics::{Atmosphere, Drag, ForceModel, Gravity};
+use crate::dynamics::{Atmosphere, Drag, ForceModel, Gravity, TruthWorld};
 use crate::error::{FfError, FfResult};
 use crate::guidance::ReferenceModel;
 use crate::nav::ekf::EkfTuning;
 use crate::nav::gps::GpsNoise;
 use crate::nav::outages::OutageSettings;
 use crate::nav::{ControlState, GpsEkfNavigation, NavSettings};
+use crate::real_world::EnvironmentConfig;
 use crate::relative::references::Formation;
 use crate::sim::formation_config::{FormationConfig, FormationSegment};
 use crate::sim::formation_sim::FormationSim;
@@ -84,8 +84,15 @@ impl FormationTable {
         }
     }
 
-    /// The core segment that holds this formation for `duration_s`.
-    pub fn segment(&self, e: f64, duration_s: f64, start_on_reference: bool) -> FormationSegment {
+    /// The core segment that holds this formation for `duration_s`, handing off at a
+    /// command of `handoff_ratio` times the PWM authority.
+    pub fn segment(
+        &self,
+        e: f64,
+        duration_s: f64,
+        start_on_reference: bool,
+        handoff_ratio: f64,
+    ) -> FormationSegment {
         FormationSegment {
             formation: self.kind.into(),
             d_m: self.separation_m,
@@ -93,8 +100,7 @@ impl FormationTable {
             reference: self.reference_model(e),
             duration_s,
             start_on_reference,
-            // Scenarios with hand-offs fly through the station-keeping API (runners/fiona_runner.py).
-            handoff_saturation_ratio: f64::INFINITY,
+            handoff_saturation_ratio: handoff_ratio,
         }
     }
 }
@@ -129,29 +135,36 @@ impl SpacecraftConfig {
         ))
     }
 
-    /// The chief's ECI state at the start [m, m/s].
+    /// The chief's inertial state at the start [m, m/s].
     pub fn chief_state0(&self) -> FfResult<State6> {
-        let c = &self.chief;
-        let el = KeplerElements {
-            a_m: c.semi_major_axis_m(),
-            e: c.e,
-            inc: c.inc_deg.to_radians(),
-            raan: c.raan_deg.to_radians(),
-            argp: c.argp_deg.to_radians(),
-            nu: c.nu_deg.to_radians(),
-        };
-        el.validate(EGM2008_RADIUS_M)?;
-        Ok(el.to_cartesian(EGM2008_GM_M3_S2))
+        self.chief.state0()
     }
 
-    /// The simulation's run-wide settings.
-    pub fn formation_config(&self, inputs: &RunInputs) -> FfResult<FormationConfig> {
+    /// The `[truth]` world over a run of `duration_s` [s] (None: the zonal truth).
+    pub fn truth_world(&self, duration_s: f64) -> FfResult<Option<TruthWorld>> {
+        let sky = EnvironmentConfig {
+            epoch: self.epoch.clone(),
+            time_scale: self.time_scale.clone(),
+            eop_file: self.eop_file.clone(),
+        };
+        self.truth
+            .as_ref()
+            .map(|t| t.world(&sky, duration_s))
+            .transpose()
+    }
+
+    /// The simulation's run-wide settings; a `[truth]` world tabulated over
+    /// `world_duration_s` [s].
+    pub fn formation_config(
+        &self,
+        inputs: &RunInputs,
+        world_duration_s: f64,
+    ) -> FfResult<FormationConfig> {
         self.validate()?;
         let (truth, onboard) = self.force_models()?;
         let (g, a, t) = (&self.gnc, &self.attitude, &self.thruster);
         Ok(FormationConfig {
-            // A [truth] world is not yet part of this configuration (see fiona_runner.py).
-            truth_world: None,
+            truth_world: self.truth_world(world_duration_s)?,
             truth_model: truth,
             onboard_model: onboard,
             step_s: self.dynamics.step_s,
@@ -228,10 +241,17 @@ impl SpacecraftConfig {
         })
     }
 
-    /// The simulation from the chief's start state and the deputy's (`rel_hill0` in the
-    /// chief's Hill frame; None: on the chief, to be placed on the reference).
-    pub fn build(&self, inputs: &RunInputs, nav_horizon_s: f64) -> FfResult<FormationSim> {
-        let cfg = self.formation_config(inputs)?;
+    /// The simulation from the chief's start state and the deputy's (`deputy.initial` in
+    /// the chief's Hill frame; None: on the chief, to be placed on the reference), random
+    /// outages drawn over `nav_horizon_s` [s], the truth world tabulated over
+    /// `world_duration_s` [s].
+    pub fn build(
+        &self,
+        inputs: &RunInputs,
+        nav_horizon_s: f64,
+        world_duration_s: f64,
+    ) -> FfResult<FormationSim> {
+        let cfg = self.formation_config(inputs, world_duration_s)?;
         let c0 = self.chief_state0()?;
         let d0 = match &self.deputy.initial {
             None => c0,
@@ -251,6 +271,15 @@ impl SpacecraftConfig {
                 FormationSim::with_navigator(cfg, c0, d0, Box::new(nav))
             }
         }
+    }
+
+    /// The span the truth world's sky is tabulated over for a run of `orbits` orbits: one
+    /// orbit more [s].
+    pub fn world_duration_s(&self, orbits: f64) -> f64 {
+        // As 2 pi sqrt(a^3 / mu), operation for operation, so the table's span is the one
+        // the scenario layer computed before the truth went through this configuration.
+        let a = self.chief.semi_major_axis_m();
+        (orbits + 1.0) * (2.0 * std::f64::consts::PI * (a.powf(3.0) / EGM2008_GM_M3_S2).sqrt())
     }
 
     /// A whole number of record periods covering `orbits` [s]: the segment ends on the
@@ -286,6 +315,13 @@ struct StationKeepingTables {
     attitude: super::spacecraft::Attitude,
     lqr: super::spacecraft::Lqr,
     navigation: super::spacecraft::Navigation,
+    #[serde(default)]
+    truth: Option<super::truth::TruthTable>,
+    handoff: super::truth::HandoffTable,
+    epoch: String,
+    time_scale: String,
+    #[serde(default)]
+    eop_file: Option<String>,
     formation: FormationTable,
     orbits: u32,
 }
@@ -303,6 +339,11 @@ impl TryFrom<StationKeepingTables> for StationKeepingConfig {
                 attitude: t.attitude,
                 lqr: t.lqr,
                 navigation: t.navigation,
+                truth: t.truth,
+                handoff: t.handoff,
+                epoch: t.epoch,
+                time_scale: t.time_scale,
+                eop_file: t.eop_file,
             },
             formation: t.formation,
             orbits: t.orbits,
@@ -320,7 +361,8 @@ impl StationKeepingConfig {
             .map_err(|e| FfError::invalid("config", e, "a station-keeping scenario"))
     }
 
-    /// The simulation and the one phase it flies.
+    /// The simulation and the one phase it flies. The phase ends early when the command
+    /// exceeds the hand-off ratio (`[handoff]`); the correction is the sequencer's.
     pub fn build(&self, inputs: &RunInputs) -> FfResult<(FormationSim, Phase)> {
         let sc = &self.spacecraft;
         if self.orbits < 1 {
@@ -332,11 +374,18 @@ impl StationKeepingConfig {
         }
         let period = sc.chief.period_s();
         let duration = sc.duration_s(self.orbits as f64);
-        let sim = sc.build(inputs, duration + OUTAGE_MARGIN_ORBITS * period)?;
+        let sim = sc.build(
+            inputs,
+            duration + OUTAGE_MARGIN_ORBITS * period,
+            sc.world_duration_s(self.orbits as f64),
+        )?;
         let phase = Phase::StationKeeping {
-            segment: self
-                .formation
-                .segment(sc.chief.e, duration, sc.deputy.initial.is_none()),
+            segment: self.formation.segment(
+                sc.chief.eccentricity(),
+                duration,
+                sc.deputy.initial.is_none(),
+                sc.handoff.segment_ratio(),
+            ),
             settle_s: SETTLE_ORBITS * period,
         };
         Ok((sim, phase))

@@ -3,8 +3,10 @@
 //! `validate()` (the one home of the rules across keys) and turned into the simulation by
 //! `build()`.
 
+pub mod chief;
 pub mod formation;
 pub mod spacecraft;
+pub mod truth;
 
 pub use formation::{RunInputs, StationKeepingConfig};
 pub use spacecraft::SpacecraftConfig;

@@ -6,7 +6,6 @@
 //! `problems()` is the one home of the rules that join several keys (e.g. the PWM period
 //! a whole multiple of the GNC period); single-key ranges are the scenario models'.
 
-use crate::astro::constants::{EGM2008_GM_M3_S2, EGM2008_RADIUS_M};
 use crate::error::FfError;
 use serde::Deserialize;
 
@@ -20,37 +19,7 @@ pub const MAX_APOGEE_ALTITUDE_M: f64 = 2000e3;
 /// Semi-major axis altitude when a file gives neither `altitude_m` nor `a_m` [m].
 pub const DEFAULT_ALTITUDE_M: f64 = 650e3;
 
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ChiefOrbit {
-    pub altitude_m: Option<f64>,
-    pub a_m: Option<f64>,
-    pub e: f64,
-    pub inc_deg: f64,
-    pub raan_deg: f64,
-    pub argp_deg: f64,
-    pub nu_deg: f64,
-}
-
-impl ChiefOrbit {
-    pub fn semi_major_axis_m(&self) -> f64 {
-        match (self.a_m, self.altitude_m) {
-            (Some(a), _) => a,
-            (None, h) => EGM2008_RADIUS_M + h.unwrap_or(DEFAULT_ALTITUDE_M),
-        }
-    }
-
-    /// Keplerian period of the osculating semi-major axis [s].
-    pub fn period_s(&self) -> f64 {
-        2.0 * std::f64::consts::PI / self.mean_motion_rad_s()
-    }
-
-    /// Mean motion [rad/s].
-    pub fn mean_motion_rad_s(&self) -> f64 {
-        // powf, not powi: the same libm pow the scenario layer's `a**3` uses.
-        (EGM2008_GM_M3_S2 / self.semi_major_axis_m().powf(3.0)).sqrt()
-    }
-}
+pub use super::chief::ChiefOrbit;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -195,6 +164,15 @@ pub struct SpacecraftConfig {
     pub attitude: Attitude,
     pub lqr: Lqr,
     pub navigation: Navigation,
+    /// The simulated world's forces (None: the `[dynamics]` zonal model, the onboard one).
+    #[serde(default)]
+    pub truth: Option<super::truth::TruthTable>,
+    pub handoff: super::truth::HandoffTable,
+    /// Where the run sits in time: the file's `epoch`, `time_scale` and `eop_file`.
+    pub epoch: String,
+    pub time_scale: String,
+    #[serde(default)]
+    pub eop_file: Option<String>,
 }
 
 /// `k` a whole number >= 1, to a relative tolerance of 1e-9 (periods given in seconds).
@@ -202,12 +180,12 @@ fn whole_multiple(k: f64) -> bool {
     (k - k.round()).abs() <= 1e-9 * k.max(1.0) && k.round() >= 1.0
 }
 
-fn problem(field: &str, value: f64, allowed: String) -> FfError {
+pub(super) fn problem(field: &str, value: f64, allowed: String) -> FfError {
     FfError::invalid(field, fmt_value(value), &allowed)
 }
 
 /// A value as the scenario layer prints it (Python's repr of a float).
-fn fmt_value(v: f64) -> String {
+pub(super) fn fmt_value(v: f64) -> String {
     if v.is_finite() && v == v.trunc() && v.abs() < 1e16 {
         format!("{v:.1}")
     } else {
@@ -216,59 +194,9 @@ fn fmt_value(v: f64) -> String {
 }
 
 /// A period as the messages print it (Python's `:g`).
-fn g(v: f64) -> String {
+pub(super) fn g(v: f64) -> String {
     let s = format!("{v}");
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
-}
-
-impl ChiefOrbit {
-    pub fn problems(&self) -> Vec<FfError> {
-        let mut out = Vec::new();
-        if let (Some(_), Some(a)) = (self.altitude_m, self.a_m) {
-            out.push(problem(
-                "chief.a_m",
-                a,
-                "only one of altitude_m and a_m".into(),
-            ));
-            return out;
-        }
-        if self.e >= 1.0 {
-            out.push(problem(
-                "chief.e",
-                self.e,
-                "0 <= e < 1 (closed orbits only)".into(),
-            ));
-            return out;
-        }
-        let a = self.semi_major_axis_m();
-        let (key, value) = match self.a_m {
-            Some(v) => ("chief.a_m", Some(v)),
-            None => ("chief.altitude_m", self.altitude_m),
-        };
-        let perigee = a * (1.0 - self.e) - EGM2008_RADIUS_M;
-        let apogee = a * (1.0 + self.e) - EGM2008_RADIUS_M;
-        let shown = |v: Option<f64>| v.map(fmt_value).unwrap_or_else(|| "None".into());
-        if perigee < MIN_PERIGEE_ALTITUDE_M {
-            out.push(FfError::invalid(
-                key,
-                shown(value),
-                &format!(
-                    "perigee altitude >= {MIN_PERIGEE_ALTITUDE_M:.0} m above the surface \
-                     (this orbit's perigee altitude is {perigee:.0} m)"
-                ),
-            ));
-        } else if apogee > MAX_APOGEE_ALTITUDE_M {
-            out.push(FfError::invalid(
-                key,
-                shown(value),
-                &format!(
-                    "apogee altitude <= {MAX_APOGEE_ALTITUDE_M:.0} m, the LEO range the force \
-                     models suit (this orbit's apogee altitude is {apogee:.0} m)"
-                ),
-            ));
-        }
-        out
-    }
 }
 
 impl Gps {
@@ -300,6 +228,10 @@ impl SpacecraftConfig {
     pub fn problems(&self) -> Vec<FfError> {
         let mut out = self.chief.problems();
         out.extend(self.navigation.gps.problems());
+        if let Some(t) = &self.truth {
+            out.extend(t.problems());
+        }
+        out.extend(self.handoff.problems());
         let gn = &self.gnc;
         let (pwm, gnc) = (gn.pwm_period_s, gn.gnc_period_s);
         if pwm >= PWM_STABILITY_LIMIT_S && !gn.allow_unstable_pwm {
@@ -413,7 +345,10 @@ mod tests {
                     "warm_start_s": 30.0, "tie_to_slews": false, "slew_threshold_deg": 30.0},
             "ekf": {"chief_accel_noise_m_s2_per_sqrt_hz": 1e-8, "deputy_accel_noise_m_s2_per_sqrt_hz": 1e-8,
                     "burn_error_sigma_frac": 0.01, "measurement_noise_scale": 1.0,
-                    "initial_pos_sigma_m": 1.0, "initial_vel_sigma_m_s": 0.01, "propagator_step_s": 5.0}}
+                    "initial_pos_sigma_m": 1.0, "initial_vel_sigma_m_s": 0.01, "propagator_step_s": 5.0}},
+        "handoff": {"enabled": true, "saturation_ratio": 2.0, "transfer_orbits": 2.0,
+                    "max_transfer_orbits": 3.0, "max_handoffs": 3},
+        "epoch": "2010-01-01T00:00:00", "time_scale": "UTC", "eop_file": null
     }"#;
 
     fn canx45() -> SpacecraftConfig {
@@ -457,6 +392,9 @@ mod tests {
         let mut c = canx45();
         c.navigation.gps.outages_per_orbit_min = 60;
         assert_eq!(fields(&c), ["navigation.gps.outages_per_orbit_max"]);
+        let mut c = canx45();
+        c.handoff.max_transfer_orbits = 1.5; // shorter than the 2-orbit first window
+        assert_eq!(fields(&c), ["handoff.max_transfer_orbits"]);
     }
 
     #[test]
