@@ -11,9 +11,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+import formflight as ff
 import numpy as np
 import pytest
-from formflight.fiona import FionaConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -37,6 +37,14 @@ def short_mission(tmp_path_factory):
     return proc, out, None
 
 
+def test_regression_pin_mission_through_the_core_config(short_mission):
+    # Pinned from the run before the mission's simulation was built from the core config
+    # (the then FionaConfig/MissionSpec path gave the same history, bit for bit): the
+    # 2-orbit canx45, seed 0.
+    _, out, _ = short_mission
+    assert json.loads((out / "summary.json").read_text())["total_dv_m_s"] == 0.4748124652144162
+
+
 def test_summary_structure_and_bounds(short_mission):
     r, out, _ = short_mission
     s = json.loads((out / "summary.json").read_text())
@@ -58,7 +66,7 @@ def test_summary_structure_and_bounds(short_mission):
     assert s["total_dv_m_s"] == pytest.approx(dv_sum, rel=1e-9)
     assert s["total_dv_m_s"] < s["dv_budget_m_s"] == pytest.approx(14.22, abs=0.01)
     # Propellant and dV agree through the rocket equation.
-    m0 = FionaConfig().wet_mass_kg
+    m0 = ff.load("canx45").deputy.wet_mass_kg
     dv_rocket = 35.0 * 9.80665 * math.log(m0 / (m0 - s["propellant_used_kg"]))
     assert s["total_dv_m_s"] == pytest.approx(dv_rocket, rel=1e-6)
 

@@ -3,7 +3,7 @@
 
 use crate::convert::to_py_err;
 use crate::py_simulation::PySimulation;
-use formflight_core::config::{RunInputs, StationKeepingConfig};
+use formflight_core::config::{MissionConfig, RunInputs, StationKeepingConfig};
 use formflight_core::guidance::ReferenceModel;
 use formflight_core::relative::references::Formation;
 use formflight_core::sim::phases::Phase;
@@ -66,7 +66,28 @@ fn station_keeping_simulation<'py>(
     Ok((PySimulation::from_sim(sim), phase_dict(py, &phase)?))
 }
 
+/// The simulation a mission configuration (its scenario's `to_core()` as JSON) builds;
+/// the mission sequencer flies its phases one at a time.
+#[pyfunction]
+fn mission_simulation(
+    config_json: &str,
+    seed: u64,
+    run: u64,
+    lqr_gain: Vec<f64>,
+) -> PyResult<PySimulation> {
+    let cfg: MissionConfig = crate::py_config::parse("config", config_json)?;
+    let inputs = RunInputs {
+        seed,
+        run,
+        lqr_gain,
+    };
+    Ok(PySimulation::from_sim(
+        cfg.build(&inputs).map_err(to_py_err)?,
+    ))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(station_keeping_simulation, m)?)?;
+    m.add_function(wrap_pyfunction!(mission_simulation, m)?)?;
     Ok(())
 }

@@ -18,7 +18,7 @@ def write_mission_outputs(result, out_dir: str | Path) -> dict[str, Path]:
     summary = result.summary()
     files = {"summary": write_json(out / "summary.json", summary)}
     meta = {"frame_eci": "Earth-centred inertial", "frame_hill": "chief Hill frame: x radial, z orbit normal, y = z x x",
-            "scenario": result.spec.name}
+            "scenario": result.scenario.name or "mission"}
     files["history"] = write_table(out / "history.parquet", result.history, metadata=meta)
     files["firings"] = write_table(out / "firings.parquet", result.firings, metadata=meta)
     figs = all_figures(result, out)

@@ -3,6 +3,7 @@ phase to phase; each maneuver is planned from the states at its start."""
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -11,13 +12,12 @@ import numpy as np
 
 from formflight import _core
 from formflight.errors import SimulationStopped
-from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 from formflight.gravity import STANDARD_GRAVITY_M_S2
-from formflight.mission.spec import (
+from formflight.scenario.station_keeping import (
     FormationPhase,
-    MissionSpec,
+    MissionScenario,
     ReconfigurationPhase,
     SeparationPhase,
 )
@@ -25,11 +25,12 @@ from formflight.mission.spec import (
 
 @dataclass
 class MissionResult:
-    """Per-phase summary (`phases`), the whole time history and firing log, and totals."""
+    """Per-phase summary (`phases`), the whole time history and firing log, and totals.
+    `config` holds the timing and thruster settings the planner and the figures read."""
 
-    spec: MissionSpec
+    scenario: MissionScenario
+    seed: int
     config: FionaConfig
-    navigation: NavigationConfig | None
     phases: list
     history: dict
     firings: dict
@@ -47,8 +48,8 @@ class MissionResult:
 
     def summary(self) -> dict:
         return {
-            "scenario": self.spec.name,
-            "seed": self.config.seed,
+            "scenario": self.scenario.name or "mission",
+            "seed": self.seed,
             "phases": self.phases,
             "total_dv_m_s": self.total_dv_m_s,
             "propellant_used_kg": self.propellant_used_kg,
@@ -94,30 +95,69 @@ def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> floa
     return math.floor(0.5 * (a + b) / gnc_period_s) * gnc_period_s
 
 
-def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation: NavigationConfig | None = None, *,
-                progress=None, planner=None, midcourse: bool = True,
-                dv_budget_m_s: float | None = None, handoff: dict | None = None) -> MissionResult:
-    """Fly `spec`. `navigation` None flies perfect navigation; pass NavigationConfig() for
-    the paper's GPS/EKF. `progress(k, n, name)` is called before each phase. `planner`
-    replaces the maneuver planner (a callable (config, chief, deputy, target, method) ->
-    plan with `.burns` and `.duration_s`), e.g. to reuse plans optimized once. `handoff`
-    (keyword arguments of `fly_supervised_formation`) lets each formation phase hand an
-    error too large for the LQR to a planned correction; None leaves it to the LQR."""
-    config = FionaConfig() if config is None else config
+def _next_formation(phases: list, k: int):
+    """The formation of the phase after the k-th (the scenario's checks make it a
+    formation phase)."""
+    nxt = phases[k + 1]
+    assert isinstance(nxt, FormationPhase), "a maneuver leads into a formation phase"
+    return nxt.formation
+
+
+def _method(phase: SeparationPhase | ReconfigurationPhase) -> str:
+    return "optimized" if phase.optimize else "baseline"
+
+
+def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, planner=None,
+                midcourse: bool = True) -> MissionResult:
+    """Fly a mission scenario in one simulation built by the core from `to_core()`.
+
+    Parameters
+    ----------
+    scenario : MissionScenario
+        The phases (separation, formations, reconfigurations) and the spacecraft tables;
+        its `[handoff]` lets each formation phase hand an error too large for the LQR to
+        a planned correction, its `dv_budget_m_s` sets the budget warning.
+    seed : int
+        Seed of the random streams (GPS noise, outages, thrust errors).
+    progress : callable, optional
+        `progress(k, n, name)`, called before each phase.
+    planner : callable, optional
+        Replaces the maneuver planner: `(config, chief, deputy, target, method,
+        duration_s=, deputy_mass_kg=) -> plan` with `.burns`, `.duration_s` and
+        `.to_phase()` (e.g. to reuse plans optimized once).
+    midcourse : bool
+        Allow the mid-course re-plan of optimized transfers (each phase's
+        `midcourse_correction` too).
+
+    Returns
+    -------
+    MissionResult
+        The per-phase rows, the records, the total dV [m/s], propellant [kg] and timings.
+
+    Raises
+    ------
+    SimulationStopped
+        A run that could not go on; `.partial` holds the records and rows so far.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> r = run_mission(ff.load("canx45"), seed=0)  # doctest: +SKIP
+    """
+    from formflight.runners.fiona_runner import fiona_config, lqr_gain_of
+
+    # The planner's settings (timing, thruster, onboard model) until it reads the core's.
+    config = fiona_config(scenario, seed)
     if planner is None:
         from formflight.maneuvers import plan_reconfiguration as planner
     period = config.period_s
-    total_s = sum(p.orbits for p in spec.phases if isinstance(p, FormationPhase)) * period + 8 * period
-    cfg = config.core_dict()
-    if navigation is not None:
-        cfg["navigation"] = navigation.core_dict(period, total_s)
-    chief0 = config.chief_state0()
-    sim = _core.FormationSimulation(cfg, chief0, chief0.copy())
+    handoff = scenario.handoff.options()
+    sim = _core.mission_simulation(json.dumps(scenario.to_core()), int(seed), 0, lqr_gain_of(scenario))
     rows: list[dict] = []
     plans: list = []
     warnings: list[str] = []
     t_sim = t_opt = c_sim = c_opt = 0.0
-    phases = list(spec.phases)
+    phases = list(scenario.phases)
     n_phase = len(phases)
 
     sim_phase_row = []  # summary row of each phase the core flies
@@ -148,7 +188,7 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
     def maneuver(name, kind, target, method, phase, orbits_extra=0.0):
         dur = math.ceil(phase.transfer_orbits * period / config.gnc_period_s) * config.gnc_period_s
         p = plan(target, method, duration_s=dur)
-        use_mc = midcourse and getattr(phase, "midcourse", True) and method == "optimized"
+        use_mc = midcourse and getattr(phase, "midcourse_correction", True) and method == "optimized"
         t_mc = _midcourse_time(p, config.gnc_period_s) if use_mc else None
         if t_mc is None:
             s = fly(p.to_phase())
@@ -178,36 +218,39 @@ def run_mission(spec: MissionSpec, config: FionaConfig | None = None, navigation
             fly(dict(kind="separation", dv_chief_hill_m_s=[0.0, at, normal], dv_deputy_hill_m_s=[0.0, -at, -normal]))
             coast = math.ceil(p.coast_orbits * period / config.record_period_s) * config.record_period_s
             fly(dict(kind="coast", duration_s=coast))
-            maneuver(p.name, "separation", phases[k + 1].formation, p.method, p, orbits_extra=coast / period)
+            maneuver(p.name, "separation", _next_formation(phases, k).spec(), _method(p), p,
+                     orbits_extra=coast / period)
         elif isinstance(p, FormationPhase):
             duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
             if handoff is None:
-                s = fly(formation_phase(p.formation, config.e, duration, period, False))
+                s = fly(formation_phase(p.formation.spec(), config.e, duration, period, False))
             else:
                 from formflight.fiona.handoff import fly_supervised_formation
 
-                s = fly_supervised_formation(sim, config, p.formation, duration, period, fly=fly,
+                s = fly_supervised_formation(sim, config, p.formation.spec(), duration, period, fly=fly,
                                              **handoff).as_dict()
                 warnings.extend(f"{p.name}: station keeping handed a {h['saturation_ratio']:.1f}x saturated error "
                                 f"to a planned correction at t = {h['t_s']:.0f} s ({h['dv_m_s']:.4f} m/s)"
                                 for h in s["handoffs"])
             rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"], s["max_tracking_error_m"]))
         elif isinstance(p, ReconfigurationPhase):
-            a, b = phases[k - 1].formation, phases[k + 1].formation
+            b = _next_formation(phases, k)
+            prev = phases[k - 1]
+            a = prev.formation if isinstance(prev, FormationPhase) else b
             name = p.name or f"{a.kind.upper()} -> {b.kind.upper()}"
-            maneuver(name, "reconfiguration", b, p.method, p)
+            maneuver(name, "reconfiguration", b.spec(), _method(p), p)
     history, firings = sim.records()
     # The summary row each record belongs to (a separation spans three core phases).
     lookup = np.asarray(sim_phase_row, dtype=float)
     history["phase_row"] = lookup[history["phase_index"].astype(int)]
     firings["phase_row"] = lookup[firings["phase_index"].astype(int)]
-    budget = dv_budget_from_propellant(config) if dv_budget_m_s is None else float(dv_budget_m_s)
+    budget = dv_budget_from_propellant(config) if scenario.dv_budget_m_s is None else float(scenario.dv_budget_m_s)
     total = float(sim.dv_m_s())
     if total > budget:
         warnings.append(f"total dV {total:.3f} m/s exceeds the dV budget {budget:.3f} m/s")
     if float(sim.mass_kg()) <= config.wet_mass_kg - config.propellant_kg + 1e-9:
         warnings.append("the deputy ran out of propellant: thrusting stopped before the mission ended")
-    return MissionResult(spec=spec, config=config, navigation=navigation, phases=rows, history=history, firings=firings,
+    return MissionResult(scenario=scenario, seed=int(seed), config=config, phases=rows, history=history, firings=firings,
                          total_dv_m_s=total, propellant_used_kg=config.wet_mass_kg - float(sim.mass_kg()),
                          dv_budget_m_s=budget, wall_time_s=t_sim, optimization_time_s=t_opt, plans=plans,
                          warnings=warnings, simulation_cpu_s=c_sim, optimization_cpu_s=c_opt)

@@ -16,11 +16,9 @@ from formflight import Gravity, _core
 from formflight.errors import InputError, SimulationStopped
 from formflight.fiona.handoff import fly_supervised_formation
 from formflight.fiona.lqr import paper_gain
-from formflight.fiona.navigation import NavigationConfig
 from formflight.fiona.settings import FionaConfig
 from formflight.io.results import write_ephemerides
 from formflight.io.tables import write_table
-from formflight.mission import spec as mspec
 from formflight.runners import Result, figures_wanted, register, report_progress
 from formflight.runners.chief_start import chief_start
 from formflight.scenario import station_keeping as sk
@@ -60,23 +58,6 @@ def truth_dict(sc: sk.SpacecraftScenario) -> dict | None:
     orbits = sc.orbits if isinstance(sc, sk.StationKeepingScenario) else cast(sk.MissionScenario, sc).total_orbits()
     return {**sc.truth.core_dict(), "epoch": sc.epoch, "time_scale": sc.time_scale,
             "eop_file": sc.eop_file, "duration_s": (float(orbits) + 1.0) * period}
-
-
-def navigation_config(sc: sk.SpacecraftScenario) -> NavigationConfig | None:
-    n = sc.navigation
-    if n.mode == "perfect":
-        return None
-    gp, ek = n.gps, n.ekf
-    return NavigationConfig(
-        abs_pos_sigma_m=gp.abs_pos_sigma_m, abs_vel_sigma_m_s=gp.abs_vel_sigma_m_s, rel_pos_sigma_m=gp.rel_pos_sigma_m,
-        rel_vel_sigma_m_s=gp.rel_vel_sigma_m_s, outages=gp.outages, outage_count_min=gp.outages_per_orbit_min,
-        outage_count_max=gp.outages_per_orbit_max, outage_duration_min_s=max(gp.outage_duration_min_s, 1e-3),
-        outage_duration_max_s=max(gp.outage_duration_max_s, gp.outage_duration_min_s, 1e-3),
-        warm_start_s=gp.warm_start_s, slew_threshold_deg=gp.slew_threshold_deg if gp.tie_to_slews else 0.0,
-        chief_accel_psd=ek.chief_accel_noise_m_s2_per_sqrt_hz, deputy_accel_psd=ek.deputy_accel_noise_m_s2_per_sqrt_hz,
-        burn_error_sigma=ek.burn_error_sigma_frac, r_scale=ek.measurement_noise_scale, control_state=n.mode,
-        init_pos_sigma_m=ek.initial_pos_sigma_m, init_vel_sigma_m_s=ek.initial_vel_sigma_m_s,
-        propagator_step_s=ek.propagator_step_s)
 
 
 def _ephemerides(out: Path, history: dict) -> None:
@@ -220,29 +201,9 @@ def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -
         write_table(out / "history.parquet", {k: r.history[k] for k in ("t_s", "tracking_error_m")})
 
 
-def mission_spec(sc: sk.MissionScenario) -> mspec.MissionSpec:
-    phases: list = []
-    for ph in sc.phases:
-        if isinstance(ph, sk.SeparationPhase):
-            phases.append(mspec.SeparationPhase(name=ph.name, dv_each_m_s=ph.dv_each_m_s,
-                                                along_track_m_s=ph.along_track_m_s, coast_orbits=ph.coast_orbits,
-                                                method="optimized" if ph.optimize else "baseline",
-                                                transfer_orbits=ph.transfer_orbits, max_overshoot_m=ph.max_overshoot_m))
-        elif isinstance(ph, sk.FormationPhase):
-            phases.append(mspec.FormationPhase(ph.formation.spec(), ph.orbits, ph.name))
-        else:
-            phases.append(mspec.ReconfigurationPhase(method="optimized" if ph.optimize else "baseline", name=ph.name,
-                                                     transfer_orbits=ph.transfer_orbits,
-                                                     midcourse=ph.midcourse_correction,
-                                                     max_overshoot_m=ph.max_overshoot_m))
-    return mspec.MissionSpec(sc.name or "mission", tuple(phases))
-
-
 def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
     from formflight.mission import run_mission
 
-    cfg = fiona_config(sc, seed)
-    spec = mission_spec(sc)
     current = [0]
 
     def progress(k, total, name):
@@ -250,8 +211,7 @@ def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
         report_progress(k, total + 1, name)
 
     try:
-        r = run_mission(spec, cfg, navigation_config(sc), dv_budget_m_s=sc.dv_budget_m_s,
-                        handoff=sc.handoff.options(), progress=progress)
+        r = run_mission(sc, seed, progress=progress)
     except ValueError as exc:
         # A transfer the planner cannot fit (burns longer than the window): name the file's key.
         ph = sc.phases[current[0]]

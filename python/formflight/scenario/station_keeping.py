@@ -303,6 +303,11 @@ class MissionScenario(SpacecraftScenario):
     kind: Literal["mission"] = Field("mission", description="Scenario kind (selects the model and the runner).")
     phases: list[Phase] = Field(default_factory=_default_phases, min_length=1, max_length=1000)
 
+    def to_core(self) -> dict:
+        """The core's mission configuration: the spacecraft tables and `phases` (see
+        `SpacecraftScenario.to_core`)."""
+        return _with_resolved_chief(self, self.model_dump(include=set(SPACECRAFT_TABLES) | {"phases"}))
+
     def problems(self, path: str) -> Iterator[Problem]:
         yield from super().problems(path)
         for i, ph in enumerate(self.phases):

@@ -1,7 +1,7 @@
 //! Station keeping of one formation (`kind = "station_keeping"`): the scenario's tables,
 //! their cross-key rules and `build()`, which returns the simulation and the phase to fly.
 
-use super::spacecraft::{NavigationMode, SpacecraftConfig};
+use super::spacecraft::{take, NavigationMode, SpacecraftConfig};
 use crate::actuators::{PwmSettings, ThrusterSettings};
 use crate::astro::constants::EGM2008_GM_M3_S2;
 use crate::control::Lqr;
@@ -296,57 +296,21 @@ fn invalid_key(field: &str, value: impl std::fmt::Display, allowed: &str) -> FfE
 
 /// `kind = "station_keeping"`: one formation held for `orbits` orbits.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(try_from = "StationKeepingTables")]
+#[serde(try_from = "serde_json::Value")]
 pub struct StationKeepingConfig {
     pub spacecraft: SpacecraftConfig,
     pub formation: FormationTable,
     pub orbits: u32,
 }
 
-/// The file's tables side by side (serde's `flatten` cannot refuse unknown keys).
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct StationKeepingTables {
-    chief: super::spacecraft::ChiefOrbit,
-    dynamics: super::spacecraft::Dynamics,
-    deputy: super::spacecraft::Deputy,
-    thruster: super::spacecraft::Thruster,
-    gnc: super::spacecraft::Gnc,
-    attitude: super::spacecraft::Attitude,
-    lqr: super::spacecraft::Lqr,
-    navigation: super::spacecraft::Navigation,
-    #[serde(default)]
-    truth: Option<super::truth::TruthTable>,
-    handoff: super::truth::HandoffTable,
-    epoch: String,
-    time_scale: String,
-    #[serde(default)]
-    eop_file: Option<String>,
-    formation: FormationTable,
-    orbits: u32,
-}
-
-impl TryFrom<StationKeepingTables> for StationKeepingConfig {
+impl TryFrom<serde_json::Value> for StationKeepingConfig {
     type Error = String;
-    fn try_from(t: StationKeepingTables) -> Result<Self, String> {
+    fn try_from(v: serde_json::Value) -> Result<Self, String> {
+        let (spacecraft, mut own) = SpacecraftConfig::split(v, &["formation", "orbits"])?;
         Ok(StationKeepingConfig {
-            spacecraft: SpacecraftConfig {
-                chief: t.chief,
-                dynamics: t.dynamics,
-                deputy: t.deputy,
-                thruster: t.thruster,
-                gnc: t.gnc,
-                attitude: t.attitude,
-                lqr: t.lqr,
-                navigation: t.navigation,
-                truth: t.truth,
-                handoff: t.handoff,
-                epoch: t.epoch,
-                time_scale: t.time_scale,
-                eop_file: t.eop_file,
-            },
-            formation: t.formation,
-            orbits: t.orbits,
+            spacecraft,
+            formation: take(&mut own, "formation")?,
+            orbits: take(&mut own, "orbits")?,
         })
     }
 }

@@ -5,8 +5,10 @@
 
 pub mod chief;
 pub mod formation;
+pub mod mission;
 pub mod spacecraft;
 pub mod truth;
 
 pub use formation::{RunInputs, StationKeepingConfig};
+pub use mission::MissionConfig;
 pub use spacecraft::SpacecraftConfig;

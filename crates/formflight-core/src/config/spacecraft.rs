@@ -175,6 +175,37 @@ pub struct SpacecraftConfig {
     pub eop_file: Option<String>,
 }
 
+type Tables = serde_json::Map<String, serde_json::Value>;
+
+impl SpacecraftConfig {
+    /// A scenario kind's configuration split into the spacecraft tables and the kind's
+    /// own `keys` (serde's `flatten` cannot refuse unknown keys; this way every key is
+    /// either the kind's or a spacecraft table's).
+    pub fn split(value: serde_json::Value, keys: &[&str]) -> Result<(Self, Tables), String> {
+        let serde_json::Value::Object(mut all) = value else {
+            return Err("a table of the scenario's keys".into());
+        };
+        let mut own = Tables::new();
+        for k in keys {
+            let v = all
+                .remove(*k)
+                .ok_or_else(|| format!("missing field `{k}`"))?;
+            own.insert((*k).to_string(), v);
+        }
+        let sc =
+            serde_json::from_value(serde_json::Value::Object(all)).map_err(|e| e.to_string())?;
+        Ok((sc, own))
+    }
+}
+
+/// The kind's own key `key` of `own` (split off by `SpacecraftConfig::split`).
+pub fn take<T: serde::de::DeserializeOwned>(own: &mut Tables, key: &str) -> Result<T, String> {
+    let v = own
+        .remove(key)
+        .ok_or_else(|| format!("missing field `{key}`"))?;
+    serde_json::from_value(v).map_err(|e| format!("{key}: {e}"))
+}
+
 /// `k` a whole number >= 1, to a relative tolerance of 1e-9 (periods given in seconds).
 fn whole_multiple(k: f64) -> bool {
     (k - k.round()).abs() <= 1e-9 * k.max(1.0) && k.round() >= 1.0
