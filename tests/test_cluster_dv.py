@@ -2,13 +2,13 @@
 transfer between the chaser's and the lead's circular orbits, from vis-viva."""
 
 import math
-from pathlib import Path
 
 import formflight as ff
 import numpy as np
 import pytest
 from formflight.cluster import run_cluster
 from formflight.scenario import load_scenario
+from formflight.scenario.loader import builtin_text
 
 # Stated bound: each chaser within 7 Hohmann dVs (measured 4.8 and 6.2 at seed 0, at most
 # 5.0 and 6.6 over noise seeds 0-9 and the 100-run campaign, docs/validation.md). The
@@ -74,7 +74,7 @@ def test_scenario_key_reaches_the_config_and_bad_values_name_it():
     sc = load_scenario("kimmich2009")
     assert (sc.field.max_approach_speed_m_s, sc.field.target_velocity, sc.t_f_s) == (120.0, "natural", 200.0)
     assert load_scenario("kimmich2009_failure").field.max_approach_speed_m_s is None
-    text = (Path(__file__).resolve().parents[1] / "scenarios" / "kimmich2009.toml").read_text()
+    text = builtin_text("kimmich2009")
     assert "max_approach_speed_m_s = 120.0" in text
     with pytest.raises(ScenarioError) as exc:
         loads_scenario(text.replace("max_approach_speed_m_s = 120.0", "max_approach_speed_m_s = 0.0"))

@@ -18,10 +18,10 @@ from formflight.io.atomic import current_umask
 from formflight.io.epochs import tai_seconds, utc_iso
 from formflight.io.results import read_ephemerides, read_json
 from formflight.io.tables import read_table
+from formflight.scenario.loader import builtin_text
 from oem_runs import run_and_export_oem
 from typer.testing import CliRunner
 
-ROOT = Path(__file__).resolve().parents[1]
 EPOCH = "2010-06-01T12:00:00"
 
 
@@ -57,7 +57,7 @@ def parse_oem_kvn(text: str) -> list[dict]:
 
 
 def mission_text() -> str:
-    text = (ROOT / "scenarios" / "canx45.toml").read_text()
+    text = builtin_text("canx45")
     head = text[: text.index("[[phases]]")].replace('mode = "hybrid"', 'mode = "perfect"')
     head = head.replace('epoch = "2010-01-01T00:00:00"', f'epoch = "{EPOCH}"')
     assert f'epoch = "{EPOCH}"' in head
@@ -74,12 +74,12 @@ def scenario_text(kind: str) -> str:
                 'orbits = 1\nintegrator = "dop853"\noutput_step_s = 7.3\n'
                 '[[deputies]]\nname = "deputy"\nrel_pos_hill_y_m = -500.0\nrel_pos_hill_x_m = 12.5\n')
     if kind == "station_keeping":
-        text = (ROOT / "scenarios" / "sk_pco100.toml").read_text()
+        text = builtin_text("sk_pco100")
         return text.replace("orbits = 50", "orbits = 2").replace("schema_version = 1",
                                                                   f'schema_version = 1\nepoch_utc = "{EPOCH}"', 1)
     if kind == "mission":
         return mission_text()
-    text = (ROOT / "scenarios" / "kimmich2009.toml").read_text()
+    text = builtin_text("kimmich2009")
     return text.replace("schema_version = 1", f'schema_version = 1\nepoch_utc = "{EPOCH}"', 1)
 
 

@@ -9,13 +9,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from pathlib import Path
 
 import formflight as ff
 import numpy as np
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
+from formflight.scenario.loader import builtin_text
 
 KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfiguration", "formation",
          "reconfiguration", "formation"]
@@ -24,7 +22,7 @@ KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfigura
 @pytest.fixture(scope="module")
 def short_mission(tmp_path_factory):
     d = tmp_path_factory.mktemp("mission")
-    text = (ROOT / "scenarios" / "canx45.toml").read_text()
+    text = builtin_text("canx45")
     short = re.sub(r"(?m)^orbits = 50$", "orbits = 2", text)
     assert short.count("orbits = 2") == 4
     (d / "canx45_short.toml").write_text(short)
@@ -106,7 +104,7 @@ def test_report_renders_in_headless_chromium(short_mission):
 
 
 def test_station_keeping_scenario_runs_through_the_cli(tmp_path):
-    text = (ROOT / "scenarios" / "sk_pco100.toml").read_text()
+    text = builtin_text("sk_pco100")
     (tmp_path / "sk.toml").write_text(re.sub(r"(?m)^orbits = 50$", "orbits = 3", text))
     out = tmp_path / "out"
     proc = subprocess.run([sys.executable, "-m", "formflight", "run", str(tmp_path / "sk.toml"), "--out", str(out)],

@@ -10,6 +10,7 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pytest
+from formflight import scenarios_builtin
 from formflight.scenario import (
     FormationPhase,
     MissionScenario,
@@ -23,15 +24,12 @@ from formflight.scenario import (
 )
 
 ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
-PACKAGED = ROOT / "python" / "formflight" / "scenarios_builtin"
+# The one copy of the built-in scenarios: the package's (what `pip install` ships).
+SCENARIOS = sorted(Path(scenarios_builtin.__file__).parent.glob("*.toml"))
 
 
-def test_every_repo_scenario_is_packaged_byte_for_byte():
-    # The package must carry the same files as scenarios/ so `pip install .` finds them.
-    repo = {p.name: p.read_bytes() for p in SCENARIOS}
-    pkg = {p.name: p.read_bytes() for p in PACKAGED.glob("*.toml")}
-    assert repo == pkg
+def test_the_builtin_names_are_the_packaged_files():
+    assert [p.stem for p in SCENARIOS] == builtin_names()
     assert {"canx45", "sk_ato1000", "sk_pco100", "propagation_demo"} <= set(builtin_names())
 
 

@@ -1,14 +1,15 @@
-"""Every scenario in scenarios/ runs and shows what it claims (the mission, shortened, is
+"""Every built-in scenario runs and shows what it claims (the mission, shortened, is
 flown through the command line in test_mission.py)."""
 
 import math
 from pathlib import Path
 
 import pytest
+from formflight import scenarios_builtin
 from formflight.runners import run_scenario
 from formflight.scenario import load_scenario
 
-SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.toml"))
+SCENARIOS = sorted(Path(scenarios_builtin.__file__).parent.glob("*.toml"))
 
 
 @pytest.mark.parametrize("path", [p for p in SCENARIOS if p.stem != "canx45"], ids=lambda p: p.stem)

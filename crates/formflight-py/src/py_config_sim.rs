@@ -9,53 +9,52 @@ use formflight_core::relative::references::Formation;
 use formflight_core::sim::phases::Phase;
 use formflight_core::FfError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
-/// A phase as the dict `FormationSimulation.run_phase` reads back.
-fn phase_dict<'py>(py: Python<'py>, phase: &Phase) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new_bound(py);
-    match phase {
-        Phase::StationKeeping { segment, settle_s } => {
-            d.set_item("kind", "station_keeping")?;
-            let kind = match segment.formation {
-                Formation::Ato => "ato",
-                Formation::Pco => "pco",
-            };
-            let reference = match segment.reference {
-                ReferenceModel::Circular => "circular",
-                ReferenceModel::Elliptical => "elliptical",
-            };
-            d.set_item("formation", kind)?;
-            d.set_item("separation_m", segment.d_m)?;
-            d.set_item("phase_rad", segment.alpha_rad)?;
-            d.set_item("reference", reference)?;
-            d.set_item("duration_s", segment.duration_s)?;
-            d.set_item("start_on_reference", segment.start_on_reference)?;
-            d.set_item("handoff_saturation_ratio", segment.handoff_saturation_ratio)?;
-            d.set_item("settle_s", *settle_s)?;
-        }
-        _ => {
-            return Err(to_py_err(FfError::invalid(
-                "phase",
-                "not station keeping",
-                "the station-keeping phase of a configuration",
-            )))
-        }
-    }
-    Ok(d)
+/// A phase as the JSON of the dict `FormationSimulation.run_phase` reads back (text, so
+/// this file needs no Python container API).
+fn phase_json(phase: &Phase) -> PyResult<String> {
+    let Phase::StationKeeping { segment, settle_s } = phase else {
+        return Err(to_py_err(FfError::invalid(
+            "phase",
+            "not station keeping",
+            "the station-keeping phase of a configuration",
+        )));
+    };
+    let kind = match segment.formation {
+        Formation::Ato => "ato",
+        Formation::Pco => "pco",
+    };
+    let reference = match segment.reference {
+        ReferenceModel::Circular => "circular",
+        ReferenceModel::Elliptical => "elliptical",
+    };
+    // JSON has no infinity: a segment that never hands off leaves the ratio out.
+    let ratio = segment.handoff_saturation_ratio;
+    Ok(serde_json::json!({
+        "kind": "station_keeping",
+        "formation": kind,
+        "separation_m": segment.d_m,
+        "phase_rad": segment.alpha_rad,
+        "reference": reference,
+        "duration_s": segment.duration_s,
+        "start_on_reference": segment.start_on_reference,
+        "handoff_saturation_ratio": if ratio.is_finite() { Some(ratio) } else { None },
+        "settle_s": settle_s,
+    })
+    .to_string())
 }
 
 /// The simulation a station-keeping configuration (its scenario's `to_core()` as JSON)
-/// builds, and the phase it flies as a dict: (FormationSimulation, phase). A `[handoff]`
-/// ends the phase early at a saturated command; the caller plans the correction.
+/// builds, and the phase it flies as the JSON of a phase dict: (FormationSimulation,
+/// phase_json). A `[handoff]` ends the phase early at a saturated command; the caller
+/// plans the correction.
 #[pyfunction]
-fn station_keeping_simulation<'py>(
-    py: Python<'py>,
+fn station_keeping_simulation(
     config_json: &str,
     seed: u64,
     run: u64,
     lqr_gain: Vec<f64>,
-) -> PyResult<(PySimulation, Bound<'py, PyDict>)> {
+) -> PyResult<(PySimulation, String)> {
     let cfg: StationKeepingConfig = crate::py_config::parse("config", config_json)?;
     let inputs = RunInputs {
         seed,
@@ -63,7 +62,7 @@ fn station_keeping_simulation<'py>(
         lqr_gain,
     };
     let (sim, phase) = cfg.build(&inputs).map_err(to_py_err)?;
-    Ok((PySimulation::from_sim(sim), phase_dict(py, &phase)?))
+    Ok((PySimulation::from_sim(sim), phase_json(&phase)?))
 }
 
 /// The simulation a mission configuration (its scenario's `to_core()` as JSON) builds;

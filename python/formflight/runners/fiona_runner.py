@@ -131,7 +131,8 @@ def compute_station_keeping(sc: sk.StationKeepingScenario, seed: int, run: int =
         thruster cannot make), with the records up to the stop in `.partial`.
     """
     report_progress(0, 1, f"{sc.orbits} orbits of station keeping")
-    sim, phase = _core.station_keeping_simulation(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
+    sim, phase_json = _core.station_keeping_simulation(json.dumps(sc.to_core()), int(seed), int(run), lqr_gain_of(sc))
+    phase = json.loads(phase_json)
     options = sc.handoff.options()
     try:
         if options is None:
