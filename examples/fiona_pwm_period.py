@@ -11,7 +11,6 @@ import sys
 
 import matplotlib.pyplot as plt
 from _common import out_dir
-from formflight.fiona import FionaConfig
 from formflight.fiona.studies import (
     instability_period_s,
     pwm_period_sweep,
@@ -23,9 +22,8 @@ PERIODS = [20, 40, 65, 100, 130, 150, 155, 160, 180, 200, 240]
 
 def main(argv=None):
     d = out_dir(argv)
-    cfg = FionaConfig()
     recs = pwm_period_sweep(PERIODS, orbits=6)
-    limit = sampled_loop_stability_limit_s(cfg)
+    limit = sampled_loop_stability_limit_s()
     t_unstable = instability_period_s(recs)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     for pred, style in ((True, "o-"), (False, "s--")):

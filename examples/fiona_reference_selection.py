@@ -12,8 +12,8 @@ import sys
 
 import matplotlib.pyplot as plt
 from _common import out_dir
-from formflight.fiona import FormationSpec
 from formflight.fiona.studies import reference_selection_sweep
+from formflight.scenario import Formation
 
 E = [0.0005, 0.002, 0.005, 0.01, 0.02, 0.03, 0.05]
 
@@ -22,7 +22,7 @@ def main(argv=None):
     d = out_dir(argv)
     res = {}
     fig, ax = plt.subplots(2, 2, figsize=(10, 7))
-    for row, spec in enumerate((FormationSpec("pco", 100.0), FormationSpec("ato", 1000.0))):
+    for row, spec in enumerate((Formation(kind="pco", separation_m=100.0), Formation(kind="ato", separation_m=1000.0))):
         recs = reference_selection_sweep(E, formation=spec, orbits=4)
         res[spec.kind] = recs
         for ref, style in (("circular", "o-"), ("elliptical", "s--")):

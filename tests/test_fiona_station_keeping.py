@@ -12,6 +12,7 @@ from formflight.fiona.studies import (
     sampled_loop_stability_limit_s,
 )
 from formflight.frames import hill_from_eci
+from formflight.scenario import Formation
 
 G0 = 9.80665
 
@@ -46,8 +47,7 @@ def test_dv_is_the_rocket_equation_of_the_propellant(fifty_orbit_runs):
 
 
 def test_pwm_instability_matches_sampled_loop_and_paper():
-    cfg = FionaConfig()
-    limit = sampled_loop_stability_limit_s(cfg)
+    limit = sampled_loop_stability_limit_s()
     assert limit == pytest.approx(155.0, abs=1.5)  # paper: "above 155 s ... unstable"
     recs = pwm_period_sweep([65, 150, 155, 160], orbits=6, prediction=(True,))
     t_unstable = instability_period_s(recs)
@@ -66,8 +66,8 @@ def test_prediction_penalty_grows_with_pwm_period():
 
 
 def test_reference_selection_against_eccentricity():
-    pco = reference_selection_sweep([0.001, 0.01, 0.04], formation=FormationSpec("pco", 100.0), orbits=4)
-    ato = reference_selection_sweep([0.001, 0.02, 0.05], formation=FormationSpec("ato", 1000.0), orbits=4)
+    pco = reference_selection_sweep([0.001, 0.01, 0.04], formation=Formation(kind="pco", separation_m=100.0), orbits=4)
+    ato = reference_selection_sweep([0.001, 0.02, 0.05], formation=Formation(kind="ato", separation_m=1000.0), orbits=4)
 
     def by(recs):
         out = {}
