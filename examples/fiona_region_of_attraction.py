@@ -19,29 +19,30 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 from _common import out_dir
-from formflight.fiona import FionaConfig, FormationSpec
 from formflight.fiona import region_of_attraction as roa
+from formflight.scenario import Formation
 
 TABLE = Path(__file__).resolve().parents[1] / "docs" / "figures" / "fiona_region_of_attraction.json"
-FORMATIONS = {"ato": FormationSpec("ato", 1000.0), "pco": FormationSpec("pco", 100.0)}
+SCENARIOS = {"ato": roa.study_scenario(Formation(kind="ato", separation_m=1000.0)),
+             "pco": roa.study_scenario(Formation(kind="pco", separation_m=100.0))}
 ORBITS = 4
 CHECKED = (0, 17, 30, 35)  # starts flown again by default
 
 
-def fly_grid(cfg: FionaConfig) -> dict:
+def fly_grid() -> dict:
     out = {"description": "Region of attraction of the supervised FIONA station keeping "
                           "(formflight.fiona.region_of_attraction): every start of grid_offsets() flown "
-                          f"{ORBITS} orbits with the default hand-off, perfect navigation, FionaConfig() "
+                          f"{ORBITS} orbits with the default hand-off, perfect navigation, StationKeepingScenario() "
                           "defaults, seed 0. Produced by examples/fiona_region_of_attraction.py --full.",
            "formations": {}}
-    for kind, f in FORMATIONS.items():
-        sk = roa.station_keeping_cost_per_s(cfg, f, ORBITS)
+    for kind, sc in SCENARIOS.items():
+        sk = roa.station_keeping_cost_per_s(sc, ORBITS)
         rows = []
         for off in roa.grid_offsets():
-            r = roa.fly_offset(cfg, f, off, ORBITS)
+            r = roa.fly_offset(sc, off, ORBITS)
             r["ratio"] = roa.correction_ratio(r, sk)
             rows.append(r)
-        out["formations"][kind] = dict(separation_m=f.separation_m, orbits=ORBITS, sk_cost_per_s=sk, rows=rows)
+        out["formations"][kind] = dict(separation_m=sc.formation.separation_m, orbits=ORBITS, sk_cost_per_s=sk, rows=rows)
     return out
 
 
@@ -85,9 +86,8 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     full = "--full" in argv
     d = out_dir([a for a in argv if a != "--full"])
-    cfg = FionaConfig()
     if full:
-        table = fly_grid(cfg)
+        table = fly_grid()
         TABLE.write_text(json.dumps(table, indent=1))
     else:
         table = json.loads(TABLE.read_text())
@@ -95,7 +95,7 @@ def main(argv=None):
             t = table["formations"][kind]
             for i in CHECKED:
                 stored = t["rows"][i]
-                r = roa.fly_offset(cfg, FORMATIONS[kind], stored["offset"], ORBITS)
+                r = roa.fly_offset(SCENARIOS[kind], stored["offset"], ORBITS)
                 assert abs(r["dv_m_s"] - stored["dv_m_s"]) < 1e-3 * stored["dv_m_s"], (r, stored)
     check(table)
     draw(table, d / "fiona_region_of_attraction.png")

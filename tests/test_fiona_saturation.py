@@ -14,11 +14,15 @@ from formflight.fiona.region_of_attraction import (
     fly_offset,
     reference_start,
     station_keeping_cost_per_s,
+    study_scenario,
 )
 from formflight.maneuvers import transfer_problem
 from formflight.maneuvers.multi_arc import solve_segment_impulses
+from formflight.scenario import Formation
 from scipy.optimize import brentq
 
+ATO = Formation(kind="ato", separation_m=1000.0)
+PCO = Formation(kind="pco", separation_m=100.0)
 IN_PLANE = [0, 1, 3, 4]
 OUT_OF_PLANE = [2, 5]
 
@@ -46,7 +50,7 @@ def test_lqr_alone_diverges_from_300_m_along_track_and_the_handoff_converges():
     # authority (c = 0.048 < c*): left to the LQR the error grows by orders of magnitude.
     cfg = FionaConfig()
     f = FormationSpec("ato", 1000.0)
-    x0 = reference_start(cfg, f, cfg.chief_state0()) + np.array([0.0, -300.0, 0, 0, 0, 0])
+    x0 = reference_start(study_scenario(ATO)) + np.array([0.0, -300.0, 0, 0, 0, 0])
     free = run_station_keeping(cfg, f, 4, settle_orbits=0, initial_rel_hill=x0)
     assert free.history["tracking_error_m"][-1] > 1e4
     held = run_station_keeping(cfg, f, 4, settle_orbits=0, initial_rel_hill=x0,
@@ -72,7 +76,7 @@ def test_multi_arc_program_equals_the_closed_form_phasing_cost():
 
     dy = 300.0
     for k in (1, 2):
-        d0 = eci_from_rel_hill(c0, reference_start(cfg, f, c0) + np.array([0, -dy, 0, 0, 0, 0]))
+        d0 = eci_from_rel_hill(c0, reference_start(study_scenario(ATO)) + np.array([0, -dy, 0, 0, 0, 0]))
         p = transfer_problem(cfg, c0, d0, f, math.ceil(k * cfg.period_s))
         # The HCW closed form for the window actually used (a whole second past k orbits).
         p.target_rel_hill = p.rel0 + np.array([0, dy, 0, 0, 0, 0])
@@ -87,9 +91,7 @@ def test_multi_arc_program_equals_the_closed_form_phasing_cost():
 
 @pytest.fixture(scope="module")
 def sk_cost():
-    cfg = FionaConfig()
-    return {kind: station_keeping_cost_per_s(cfg, f, 4)
-            for kind, f in (("ato", FormationSpec("ato", 1000.0)), ("pco", FormationSpec("pco", 100.0)))}
+    return {kind: station_keeping_cost_per_s(study_scenario(f), 4) for kind, f in (("ato", ATO), ("pco", PCO))}
 
 
 @pytest.mark.parametrize("kind, offset", [
@@ -103,9 +105,7 @@ def test_region_of_attraction_subset(kind, offset, sk_cost):
     # Corners and axes of the region-of-attraction grid (docs/figures/
     # fiona_region_of_attraction.png): converged to < 1 m within 3 orbits, and the
     # correction's dV within 1.5x the HCW two-impulse optimum over the same window.
-    cfg = FionaConfig()
-    f = FormationSpec("ato", 1000.0) if kind == "ato" else FormationSpec("pco", 100.0)
-    r = fly_offset(cfg, f, offset, 4)
+    r = fly_offset(study_scenario(ATO if kind == "ato" else PCO), offset, 4)
     assert r["handoffs"] >= 1
     assert r["converged_orbits"] < 3.0
     assert r["final_max_error_m"] < 1.0

@@ -13,6 +13,7 @@ in the window), found by a grid of time pairs refined by Nelder-Mead.
 from __future__ import annotations
 
 import itertools
+import json
 import math
 
 import numpy as np
@@ -21,10 +22,14 @@ from scipy.optimize import minimize
 from formflight import _core
 from formflight.fiona.handoff import fly_supervised_formation
 from formflight.fiona.settings import FionaConfig, FormationSpec
-from formflight.frames import eci_from_rel_hill
+from formflight.gravity import Gravity
 from formflight.maneuvers.baseline import impulsive_cost
 from formflight.maneuvers.transfer import transfer_problem
+from formflight.runners.chief_start import chief_start
+from formflight.scenario.common import EARTH_MU_M3_S2, RelativeState
+from formflight.scenario.station_keeping import Formation, StationKeepingScenario
 
+_REL_KEYS = tuple(RelativeState.model_fields)
 # Grid extremes (issue 14): along-track +-2 km, radial +-500 m, cross-track +-500 m, 0.5 m/s.
 ALONG_TRACK_M = 2000.0
 RADIAL_M = 500.0
@@ -52,11 +57,49 @@ def grid_offsets() -> list[np.ndarray]:
     return out
 
 
-def reference_start(config: FionaConfig, formation: FormationSpec, chief0) -> np.ndarray:
-    """The formation's reference state at the start [m, m/s, Hill]."""
+def study_scenario(formation: Formation, scenario: StationKeepingScenario | None = None) -> StationKeepingScenario:
+    """The scenario of a region-of-attraction run: `scenario` (default the paper's
+    settings, perfect navigation) holding `formation`.
+
+    Parameters
+    ----------
+    formation : Formation
+        The formation the offsets are taken from.
+    scenario : StationKeepingScenario, optional
+        The other settings.
+
+    Returns
+    -------
+    StationKeepingScenario
+
+    Examples
+    --------
+    >>> study_scenario(Formation(kind="pco", separation_m=100.0)).formation.kind
+    'pco'
+    """
+    sc = StationKeepingScenario() if scenario is None else scenario
+    return sc.model_copy(update={"formation": formation})
+
+
+def reference_start(scenario: StationKeepingScenario) -> np.ndarray:
+    """The formation's reference state at the chief's start.
+
+    Parameters
+    ----------
+    scenario : StationKeepingScenario
+        Its chief and formation.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6,)
+        Relative state in the chief's Hill frame [m, m/s], as the station keeping's first
+        tick computes it.
+    """
+    f = scenario.formation
+    c0 = chief_start(scenario, Gravity.egm2008(scenario.dynamics.gravity_degree)).state_eci
     return np.asarray(_core.formation_reference_state(
-        formation.kind, float(formation.separation_m), math.radians(formation.phase_deg),
-        formation.reference_model(config.e), np.asarray(chief0, dtype=float), config.gravity.mu))
+        f.kind, float(f.separation_m), math.radians(f.phase_deg), f.resolved_reference(scenario.chief.e),
+        np.asarray(c0, dtype=float), EARTH_MU_M3_S2))
 
 
 def two_impulse_optimum_m_s(config: FionaConfig, chief0, deputy0, formation: FormationSpec, duration_s: float) -> float:
@@ -73,14 +116,38 @@ def two_impulse_optimum_m_s(config: FionaConfig, chief0, deputy0, formation: For
     return float(min(best[0], res.fun))
 
 
-def fly_offset(config: FionaConfig, formation: FormationSpec, offset, orbits: int, **handoff) -> dict:
+def fly_offset(scenario: StationKeepingScenario, offset, orbits: int, **handoff) -> dict:
     """Fly `orbits` orbits of supervised station keeping from the reference plus `offset`.
-    Returns the convergence time (the last instant the deputy is not yet station keeping
-    within 1 m of its reference) and the dV figures."""
-    c0 = config.chief_state0()
-    x0 = reference_start(config, formation, c0) + np.asarray(offset, dtype=float)
-    d0 = eci_from_rel_hill(c0, x0)
-    sim = _core.FormationSimulation(config.core_dict(), c0, d0)
+
+    Parameters
+    ----------
+    scenario : StationKeepingScenario
+        The settings and the formation (see `study_scenario`); the simulation is the one
+        its core configuration builds, the deputy started at the offset.
+    offset : array_like, shape (6,)
+        Start minus the reference, chief Hill frame [m, m/s].
+    orbits : int
+        Orbits flown [-].
+    **handoff
+        Keyword arguments of `fly_supervised_formation` (default: its defaults).
+
+    Returns
+    -------
+    dict
+        The convergence time (the last instant the deputy is not yet station keeping
+        within 1 m of its reference) in `converged_orbits`, the run's `dv_m_s` [m/s], the
+        hand-off count, the correction window [s] and the two-impulse optimum [m/s] for it.
+    """
+    from formflight.runners.fiona_runner import fiona_config, lqr_gain_of
+
+    x0 = reference_start(scenario) + np.asarray(offset, dtype=float)
+    deputy = scenario.deputy.model_copy(update={"initial": RelativeState(**dict(zip(_REL_KEYS, map(float, x0))))})
+    sc = scenario.model_copy(update={"orbits": int(orbits), "deputy": deputy})
+    sim, _ = _core.station_keeping_simulation(json.dumps(sc.to_core()), 0, 0, lqr_gain_of(sc))
+    # The planner's settings (timing, thruster, onboard model) until it reads the core's.
+    config = fiona_config(sc, 0)
+    c0, d0 = sim.chief(), sim.deputy()
+    formation = sc.formation.spec()
     spans = []
 
     def fly(phase):
@@ -107,10 +174,13 @@ def fly_offset(config: FionaConfig, formation: FormationSpec, offset, orbits: in
     return out
 
 
-def station_keeping_cost_per_s(config: FionaConfig, formation: FormationSpec, orbits: int) -> float:
-    """dV per second [m/s/s] of holding the formation from its reference (no offset)."""
-    r = fly_offset(config, formation, np.zeros(6), orbits)
-    return r["dv_m_s"] / (orbits * config.period_s)
+def station_keeping_cost_per_s(scenario: StationKeepingScenario, orbits: int) -> float:
+    """dV per second [m/s/s] of holding the scenario's formation from its reference (no
+    offset), over `orbits` orbits."""
+    from formflight.runners.fiona_runner import fiona_config
+
+    r = fly_offset(scenario, np.zeros(6), orbits)
+    return r["dv_m_s"] / (orbits * fiona_config(scenario, 0).period_s)
 
 
 def correction_ratio(run: dict, sk_cost_per_s: float) -> float | None:

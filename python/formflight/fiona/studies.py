@@ -17,7 +17,12 @@ from scipy.stats import chi2
 
 from formflight.errors import SimulationStopped
 from formflight.fiona.lqr import hcw_a_matrix, hcw_b_matrix
-from formflight.scenario.station_keeping import Formation, Handoff, Navigation, StationKeepingScenario
+from formflight.scenario.station_keeping import (
+    Formation,
+    Handoff,
+    Navigation,
+    StationKeepingScenario,
+)
 
 # Thrust window of the sweeps [s]: the paper's 15 s at the end of every PWM period (the
 # attitude gets the rest of the period, attitude.horizon_s = pwm_period_s - 15 s).
