@@ -2,6 +2,7 @@
 
 import math
 
+import formflight as ff
 import numpy as np
 import pytest
 from formflight.fiona import FionaConfig, FormationSpec, run_station_keeping
@@ -12,22 +13,26 @@ from formflight.fiona.studies import (
     sampled_loop_stability_limit_s,
 )
 from formflight.frames import hill_from_eci
-from formflight.scenario import Formation
+from formflight.scenario import Formation, StationKeepingScenario
+from formflight.scenario.station_keeping import Handoff
 
 G0 = 9.80665
 
 
+def _scenario(kind: str, separation_m: float, orbits: int) -> StationKeepingScenario:
+    # The LQR alone (no hand-off), the paper's settings.
+    return StationKeepingScenario(formation=Formation(kind=kind, separation_m=separation_m), orbits=orbits,
+                                  handoff=Handoff(enabled=False))
+
+
 @pytest.fixture(scope="module")
 def fifty_orbit_runs():
-    cfg = FionaConfig()
-    return {k: run_station_keeping(cfg, spec, 50)
-            for k, spec in (("ato1000", FormationSpec("ato", 1000.0)), ("pco100", FormationSpec("pco", 100.0)))}
+    return {k: ff.run(_scenario(kind, d, 50)) for k, kind, d in (("ato1000", "ato", 1000.0), ("pco100", "pco", 100.0))}
 
 
 def test_fifty_orbits_track_within_25_cm(fifty_orbit_runs):
     # Issue 4: RMS 3D tracking error after the first orbit below 0.25 m for both.
     for key, r in fifty_orbit_runs.items():
-        assert r.error is None
         assert r.summary["rms_tracking_error_m"] < 0.25, key
     # Regression pins of the validated figures (docs/validation.md).
     assert fifty_orbit_runs["ato1000"].summary["rms_tracking_error_m"] == pytest.approx(0.109, abs=0.01)
@@ -35,15 +40,15 @@ def test_fifty_orbits_track_within_25_cm(fifty_orbit_runs):
 
 
 def test_dv_is_the_rocket_equation_of_the_propellant(fifty_orbit_runs):
-    cfg = FionaConfig()
+    sc = StationKeepingScenario()
     for r in fifty_orbit_runs.values():
-        m0 = cfg.wet_mass_kg
+        m0 = sc.deputy.wet_mass_kg
         m1 = r.history["mass_kg"][-1]
-        dv_rocket = cfg.isp_s * G0 * math.log(m0 / m1)
+        dv_rocket = sc.thruster.isp_s * G0 * math.log(m0 / m1)
         assert r.history["dv_m_s"][-1] == pytest.approx(dv_rocket, rel=1e-3)
         # Impulse bookkeeping: on-time times thrust over mass, to the thrust errors' size.
         on = r.firings["on_time_s"].sum()
-        assert r.summary["dv_m_s"] == pytest.approx(on * cfg.thrust_n / m0, rel=0.02)
+        assert r.summary["dv_m_s"] == pytest.approx(on * sc.thruster.thrust_n / m0, rel=0.02)
 
 
 def test_pwm_instability_matches_sampled_loop_and_paper():
@@ -89,8 +94,8 @@ def test_reference_selection_against_eccentricity():
 def test_attitude_targets_follow_the_formation_geometry(fifty_orbit_runs):
     # Figs. 11-12: unit target vectors; an ATO thrusts in the orbit plane, a PCO also
     # out of it.
-    cfg = FionaConfig()
-    n_orbit = int(cfg.period_s / cfg.record_period_s)
+    sc = StationKeepingScenario()
+    n_orbit = int(sc.chief.period_s() / sc.gnc.gnc_period_s)
     out_of_plane = {}
     for key, r in fifty_orbit_runs.items():
         h = r.history
@@ -105,10 +110,8 @@ def test_attitude_targets_follow_the_formation_geometry(fifty_orbit_runs):
 
 
 def test_same_seed_same_result_other_seed_differs():
-    cfg = FionaConfig(seed=7)
-    a = run_station_keeping(cfg, FormationSpec("pco", 50.0), 2)
-    b = run_station_keeping(cfg, FormationSpec("pco", 50.0), 2)
-    c = run_station_keeping(cfg.replace(seed=8), FormationSpec("pco", 50.0), 2)
+    sc = _scenario("pco", 50.0, 2)
+    a, b, c = ff.run(sc, seed=7), ff.run(sc, seed=7), ff.run(sc, seed=8)
     assert np.array_equal(a.history["deputy_pos_eci_x_m"], b.history["deputy_pos_eci_x_m"])
     assert not np.array_equal(a.history["deputy_pos_eci_x_m"], c.history["deputy_pos_eci_x_m"])
 
