@@ -6,19 +6,17 @@ cost against the gravity gradient's closed form, the designed starts, the passiv
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from formflight.cluster import run_cluster
 from formflight.gravity import Gravity
 from formflight.scenario import ScenarioError, load_scenario, loads_scenario
-
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+from formflight.scenario.loader import builtin_text
 
 
 def _hold(name: str):
-    return load_scenario(str(SCENARIOS / f"{name}.toml"))
+    return load_scenario(name)
 
 
 def _with_shape(sc, shape: str):
@@ -92,7 +90,7 @@ def test_passive_safety_check_separates_the_shapes():
     assert ei[off].min() > 0.99 * base.spacing_m and ei[off].max() <= base.spacing_m * (1 + 1e-4)
 
 
-HOLD = (SCENARIOS / "cluster_hold_circular.toml").read_text()
+HOLD = builtin_text("cluster_hold_circular")
 
 
 @pytest.mark.parametrize("old,new,path", [

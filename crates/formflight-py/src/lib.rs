@@ -11,6 +11,7 @@ mod py_cluster;
 mod py_cluster_formation;
 mod py_cluster_safety;
 mod py_config;
+mod py_config_sim;
 mod py_environment;
 mod py_formation;
 mod py_gnss;
@@ -32,6 +33,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     py_cluster_safety::register(m)?;
     py_simulation::register(m)?;
     py_config::register(m)?;
+    py_config_sim::register(m)?;
     py_maneuvers::register(m)?;
     py_gnss::register(m)?;
     py_environment::register(m)?;

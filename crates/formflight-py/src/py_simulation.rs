@@ -25,6 +25,14 @@ impl PySimulation {
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
+
+    /// A simulation built elsewhere (from a scenario's core configuration).
+    pub fn from_sim(sim: FormationSim) -> Self {
+        PySimulation {
+            sim: Mutex::new(sim),
+            phases_flown: 0,
+        }
+    }
 }
 
 #[pymethods]

@@ -105,7 +105,7 @@ def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
 def _formations(result) -> list[tuple[int, str, float]]:
     """(summary row, kind, separation [m]) of each formation phase of the mission."""
     out = []
-    for k, ph in enumerate(result.spec.phases):
+    for k, ph in enumerate(result.scenario.phases):
         f = getattr(ph, "formation", None)
         if f is not None and result.phases[k]["kind"] == "formation":
             out.append((k, f.kind, float(f.separation_m)))
