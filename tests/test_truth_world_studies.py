@@ -1,0 +1,104 @@
+"""The flight software's EKF under the full truth (issue 13): the unmodelled acceleration
+measured against a second method, the filter's consistency and the 360 s blackout drift.
+Small versions of validation/truth_world/*.py; the full figures are in docs/validation.md
+("Full truth: filter consistency and blackout drift")."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import erfa
+import formflight as ff
+import numpy as np
+import pytest
+from formflight import _core
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation" / "truth_world"))
+from _common import CHIEF_POS, columns, scenario  # noqa: E402
+from accel_budget import PARTS, accel_difference, budget  # noqa: E402
+from blackout_drift import drift  # noqa: E402
+from ekf_consistency import campaign  # noqa: E402
+
+REL_POS_REQUIREMENT_M = 0.10  # CanX-4&5 relative position determination
+PAPER_BLACKOUT_DRIFT_M = 0.40
+
+
+def test_budget_method_vanishes_when_truth_is_the_onboard_model():
+    # Same model in truth and on board: the finite-step difference must be the round-off floor.
+    rows = budget("sk_ato1000", 2, full_truth=False)
+    for part in ("chief", "deputy", "differential"):
+        assert rows[part]["rms_3d_m_s2"] < 1e-10
+
+
+def test_pole_offset_acceleration_matches_erfa():
+    # J2..J6 about the ITRF pole in the truth, about GCRF z on board: the difference is the
+    # zonal field rotated by ERFA's GCRS->CIRS matrix (IAU 2006/2000A, CIP pole; the zonal
+    # field does not see the Earth rotation angle) minus the unrotated one.
+    sc = scenario("sk_ato1000", full_truth=True, orbits=2, mode="perfect", truth=PARTS["J2..J6 about the ITRF pole"])
+    h = ff.run(sc, seed=0).history
+    d = accel_difference(h)
+    r = columns(h, CHIEF_POS)
+    at = r[:-1] + (r[1:] - r[:-1]) / 3  # the samples stand at t + h/3
+    tai = erfa.utctai(*erfa.dtf2d("UTC", 2010, 1, 1, 0, 0, 0.0))
+    tt1, tt2 = erfa.taitt(*tai)
+    m = erfa.c2i06a(tt1, tt2 + d["t_s"] / 86400.0)
+    g = ff.Gravity.egm2008(6)
+    zonal = list(g.zonal)
+    rotated = np.asarray(_core.gravity_accel(np.einsum("nij,nj->ni", m, at), g.mu, g.radius, zonal))
+    expected = np.einsum("nji,nj->ni", m, rotated) - np.asarray(_core.gravity_accel(at, g.mu, g.radius, zonal))
+    rms = float(np.sqrt(np.mean(expected ** 2)))
+    assert rms > 1e-5  # the ~1 mrad pole offset of 2010 against J2's 1e-2 m/s^2
+    assert float(np.sqrt(np.mean((d["chief"] - expected) ** 2))) < 1e-4 * rms
+
+
+pytestmark_slow = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def consistency():
+    return {k: campaign(runs=10, orbits=3, **kw) for k, kw in {
+        "j2j6": dict(full_truth=False),
+        "full": dict(full_truth=True),
+        "full_rule": dict(full_truth=True, accel_psd=1.7e-3),
+    }.items()}
+
+
+@pytestmark_slow
+def test_filter_consistent_when_truth_is_the_onboard_model(consistency):
+    c = consistency["j2j6"]
+    assert c["fraction_inside"] > 0.9
+    assert c["rel_pos_rms_m"] < REL_POS_REQUIREMENT_M
+
+
+@pytestmark_slow
+def test_default_process_noise_is_overconfident_under_the_full_truth(consistency):
+    # 1e-8 m/s^2/sqrt(Hz) against ~1e-4 m/s^2 of unmodelled field: the ANEES leaves its bounds
+    # by orders of magnitude, while the relative estimate still meets 10 cm over 3 orbits.
+    c = consistency["full"]
+    assert c["fraction_inside"] == 0.0 and c["anees_mean"] > 1e3 * c["upper"]
+    assert c["rel_pos_rms_m"] < REL_POS_REQUIREMENT_M
+    assert c["abs_pos_rms_m"] > 10.0  # far beyond the 3.5 m GPS noise: the filter ignores GPS
+
+
+@pytestmark_slow
+def test_rule_density_removes_overconfidence_but_costs_the_relative_estimate(consistency):
+    # The density sqrt(2 sigma^2 tau) of the absolute budget, applied to each spacecraft
+    # independently (the EKF's Q has no chief-deputy correlation), makes the filter
+    # conservative and lets GPS fix the absolute state; the relative state then gets the
+    # sum of two absolute densities instead of the 1e4 times smaller differential one.
+    c, ref = consistency["full_rule"], consistency["full"]
+    assert c["anees_mean"] < c["upper"]
+    assert c["abs_pos_rms_m"] < 2 * 3.5 * np.sqrt(3)
+    assert c["rel_pos_rms_m"] > 3 * ref["rel_pos_rms_m"]
+
+
+@pytestmark_slow
+@pytest.mark.parametrize("name", ["sk_ato1000", "sk_pco100"])
+def test_blackout_drift_beside_the_papers_40_cm(name):
+    j2j6 = drift(name, 3, full_truth=False)
+    full = drift(name, 3, full_truth=True)
+    # Relative drift: below the paper's 40 cm under both truths.
+    assert j2j6["rel"].max() < PAPER_BLACKOUT_DRIFT_M and full["rel"].max() < PAPER_BLACKOUT_DRIFT_M
+    # Absolute chief drift: below 40 cm only when the truth is the onboard model.
+    assert j2j6["abs"].max() < PAPER_BLACKOUT_DRIFT_M < full["abs"].min()
