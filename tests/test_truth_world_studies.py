@@ -102,3 +102,18 @@ def test_blackout_drift_beside_the_papers_40_cm(name):
     assert j2j6["rel"].max() < PAPER_BLACKOUT_DRIFT_M and full["rel"].max() < PAPER_BLACKOUT_DRIFT_M
     # Absolute chief drift: below 40 cm only when the truth is the onboard model.
     assert j2j6["abs"].max() < PAPER_BLACKOUT_DRIFT_M < full["abs"].min()
+
+
+@pytestmark_slow
+def test_cannonball_differential_drag_scales_with_the_mass_difference():
+    # (1/m_c - 1/m_d): full tank 7.0 kg against the 6.5 kg chief, empty 6.716 kg, equal masses.
+    from differential_drag import cases, differential_drag, fly
+
+    c = cases(7.0)
+    runs = {k: fly(400e3, *c[k], 3) for k in ("no drag (rest of the full truth)", "cannonball, full tank",
+                                                "cannonball, empty tank", "cannonball, chief mass = deputy mass")}
+    base = runs["no drag (rest of the full truth)"][1]
+    along = {k: differential_drag(acc, base, v)[1] for k, (_, acc, v) in runs.items()}
+    expected = (1 / 6.5 - 1 / 7.0) / (1 / 6.5 - 1 / (7.0 - 0.2840819558944744))
+    assert along["cannonball, full tank"] / along["cannonball, empty tank"] == pytest.approx(expected, rel=0.03)
+    assert abs(along["cannonball, chief mass = deputy mass"]) < 0.02 * along["cannonball, full tank"]
