@@ -16,7 +16,7 @@ from formflight import _core
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation" / "truth_world"))
 from _common import CHIEF_POS, columns, scenario  # noqa: E402
-from accel_budget import PARTS, accel_difference, budget  # noqa: E402
+from accel_budget import PARTS, accel_difference, budget, white_psd  # noqa: E402
 from blackout_drift import drift  # noqa: E402
 from ekf_consistency import campaign  # noqa: E402
 
@@ -29,6 +29,26 @@ def test_budget_method_vanishes_when_truth_is_the_onboard_model():
     rows = budget("sk_ato1000", 2, full_truth=False)
     for part in ("chief", "deputy", "differential"):
         assert rows[part]["rms_3d_m_s2"] < 1e-10
+
+
+def test_tuning_rule_of_a_sinusoid_and_a_gauss_markov_process():
+    # Closed forms: the autocorrelation of A sin(2 pi t / P) is cos(2 pi tau / P), whose
+    # integral to its first zero is P / (2 pi); sigma = A / sqrt(2). The estimate from a
+    # record of N samples carries an oscillating term of relative size ~ 1/(omega dt N).
+    dt, period = 5.0, 5400.0
+    t = np.arange(0.0, 100 * period, dt)
+    sigma, tau, q = white_psd(1e-5 * np.sin(2 * np.pi * t / period)[:, None], dt)
+    assert sigma == pytest.approx(1e-5 / np.sqrt(2), rel=1e-3)
+    assert tau == pytest.approx(period / (2 * np.pi), rel=0.003)
+    assert q == pytest.approx(np.sqrt(2 * sigma ** 2 * tau), rel=1e-12)
+    # First-order Gauss-Markov of time constant 300 s: autocorrelation exp(-tau/300).
+    rng = np.random.default_rng(1)
+    phi = np.exp(-dt / 300.0)
+    x = np.zeros(200_000)
+    w = rng.standard_normal(x.size) * np.sqrt(1 - phi ** 2)
+    for k in range(1, x.size):
+        x[k] = phi * x[k - 1] + w[k]
+    assert white_psd(x[:, None], dt)[1] == pytest.approx(300.0, rel=0.1)
 
 
 def test_pole_offset_acceleration_matches_erfa():

@@ -40,7 +40,7 @@ def accel_difference(history: dict) -> dict:
 
 def correlation_time_s(a: np.ndarray, dt: float) -> float:
     """Integral of the normalised autocorrelation of each axis (mean removed) up to its first
-    zero, averaged over the axes weighted by their variance."""
+    zero (trapezoidal, the zero interpolated), averaged over the axes weighted by their variance."""
     num = den = 0.0
     for k in range(a.shape[1]):
         x = a[:, k] - a[:, k].mean()
@@ -49,8 +49,12 @@ def correlation_time_s(a: np.ndarray, dt: float) -> float:
             continue
         f = np.fft.rfft(x, 2 * len(x))
         r = np.fft.irfft(f * np.conj(f))[: len(x)] / (var * np.arange(len(x), 0, -1))
-        first_zero = int(np.argmax(r <= 0.0)) or len(r)
-        num += var * float(np.sum(r[:first_zero]) * dt)
+        i = int(np.argmax(r <= 0.0)) or len(r)
+        # Trapezoids up to the last positive lag, then the triangle to the interpolated zero.
+        area = float(np.sum(r[:i]) - 0.5 * r[0] - 0.5 * r[i - 1]) * dt
+        if i < len(r):
+            area += 0.5 * r[i - 1] * dt * r[i - 1] / (r[i - 1] - r[i])
+        num += var * area
         den += var
     return num / den if den > 0.0 else 0.0
 
