@@ -1,8 +1,8 @@
 """EKF consistency and relative-position accuracy under the default full truth and under the
 onboard J2..J6 as truth, over seeded Monte Carlo runs of the paper's navigation.
 
-Run: `.venv/bin/python validation/truth_world/ekf_consistency.py [runs] [orbits] [psd ...]`
-(default 50 runs of 10 orbits, seeds 0..runs-1, of sk_ato1000 with hybrid navigation; each
+Run: `.venv/bin/python validation/truth_world/ekf_consistency.py [scenario] [runs] [orbits] [psd ...]`
+(default sk_ato1000, 50 runs of 10 orbits, seeds 0..runs-1, hybrid navigation; each
 psd [m/s^2/sqrt(Hz)] is flown under the full truth as both spacecraft's white-acceleration
 density). Prints per case: the 12-state ANEES mean, its 95 % chi-square bounds and the fraction
 of record times inside them (after the first half orbit), the relative-position and absolute
@@ -40,7 +40,7 @@ def campaign(*, full_truth: bool, runs: int = 50, orbits: int = 10, accel_psd: f
     keep = t >= skip_orbits * sc.chief.period_s()
     avg = np.mean(nees, axis=0)[keep]
     lo, hi = chi2.ppf(0.025, STATES * runs) / runs, chi2.ppf(0.975, STATES * runs) / runs
-    return dict(full_truth=full_truth, accel_psd=sc.navigation.ekf.chief_accel_noise_m_s2_per_sqrt_hz,
+    return dict(name=name, full_truth=full_truth, accel_psd=sc.navigation.ekf.chief_accel_noise_m_s2_per_sqrt_hz,
                 runs=runs, orbits=orbits, lower=float(lo), upper=float(hi), anees_mean=float(avg.mean()),
                 anees_median=float(np.median(avg)), fraction_inside=float(np.mean((avg >= lo) & (avg <= hi))),
                 rel_pos_rms_m=float(np.sqrt(np.mean(np.array(rel)[:, keep]))),
@@ -50,19 +50,20 @@ def campaign(*, full_truth: bool, runs: int = 50, orbits: int = 10, accel_psd: f
 
 def line(c: dict) -> str:
     truth = "full" if c["full_truth"] else "J2..J6"
-    return (f"{truth:7s} q={c['accel_psd']:.1e}  ANEES mean {c['anees_mean']:.4g} median {c['anees_median']:.4g} "
+    return (f"{c['name']:10s} {truth:7s} q={c['accel_psd']:.1e}  ANEES mean {c['anees_mean']:.4g} median {c['anees_median']:.4g} "
             f"bounds [{c['lower']:.2f}, {c['upper']:.2f}] inside {100 * c['fraction_inside']:.1f} %  "
             f"rel pos {100 * c['rel_pos_rms_m']:.2f} cm  abs pos {c['abs_pos_rms_m']:.3g} m  "
             f"dV {1000 * c['dv_per_orbit_m_s']:.2f} mm/s/orbit")
 
 
 def main(argv: list[str]) -> list[dict]:
+    name = argv.pop(0) if argv and not argv[0][0].isdigit() else "sk_ato1000"
     runs = int(argv[0]) if argv else 50
     orbits = int(argv[1]) if len(argv) > 1 else 10
     psds = [float(x) for x in argv[2:]]
     out = []
     for kw in [dict(full_truth=False), dict(full_truth=True)] + [dict(full_truth=True, accel_psd=q) for q in psds]:
-        c = campaign(runs=runs, orbits=orbits, **kw)
+        c = campaign(runs=runs, orbits=orbits, name=name, **kw)
         print(line(c), flush=True)
         out.append(c)
     return out
