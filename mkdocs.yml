@@ -60,6 +60,7 @@ nav:
       - models/mission_sequencer.md
       - models/multi_arc_correction.md
       - models/multirate_scheduler.md
+      - models/natural_formations.md
       - models/oem_export.md
       - models/potential_field.md
       - models/pwm_thrusting.md
@@ -81,3 +82,13 @@ nav:
       - models/yamanaka_ankersen.md
       - models/zonal_gravity.md
   - API reference: api.md
+  - Reference:
+      - reference/propagation.md
+      - reference/relative.md
+      - reference/time.md
+      - reference/gnss.md
+      - reference/scenarios.md
+      - reference/montecarlo.md
+      - reference/cluster.md
+      - reference/figures.md
+      - reference/errors.md

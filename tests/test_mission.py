@@ -9,13 +9,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from pathlib import Path
 
+import formflight as ff
 import numpy as np
 import pytest
-from formflight.fiona import FionaConfig
-
-ROOT = Path(__file__).resolve().parents[1]
+from formflight.scenario.loader import builtin_text
 
 KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfiguration", "formation",
          "reconfiguration", "formation"]
@@ -24,7 +22,7 @@ KINDS = ["separation", "formation", "reconfiguration", "formation", "reconfigura
 @pytest.fixture(scope="module")
 def short_mission(tmp_path_factory):
     d = tmp_path_factory.mktemp("mission")
-    text = (ROOT / "scenarios" / "canx45.toml").read_text()
+    text = builtin_text("canx45")
     short = re.sub(r"(?m)^orbits = 50$", "orbits = 2", text)
     assert short.count("orbits = 2") == 4
     (d / "canx45_short.toml").write_text(short)
@@ -35,6 +33,14 @@ def short_mission(tmp_path_factory):
     # The table beside the paper's Table 1 is printed.
     assert "Table 1" in proc.stdout and "ATO -> PCO" in proc.stdout and "6.93" in proc.stdout
     return proc, out, None
+
+
+def test_regression_pin_mission_through_the_core_config(short_mission):
+    # Pinned from the run before the mission's simulation was built from the core config
+    # (the then FionaConfig/MissionSpec path gave the same history, bit for bit): the
+    # 2-orbit canx45, seed 0.
+    _, out, _ = short_mission
+    assert json.loads((out / "summary.json").read_text())["total_dv_m_s"] == 0.4748124652144162
 
 
 def test_summary_structure_and_bounds(short_mission):
@@ -58,7 +64,7 @@ def test_summary_structure_and_bounds(short_mission):
     assert s["total_dv_m_s"] == pytest.approx(dv_sum, rel=1e-9)
     assert s["total_dv_m_s"] < s["dv_budget_m_s"] == pytest.approx(14.22, abs=0.01)
     # Propellant and dV agree through the rocket equation.
-    m0 = FionaConfig().wet_mass_kg
+    m0 = ff.load("canx45").deputy.wet_mass_kg
     dv_rocket = 35.0 * 9.80665 * math.log(m0 / (m0 - s["propellant_used_kg"]))
     assert s["total_dv_m_s"] == pytest.approx(dv_rocket, rel=1e-6)
 
@@ -99,7 +105,7 @@ def test_report_renders_in_headless_chromium(short_mission):
 
 
 def test_station_keeping_scenario_runs_through_the_cli(tmp_path):
-    text = (ROOT / "scenarios" / "sk_pco100.toml").read_text()
+    text = builtin_text("sk_pco100")
     (tmp_path / "sk.toml").write_text(re.sub(r"(?m)^orbits = 50$", "orbits = 3", text))
     out = tmp_path / "out"
     proc = subprocess.run([sys.executable, "-m", "formflight", "run", str(tmp_path / "sk.toml"), "--out", str(out)],

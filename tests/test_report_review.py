@@ -184,9 +184,8 @@ def test_envelope_keeps_every_extreme():
 def test_figures_11_and_12_are_the_papers_formations():
     """Fig. 11 is the 1000 m ATO and Fig. 12 the 100 m PCO (not the first PCO flown, 50 m)."""
     from formflight.plotting.attitude_target_figures import pick_formations
-    from formflight.runners.fiona_runner import mission_spec
 
-    spec = mission_spec(formflight.load("canx45"))
+    spec = formflight.load("canx45")
     forms = [(k, ph.formation.kind, float(ph.formation.separation_m)) for k, ph in enumerate(spec.phases)
              if hasattr(ph, "formation")]
     names = {k: ph.name for k, ph in enumerate(spec.phases)}

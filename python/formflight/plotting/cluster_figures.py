@@ -28,8 +28,30 @@ def _paper_field_gradient_per_km(r_km: np.ndarray) -> np.ndarray:
 
 def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m: float | None = None,
                       continuation_ratio: float | None = None) -> Path:
-    """Fig. 1: the field of one satellite (negative values shown as zero, as the paper
-    does), and the gradient against distance compared with the paper's constants."""
+    """Fig. 1: the field of one satellite and its gradient against distance.
+
+    Negative values are shown as zero, as the paper does; the gradient is compared with the
+    paper's constants.
+
+    Parameters
+    ----------
+    spacing_m : float
+        Spacing d of the formation [m].
+    keep_out_m : float
+        Keep-out radius [m].
+    path : str or pathlib.Path
+        The image file to write.
+    ridge_length_m : float, optional
+        Length of the field's ridge [m] (default: from the spacing).
+    continuation_ratio : float, optional
+        The run's continuation ratio of the field beyond the ridge; without it the stretched
+        curve is left out.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     d = spacing_m
     n = 241
@@ -84,9 +106,27 @@ def plot_field_single(spacing_m: float, keep_out_m: float, path, ridge_length_m:
 
 
 def plot_field_cluster(res: ClusterResults, path, chaser: int | None = None, row: int = -1) -> Path:
-    """Fig. 2: the net field of the other satellites seen by `chaser` at history row
-    `row`, in the chaser's orbit plane (chaser at the origin, green), with the final
-    target (highest peak on the grid, red) and the peak the chaser climbs to (orange)."""
+    """Fig. 2: the net field of the other satellites seen by a chaser.
+
+    In the chaser's orbit plane (chaser at the origin, green), with the final target (the
+    highest peak on the grid, red) and the peak the chaser climbs to (orange).
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    path : str or pathlib.Path
+        The image file to write.
+    chaser : int, optional
+        Index of the chaser (default: the first that is not the lead).
+    row : int
+        History row shown.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     cfg = res
     i = chaser if chaser is not None else next(j for j in range(cfg.n_satellites) if j != cfg.lead)
@@ -136,7 +176,20 @@ def plot_field_cluster(res: ClusterResults, path, chaser: int | None = None, row
 
 
 def plot_distances(res: ClusterResults, path) -> Path:
-    """Pairwise distances (log scale) with the spacing and keep-out, and dV over time."""
+    """Pairwise distances (log scale) with the spacing and keep-out, and dV over time.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    path : str or pathlib.Path
+        The image file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     cfg = res
     D = res.pairwise_distances()
@@ -168,9 +221,106 @@ def plot_distances(res: ClusterResults, path) -> Path:
     return path
 
 
+def detection_time_s(res: ClusterResults, watcher: int) -> float | None:
+    """First time at which `watcher`'s guard ignores a satellite.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run with a failed satellite.
+    watcher : int
+        Index of the watching chaser.
+
+    Returns
+    -------
+    float or None
+        The time [s]; None if the guard never excluded a satellite.
+    """
+    rows = np.flatnonzero(res.ignored_count[:, watcher] > 0)
+    return float(res.t_s[rows[0]]) if rows.size else None
+
+
+def plot_failure_both_ways(blind: ClusterResults, guarded: ClusterResults, path, watcher: int = 1) -> Path:
+    """The failed-satellite case both ways.
+
+    The watching chaser's distance to the lead and to the failed satellite, and its
+    cumulative dV, when it follows the failed one blindly and when its guard detects and
+    excludes it (the detection time marked).
+
+    Parameters
+    ----------
+    blind : ClusterResults
+        The run without the guard.
+    guarded : ClusterResults
+        The same run with the guard.
+    path : str or pathlib.Path
+        The image file to write.
+    watcher : int
+        Index of the watching chaser.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        When either run has no `[failure]` table.
+    """
+    plt = _plt()
+    f = guarded.failure
+    if f is None or blind.failure is None:
+        raise ValueError("blind, guarded: both runs must have a [failure] table")
+    t_det = detection_time_s(guarded, watcher)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for res, style, label in ((blind, "-", "followed blindly"), (guarded, "--", "detected and excluded")):
+        d = res.pairwise_distances()
+        a1.semilogy(res.t_s, d[:, res.lead, watcher], "C0" + style, lw=1.0,
+                    label=f"{res.names[watcher]} to {res.names[res.lead]}, {label}")
+        a1.semilogy(res.t_s, d[:, f.satellite, watcher], "C1" + style, lw=1.0,
+                    label=f"{res.names[watcher]} to {res.names[f.satellite]}, {label}")
+        a2.plot(res.t_s, res.dv_cum_m_s[:, watcher], "C0" + style, label=f"{res.names[watcher]}, {label}")
+    for ax in (a1, a2):
+        ax.axvline(f.t_s, color="m", lw=0.8)
+        if t_det is not None:
+            ax.axvline(t_det, color="g", lw=0.8)
+    a1.axhline(guarded.spacing_m, color="k", ls=":", lw=0.8)
+    if guarded.scenario.guard is not None:
+        a1.axhline(guarded.scenario.guard.bound_m, color="g", ls=":", lw=0.8, label="guard bound")
+    det = "never" if t_det is None else f"{t_det - f.t_s:.0f} s after"
+    a1.set_title(f"{guarded.names[f.satellite]} fails at t = {f.t_s:.0f} s; excluded {det}")
+    a1.set_ylabel("distance_m")
+    a1.legend(fontsize=7)
+    a2.set_xlabel("t_s")
+    a2.set_ylabel("cumulative dv_m_s")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Path:
-    """Fig. 4 as a GIF: the satellites in ECI (x, y of the orbit plane, km) beside their
-    positions relative to the lead in the lead's Hill frame (km)."""
+    """Fig. 4 as a GIF: the satellites in ECI beside their positions in the lead's Hill frame.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    path : str or pathlib.Path
+        The .gif file to write.
+    frames : int
+        Frames of the animation.
+    fps : int
+        Frames per second.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     plt = _plt()
     from matplotlib.animation import PillowWriter
 
@@ -237,6 +387,22 @@ def animate_eci(res: ClusterResults, path, frames: int = 30, fps: int = 5) -> Pa
 
 
 def write_all(res: ClusterResults, out_dir, animation_frames: int = 30) -> list[Path]:
+    """Every cluster figure of a run.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        A cluster run.
+    out_dir : str or pathlib.Path
+        Directory of the figures.
+    animation_frames : int
+        Frames of the ECI animation (0: none).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     out = Path(out_dir)
     cfg = res
     files = [plot_field_single(cfg.spacing_m, cfg.keep_out_m, out / "field_single.png", cfg.ridge_length_m,
