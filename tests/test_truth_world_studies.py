@@ -124,6 +124,13 @@ def test_blackout_drift_beside_the_papers_40_cm(name):
     assert j2j6["abs"].max() < PAPER_BLACKOUT_DRIFT_M < full["abs"].min()
 
 
+def test_scheduled_blackout_is_checked_with_its_key():
+    gps = ff.load("sk_ato1000").navigation.gps
+    with pytest.raises(ValueError, match=r"navigation\.gps\.scheduled_outages_s\[1\].*0 <= start_s < end_s"):
+        ff.load("sk_ato1000").model_copy(update={"navigation": ff.load("sk_ato1000").navigation.model_copy(
+            update={"gps": gps.model_copy(update={"scheduled_outages_s": [(10.0, 20.0), (400.0, 300.0)]})})})
+
+
 @pytestmark_slow
 def test_cannonball_differential_drag_scales_with_the_mass_difference():
     # (1/m_c - 1/m_d): full tank 7.0 kg against the 6.5 kg chief, empty 6.716 kg, equal masses.

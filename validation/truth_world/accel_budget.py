@@ -1,6 +1,6 @@
 """Unmodelled acceleration: the default full truth minus the onboard J2..J6 along the orbit.
 
-Run: `.venv/bin/python validation/truth_world/accel_budget.py [scenario] [orbits]`
+Run: `python3 validation/truth_world/accel_budget.py [scenario] [orbits]`
 (default sk_ato1000, 3 orbits). Prints, for the chief, the deputy (coasting records only) and
 their difference, the RMS per GCRF axis and in 3D of a_truth - a_onboard, its correlation time
 and the white-acceleration density the tuning rule of docs/models/formation_ekf.md derives.

@@ -1,27 +1,23 @@
 """Drift of the filter's estimate through the paper's 360 s GPS blackout, measured against the
 truth, under the onboard J2..J6 as truth and under the default full truth.
 
-Run: `.venv/bin/python validation/truth_world/blackout_drift.py [seeds] [psd ...]`
+Run: `python3 validation/truth_world/blackout_drift.py [seeds] [psd ...]`
 (default 10 seeds). One blackout [6000, 6360) s, after an orbit of filtering, no random
 outages, 2 orbits of sk_ato1000 and sk_pco100 with hybrid navigation; each psd
 [m/s^2/sqrt(Hz)] is also flown under the full truth as both spacecraft's white-acceleration
 density. Drift = the largest change, during the blackout, of the estimation error from its
 value at the last record with GPS. Prints per case the worst and median drift over the
 seeds of the absolute chief position and of the relative position, beside the paper's 40 cm.
-
-The scenario file has no key for a scheduled outage, so the runs go through the runner's own
-translation of the scenario (`fiona_config`, `navigation_config`) with one added.
+The blackout is the scenario key `navigation.gps.scheduled_outages_s`.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import sys
 
+import formflight as ff
 import numpy as np
 from _common import CHIEF_POS, columns, scenario
-from formflight.fiona.station_keeping import run_station_keeping
-from formflight.runners.fiona_runner import fiona_config, navigation_config
 
 BLACKOUT_S = (6000.0, 6360.0)
 EST_CHIEF_POS = [f"est_chief_pos_eci_{c}_m" for c in "xyz"]
@@ -30,12 +26,9 @@ EST_ERR_REL_POS = [f"est_err_rel_pos_eci_{c}_m" for c in "xyz"]
 
 def drift_one(name: str, seed: int, *, full_truth: bool, accel_psd: float | None = None) -> dict:
     """Drift [m] of the absolute chief and relative position estimates through the blackout."""
-    sc = scenario(name, full_truth=full_truth, orbits=2, accel_psd=accel_psd, outages=False)
-    nav = dataclasses.replace(navigation_config(sc), scheduled_outages=(BLACKOUT_S,))
-    r = run_station_keeping(fiona_config(sc, seed), sc.formation.spec(), sc.orbits, navigation=nav)
-    if r.error:
-        raise RuntimeError(r.error)
-    h = r.history
+    sc = scenario(name, full_truth=full_truth, orbits=2, accel_psd=accel_psd, outages=False,
+                  scheduled_outages_s=[BLACKOUT_S])
+    h = ff.run(sc, seed=seed).history
     t0, t1 = BLACKOUT_S
     i0, i1 = np.searchsorted(h["t_s"], [t0, t1 - 5.0])
     if h["gps_available"][i0 - 1] != 1 or h["gps_available"][i0:i1 + 1].any():

@@ -1,7 +1,7 @@
 """Differential drag and station-keeping dV (the paper's footnote): deputy mass (full and empty
 tank), cube facets at the attitude against a cannonball, at 650 km and at a lower altitude.
 
-Run: `.venv/bin/python validation/truth_world/differential_drag.py [orbits] [altitude_km ...]`
+Run: `python3 validation/truth_world/differential_drag.py [orbits] [altitude_km ...]`
 (default 10 orbits at 650 and 400 km). sk_ato1000 with perfect navigation (the truth's relative
 state in the loop, so the dV is the control's alone), seed 0 in every case (same thrust
 errors). Prints per case the dV per orbit and its change from the same run without drag, and

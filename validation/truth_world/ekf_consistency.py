@@ -1,7 +1,7 @@
 """EKF consistency and relative-position accuracy under the default full truth and under the
 onboard J2..J6 as truth, over seeded Monte Carlo runs of the paper's navigation.
 
-Run: `.venv/bin/python validation/truth_world/ekf_consistency.py [scenario] [runs] [orbits] [psd ...]`
+Run: `python3 validation/truth_world/ekf_consistency.py [scenario] [runs] [orbits] [psd ...]`
 (default sk_ato1000, 50 runs of 10 orbits, seeds 0..runs-1, hybrid navigation; each
 psd [m/s^2/sqrt(Hz)] is flown under the full truth as both spacecraft's white-acceleration
 density). Prints per case: the 12-state ANEES mean, its 95 % chi-square bounds and the fraction

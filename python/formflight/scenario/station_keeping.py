@@ -148,6 +148,9 @@ class Gps(Strict):
     tie_to_slews: bool = Field(False, description="Start outages at large slews instead of at random times.")
     slew_threshold_deg: Real = Field(30.0, gt=0, le=180, description=(
         "With tie_to_slews: a slew larger than this starts an outage lasting the slew plus the warm start [deg]."))
+    scheduled_outages_s: list[tuple[Real, Real]] = Field(default_factory=list, description=(
+        "Blackouts at given times besides the random ones, [start_s, end_s] from the run's start "
+        "(the 360 s test of Eyer 2010 section 7) [s]."))
 
 
 class Ekf(Strict):

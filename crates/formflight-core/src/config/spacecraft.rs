@@ -120,6 +120,10 @@ pub struct Gps {
     pub warm_start_s: f64,
     pub tie_to_slews: bool,
     pub slew_threshold_deg: f64,
+    /// Blackouts at given times, [start_s, end_s] from the run's start, besides the random
+    /// ones (the paper's 360 s test of section 7).
+    #[serde(default)]
+    pub scheduled_outages_s: Vec<[f64; 2]>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -239,6 +243,15 @@ impl Gps {
                 self.outages_per_orbit_max,
                 &format!(">= outages_per_orbit_min ({})", self.outages_per_orbit_min),
             ));
+        }
+        for (k, &[a, b]) in self.scheduled_outages_s.iter().enumerate() {
+            if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a) {
+                out.push(FfError::invalid(
+                    &format!("navigation.gps.scheduled_outages_s[{k}]"),
+                    format!("[{}, {}]", fmt_value(a), fmt_value(b)),
+                    "[start_s, end_s] with 0 <= start_s < end_s",
+                ));
+            }
         }
         if self.outage_duration_max_s < self.outage_duration_min_s {
             out.push(problem(
