@@ -241,7 +241,11 @@ impl SpacecraftConfig {
             init_vel_sigma_m_s: ek.initial_vel_sigma_m_s,
             propagator_step_s: ek.propagator_step_s,
             horizon_s,
-            scheduled_outages: gp.scheduled_outages_s.iter().map(|&[a, b]| (a, b)).collect(),
+            scheduled_outages: gp
+                .scheduled_outages_s
+                .iter()
+                .map(|&[a, b]| (a, b))
+                .collect(),
         })
     }
 
