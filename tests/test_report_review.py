@@ -35,8 +35,8 @@ def _station_keeping(errors: bool = True):
     return sc.model_copy(update=upd)
 
 
-def _short_mission():
-    sc = formflight.load("canx45")
+def _short_mission(name: str = "canx45"):
+    sc = formflight.load(name)
     phases = [p.model_copy(update={"orbits": 2}) if type(p).__name__ == "FormationPhase" else p for p in sc.phases]
     return sc.model_copy(update={"phases": phases})
 
@@ -44,7 +44,8 @@ def _short_mission():
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     out = {}
-    for name, sc in (("station_keeping", _station_keeping()), ("mission", _short_mission())):
+    for name, sc in (("station_keeping", _station_keeping()), ("mission", _short_mission()),
+                     ("mission_paper", _short_mission("canx45_paper"))):
         d = tmp_path_factory.mktemp(name)
         run_scenario(sc, d, seed=3)
         out[name] = (sc, d)
@@ -203,3 +204,32 @@ def test_hill_path_panels_share_one_scale():
     spans = [np.diff(lim)[0] for lim in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]
     plt.close(fig)
     assert spans == pytest.approx([1000.0, 1000.0, 1000.0])
+
+
+@pytest.mark.parametrize("kind", ["mission", "mission_paper"])
+def test_mission_report_states_conditions_ratios_and_requirements(runs, kind):
+    """Both missions' reports, opened in Chromium: the conditions and requirements sections
+    are present and filled, and say what the run used (canx45: formflight's corrections on,
+    statistics after the first orbit; canx45_paper: the paper's, off and over all orbits)."""
+    sc, d = runs[kind]
+    report = d / "report.html"
+    dom = _chromium(["--dump-dom", report.as_uri()]).stdout
+    start = dom.index('<div id="render-check">') + len('<div id="render-check">')
+    check = json.loads(dom[start:dom.index("</div>", start)])
+    assert check["errors"] == []
+    # Chief orbit, reference rule, mid-course, aim point, statistics, hand-off, truth.
+    assert check["sections"]["conditions"]["table_rows"] == 7
+    # < 1 m control, < 10 cm relative navigation, 14.22 m/s of dV.
+    assert check["sections"]["requirements"]["table_rows"] == 3
+    text = report.read_text()
+    for head in ("dV ratio", "error ratio", "error measures", "arrival position error"):
+        assert head in text, head
+    summary = json.loads((d / "summary.json").read_text())
+    on = "off" if kind == "mission_paper" else "on"
+    assert f"<td>aim-point correction</td><td>{on}</td>" in text
+    assert f"<td>mid-course correction</td><td>{on}</td>" in text
+    window = "RMS tracking error over all orbits" if kind == "mission_paper" else "RMS tracking error after entry"
+    assert window in text
+    assert f"e = {sc.chief.e:.4g}" in text
+    for q in summary["requirements"]:
+        assert q["passed"] is not None and q["passed"] == (q["measured"] < float(q["limit"].split()[1]))

@@ -1,5 +1,5 @@
 """Every built-in scenario runs and shows what it claims (the mission, shortened, is
-flown through the command line in test_mission.py)."""
+flown through the command line in test_mission.py, canx45_paper whole in test_canx45_paper.py)."""
 
 import math
 from pathlib import Path
@@ -12,7 +12,7 @@ from formflight.scenario import load_scenario
 SCENARIOS = sorted(Path(scenarios_builtin.__file__).parent.glob("*.toml"))
 
 
-@pytest.mark.parametrize("path", [p for p in SCENARIOS if p.stem != "canx45"], ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", [p for p in SCENARIOS if p.stem not in ("canx45", "canx45_paper")], ids=lambda p: p.stem)
 def test_scenario_runs(path, tmp_path):
     sc = load_scenario(str(path))
     if sc.kind == "station_keeping":

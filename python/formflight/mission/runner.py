@@ -47,10 +47,24 @@ class MissionResult:
     warnings: list = field(default_factory=list)
 
     def summary(self) -> dict:
+        """The run's summary (``summary.json``): per-phase rows with the paper's Table 1
+        beside them, the conditions, the requirements, the totals and the timings.
+
+        Returns
+        -------
+        dict
+            JSON-ready values; see `formflight.mission.table.with_paper`,
+            `formflight.mission.conditions.mission_conditions` and `mission_requirements`.
+        """
+        from formflight.mission.conditions import mission_conditions, mission_requirements
+        from formflight.mission.table import with_paper
+
         return {
             "scenario": self.scenario.name or "mission",
             "seed": self.seed,
-            "phases": self.phases,
+            "conditions": mission_conditions(self.scenario, self.config),
+            "phases": with_paper(self.phases),
+            "requirements": mission_requirements(self.phases, self.total_dv_m_s, self.history),
             "total_dv_m_s": self.total_dv_m_s,
             "propellant_used_kg": self.propellant_used_kg,
             "dv_budget_m_s": self.dv_budget_m_s,
@@ -77,10 +91,15 @@ def _arrival_error(sim, target: FormationSpec, config: FionaConfig) -> tuple[flo
     return float(np.linalg.norm(rel[:3] - ref[:3])), float(np.linalg.norm(rel[3:] - ref[3:]))
 
 
-def _row(name, kind, orbits, dv, rms=None, mx=None, overshoot=None, overshoot_vel=None) -> dict:
+def _row(name, kind, orbits, dv, rms=None, mx=None, overshoot=None, overshoot_vel=None, settle_orbits=None) -> dict:
+    if kind == "formation":
+        measure = ("RMS tracking error over all orbits" if settle_orbits == 0
+                   else f"RMS tracking error after entry (first {settle_orbits:g} orbit(s) left out)")
+    else:
+        measure = "arrival position error"
     return dict(name=name, kind=kind, orbits=orbits, dv_m_s=dv, dv_per_orbit_m_s=dv / orbits if orbits else None,
                 rms_tracking_error_m=rms, max_tracking_error_m=mx, overshoot_m=overshoot,
-                overshoot_vel_m_s=overshoot_vel)
+                overshoot_vel_m_s=overshoot_vel, error_measure=measure)
 
 
 def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> float | None:
@@ -175,13 +194,15 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
         c_sim += time.process_time() - c0
         return s
 
-    def plan(target, method, duration_s=None):
+    def plan(target, method, duration_s=None, aim_point_correction=True):
         nonlocal t_opt, c_opt
         t0, c0 = time.perf_counter(), time.process_time()
         chief, deputy = sim.estimate()
+        # Only a switched-off correction is passed on: a custom planner need not know the option.
+        options = {} if aim_point_correction or method != "optimized" else {"aim_corrections": 0}
         try:
             p = planner(config, chief, deputy, target, method, duration_s=duration_s,
-                        deputy_mass_kg=float(sim.mass_kg()))
+                        deputy_mass_kg=float(sim.mass_kg()), **options)
         except ValueError as exc:
             # Whether burns fit the window shows only from the states reached: a typed stop.
             t_s = float(sim.t_s())
@@ -194,7 +215,8 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
 
     def maneuver(name, kind, target, method, phase, orbits_extra=0.0):
         dur = math.ceil(phase.transfer_orbits * period / config.gnc_period_s) * config.gnc_period_s
-        p = plan(target, method, duration_s=dur)
+        aim = getattr(phase, "aim_point_correction", True)
+        p = plan(target, method, duration_s=dur, aim_point_correction=aim)
         use_mc = midcourse and getattr(phase, "midcourse_correction", True) and method == "optimized"
         t_mc = _midcourse_time(p, config.gnc_period_s) if use_mc else None
         if t_mc is None:
@@ -206,7 +228,7 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
             first = dict(kind="maneuver", duration_s=float(t_mc),
                          burns=[b for b in p.to_phase()["burns"] if b["start_s"] + b["duration_s"] <= t_mc])
             s1 = fly(first)
-            p2 = plan(target, method, duration_s=p.duration_s - t_mc)
+            p2 = plan(target, method, duration_s=p.duration_s - t_mc, aim_point_correction=aim)
             s2 = fly(p2.to_phase())
             dv, start, end = s1["dv_m_s"] + s2["dv_m_s"], s1["start_s"], s2["end_s"]
         pos, vel = _arrival_error(sim, target, config)
@@ -229,20 +251,21 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
                      orbits_extra=coast / period)
         elif isinstance(p, FormationPhase):
             duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
+            settle_s = p.settle_orbits * period
             if handoff is None:
-                s = fly(formation_phase(p.formation.spec(), config.e, duration, period, False))
+                s = fly(formation_phase(p.formation.spec(), config.e, duration, settle_s, False))
             else:
                 from formflight.fiona.handoff import fly_supervised_formation
 
-                s = fly_supervised_formation(sim, config, p.formation.spec(), duration, period, fly=fly,
+                s = fly_supervised_formation(sim, config, p.formation.spec(), duration, settle_s, fly=fly,
                                              **handoff).as_dict()
                 warnings.extend(f"{p.name}: station keeping handed a {h['saturation_ratio']:.1f}x saturated error "
                                 f"to a planned correction at t = {h['t_s']:.0f} s ({h['dv_m_s']:.4f} m/s)"
                                 for h in s["handoffs"])
-            # The first orbit settles: a one-orbit phase has no tracking statistics (None, not NaN).
-            settled = p.orbits > 1
+            # settle_orbits leave the statistics; a phase with no sample after them has none (None, not NaN).
+            settled = math.isfinite(s["rms_tracking_error_m"])
             rows.append(_row(p.name, "formation", p.orbits, s["dv_m_s"], s["rms_tracking_error_m"] if settled else None,
-                             s["max_tracking_error_m"] if settled else None))
+                             s["max_tracking_error_m"] if settled else None, settle_orbits=p.settle_orbits))
         elif isinstance(p, ReconfigurationPhase):
             b = _next_formation(phases, k)
             prev = phases[k - 1]

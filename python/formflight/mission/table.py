@@ -1,4 +1,5 @@
-"""The mission summary beside the paper's Table 1 (Eyer et al. 2010)."""
+"""The mission summary beside the paper's Table 1 (Eyer et al. 2010): the ratio to the
+paper per row, the conditions the run used and the mission requirements, pass or fail."""
 
 from __future__ import annotations
 
@@ -18,10 +19,48 @@ PAPER_TOTAL_DV_M_S = 6.93
 PAPER_BUDGET_M_S = 14.22
 
 
+def _ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def with_paper(phases: list[dict]) -> list[dict]:
+    """Copies of the per-phase rows with the paper's Table 1 row and the ratios to it.
+
+    Parameters
+    ----------
+    phases : list of dict
+        The run's rows (`run_mission`): ``name``, ``kind``, ``dv_m_s``,
+        ``dv_per_orbit_m_s``, ``rms_tracking_error_m``, ``overshoot_m``.
+
+    Returns
+    -------
+    list of dict
+        Each row with ``paper_dv_m_s`` and ``paper_error_m`` (None for a phase the paper
+        does not list), ``dv_ratio`` and ``error_ratio`` (formflight / paper; the dV per
+        orbit for formations, the total for maneuvers, as the paper's table has them).
+    """
+    out = []
+    for p, (_, dv, err, pdv, perr) in zip(phases, table_rows(phases), strict=True):
+        out.append({**p, "paper_dv_m_s": pdv, "paper_error_m": perr, "dv_ratio": _ratio(dv, pdv),
+                    "error_ratio": _ratio(err, perr)})
+    return out
+
+
 def table_rows(phases: list[dict]) -> list[tuple]:
     """(name, dV column, error column, paper dV, paper error) per phase. Formations show
     dV per orbit and RMS tracking error; maneuvers their total dV and position overshoot,
-    as the paper's table does."""
+    as the paper's table does.
+
+    Parameters
+    ----------
+    phases : list of dict
+        The run's rows (``summary["phases"]``).
+
+    Returns
+    -------
+    list of tuple
+        One (str, float or None, float or None, float or None, float or None) per phase.
+    """
     out = []
     for p in phases:
         paper = PAPER_TABLE1.get(p["name"], (None, None))
@@ -32,26 +71,107 @@ def table_rows(phases: list[dict]) -> list[tuple]:
     return out
 
 
+def condition_lines(conditions: dict) -> list[tuple[str, str]]:
+    """(label, text) per condition of the run, for the printed table and the report.
+
+    Parameters
+    ----------
+    conditions : dict
+        ``summary["conditions"]`` (`mission_conditions`).
+
+    Returns
+    -------
+    list of tuple of (str, str)
+        The chief orbit, the reference rule per formation, the two maneuver corrections,
+        the statistics window per formation and the truth model.
+    """
+    c = conditions
+
+    def per_phase(d):
+        return "; ".join(f"{k}: {v}" for k, v in d.items())
+
+    return [
+        ("chief orbit", f"e = {c['chief_e']:.4g}, perigee {c['perigee_altitude_m'] / 1e3:.1f} km, "
+                        f"apogee {c['apogee_altitude_m'] / 1e3:.1f} km"),
+        ("reference rule (model)", per_phase(c["reference"])),
+        ("mid-course correction", c["midcourse_correction"]),
+        ("aim-point correction", c["aim_point_correction"]),
+        ("tracking statistics", per_phase(c["statistics_window"])),
+        ("station-keeping hand-off", c.get("handoff", "-")),
+        ("truth model", c["truth_model"]),
+    ]
+
+
+def error_measure_of(p: dict) -> str:
+    """What the row's error column measures (the run's own words, or the rule for older
+    summaries: formations RMS tracking error, maneuvers arrival position error)."""
+    return p.get("error_measure") or ("RMS tracking error" if p["kind"] == "formation" else "arrival position error")
+
+
+def short_measure(p: dict) -> str:
+    """The printed table's few words for `error_measure_of` (the summary keeps the sentence)."""
+    m = error_measure_of(p)
+    if m.startswith("RMS tracking error after entry"):
+        return "RMS after entry" + m[len("RMS tracking error after entry"):].replace(" left out", "")
+    return m.replace("RMS tracking error over all orbits", "RMS over all orbits").replace("arrival position", "arrival")
+
+
+def fmt_pass(passed) -> str:
+    """"pass", "FAIL" or "not measured" for a requirement's ``passed``."""
+    return "not measured" if passed is None else "pass" if passed else "FAIL"
+
+
 def print_table(summary: dict, console=None) -> None:
+    """Print the mission table beside Table 1, the conditions and the requirements.
+
+    Parameters
+    ----------
+    summary : dict
+        The run's summary (``summary.json``).
+    console : rich.console.Console, optional
+        Where to print (default: a new console on stdout).
+    """
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
-    console = console or Console()
+    if console is None:
+        console = Console()
+        if not console.is_terminal:  # a pipe or a file: wide enough for every column
+            console = Console(width=160)
+    if summary.get("conditions"):
+        c = Table(title="conditions of this run")
+        c.add_column("condition")
+        c.add_column("value")
+        for label, text in condition_lines(summary["conditions"]):
+            c.add_row(label, text)
+        console.print(c)
     t = Table(title=f"{summary['scenario']}: formflight beside Eyer et al. (2010), Table 1")
-    for col in ("phase", "dV [m/s]", "paper dV", "error [m]", "paper error"):
-        t.add_column(col, justify="right" if col != "phase" else "left")
+    for col in ("phase", "dV [m/s]", "paper dV [m/s]", "dV ratio", "error [m]", "paper error [m]", "error ratio",
+                "error measures"):
+        # escape: "[m/s]" would be read as markup.
+        t.add_column(escape(col), justify="left" if col in ("phase", "error measures") else "right")
 
     def f(v, nd=4):
         return "-" if v is None else f"{v:.{nd}f}"
 
-    for name, dv, err, pdv, perr in table_rows(summary["phases"]):
-        t.add_row(name, f(dv), f(pdv), f(err, 4), f(perr, 4))
+    for p, (name, dv, err, pdv, perr) in zip(summary["phases"], table_rows(summary["phases"]), strict=True):
+        t.add_row(name, f(dv), f(pdv), f(_ratio(dv, pdv), 2), f(err, 4), f(perr, 4), f(_ratio(err, perr), 2),
+                  short_measure(p))
     t.add_section()
-    t.add_row("Total dV", f(summary["total_dv_m_s"], 3), f(PAPER_TOTAL_DV_M_S, 2), "", "")
-    t.add_row("dV budget", f(summary["dv_budget_m_s"], 2), f(PAPER_BUDGET_M_S, 2), "", "")
+    t.add_row("Total dV", f(summary["total_dv_m_s"], 3), f(PAPER_TOTAL_DV_M_S, 2),
+              f(_ratio(summary["total_dv_m_s"], PAPER_TOTAL_DV_M_S), 2), "", "", "", "")
+    t.add_row("dV budget", f(summary["dv_budget_m_s"], 2), f(PAPER_BUDGET_M_S, 2), "", "", "", "", "")
     console.print(t)
-    console.print("dV: per orbit for formations, total for maneuvers; error: RMS tracking error for "
-                  "formations, arrival position error (overshoot) for maneuvers.")
+    console.print("dV: per orbit for formations, total for maneuvers; ratio: formflight / paper.")
+    if summary.get("requirements"):
+        r = Table(title="mission requirements")
+        for col in ("requirement", "limit", "measured", "verdict"):
+            r.add_column(col)
+        for q in summary["requirements"]:
+            m = "-" if q["measured"] is None else f"{q['measured']:.4g} {q['unit']}"
+            r.add_row(q["requirement"], q["limit"], m, fmt_pass(q["passed"]))
+        console.print(r)
     console.print(f"simulation {summary['wall_time_s']:.2f} s, maneuver optimization {summary['optimization_time_s']:.2f} s")
     for w in summary.get("warnings", []):
         console.print(f"[bold yellow]warning:[/] {w}")

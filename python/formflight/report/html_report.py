@@ -15,7 +15,13 @@ import html
 from pathlib import Path
 
 from formflight.io.atomic import atomic_write_text
-from formflight.mission.table import PAPER_TOTAL_DV_M_S, table_rows
+from formflight.mission.table import (
+    PAPER_TOTAL_DV_M_S,
+    condition_lines,
+    error_measure_of,
+    fmt_pass,
+    table_rows,
+)
 from formflight.report import review_sections as rs
 from formflight.report.hill_viewer import script_json, viewer_html
 
@@ -65,17 +71,48 @@ def _fmt(v, nd=4):
     return "&ndash;" if v is None else f"{v:.{nd}f}"
 
 
+def _ratio(a, b):
+    return None if a is None or not b else a / b
+
+
 def _table_html(summary: dict) -> str:
     rows = []
-    for name, dv, err, pdv, perr in table_rows(summary["phases"]):
+    for p, (name, dv, err, pdv, perr) in zip(summary["phases"], table_rows(summary["phases"]), strict=True):
         rows.append(f"<tr><td>{html.escape(name)}</td><td>{_fmt(dv)}</td><td>{_fmt(pdv)}</td>"
-                    f"<td>{_fmt(err)}</td><td>{_fmt(perr)}</td></tr>")
-    rows.append(f"<tr><td>Total dV [m/s]</td><td>{_fmt(summary['total_dv_m_s'], 3)}</td>"
-                f"<td>{_fmt(PAPER_TOTAL_DV_M_S, 2)}</td><td></td><td></td></tr>")
-    rows.append(f"<tr><td>dV budget [m/s]</td><td>{_fmt(summary['dv_budget_m_s'], 2)}</td><td>14.22</td><td></td><td></td></tr>")
-    head = ("<thead><tr><th>phase</th><th>dV [m/s]</th><th>paper dV</th><th>error [m]</th>"
-            "<th>paper error</th></tr></thead>")
+                    f"<td>{_fmt(_ratio(dv, pdv), 2)}</td><td>{_fmt(err)}</td><td>{_fmt(perr)}</td>"
+                    f"<td>{_fmt(_ratio(err, perr), 2)}</td><td>{html.escape(error_measure_of(p))}</td></tr>")
+    total = summary["total_dv_m_s"]
+    rows.append(f"<tr><td>Total dV [m/s]</td><td>{_fmt(total, 3)}</td><td>{_fmt(PAPER_TOTAL_DV_M_S, 2)}</td>"
+                f"<td>{_fmt(_ratio(total, PAPER_TOTAL_DV_M_S), 2)}</td><td></td><td></td><td></td><td></td></tr>")
+    rows.append(f"<tr><td>dV budget [m/s]</td><td>{_fmt(summary['dv_budget_m_s'], 2)}</td><td>14.22</td>"
+                "<td></td><td></td><td></td><td></td><td></td></tr>")
+    head = ("<thead><tr><th>phase</th><th>dV [m/s]</th><th>paper dV</th><th>dV ratio</th><th>error [m]</th>"
+            "<th>paper error</th><th>error ratio</th><th>error measures</th></tr></thead>")
     return f'<table class="summary">{head}<tbody>{"".join(rows)}</tbody></table>'
+
+
+def _conditions_html(summary: dict) -> str:
+    """The conditions and the requirements sections of a mission report (empty for a
+    summary written before they were recorded)."""
+    out = []
+    if summary.get("conditions"):
+        rows = [[html.escape(k), html.escape(v)] for k, v in condition_lines(summary["conditions"])]
+        out.append(rs.section("conditions", "Conditions of this run",
+                              "<p>The choices where formflight's own scenario (canx45) and the paper's "
+                              "conditions (canx45_paper) differ; docs/validation.md isolates each one's effect.</p>"
+                              + rs.table(["condition", "value"], rows)))
+    if summary.get("requirements"):
+        rows = []
+        for q in summary["requirements"]:
+            m = "&ndash;" if q["measured"] is None else f"{q['measured']:.4g} {html.escape(q['unit'])}"
+            verdict = fmt_pass(q["passed"])
+            cls = "" if q["passed"] else ' class="warn"'
+            rows.append([html.escape(q["requirement"]), html.escape(q["limit"]), m, f"<span{cls}>{verdict}</span>"])
+        out.append(rs.section("requirements", "Mission requirements",
+                              "<p>Eyer et al. (2010), sections 1-2: sub-metre control, relative navigation "
+                              "to 10 cm, the 14.22 m/s of the propellant.</p>"
+                              + rs.table(["requirement", "limit", "measured", "verdict"], rows)))
+    return "".join(out)
 
 
 def _station_keeping_table(summary: dict) -> str:
@@ -146,8 +183,9 @@ def write_report(path: Path, summary: dict, figures: dict[str, Path], history: d
     if mission:
         parts += [f"<p>Seed {summary['seed']}; simulation {summary['wall_time_s']:.2f} s; maneuver optimization "
                   f"{summary['optimization_time_s']:.2f} s. Formations: dV per orbit and RMS tracking error; maneuvers: "
-                  "total dV and arrival position error (overshoot). Paper: Eyer et al. (2010), Table 1.</p>",
-                  _table_html(summary)]
+                  "total dV and arrival position error (overshoot); ratio: formflight / paper. "
+                  "Paper: Eyer et al. (2010), Table 1.</p>",
+                  _table_html(summary), _conditions_html(summary)]
     else:
         parts += [f"<p>Seed {summary.get('seed')}; simulation {summary.get('wall_time_s', float('nan')):.2f} s.</p>",
                   _station_keeping_table(summary)]

@@ -265,6 +265,10 @@ class SeparationPhase(Strict):
     transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Duration of the stop maneuver [orbits].")
     optimize: bool = Field(True, description="SQP-optimized burn times (else the impulsive HCW baseline).")
     max_overshoot_m: Real = Field(10.0, gt=0, description="Arrival position error above which the summary warns [m].")
+    midcourse_correction: bool = Field(True, description="Re-plan the stop maneuver once halfway between its burns (optimized plans).")
+    aim_point_correction: bool = Field(True, description=(
+        "Correct the aim point of eq. 28 by the predicted miss when that is cheaper or no start times meet the "
+        "constraints (optimized plans); false: the paper's start-time optimization only."))
 
     def problems(self, path: str) -> Iterator[Problem]:
         if self.along_track_m_s > self.dv_each_m_s:
@@ -278,6 +282,13 @@ class FormationPhase(Strict):
     name: str = Field("", description="Label of the phase in the summary.")
     formation: Formation = Field(default_factory=Formation)
     orbits: Whole = Field(50, ge=1, le=100_000, description="Orbits held [-].")
+    settle_orbits: Real = Field(1.0, ge=0, description=(
+        "Orbits at the phase start left out of the tracking statistics while the deputy settles onto the "
+        "reference [-]; 0: every orbit (the paper's Table 1). Less than orbits."))
+
+    def problems(self, path: str) -> Iterator[Problem]:
+        if self.settle_orbits >= self.orbits:
+            yield Problem(join(path, "settle_orbits"), self.settle_orbits, f"< orbits ({self.orbits!r})")
 
 
 class ReconfigurationPhase(Strict):
@@ -289,6 +300,9 @@ class ReconfigurationPhase(Strict):
     max_overshoot_m: Real = Field(2.5, gt=0, description="Arrival position error above which the summary warns [m].")
     optimize: bool = Field(True, description="SQP-optimized burn times (else the impulsive HCW baseline, flown open loop).")
     midcourse_correction: bool = Field(True, description="Re-plan once halfway between the burns (optimized plans).")
+    aim_point_correction: bool = Field(True, description=(
+        "Correct the aim point of eq. 28 by the predicted miss when that is cheaper or no start times meet the "
+        "constraints (optimized plans); false: the paper's start-time optimization only."))
 
 
 Phase = Annotated[SeparationPhase | FormationPhase | ReconfigurationPhase, Field(discriminator="kind")]

@@ -25,11 +25,16 @@ pub enum MissionPhaseTable {
         transfer_orbits: f64,
         optimize: bool,
         max_overshoot_m: f64,
+        midcourse_correction: bool,
+        aim_point_correction: bool,
     },
     Formation {
         name: String,
         formation: FormationTable,
         orbits: u32,
+        /// Orbits at the phase start left out of the tracking statistics (the
+        /// sequencer turns them into the station-keeping phase's `settle_s`).
+        settle_orbits: f64,
     },
     Reconfiguration {
         name: String,
@@ -37,6 +42,9 @@ pub enum MissionPhaseTable {
         max_overshoot_m: f64,
         optimize: bool,
         midcourse_correction: bool,
+        /// Differential correction of the eq. 28 aim point by the predicted miss
+        /// (the sequencer's planner; off: the paper's times-only optimization).
+        aim_point_correction: bool,
     },
 }
 
@@ -86,6 +94,26 @@ impl MissionConfig {
         if self.phases.is_empty() {
             return Err(FfError::invalid("phases", "[]", "at least one phase"));
         }
+        for (i, p) in self.phases.iter().enumerate() {
+            if let MissionPhaseTable::Formation {
+                orbits,
+                settle_orbits,
+                ..
+            } = p
+            {
+                // The statistics need at least part of an orbit after the settling.
+                if !(settle_orbits.is_finite()
+                    && *settle_orbits >= 0.0
+                    && *settle_orbits < *orbits as f64)
+                {
+                    return Err(FfError::invalid(
+                        &format!("phases.{i}.settle_orbits"),
+                        settle_orbits,
+                        &format!(">= 0 and < orbits ({orbits})"),
+                    ));
+                }
+            }
+        }
         let mut sc = self.spacecraft.clone();
         // The mission starts joined: deputy.initial is a station-keeping key.
         sc.deputy.initial = None;
@@ -116,11 +144,12 @@ mod tests {
     fn phases_are_told_apart_by_kind_and_unknown_keys_refused() {
         let p: Vec<MissionPhaseTable> = serde_json::from_str(
             r#"[{"kind": "separation", "name": "s", "dv_each_m_s": 0.08, "along_track_m_s": 0.026,
-                 "coast_orbits": 1.0, "transfer_orbits": 1.0, "optimize": true, "max_overshoot_m": 10.0},
-                {"kind": "formation", "name": "f", "orbits": 50, "formation":
+                 "coast_orbits": 1.0, "transfer_orbits": 1.0, "optimize": true, "max_overshoot_m": 10.0,
+                 "midcourse_correction": true, "aim_point_correction": true},
+                {"kind": "formation", "name": "f", "orbits": 50, "settle_orbits": 1.0, "formation":
                  {"kind": "ato", "separation_m": 1000.0, "phase_deg": 0.0, "reference": "auto"}},
                 {"kind": "reconfiguration", "name": "r", "transfer_orbits": 1.5, "max_overshoot_m": 2.5,
-                 "optimize": true, "midcourse_correction": true}]"#,
+                 "optimize": true, "midcourse_correction": true, "aim_point_correction": true}]"#,
         )
         .unwrap();
         let total: f64 = p.iter().map(|x| x.orbits()).sum();
@@ -131,7 +160,7 @@ mod tests {
         .unwrap_err();
         assert!(e.to_string().contains("unknown variant `coast`"), "{e}");
         let e = serde_json::from_str::<MissionPhaseTable>(
-            r#"{"kind": "formation", "name": "f", "orbits": 5, "orbit": 5, "formation":
+            r#"{"kind": "formation", "name": "f", "orbits": 5, "settle_orbits": 1.0, "orbit": 5, "formation":
                 {"kind": "ato", "separation_m": 1000.0, "phase_deg": 0.0, "reference": "auto"}}"#,
         )
         .unwrap_err();
