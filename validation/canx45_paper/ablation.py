@@ -3,7 +3,7 @@ difference isolated: from canx45 one choice at a time set to the paper's, and fr
 canx45_paper one choice at a time set back to formflight's.
 
 Run: `python3 validation/canx45_paper/ablation.py [seed]` (default seed 0; 12 full
-missions, about 15 s each on one core). Prints one markdown table: per variant the dV per
+missions, about 12 s each). Prints one markdown table: per variant the dV per
 orbit and the tracking error of the four formations, the arrival error of the separation
 and the three reconfigurations, and the total dV. The truth is the onboard J2..J6 model in
 both scenarios, so it has no row.
