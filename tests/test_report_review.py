@@ -231,5 +231,7 @@ def test_mission_report_states_conditions_ratios_and_requirements(runs, kind):
     window = "RMS tracking error over all orbits" if kind == "mission_paper" else "RMS tracking error after entry"
     assert window in text
     assert f"e = {sc.chief.e:.4g}" in text
+    # Both fly the onboard model as truth: the navigation verdict says so.
+    assert sc.truth is None and "the 10 cm verdict is for a filter that knows the forces exactly" in text
     for q in summary["requirements"]:
         assert q["passed"] is not None and q["passed"] == (q["measured"] < float(q["limit"].split()[1]))

@@ -89,6 +89,26 @@ def mission_conditions(scenario: MissionScenario, config=None) -> dict:
     }
 
 
+def requirement_caveats(conditions: dict) -> list[str]:
+    """What the pass/fail marks do not cover under these conditions.
+
+    Parameters
+    ----------
+    conditions : dict
+        ``summary["conditions"]`` (`mission_conditions`).
+
+    Returns
+    -------
+    list of str
+        One sentence per caveat; empty when none applies.
+    """
+    out = []
+    if "same as the onboard model" in conditions.get("truth_model", ""):
+        out.append("The truth is the onboard model: the navigation error holds no model error, so the "
+                   "10 cm verdict is for a filter that knows the forces exactly.")
+    return out
+
+
 def relative_navigation_rms_m(history: dict) -> float | None:
     """RMS 3D relative position estimation error of the filter (estimate minus truth,
     deputy minus chief) over every record with a finite error [m]; None without a filter.

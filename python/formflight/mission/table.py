@@ -172,6 +172,10 @@ def print_table(summary: dict, console=None) -> None:
             m = "-" if q["measured"] is None else f"{q['measured']:.4g} {q['unit']}"
             r.add_row(q["requirement"], q["limit"], m, fmt_pass(q["passed"]))
         console.print(r)
+        from formflight.mission.conditions import requirement_caveats
+
+        for caveat in requirement_caveats(summary.get("conditions") or {}):
+            console.print(caveat)
     console.print(f"simulation {summary['wall_time_s']:.2f} s, maneuver optimization {summary['optimization_time_s']:.2f} s")
     for w in summary.get("warnings", []):
         console.print(f"[bold yellow]warning:[/] {w}")

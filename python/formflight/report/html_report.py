@@ -15,6 +15,7 @@ import html
 from pathlib import Path
 
 from formflight.io.atomic import atomic_write_text
+from formflight.mission.conditions import requirement_caveats
 from formflight.mission.table import (
     PAPER_TOTAL_DV_M_S,
     condition_lines,
@@ -111,7 +112,9 @@ def _conditions_html(summary: dict) -> str:
         out.append(rs.section("requirements", "Mission requirements",
                               "<p>Eyer et al. (2010), sections 1-2: sub-metre control, relative navigation "
                               "to 10 cm, the 14.22 m/s of the propellant.</p>"
-                              + rs.table(["requirement", "limit", "measured", "verdict"], rows)))
+                              + rs.table(["requirement", "limit", "measured", "verdict"], rows)
+                              + "".join(f'<p class="warn">{html.escape(c)}</p>'
+                                        for c in requirement_caveats(summary.get("conditions") or {}))))
     return "".join(out)
 
 
