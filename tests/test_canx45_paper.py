@@ -129,12 +129,12 @@ def test_settle_orbits_out_of_range_is_refused_with_its_key():
     sc = ff.load("canx45_paper")
     k = next(i for i, p in enumerate(sc.phases) if isinstance(p, FormationPhase))
     bad = sc.model_dump(mode="json")
-    bad["phases"][k]["settle_orbits"] = 50.0
+    bad["phases"][k]["settle_orbits"] = 50.5
     with pytest.raises(ScenarioError) as exc:
         validate_scenario(bad)
-    assert [(p.path, p.value) for p in exc.value.problems] == [(f"phases.{k}.settle_orbits", 50.0)]
+    assert [(p.path, p.value) for p in exc.value.problems] == [(f"phases.{k}.settle_orbits", 50.5)]
     # The core refuses it on its own, naming the key, the value and what is allowed.
     core = sc.to_core()
     core["phases"][k]["settle_orbits"] = -1.0
-    with pytest.raises(Exception, match=rf"phases\.{k}\.settle_orbits.*-1.*>= 0 and < orbits \(50\)"):
+    with pytest.raises(Exception, match=rf"phases\.{k}\.settle_orbits.*-1.*>= 0 and <= orbits \(50\)"):
         _core.mission_simulation(json.dumps(core), 0, 0, lqr_gain_of(sc))

@@ -284,11 +284,12 @@ class FormationPhase(Strict):
     orbits: Whole = Field(50, ge=1, le=100_000, description="Orbits held [-].")
     settle_orbits: Real = Field(1.0, ge=0, description=(
         "Orbits at the phase start left out of the tracking statistics while the deputy settles onto the "
-        "reference [-]; 0: every orbit (the paper's Table 1). Less than orbits."))
+        "reference [-]; 0: every orbit (the paper's Table 1). At most orbits; as many as orbits leaves the phase "
+        "without tracking statistics."))
 
     def problems(self, path: str) -> Iterator[Problem]:
-        if self.settle_orbits >= self.orbits:
-            yield Problem(join(path, "settle_orbits"), self.settle_orbits, f"< orbits ({self.orbits!r})")
+        if self.settle_orbits > self.orbits:
+            yield Problem(join(path, "settle_orbits"), self.settle_orbits, f"<= orbits ({self.orbits!r})")
 
 
 class ReconfigurationPhase(Strict):

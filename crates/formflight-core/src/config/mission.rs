@@ -101,15 +101,16 @@ impl MissionConfig {
                 ..
             } = p
             {
-                // The statistics need at least part of an orbit after the settling.
+                // Settling through the whole phase leaves it without statistics (a
+                // one-orbit phase at the default), not an error.
                 if !(settle_orbits.is_finite()
                     && *settle_orbits >= 0.0
-                    && *settle_orbits < *orbits as f64)
+                    && *settle_orbits <= *orbits as f64)
                 {
                     return Err(FfError::invalid(
                         &format!("phases.{i}.settle_orbits"),
                         settle_orbits,
-                        &format!(">= 0 and < orbits ({orbits})"),
+                        &format!(">= 0 and <= orbits ({orbits})"),
                     ));
                 }
             }
