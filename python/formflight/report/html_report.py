@@ -56,6 +56,7 @@ body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; 
 table.summary, table.review { border-collapse: collapse; margin: 1em 0; }
 table.summary th, table.summary td, table.review th, table.review td { border: 1px solid #bbb; padding: 4px 10px; text-align: right; }
 table.summary td:first-child, table.summary th:first-child, table.review td:first-child, table.review th:first-child { text-align: left; }
+table.summary td.measure, table.summary th.measure { text-align: left; }
 table.review { font-size: 0.9em; }
 table.review td, table.review th { text-align: left; }
 div.scroll { max-height: 420px; overflow-y: auto; border: 1px solid #ddd; }
@@ -81,14 +82,14 @@ def _table_html(summary: dict) -> str:
     for p, (name, dv, err, pdv, perr) in zip(summary["phases"], table_rows(summary["phases"]), strict=True):
         rows.append(f"<tr><td>{html.escape(name)}</td><td>{_fmt(dv)}</td><td>{_fmt(pdv)}</td>"
                     f"<td>{_fmt(_ratio(dv, pdv), 2)}</td><td>{_fmt(err)}</td><td>{_fmt(perr)}</td>"
-                    f"<td>{_fmt(_ratio(err, perr), 2)}</td><td>{html.escape(error_measure_of(p))}</td></tr>")
+                    f"<td>{_fmt(_ratio(err, perr), 2)}</td><td class='measure'>{html.escape(error_measure_of(p))}</td></tr>")
     total = summary["total_dv_m_s"]
     rows.append(f"<tr><td>Total dV [m/s]</td><td>{_fmt(total, 3)}</td><td>{_fmt(PAPER_TOTAL_DV_M_S, 2)}</td>"
                 f"<td>{_fmt(_ratio(total, PAPER_TOTAL_DV_M_S), 2)}</td><td></td><td></td><td></td><td></td></tr>")
     rows.append(f"<tr><td>dV budget [m/s]</td><td>{_fmt(summary['dv_budget_m_s'], 2)}</td><td>14.22</td>"
                 "<td></td><td></td><td></td><td></td><td></td></tr>")
     head = ("<thead><tr><th>phase</th><th>dV [m/s]</th><th>paper dV</th><th>dV ratio</th><th>error [m]</th>"
-            "<th>paper error</th><th>error ratio</th><th>error measures</th></tr></thead>")
+            "<th>paper error</th><th>error ratio</th><th class='measure'>error measures</th></tr></thead>")
     return f'<table class="summary">{head}<tbody>{"".join(rows)}</tbody></table>'
 
 
