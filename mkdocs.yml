@@ -36,7 +36,16 @@ nav:
   - Frames: frames.md
   - Units: units.md
   - Monte Carlo: montecarlo.md
-  - Validation: validation.md
+  - Validation:
+      - validation.md
+      - validation/foundation_and_relative_motion.md
+      - validation/cluster_navigation.md
+      - validation/fiona_station_keeping.md
+      - validation/fiona_navigation.md
+      - validation/reconfiguration.md
+      - validation/canx45_mission.md
+      - validation/scenarios_and_results.md
+      - validation/truth_world.md
   - Performance: performance.md
   - Design decisions: design_decisions.md
   - Models:

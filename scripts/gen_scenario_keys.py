@@ -99,10 +99,16 @@ def rows(model, prefix, out, seen):
                 rows(sm, path + ("[]." if islist else "."), out, seen)
             continue
         d = f.default
-        if d is PydanticUndefined:
+        if f.default_factory is not None:
+            made = f.default_factory()  # type: ignore[call-arg]
+            if isinstance(made, BaseModel):
+                dv = "(table)"
+            elif isinstance(made, list) and made and isinstance(made[0], BaseModel):
+                dv = "(the CanX-4&5 phases)" if path == "phases" else "(tables)"
+            else:
+                dv = repr(made)
+        elif d is PydanticUndefined:
             dv = "required"
-        elif f.default_factory is not None:
-            dv = "(table)"
         else:
             dv = "none" if d is None else repr(d)
         out.append(

@@ -89,6 +89,11 @@ def test_bad_input_names_the_field(ato_problem):
         transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 100.5)
     with pytest.raises(ValueError, match="deputy_mass_kg"):
         transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 1000.0, deputy_mass_kg=1.0)
+    # An emptied tank reads a rounding off the dry mass (the wet mass less many small burns).
+    dry_kg = CFG.wet_mass_kg - CFG.propellant_kg
+    for m in (dry_kg, np.nextafter(dry_kg, 0.0)):
+        with pytest.raises(ValueError, match=r"deputy_mass_kg = .*the tank is empty"):
+            transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 1000.0, deputy_mass_kg=m)
     with pytest.raises(ValueError, match="hcw_rate"):
         transfer_problem(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], 1000.0, hcw_rate="mean")
     with pytest.raises(ValueError, match="overlap"):

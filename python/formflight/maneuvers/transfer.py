@@ -42,6 +42,11 @@ def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None)
     if deputy_mass_kg is not None:
         m = finite_positive("deputy_mass_kg", deputy_mass_kg)
         used = config.wet_mass_kg - m
+        # The mass is the wet mass less the sum of many small burns: an emptied tank may read
+        # a rounding above or below the dry mass.
+        if used >= config.propellant_kg * (1.0 - 1e-12) and m > 0.0 and used <= config.propellant_kg * (1.0 + 1e-9):
+            raise ValueError(f"deputy_mass_kg = {m!r}: the tank is empty (dry mass "
+                             f"{config.wet_mass_kg - config.propellant_kg:.6g} kg), no propellant is left to plan a transfer")
         if not (0.0 <= used < config.propellant_kg):
             raise ValueError(f"deputy_mass_kg = {m!r}: must lie between the dry mass "
                              f"{config.wet_mass_kg - config.propellant_kg:.4f} kg and the wet mass {config.wet_mass_kg} kg")

@@ -200,7 +200,18 @@ def drag_step_problems(dynamics) -> Iterator[Problem]:
     """With drag on, RK4 must stay stable down to the re-entry altitude: the drag Jacobian's
     largest eigenvalue rho |v_rel| / B times the step within RK4_STABILITY_LIMIT, at the
     fastest air speed there (circular, retrograde against the rotating atmosphere). Past it
-    the step diverges instead of decaying the orbit."""
+    the step diverges instead of decaying the orbit.
+
+    Parameters
+    ----------
+    dynamics : Dynamics
+        The scenario's `[dynamics]` table (`drag`, `ballistic_coeff_kg_m2` [kg/m^2], `step_s` [s]).
+
+    Yields
+    ------
+    Problem
+        `dynamics.ballistic_coeff_kg_m2` below the stable bound at this step, with the bound.
+    """
     if not dynamics.drag:
         return
     r = EARTH_RADIUS_M + REENTRY_ALTITUDE_M
