@@ -33,7 +33,7 @@ def mc_cmd(
 
     from formflight.cli.scenario_cmds import _fail, _load
     from formflight.montecarlo import CampaignIncomplete, CampaignMismatch, run_campaign
-    from formflight.montecarlo.campaign import SchedulerUnreachable
+    from formflight.montecarlo.dask_runs import SchedulerUnreachable
     from formflight.scenario import MonteCarlo
 
     chosen = [o for o, v in (("--threads", threads), ("--scheduler", scheduler), ("--local-cluster", local_cluster))

@@ -3,8 +3,6 @@ on a Dask cluster, resumable, with statistics and plots (see docs/montecarlo.md)
 
 from formflight.montecarlo.campaign import (
     CampaignResult,
-    NoDaskWorkers,
-    SchedulerUnreachable,
     execute_run,
     read_runs,
     run_campaign,
@@ -15,6 +13,7 @@ from formflight.montecarlo.campaign_dir import (
     CampaignMismatch,
     campaign_status,
 )
+from formflight.montecarlo.dask_runs import NoDaskWorkers, SchedulerUnreachable
 from formflight.montecarlo.dispersions import draw, run_seeds
 
 __all__ = ["CampaignIncomplete", "CampaignLocked", "CampaignMismatch", "campaign_status", "CampaignResult", "NoDaskWorkers",
