@@ -15,6 +15,7 @@ Run:  pip install orekit-jpype && cargo build --release -p formflight-bench &&
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 import tempfile
@@ -93,8 +94,12 @@ def main() -> None:
     exe = ROOT / "target" / "release" / "bench_truth_forces"
     out = subprocess.run([str(exe), str(orbits)], capture_output=True, text=True, check=True).stdout
     print(out, end="")
-    us_ff = float(out.split("full truth")[1].split(" us per")[0].split("(")[-1])
-    print(f"Orekit / formflight per spacecraft-step: {1e6 * t_orekit / steps / us_ff:.1f}  (asked: >= 10)")
+    us_orekit = 1e6 * t_orekit / steps
+    for label, marker in (("every force at every stage", "every force at every stage"),
+                          ("multirate truth (the default)", "the same, multirate")):
+        line = next(x for x in out.splitlines() if marker in x)
+        us_ff = float(re.search(r"\(([0-9.]+) us per spacecraft-step", line).group(1))
+        print(f"Orekit / formflight per spacecraft-step, {label}: {us_orekit / us_ff:.1f}  (asked: >= 10)")
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation" / "tru
 from _common import CHIEF_POS, columns, scenario  # noqa: E402
 from accel_budget import PARTS, accel_difference, budget, white_psd  # noqa: E402
 from blackout_drift import drift  # noqa: E402
-from ekf_consistency import campaign  # noqa: E402
+from ekf_consistency import RULE_Q_REL, campaign, rule_correlation  # noqa: E402
 
 REL_POS_REQUIREMENT_M = 0.10  # CanX-4&5 relative position determination
 PAPER_BLACKOUT_DRIFT_M = 0.40
@@ -81,6 +81,8 @@ def consistency():
         "j2j6": dict(full_truth=False),
         "full": dict(full_truth=True),
         "full_rule": dict(full_truth=True, accel_psd=1.7e-3),
+        "full_rule_correlated": dict(full_truth=True, accel_psd=1.7e-3,
+                                     correlation=rule_correlation(1.7e-3, RULE_Q_REL)),
     }.items()}
 
 
@@ -111,6 +113,19 @@ def test_rule_density_removes_overconfidence_but_costs_the_relative_estimate(con
     assert c["anees_mean"] < c["upper"]
     assert c["abs_pos_rms_m"] < 2 * 3.5 * np.sqrt(3)
     assert c["rel_pos_rms_m"] > 3 * ref["rel_pos_rms_m"]
+
+
+@pytestmark_slow
+def test_correlated_rule_density_keeps_both_the_absolute_and_the_relative_estimate(consistency):
+    # The same absolute density with the chief-deputy correlation that leaves the relative
+    # state the budget's differential density: not overconfident, the absolute state on the
+    # GPS fixes as with the uncorrelated rule, and the relative estimate within the 10 cm
+    # requirement, no worse than under the default density.
+    c, ref, uncorrelated = consistency["full_rule_correlated"], consistency["full"], consistency["full_rule"]
+    assert c["anees_mean"] < c["upper"]
+    assert c["abs_pos_rms_m"] < 2 * 3.5 * np.sqrt(3)
+    assert c["rel_pos_rms_m"] < REL_POS_REQUIREMENT_M
+    assert c["rel_pos_rms_m"] < ref["rel_pos_rms_m"] and c["rel_pos_rms_m"] < uncorrelated["rel_pos_rms_m"] / 10
 
 
 @pytestmark_slow

@@ -24,9 +24,10 @@ EST_CHIEF_POS = [f"est_chief_pos_eci_{c}_m" for c in "xyz"]
 EST_ERR_REL_POS = [f"est_err_rel_pos_eci_{c}_m" for c in "xyz"]
 
 
-def drift_one(name: str, seed: int, *, full_truth: bool, accel_psd: float | None = None) -> dict:
+def drift_one(name: str, seed: int, *, full_truth: bool, accel_psd: float | None = None,
+              correlation: float | None = None) -> dict:
     """Drift [m] of the absolute chief and relative position estimates through the blackout."""
-    sc = scenario(name, full_truth=full_truth, orbits=2, accel_psd=accel_psd, outages=False,
+    sc = scenario(name, full_truth=full_truth, orbits=2, accel_psd=accel_psd, correlation=correlation, outages=False,
                   scheduled_outages_s=[BLACKOUT_S])
     h = ff.run(sc, seed=seed).history
     t0, t1 = BLACKOUT_S

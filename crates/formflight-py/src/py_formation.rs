@@ -117,6 +117,7 @@ impl PyNavConfig {
             tuning: EkfTuning {
                 chief_accel_psd: self.chief_accel_psd,
                 deputy_accel_psd: self.deputy_accel_psd,
+                accel_correlation: 0.0,
                 burn_error_sigma: self.burn_error_sigma,
                 r_scale: self.r_scale,
             },

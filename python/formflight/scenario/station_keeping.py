@@ -160,6 +160,9 @@ class Ekf(Strict):
         "White unmodelled acceleration of the chief, density [m/s^2/sqrt(Hz)]."))
     deputy_accel_noise_m_s2_per_sqrt_hz: Real = Field(1e-8, ge=0, description=(
         "White unmodelled acceleration of the deputy, density [m/s^2/sqrt(Hz)]."))
+    accel_noise_correlation: Real = Field(0.0, ge=0, le=1, description=(
+        "Correlation of the chief's and the deputy's white accelerations [-]: a model error both feel alike "
+        "gives the relative state q_c^2 + q_d^2 - 2 rho q_c q_d instead of the sum (docs/models/formation_ekf.md)."))
     burn_error_sigma_frac: Real = Field(0.01, ge=0, le=1, description=(
         "Execution error the filter assumes for known burns, per axis [fraction of the burn's dV]."))
     measurement_noise_scale: Real = Field(1.0, gt=0, description=(

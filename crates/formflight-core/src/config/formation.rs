@@ -233,6 +233,7 @@ impl SpacecraftConfig {
             tuning: EkfTuning {
                 chief_accel_psd: ek.chief_accel_noise_m_s2_per_sqrt_hz,
                 deputy_accel_psd: ek.deputy_accel_noise_m_s2_per_sqrt_hz,
+                accel_correlation: ek.accel_noise_correlation,
                 burn_error_sigma: ek.burn_error_sigma_frac,
                 r_scale: ek.measurement_noise_scale,
             },

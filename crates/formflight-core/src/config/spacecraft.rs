@@ -131,6 +131,8 @@ pub struct Gps {
 pub struct Ekf {
     pub chief_accel_noise_m_s2_per_sqrt_hz: f64,
     pub deputy_accel_noise_m_s2_per_sqrt_hz: f64,
+    #[serde(default)]
+    pub accel_noise_correlation: f64,
     pub burn_error_sigma_frac: f64,
     pub measurement_noise_scale: f64,
     pub initial_pos_sigma_m: f64,

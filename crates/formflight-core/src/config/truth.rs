@@ -203,7 +203,7 @@ mod tests {
         "drag": "harris_priester", "harris_priester_exponent": 6.0, "srp": true, "shadow": true,
         "area_model": "cube", "cube_edge_m": 0.2, "area_m2": 0.04, "drag_coefficient": 2.2,
         "reflectivity_coefficient": 1.3, "specular_reflectivity": 0.1,
-        "diffuse_reflectivity": 0.2, "chief_mass_kg": 6.5}"#;
+        "diffuse_reflectivity": 0.2, "chief_mass_kg": 6.5, "slow_forces_period_s": 10.0}"#;
 
     #[test]
     fn enums_cross_as_the_file_spells_them() {

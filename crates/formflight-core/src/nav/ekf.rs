@@ -25,6 +25,11 @@ pub struct EkfTuning {
     pub chief_accel_psd: f64,
     /// Same for the deputy.
     pub deputy_accel_psd: f64,
+    /// Correlation rho of the two white accelerations [-], in [0, 1]. A model error both
+    /// spacecraft feel alike (the field beyond the onboard model, the Sun and Moon) is
+    /// common to both: the relative state then gets the density
+    /// q_rel^2 = q_c^2 + q_d^2 - 2 rho q_c q_d instead of the sum of the absolute ones.
+    pub accel_correlation: f64,
     /// Relative 1-sigma thrust execution error (magnitude and per-axis direction) that
     /// the filter assumes for known burns [-].
     pub burn_error_sigma: f64,
@@ -147,7 +152,14 @@ impl FormationEkf {
             }
         }
         let ncc = fc * pcc * fc.transpose() + Self::white_accel_q(self.tuning.chief_accel_psd, dt);
-        let ncd = fc * pcd * fd.transpose();
+        let ncd = fc * pcd * fd.transpose()
+            + Self::white_accel_q(
+                (self.tuning.accel_correlation
+                    * self.tuning.chief_accel_psd
+                    * self.tuning.deputy_accel_psd)
+                    .sqrt(),
+                dt,
+            );
         let ndd = fd * pdd * fd.transpose() + qd;
         self.p.fixed_view_mut::<6, 6>(0, 0).copy_from(&ncc);
         self.p.fixed_view_mut::<6, 6>(0, 6).copy_from(&ncd);
@@ -218,6 +230,49 @@ impl FormationEkf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn correlated_accelerations_give_the_relative_state_the_difference_density() {
+        // From P = 0 one time update leaves P = Q, so the relative velocity's variance per
+        // axis is the relative density times dt: (q_c^2 + q_d^2 - 2 rho q_c q_d) dt.
+        let (qc, qd, rho, dt) = (1.7e-3, 1.2e-3, 0.93, 5.0);
+        let mut x = Vec12::zeros();
+        x[0] = 7.0e6;
+        x[4] = 7.546e3;
+        x[6] = 7.0e6;
+        x[7] = 100.0;
+        x[10] = 7.546e3;
+        let tuning = EkfTuning {
+            chief_accel_psd: qc,
+            deputy_accel_psd: qd,
+            accel_correlation: rho,
+            burn_error_sigma: 0.0,
+            r_scale: 1.0,
+        };
+        let mut f = FormationEkf::new(
+            x,
+            Mat12::zeros(),
+            tuning,
+            ForceModel::new(crate::dynamics::Gravity::point_mass(), None),
+            1.0,
+        );
+        f.time_update(dt, &[]);
+        let p = &f.p;
+        for k in 0..3 {
+            let (vc, vd) = (3 + k, 9 + k);
+            let rel_vel = p[(vd, vd)] + p[(vc, vc)] - 2.0 * p[(vc, vd)];
+            let want = (qc * qc + qd * qd - 2.0 * rho * qc * qd) * dt;
+            assert!(
+                (rel_vel - want).abs() <= 1e-12 * want,
+                "{rel_vel} vs {want}"
+            );
+            assert!((p[(vc, vc)] - qc * qc * dt).abs() <= 1e-12 * qc * qc * dt);
+            let (pc, pd) = (k, 6 + k);
+            let rel_pos = p[(pd, pd)] + p[(pc, pc)] - 2.0 * p[(pc, pd)];
+            let want_pos = (qc * qc + qd * qd - 2.0 * rho * qc * qd) * dt.powi(3) / 3.0;
+            assert!((rel_pos - want_pos).abs() <= 1e-12 * want_pos);
+        }
+    }
     use nalgebra::Matrix1;
 
     #[test]
@@ -243,6 +298,7 @@ mod tests {
         let tuning = EkfTuning {
             chief_accel_psd: 0.0,
             deputy_accel_psd: 0.0,
+            accel_correlation: 0.0,
             burn_error_sigma: 0.0,
             r_scale: 1.0,
         };

@@ -55,6 +55,14 @@ impl NavSettings {
         crate::error::require_non_negative("ekf.chief_accel_psd", self.tuning.chief_accel_psd)?;
         crate::error::require_non_negative("ekf.deputy_accel_psd", self.tuning.deputy_accel_psd)?;
         crate::error::require_non_negative("ekf.burn_error_sigma", self.tuning.burn_error_sigma)?;
+        let rho = self.tuning.accel_correlation;
+        if !(0.0..=1.0).contains(&rho) {
+            return Err(crate::FfError::invalid(
+                "navigation.ekf.accel_noise_correlation",
+                rho,
+                "in [0, 1]",
+            ));
+        }
         crate::error::require_positive("ekf.r_scale", self.tuning.r_scale)?;
         for (k, &(a, b)) in self.scheduled_outages.iter().enumerate() {
             if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a) {
