@@ -40,7 +40,7 @@ _HCW_MISS = ("the paper's method at e = 0.0246: eq. 29's HCW transition matrix m
 KNOWN_OFF = {
     ("rms", "1000 m ATO"): "the separation's open-loop miss enters the all-orbit RMS, over the 0.44 m "
                            "osculating-reference floor",
-    ("rms", "100 m PCO"): "the PCO -> PCO open-loop miss (5.5 m) enters the all-orbit RMS",
+    ("rms", "100 m PCO"): "the PCO -> PCO open-loop miss (5-7 m) enters the all-orbit RMS",
     ("arrival", "ATO -> ATO"): _HCW_MISS,
     ("arrival", "ATO -> PCO"): _HCW_MISS,
 }

@@ -32,14 +32,16 @@ def test_regression_pin_station_keeping_through_the_core_config():
 
 
 def test_regression_pin_hand_off_through_the_core_config():
-    # Pinned from the run before the hand-off's simulation was built from the core config
-    # (the then FionaConfig path gave the same bits): 700 m along-track off the 1000 m
-    # ATO, 4 orbits, seed 0; one hand-off at the start.
+    # Regression pin: 700 m along-track off the 1000 m ATO, 4 orbits, seed 0; one hand-off
+    # at the start. First pinned from the run before the hand-off's simulation was built
+    # from the core config (the then FionaConfig path gave the same bits:
+    # 0.08260493421197057); re-pinned when firings began to wait for their slew and the
+    # correction to be planned from the deputy's thrust axis (fiona/handoff.py).
     sc = ff.load("sk_ato1000").model_copy(update={
         "orbits": 4, "deputy": Deputy(initial=RelativeState(rel_pos_hill_y_m=700.0))})
     r = ff.run(sc, seed=0)
     assert r.summary["handoffs"] == 1 and r.details["handoffs"][0]["t_s"] == 0.0
-    assert r.summary["dv_m_s"] == 0.08260493421197057
+    assert r.summary["dv_m_s"] == 0.08169962814542744
 
 
 def test_a_gcrf_chief_reaches_the_simulation_as_given():

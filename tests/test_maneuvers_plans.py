@@ -121,3 +121,31 @@ def test_arrival_is_smooth_in_the_burn_start_time_across_gnc_ticks():
     d2 = np.diff(d1, axis=0)
     assert np.abs(d1[:, 1]).max() > 0.04  # the start time matters (0.05 m per 0.25 s along track)
     assert np.abs(d2).max() < 1e-4
+
+
+def test_a_plan_from_a_turned_away_axis_waits_for_the_slew_and_flies_as_evaluated(ato_problem):
+    # A firing starts only with the thrust axis within firing_tolerance_deg of its direction.
+    # Planned from an axis opposite to the first burn of the plan made without an attitude,
+    # the first burn starts no earlier than the slew onto it at slew_rate_deg_s allows (a
+    # half turn at 3 deg/s: ~60 s); flown from the same axis, the plan arrives exactly where
+    # its evaluation said and within the constraints.
+    from formflight import _core
+    from formflight.frames import hill_from_eci
+    from formflight.maneuvers.transfer import planning_core_dict
+
+    p = ato_problem
+    turned = plan_reconfiguration(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], "optimized")
+    axis = -(hill_from_eci(p.chief0).T @ np.asarray(turned.burns[0].direction_hill))
+    plan = plan_reconfiguration(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], "optimized", axis_eci=axis)
+    d1 = hill_from_eci(p.chief0).T @ np.asarray(plan.burns[0].direction_hill)
+    angle_deg = math.degrees(math.acos(np.clip(axis @ d1 / np.linalg.norm(d1), -1.0, 1.0)))
+    assert angle_deg > 150.0
+    assert plan.burns[0].start_s >= (angle_deg - CFG.firing_tolerance_deg) / CFG.slew_rate_deg_s
+    assert turned.burns[0].start_s < plan.burns[0].start_s
+    assert plan.meets_tolerances()
+    out = _core.maneuver_final_states(planning_core_dict(CFG), p.chief0, p.deputy0, [plan.to_phase()], axis)
+    np.testing.assert_allclose(np.asarray(out["rel_hill"]) - plan.target_rel_hill, plan.predicted_error_hill,
+                               atol=1e-9)
+    for bad in ([0.0, 0.0, 0.0], [1.0, float("nan"), 0.0]):
+        with pytest.raises(ValueError, match="axis_eci"):
+            plan_reconfiguration(CFG, p.chief0, p.deputy0, MISSION_FORMATIONS[1], "optimized", axis_eci=bad)

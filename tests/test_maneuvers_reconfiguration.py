@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from formflight import _core
 from formflight.fiona.settings import FionaConfig
+from formflight.frames import hill_from_eci
 from formflight.maneuvers import (
     MISSION_FORMATIONS,
     MISSION_RECONFIGURATIONS,
@@ -66,19 +67,31 @@ def test_baseline_overshoot_and_dv_reported(plans, name):
         assert opt.predicted_dv_m_s < 1.01 * base.predicted_dv_m_s
 
 
+def _turned_axis(plan, chief0) -> np.ndarray:
+    """The thrust axis (ECI) along the plan's first burn: the attitude a plan made without
+    one assumes at its start."""
+    return hill_from_eci(chief0).T @ np.asarray(plan.burns[0].direction_hill)
+
+
 @pytest.mark.parametrize("name", [r[0] for r in MISSION_RECONFIGURATIONS])
 def test_reflown_plan_reproduces_its_evaluation(plans, name):
     plan, c0, d0 = plans[(name, "optimized")]
     cfg = planning_core_dict(CFG)
-    # A short coast after the maneuver records the state at the maneuver end.
-    out = _core.run_formation(cfg, c0, d0, [plan.to_phase(), dict(kind="coast", duration_s=CFG.gnc_period_s)])
-    assert out["error"] is None
-    h = out["history"]
-    k = int(np.flatnonzero(np.isclose(h["t_s"], plan.duration_s))[0])
-    x = np.array([h[f"rel_{q}_hill_{a}_{u}"][k] for q, u in (("pos", "m"), ("vel", "m_s")) for a in "xyz"])
-    np.testing.assert_allclose(x - plan.target_rel_hill, plan.predicted_error_hill, atol=1e-9)
+    out = _core.maneuver_final_states(cfg, c0, d0, [plan.to_phase()], _turned_axis(plan, c0))
+    np.testing.assert_allclose(out["rel_hill"] - plan.target_rel_hill, plan.predicted_error_hill, atol=1e-9)
     assert out["phases"][0]["dv_m_s"] == pytest.approx(plan.predicted_dv_m_s, rel=1e-12)
     assert out["phases"][0]["on_time_s"] == pytest.approx(plan.on_time_s, rel=1e-9)
+    # From a fresh simulation's nadir axis a first burn due before the slew onto it is done
+    # waits for it, and the same plan arrives elsewhere (so plans take the deputy's axis,
+    # axis_eci=); one due after the slew flies as planned.
+    nadir = _core.maneuver_final_states(cfg, c0, d0, [plan.to_phase()])
+    to_burn = _turned_axis(plan, c0) @ (-c0[:3] / np.linalg.norm(c0[:3]))
+    slew_s = (np.degrees(np.arccos(np.clip(to_burn, -1.0, 1.0))) - CFG.firing_tolerance_deg) / CFG.slew_rate_deg_s
+    moved = np.abs(nadir["rel_hill"][:3] - out["rel_hill"][:3]).max()
+    if plan.burns[0].start_s < slew_s:
+        assert moved > 1e-3
+    else:
+        assert moved < 1e-6
 
 
 def test_eccentric_chief_baseline_overshoots_and_the_optimizer_meets_the_constraints():
@@ -142,7 +155,7 @@ def test_plan_rescaled_for_a_lighter_deputy_keeps_its_arrival(plans):
     light = 6.94
     cfg = planning_core_dict(CFG, deputy_mass_kg=light)
     def arrival(p):
-        out = _core.maneuver_final_states(cfg, c0, d0, [p.to_phase()])
+        out = _core.maneuver_final_states(cfg, c0, d0, [p.to_phase()], _turned_axis(p, c0))
         return out["rel_hill"] - p.target_rel_hill
     scaled = plan.for_mass(light)
     assert scaled.on_time_s == pytest.approx(plan.on_time_s * light / CFG.wet_mass_kg, rel=1e-12)

@@ -36,11 +36,13 @@ def short_mission(tmp_path_factory):
 
 
 def test_regression_pin_mission_through_the_core_config(short_mission):
-    # Pinned from the run before the mission's simulation was built from the core config
-    # (the then FionaConfig/MissionSpec path gave the same history, bit for bit): the
-    # 2-orbit canx45, seed 0.
+    # Regression pin of the 2-orbit canx45, seed 0. First pinned from the run before the
+    # mission's simulation was built from the core config (the then FionaConfig/MissionSpec
+    # path gave the same history, bit for bit: 0.4748124652144162); re-pinned when firings
+    # began to wait for their slew and maneuvers to be planned from the thrust axis they start
+    # with (docs/models/attitude_prediction.md).
     _, out, _ = short_mission
-    assert json.loads((out / "summary.json").read_text())["total_dv_m_s"] == 0.4748124652144162
+    assert json.loads((out / "summary.json").read_text())["total_dv_m_s"] == 0.4826548662284807
 
 
 def test_summary_structure_and_bounds(short_mission):
@@ -79,6 +81,28 @@ def test_outputs_on_disk(short_mission):
     assert np.all(np.diff(t.column("t_s").to_numpy()) > 0)
     for name in ("hill_path.png", "tracking_and_dv.png", "attitude_targets.png", "outage_timeline.png", "report.html"):
         assert (out / name).stat().st_size > 1000, name
+
+
+def test_firings_start_on_target_and_the_filter_stays_consistent(short_mission):
+    # No firing starts with the recorded thrust axis more than 5 deg from its direction (the
+    # gate is 2 deg, the thruster's own error 0.5 deg per axis), and past the filter's
+    # start-up the NEES never stays above its 99.9 % chi-square bound (12 states) for more
+    # than one GPS update (one 5 s record).
+    import pyarrow.parquet as pq
+    from formflight.mission.firing_checks import firing_axis_errors_deg, nees_excursions
+
+    _, out, _ = short_mission
+
+    def read(name):
+        t = pq.read_table(out / name)
+        return {k: c.to_numpy() for k, c in zip(t.column_names, t.columns)}
+
+    h, f = read("history.parquet"), read("firings.parquet")
+    err = firing_axis_errors_deg(h, f)
+    assert len(err) > 100 and err.max() < 5.0
+    assert np.median(err) < 1.0
+    late = [x for x in nees_excursions(h) if x[0] > 60.0]
+    assert all(n <= 1 for _, _, n in late), late
 
 
 def test_report_renders_in_headless_chromium(short_mission):

@@ -1,6 +1,6 @@
 //! Conversions between numpy arrays and core types, with shape checks that name the argument.
 
-use formflight_core::{FfError, State6};
+use formflight_core::{FfError, State6, Vec3};
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
@@ -57,6 +57,21 @@ pub fn state6(name: &str, a: &PyReadonlyArray1<f64>) -> PyResult<State6> {
         )));
     }
     Ok(State6::from_column_slice(s))
+}
+
+/// An optional direction (3,) (a thrust axis, ECI); None when not given.
+pub fn direction3(name: &str, a: Option<&PyReadonlyArray1<f64>>) -> PyResult<Option<Vec3>> {
+    let Some(a) = a else { return Ok(None) };
+    let s = a
+        .as_slice()
+        .map_err(|_| PyValueError::new_err(format!("{name}: array must be contiguous")))?;
+    if s.len() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: shape ({},) is not allowed; expected shape (3,)",
+            s.len()
+        )));
+    }
+    Ok(Some(Vec3::from_column_slice(s)))
 }
 
 pub fn states6(name: &str, a: &PyReadonlyArray2<f64>) -> PyResult<Vec<State6>> {

@@ -47,6 +47,7 @@ pub struct PyFormationConfig {
     magnitude_sigma: f64,
     direction_sigma_rad: f64,
     slew_rate_rad_s: f64,
+    firing_tolerance_rad: f64,
     attitude_prediction: bool,
     lqr_gain: Vec<f64>,
     record_period_s: f64,
@@ -183,6 +184,7 @@ impl PyFormationConfig {
                 direction_sigma_rad: self.direction_sigma_rad,
             },
             slew_rate_rad_s: self.slew_rate_rad_s,
+            firing_tolerance_rad: self.firing_tolerance_rad,
             attitude_prediction: self.attitude_prediction,
             lqr: Lqr::from_row_major(&self.lqr_gain).map_err(to_py_err)?,
             record_period_s: self.record_period_s,
@@ -394,8 +396,10 @@ type Candidates<'py> = (
 
 /// Final relative state (Hill, (N, 6)) and dV (N,) of candidate burn plans flown from the
 /// same initial states, in parallel with the GIL released. Errors give NaN rows and the
-/// message in the returned list.
+/// message in the returned list. `axis_eci` (3,): the thrust axis each flight starts
+/// with; None: turned onto its first burn.
 #[pyfunction]
+#[pyo3(signature = (config, chief0, deputy0, candidates, duration_s, axis_eci=None))]
 fn evaluate_maneuver_batch<'py>(
     py: Python<'py>,
     config: PyFormationConfig,
@@ -403,7 +407,9 @@ fn evaluate_maneuver_batch<'py>(
     deputy0: PyReadonlyArray1<f64>,
     candidates: Bound<'py, PyList>,
     duration_s: f64,
+    axis_eci: Option<PyReadonlyArray1<f64>>,
 ) -> PyResult<Candidates<'py>> {
+    let axis0 = crate::convert::direction3("axis_eci", axis_eci.as_ref())?;
     let cfg = config.build()?;
     let c0 = state6("chief0", &chief0)?;
     let d0 = state6("deputy0", &deputy0)?;
@@ -420,6 +426,7 @@ fn evaluate_maneuver_batch<'py>(
             || FormationSim::new(cfg.clone(), c0, d0),
             &cands,
             duration_s,
+            axis0,
         )
     });
     let mut states = Vec::with_capacity(res.len());

@@ -106,6 +106,11 @@ impl PySimulation {
         )
     }
 
+    /// The thrust axis (ECI unit vector, (3,)).
+    fn axis_eci<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.sim().axis_eci().as_slice().to_pyarray(py)
+    }
+
     /// Deputy mass [kg] and the dV delivered so far [m/s].
     fn mass_kg(&self) -> f64 {
         self.sim().thruster.mass_kg

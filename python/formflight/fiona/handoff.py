@@ -71,7 +71,7 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
     transfer of `transfer_orbits` orbits (at most `max_handoffs` times; after that the LQR
     keeps the error). A correction whose burns do not fit in the window is planned over
     a window 1.5 times longer, up to `max_transfer_orbits`. `fly(phase)` flies one core phase (default `sim.run_phase`);
-    `planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=)` plans
+    `planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=, axis_eci=)` plans
     a transfer (default `plan_reconfiguration`). `start_on_reference` puts the deputy on
     the reference at the start (a station-keeping study)."""
     if not (handoff_ratio > 0):
@@ -114,26 +114,30 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
         settle = min(config.period_s, max(left - grid, 0.0))
 
 
-def _replan_time(plan, grid_s: float, min_gap_s: float = 300.0) -> float | None:
-    """The first time on the GNC grid after a group of burns when the next burn is at
-    least `min_gap_s` [s] away: the flight software re-plans the rest from its estimates
-    there, so each group's execution errors are corrected by the next. None: no later
-    group."""
+def _replan_time(plan, grid_s: float, slew_wait_s: float = 0.0, min_gap_s: float = 300.0) -> float | None:
+    """The first time on the GNC grid after a group of burns, and `slew_wait_s` [s] after
+    its planned end, when the next burn is at least `min_gap_s` [s] away: the flight
+    software re-plans the rest from its estimates there, so each group's execution errors
+    are corrected by the next. The wait leaves room for a burn that started late because
+    it waited for its slew (a firing starts only on target), which the segment's end would
+    otherwise cut short. None: no later group."""
     end = 0.0
     for a, b in zip(plan.burns, plan.burns[1:]):
         end = max(end, a.start_s + a.duration_s)
-        t = math.ceil(end / grid_s - 1e-9) * grid_s
+        t = math.ceil((end + slew_wait_s) / grid_s - 1e-9) * grid_s
         if b.start_s - end >= min_gap_s and t <= b.start_s:
             return float(t)
     return None
 
 
-def _plan(planner, config, chief, deputy, formation, methods, dur, mass):
-    """The cheapest (predicted dV) of the methods' plans for a window of `dur` [s], or None."""
+def _plan(planner, config, chief, deputy, formation, methods, dur, mass, axis):
+    """The cheapest (predicted dV) of the methods' plans for a window of `dur` [s] from the
+    thrust axis `axis` (ECI), or None."""
     plans = []
     for m in dict.fromkeys(methods):
         try:
-            plans.append(planner(config, chief, deputy, formation, m, duration_s=dur, deputy_mass_kg=mass))
+            plans.append(planner(config, chief, deputy, formation, m, duration_s=dur, deputy_mass_kg=mass,
+                                 axis_eci=axis))
         except ValueError:
             continue
     if not plans:
@@ -155,7 +159,7 @@ def _fly_correction(sim, fly, planner, config: FionaConfig, formation: Formation
     chief, deputy = sim.estimate()
     mass = float(sim.mass_kg())
     methods = (method, "multi_arc")
-    while (plan := _plan(planner, config, chief, deputy, formation, methods, dur, mass)) is None:
+    while (plan := _plan(planner, config, chief, deputy, formation, methods, dur, mass, sim.axis_eci())) is None:
         # The thrust cannot make the correction in the window: give it more time.
         longer = _whole(1.5 * dur, grid)
         if longer > longest_s:
@@ -167,14 +171,16 @@ def _fly_correction(sim, fly, planner, config: FionaConfig, formation: Formation
     dv, firings, t = 0.0, 0, 0.0
     # Closed-loop guidance: fly to the end of a burn group, re-plan the rest, repeat.
     for _ in range(_MAX_REPLANS):
-        t_r = _replan_time(plan, config.gnc_period_s)
+        # The longest a burn can wait for its slew: a half turn at the slew rate.
+        t_r = _replan_time(plan, config.gnc_period_s, 180.0 / config.slew_rate_deg_s)
         if t_r is None:
             break
         m = fly(dict(kind="maneuver", duration_s=float(t_r),
                      burns=[b for b in plan.to_phase()["burns"] if b["start_s"] + b["duration_s"] <= t_r]))
         dv, firings, t = dv + m["dv_m_s"], firings + m["firings"], t + t_r
         chief, deputy = sim.estimate()
-        nxt = _plan(planner, config, chief, deputy, formation, ("multi_arc",), dur - t, float(sim.mass_kg()))
+        nxt = _plan(planner, config, chief, deputy, formation, ("multi_arc",), dur - t, float(sim.mass_kg()),
+                    sim.axis_eci())
         if nxt is None:
             t_s = float(sim.t_s())
             raise SimulationStopped(f"hand-off found no correction at t = {t_s:.1f} s: the re-plan {t:.0f} s into "

@@ -94,6 +94,8 @@ class FionaConfig:
     # Attitude.
     slew_rate_deg_s: float = 3.0
     attitude_prediction: bool = True
+    # A firing starts only with the thrust axis within this angle of its direction [deg].
+    firing_tolerance_deg: float = 2.0
     # Controller (eq. 20 weights, scaled).
     lqr_q_scale: float = 1.0
     lqr_q_pos_scale: float = 1.0
@@ -109,6 +111,8 @@ class FionaConfig:
             finite_positive(name, getattr(self, name))
         for name in ("propellant_kg", "min_on_time_s", "thrust_magnitude_sigma", "thrust_direction_sigma_deg"):
             finite_non_negative(name, getattr(self, name))
+        if not (0.0 < self.firing_tolerance_deg <= 180.0):
+            raise ValueError(f"firing_tolerance_deg = {self.firing_tolerance_deg!r}: must be in (0, 180] deg")
         if not (0.0 <= self.e < 1.0):
             raise ValueError(f"e = {self.e!r}: must satisfy 0 <= e < 1")
         for name in ("gravity_degree", "onboard_gravity_degree"):
@@ -179,6 +183,7 @@ class FionaConfig:
             magnitude_sigma=self.thrust_magnitude_sigma,
             direction_sigma_rad=math.radians(self.thrust_direction_sigma_deg),
             slew_rate_rad_s=math.radians(self.slew_rate_deg_s),
+            firing_tolerance_rad=math.radians(self.firing_tolerance_deg),
             attitude_prediction=bool(self.attitude_prediction),
             lqr_gain=[float(v) for v in k.reshape(-1)], record_period_s=self.record_period_s,
             seed=int(self.seed), run=int(self.run), navigation=None, truth=self.truth,

@@ -110,22 +110,25 @@ def plan_mission_maneuvers(config: FionaConfig, *, orbits_per_formation: float =
     c0 = config.chief_state0()
     sep = separation_plan(config, c0, target=formations[0], method=method)
     after = _core.maneuver_final_states(core, c0, c0.copy(), sep.phases())
-    chief, deputy, mass = after["chief"], after["deputy"], after["mass_kg"]
+    chief, deputy, mass, axis = after["chief"], after["deputy"], after["mass_kg"], after["axis_eci"]
     plans = []
     for k in range(len(formations) - 1):
         if fly_station_keeping:
             sk = formation_phase(formations[k], config.e, formation_durations_s[k], 0.0, False)
             cfg = planning_core_dict(config, deputy_mass_kg=mass)
-            reached = _core.maneuver_final_states(cfg, chief, deputy, [sk])
-            c, d, mass = reached["chief"], reached["deputy"], reached["mass_kg"]
+            reached = _core.maneuver_final_states(cfg, chief, deputy, [sk], axis)
+            c, d, mass, axis = reached["chief"], reached["deputy"], reached["mass_kg"], reached["axis_eci"]
             m_plan = mass
         else:
+            # Planned ahead: the attitude the station keeping leaves is not known.
             c, d = states_after_formation(config, chief, formations[k], formation_durations_s[k])
-            m_plan = None
-        plan = plan_reconfiguration(config, c, d, formations[k + 1], method, deputy_mass_kg=m_plan, **options)
+            m_plan, axis = None, None
+        plan = plan_reconfiguration(config, c, d, formations[k + 1], method, deputy_mass_kg=m_plan, axis_eci=axis,
+                                    **options)
         plans.append(plan)
-        flown = _core.maneuver_final_states(planning_core_dict(config, deputy_mass_kg=m_plan), c, d, [plan.to_phase()])
-        chief, deputy = flown["chief"], flown["deputy"]
+        flown = _core.maneuver_final_states(planning_core_dict(config, deputy_mass_kg=m_plan), c, d, [plan.to_phase()],
+                                            axis)
+        chief, deputy, axis = flown["chief"], flown["deputy"], flown["axis_eci"]
         if fly_station_keeping:
             mass = flown["mass_kg"]
     return MissionManeuvers(separation=sep, reconfigurations=plans, formations=list(formations),

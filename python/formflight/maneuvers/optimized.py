@@ -28,6 +28,7 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
+from formflight.frames import hill_from_eci
 from formflight.maneuvers.baseline import centred_burns, impulse_time_grid, optimal_impulse_times
 from formflight.maneuvers.plans import (
     POSITION_TOLERANCE_M,
@@ -146,27 +147,49 @@ class _Problem:
         return np.column_stack([(self.fit_cons(x + self.h * e) - c0) / self.h for e in np.eye(2)])
 
 
-def _initial_starts(p: TransferProblem, gap_s: float) -> list[float]:
-    """Burn starts to begin from: the baseline's centred burns at the impulsive optimum,
-    moved a little inside the window (finite burns are slightly longer than the impulses'
-    on-times). Near a singular pair of times (half a period apart, where the out-of-plane
-    impulses barely reach the target) the finite burns of eq. 28 can need far more than
-    the impulses; then the next-cheapest grid pairs are tried."""
+def _initial_starts(p: TransferProblem, gap_s: float) -> tuple[list[float], float]:
+    """Burn starts to begin from, and the earliest first start [s]: the baseline's centred
+    burns at the impulsive optimum, moved a little inside the window (finite burns are
+    slightly longer than the impulses' on-times) and the first no earlier than the slew
+    onto it allows (then the second earlier while the finite burns do not fit). Near a
+    singular pair of times (half a period apart, where the out-of-plane impulses barely
+    reach the target) the finite burns of eq. 28 can need far more than the impulses; then
+    the next-cheapest grid pairs are tried."""
     pairs = [optimal_impulse_times(p)] + [(t1, t2) for _, t1, t2 in impulse_time_grid(p)[:40]]
     for times in pairs:
         burns, dv, on = centred_burns(p, times)
         if len(burns) < 2:
             continue
-        s1 = max(burns[0]["start_s"], _EDGE_S)
+        lo = _slew_start_s(p, burns[0]["direction_hill"])
+        s1 = max(burns[0]["start_s"], _EDGE_S, lo)
         s2 = min(burns[1]["start_s"], p.duration_s - 1.05 * burns[1]["duration_s"] - _EDGE_S)
-        starts = [s1, max(s2, s1 + burns[0]["duration_s"] + gap_s)]
-        try:
-            _, dur, _ = finite_burn_solution(p, starts)
-        except ValueError:
-            continue
-        if dur.sum() <= 1.2 * on.sum():
-            return starts
+        s2 = max(s2, s1 + burns[0]["duration_s"] + gap_s)
+        for back_s in (0.0, 20.0, 40.0, 80.0, 160.0):
+            starts = [s1, s2 - back_s]
+            try:
+                _, dur, _ = finite_burn_solution(p, starts)
+            except ValueError:
+                continue
+            if dur.sum() <= 1.2 * on.sum():
+                return starts, lo
+            break
     raise ValueError("optimized plan: no start times found where the finite burns of eq. 28 stay near the impulses")
+
+
+def _slew_start_s(p: TransferProblem, dir_hill) -> float:
+    """Earliest start [s] of the first burn along `dir_hill` (the chief's Hill frame at the
+    start): the slew from the deputy's start axis onto it, plus one GNC period because the
+    direction moves a little as the optimizer moves the times. A firing starts only on
+    target, so an earlier start would only wait, where the start time has no gradient.
+    0 without a start axis (the plan assumes the spacecraft turned)."""
+    if p.axis0_eci is None or dir_hill is None:
+        return 0.0
+    d = hill_from_eci(p.chief0).T @ np.asarray(dir_hill, dtype=float)
+    a = p.axis0_eci / np.linalg.norm(p.axis0_eci)
+    angle_deg = float(np.degrees(np.arccos(np.clip(a @ d / np.linalg.norm(d), -1.0, 1.0))))
+    if angle_deg <= p.config.firing_tolerance_deg:
+        return 0.0
+    return angle_deg / p.config.slew_rate_deg_s + p.config.gnc_period_s
 
 
 def _aim_corrected(p: TransferProblem, prob: _Problem, x, n_max: int):
@@ -205,13 +228,18 @@ def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: floa
     """
     t0 = time.perf_counter()
     prob = _Problem(p, fd_step_s, gap_s, tolerance_scale)
+    # The first burn starts once the deputy can have turned onto it.
     if initial_starts_s is None:
-        initial_starts_s = _initial_starts(p, gap_s)
+        initial_starts_s, lo_s = _initial_starts(p, gap_s)
+    else:
+        dirs0 = prob.linear(np.asarray(initial_starts_s, dtype=float) / prob.scale)[0]
+        lo_s = _slew_start_s(p, None if dirs0 is None else dirs0[0])
     x0 = np.array(initial_starts_s, dtype=float) / prob.scale
+    lo = min(lo_s / prob.scale, float(x0[0]))
     cons = [dict(type="ineq", fun=prob.hifi_cons, jac=prob.hifi_jac),
             dict(type="ineq", fun=prob.fit_cons, jac=prob.fit_jac)]
     res = minimize(prob.on_time, x0, jac=prob.on_time_grad, constraints=cons, method="SLSQP",
-                   bounds=[(0.0, 1.0), (0.0, 1.0)], options=dict(maxiter=max_iter, ftol=1e-8))
+                   bounds=[(lo, 1.0), (0.0, 1.0)], options=dict(maxiter=max_iter, ftol=1e-8))
     prob.ensure([res.x])
     # The best feasible point flown (SLSQP's answer when it ended feasible).
     best = None

@@ -48,7 +48,7 @@ def default_duration_s(config: FionaConfig, orbits: float = 1.0) -> float:
 
 def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: FormationSpec, method: str = "optimized", *,
                          duration_s: float | None = None, deputy_mass_kg: float | None = None,
-                         hcw_rate: str = "nominal", **options) -> ManeuverPlan:
+                         hcw_rate: str = "nominal", axis_eci=None, **options) -> ManeuverPlan:
     """Plan a two-burn reconfiguration from ECI states chief0, deputy0 [m, m/s] to the
     reference state of `target` at the maneuver end.
 
@@ -56,12 +56,16 @@ def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: Formation
     propagation), "baseline" (impulsive HCW, centred finite burns) or "multi_arc"
     (a linear program over many short burns, for corrections too large for two burns). duration_s: the
     maneuver duration [s], one orbit by default. deputy_mass_kg: the deputy's mass at the
-    start (default: the wet mass). Further options go to the method (`plan_optimized`).
+    start (default: the wet mass). axis_eci: the deputy's thrust axis (ECI) at the start, so
+    the plan's flights wait for the slew onto a burn as the flight will (a firing starts
+    only on target); default: turned onto the first burn. Further options go to the method
+    (`plan_optimized`).
     """
     if method not in PLAN_METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(map(repr, PLAN_METHODS))}")
     dur = default_duration_s(config) if duration_s is None else duration_s
-    p = transfer_problem(config, chief0, deputy0, target, dur, deputy_mass_kg=deputy_mass_kg, hcw_rate=hcw_rate)
+    p = transfer_problem(config, chief0, deputy0, target, dur, deputy_mass_kg=deputy_mass_kg, hcw_rate=hcw_rate,
+                         axis_eci=axis_eci)
     if method == "baseline":
         if options:
             raise ValueError(f"method = 'baseline' takes no options; got {sorted(options)}")

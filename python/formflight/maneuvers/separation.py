@@ -94,7 +94,7 @@ def plan_separation(config: FionaConfig, chief0=None, *, dv_each_m_s: float = 0.
     end = _core.maneuver_final_states(planning_core_dict(config), c0, c0.copy(), phases)
     stop = plan_reconfiguration(config, end["chief"], end["deputy"], target, method,
                                 duration_s=default_duration_s(config, finite_positive("stop_orbits", stop_orbits)),
-                                **options)
+                                axis_eci=end["axis_eci"], **options)
     stop.info["separation_start_rel_hill"] = [float(v) for v in end["rel_hill"]]
     return (dv_c, dv_d), coast, stop
 

@@ -89,6 +89,8 @@ class TransferProblem:
     target_rel_hill: np.ndarray
     n_rad_s: float
     mass_kg: float
+    # The thrust axis (ECI) the maneuver starts with; None: turned onto the first burn.
+    axis0_eci: np.ndarray | None = None
 
     @property
     def thrust_n(self) -> float:
@@ -108,11 +110,17 @@ HCW_RATES = ("nominal", "swept")
 
 
 def transfer_problem(config: FionaConfig, chief0, deputy0, target: FormationSpec, duration_s: float, *,
-                     deputy_mass_kg: float | None = None, hcw_rate: str = "nominal") -> TransferProblem:
+                     deputy_mass_kg: float | None = None, hcw_rate: str = "nominal",
+                     axis_eci=None) -> TransferProblem:
     """Set up the transfer from the ECI states chief0, deputy0 [m, m/s] to the reference
-    of `target` at `duration_s` [s] after the start."""
+    of `target` at `duration_s` [s] after the start. `axis_eci` (3,): the deputy's thrust
+    axis at the start (its candidate flights wait for the slew onto a burn as the flight
+    will); None: each candidate starts turned onto its first burn."""
     c0 = float_array("chief0", chief0, (6,))
     d0 = float_array("deputy0", deputy0, (6,))
+    axis = None if axis_eci is None else float_array("axis_eci", axis_eci, (3,))
+    if axis is not None and not (np.all(np.isfinite(axis)) and np.linalg.norm(axis) > 0):
+        raise ValueError(f"axis_eci = {axis.tolist()!r}: must be a finite, non-zero direction")
     if not isinstance(target, FormationSpec):
         raise ValueError(f"target = {target!r}: must be a FormationSpec")
     dur = finite_positive("duration_s", duration_s)
@@ -135,7 +143,7 @@ def transfer_problem(config: FionaConfig, chief0, deputy0, target: FormationSpec
     return TransferProblem(config=config, core=core, chief0=c0, deputy0=d0, duration_s=dur, target=target,
                            rel0=rel0, chief_end=np.asarray(end["chief"]),
                            target_rel_hill=reference_state(target, config, end["chief"]),
-                           n_rad_s=n, mass_kg=float(core["wet_mass_kg"]))
+                           n_rad_s=n, mass_kg=float(core["wet_mass_kg"]), axis0_eci=axis)
 
 
 # ------------------------------------------------------------------ eq. 28 burns
@@ -226,7 +234,8 @@ def evaluate(p: TransferProblem, candidates: list[list[dict]]) -> tuple[np.ndarr
     """Fly candidate burn lists in the J2..J6 propagation with the constant-thrust
     thruster (in parallel in the core). Returns (arrival errors (N, 6) [m, m/s]: final
     relative state minus the target; delta-v (N,) [m/s])."""
-    states, dv, errs = _core.evaluate_maneuver_batch(p.core, p.chief0, p.deputy0, candidates, p.duration_s)
+    states, dv, errs = _core.evaluate_maneuver_batch(p.core, p.chief0, p.deputy0, candidates, p.duration_s,
+                                                     p.axis0_eci)
     for k, e in enumerate(errs):
         if e:
             raise ValueError(f"candidate {k}: {e}")

@@ -142,7 +142,7 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
         `progress(k, n, name)`, called before each phase.
     planner : callable, optional
         Replaces the maneuver planner: `(config, chief, deputy, target, method,
-        duration_s=, deputy_mass_kg=) -> plan` with `.burns`, `.duration_s` and
+        duration_s=, deputy_mass_kg=, axis_eci=) -> plan` with `.burns`, `.duration_s` and
         `.to_phase()` (e.g. to reuse plans optimized once).
     midcourse : bool
         Allow the mid-course re-plan of optimized transfers (each phase's
@@ -202,7 +202,7 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
         options = {} if aim_point_correction or method != "optimized" else {"aim_corrections": 0}
         try:
             p = planner(config, chief, deputy, target, method, duration_s=duration_s,
-                        deputy_mass_kg=float(sim.mass_kg()), **options)
+                        deputy_mass_kg=float(sim.mass_kg()), axis_eci=sim.axis_eci(), **options)
         except ValueError as exc:
             # Whether burns fit the window shows only from the states reached: a typed stop.
             t_s = float(sim.t_s())

@@ -44,6 +44,7 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
         thrust_n=t.thrust_n, isp_s=t.isp_s, wet_mass_kg=sc.deputy.wet_mass_kg, propellant_kg=t.propellant_kg,
         min_on_time_s=t.min_on_time_s, thrust_magnitude_sigma=t.magnitude_error_sigma_frac,
         thrust_direction_sigma_deg=t.direction_error_sigma_deg, slew_rate_deg_s=a.slew_rate_deg_s,
+        firing_tolerance_deg=a.firing_tolerance_deg,
         attitude_prediction=a.prediction, lqr_q_pos_scale=q_pos, lqr_q_vel_scale=q_vel, lqr_r_scale=sc.lqr.r_scale,
         seed=int(seed), run=int(run), truth=truth_dict(sc))
 

@@ -98,6 +98,9 @@ class Attitude(Strict):
     slew_rate_deg_s: Real = Field(3.0, gt=0, le=180, description="Maximum slew rate [deg/s].")
     prediction: bool = Field(True, description="Point for the state predicted horizon_s ahead (Eyer 2010, 6.1).")
     horizon_s: Real = Field(50.0, gt=0, description="Prediction horizon [s]; shorter than the PWM period.")
+    firing_tolerance_deg: Real = Field(2.0, gt=0, le=180, description=(
+        "A firing starts only with the thrust axis within this angle of its direction [deg]: twice the "
+        "CanX-4&5 pointing accuracy (Eyer 2010, 2.4); 180 fires whatever the pointing."))
 
 
 class Formation(Strict):

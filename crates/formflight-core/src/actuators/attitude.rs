@@ -5,6 +5,11 @@
 use crate::error::{require_positive, FfResult};
 use crate::Vec3;
 
+/// Default angle within which the thrust axis must be of its commanded direction before a
+/// firing starts [deg]: twice the CanX-4&5 ADCS pointing accuracy of "better than 1 deg"
+/// (Eyer 2010, section 2.4), so a settled axis passes and a slewing one does not.
+pub const DEFAULT_FIRING_TOLERANCE_DEG: f64 = 2.0;
+
 #[derive(Debug, Clone)]
 pub struct SlewModel {
     /// Maximum slew rate [rad/s].
@@ -39,6 +44,11 @@ impl SlewModel {
     /// Angle between axis and target [rad].
     pub fn error_rad(&self) -> f64 {
         angle_between(&self.axis_eci, &self.target_eci)
+    }
+
+    /// The axis is within `tolerance_rad` of its target.
+    pub fn on_target(&self, tolerance_rad: f64) -> bool {
+        self.error_rad() <= tolerance_rad
     }
 
     /// Advance the slew by dt [s].

@@ -189,6 +189,7 @@ impl SpacecraftConfig {
                 direction_sigma_rad: t.direction_error_sigma_deg.to_radians(),
             },
             slew_rate_rad_s: a.slew_rate_deg_s.to_radians(),
+            firing_tolerance_rad: a.firing_tolerance_deg.to_radians(),
             attitude_prediction: a.prediction,
             lqr: Lqr::from_row_major(&inputs.lqr_gain)?,
             record_period_s: g.record_period_s(),

@@ -94,6 +94,13 @@ pub struct Attitude {
     pub slew_rate_deg_s: f64,
     pub prediction: bool,
     pub horizon_s: f64,
+    /// A firing starts only with the thrust axis within this angle of its direction [deg].
+    #[serde(default = "default_firing_tolerance_deg")]
+    pub firing_tolerance_deg: f64,
+}
+
+fn default_firing_tolerance_deg() -> f64 {
+    crate::actuators::attitude::DEFAULT_FIRING_TOLERANCE_DEG
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -314,6 +321,14 @@ impl SpacecraftConfig {
                     format!("a whole multiple of gnc.gnc_period_s ({} s)", g(gnc)),
                 ));
             }
+        }
+        let tol = self.attitude.firing_tolerance_deg;
+        if !(tol > 0.0 && tol <= 180.0) {
+            out.push(problem(
+                "attitude.firing_tolerance_deg",
+                tol,
+                "in (0, 180] deg (180: fire whatever the pointing)".to_string(),
+            ));
         }
         let horizon = self.attitude.horizon_s;
         if horizon >= pwm {

@@ -55,6 +55,9 @@ pub(super) struct FionaCycle {
     schedule: PwmSchedule,
     /// Without prediction: (on-time [s], command [m/s^2]) planned at the period start.
     planned: Option<(f64, Vec3)>,
+    /// A firing due at the window start whose axis had not reached its target: it starts
+    /// at the first GNC tick in the window with the axis on target, for what is left.
+    waiting: Option<(f64, Vec3)>,
 }
 
 impl FionaCycle {
@@ -62,6 +65,7 @@ impl FionaCycle {
         FionaCycle {
             schedule,
             planned: None,
+            waiting: None,
         }
     }
 
@@ -78,6 +82,10 @@ impl FionaCycle {
         let window = self.schedule.window;
         let prediction = sim.cfg().attitude_prediction;
         let in_period = local - self.schedule.pwm.period_start(local);
+        if in_period == 0 {
+            // A firing whose axis never came on target in its window is dropped.
+            self.waiting = None;
+        }
         if in_period < window && sim.firing.is_none() {
             // Plan (period start) or re-target (while slewing).
             let horizon = if prediction {
@@ -107,8 +115,15 @@ impl FionaCycle {
             } else {
                 self.planned.take().unwrap_or((0.0, Vec3::zeros()))
             };
-            if t_on > 0.0 {
-                sim.start_firing(t_on, &u);
+            self.waiting = (t_on > 0.0).then_some((t_on, u));
+        }
+        // The thrust goes along the axis; one still slewing would put it elsewhere, so the
+        // firing waits (within the window) until the axis is within the tolerance.
+        let tolerance = sim.cfg().firing_tolerance_rad;
+        if in_period >= window && sim.firing.is_none() && sim.slew.on_target(tolerance) {
+            if let Some((t_on, u)) = self.waiting.take() {
+                let left_s = s_from_ticks(self.schedule.pwm.period - in_period);
+                sim.start_firing(t_on.min(left_s), &u);
             }
         }
         Ok(())
@@ -146,6 +161,7 @@ impl FormationSim {
             direction_eci: f.direction_eci,
             direction_hill: None,
             nominal_dir_eci: nominal,
+            axis_hill: None,
         });
         FiringRow {
             t_start_s: t,
@@ -157,32 +173,42 @@ impl FormationSim {
         .push_to(&mut self.firings);
     }
 
-    /// Start a planned maneuver burn at `ts` [s] along its Hill direction (with errors),
-    /// limited by the propellant left.
-    pub(super) fn start_planned_burn(&mut self, b: &PlannedBurn, ts: f64) {
+    /// Start a planned maneuver burn at `ts` [s] for at most `max_s` [s] along the thrust
+    /// axis (with errors), limited by the propellant left. The axis is already within the
+    /// firing tolerance of the burn's direction (supervision.rs waits for the slew).
+    pub(super) fn start_planned_burn(&mut self, b: &PlannedBurn, ts: f64, max_s: f64) {
         let c_est = self.last_nav.chief_eci;
-        self.slew
-            .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
+        // Within the tolerance the attitude loop settles onto the burn's direction as it
+        // starts (what is left is the thruster's own direction error), so a burn does not
+        // inherit the lag of a re-target made at the last GNC tick: the arrival stays
+        // smooth in the start time, which the planner differentiates.
+        self.slew.axis_eci = self.slew.target_eci;
         let f = self
             .thruster
-            .draw_firing(&self.slew.target_eci, &mut self.thrust_rng);
+            .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
         let dur = b
             .duration_s
+            .min(max_s)
             .min(self.thruster.burn_time_left_s(f.magnitude_factor));
-        // The attitude loop holds the planned Hill direction (with the firing's errors) in
-        // the frame it pointed with, so the held direction does not depend on how old the
-        // last navigation fix is; the thrust then acts along it in the true frame from the
-        // first step on.
-        let dir_hill = crate::frames::hill_from_eci(&c_est) * f.direction_eci;
+        if dur <= 0.0 {
+            return;
+        }
+        // The attitude loop holds the axis (and with it the thrust, errors included) fixed
+        // in the Hill frame it pointed with, so the held direction does not depend on how
+        // old the last navigation fix is; the thrust then acts along it in the true frame
+        // from the first step on.
+        let to_hill = crate::frames::hill_from_eci(&c_est);
+        let dir_hill = to_hill * f.direction_eci;
+        let axis_hill = to_hill * self.slew.axis_eci;
         let dir_eci = eci_from_hill(&self.chief) * dir_hill;
-        let nominal = self.slew.axis_eci;
         self.firing = Some(ActiveFiring {
             start_s: ts,
             end_s: ts + dur,
             magnitude_factor: f.magnitude_factor,
             direction_eci: dir_eci,
             direction_hill: Some(dir_hill),
-            nominal_dir_eci: nominal,
+            nominal_dir_eci: eci_from_hill(&self.chief) * axis_hill,
+            axis_hill: Some(axis_hill),
         });
         FiringRow {
             t_start_s: ts,

@@ -27,6 +27,9 @@ pub struct FormationConfig {
     pub thruster: ThrusterSettings,
     /// Attitude slew rate [rad/s].
     pub slew_rate_rad_s: f64,
+    /// A firing starts only with the thrust axis within this angle of its direction [rad]
+    /// (actuators/attitude.rs); PI turns the check off.
+    pub firing_tolerance_rad: f64,
     /// Attitude prediction (section 6.1): on, or compute at the period start and thrust late.
     pub attitude_prediction: bool,
     pub lqr: Lqr,
@@ -42,6 +45,13 @@ impl FormationConfig {
         require_positive("gnc_period_s", self.gnc_period_s)?;
         require_positive("prediction_step_s", self.prediction_step_s)?;
         require_positive("slew_rate", self.slew_rate_rad_s)?;
+        if !(self.firing_tolerance_rad > 0.0 && self.firing_tolerance_rad <= std::f64::consts::PI) {
+            return Err(FfError::invalid(
+                "firing_tolerance_rad",
+                self.firing_tolerance_rad,
+                "must be in (0, pi]",
+            ));
+        }
         require_positive("record_period_s", self.record_period_s)?;
         self.pwm.validate()?;
         self.thruster.validate()?;

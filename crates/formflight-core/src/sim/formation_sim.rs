@@ -45,6 +45,9 @@ pub(super) struct ActiveFiring {
     /// the attitude determination knows it, without the thruster's own misalignment and
     /// magnitude errors; with the nominal thrust it is all the filter knows of a burn.
     pub(super) nominal_dir_eci: Vec3,
+    /// Maneuver burns: the thrust axis held in the Hill frame (without the thruster's
+    /// errors), the direction the attitude system knows it thrusts along.
+    pub(super) axis_hill: Option<Vec3>,
 }
 
 /// Chief and deputy stacked in one 12-state, the deputy with a constant thrust
@@ -71,8 +74,8 @@ impl crate::integrators::rk4::Rhs<12> for PairRhs<'_> {
 pub struct FormationSim {
     cfg: FormationConfig,
     /// Current time [ticks].
-    t: i64,
-    step: i64,
+    pub(super) t: i64,
+    pub(super) step: i64,
     gnc: RateGroup,
     record: RateGroup,
     pub(super) pwm_schedule: PwmSchedule,
@@ -533,26 +536,18 @@ impl FormationSim {
                     self.record_row();
                 }
             }
-            // Burns start exactly at their time, which need not be a step boundary.
-            while next < burns.len()
-                && start_ticks[next] < local + self.step
-                && self.firing.is_none()
-            {
-                let b = burns[next];
-                if b.duration_s > 0.0 {
-                    self.start_planned_burn(&b, s_from_ticks(start) + b.start_s);
-                }
-                next += 1;
-            }
+            next = self.start_due_burns(burns, &start_ticks, next, start, end);
             self.integrate_step()?;
-            // A long burn holds its Hill direction: the attitude loop re-points every step.
+            // A long burn holds its Hill direction: the attitude loop re-points every step,
+            // and the axis turns with the frame (n = 0.06 deg/s, far below the slew rate).
             let chief = self.chief;
             if let Some(fi) = self.firing.as_mut() {
                 if let Some(h) = fi.direction_hill {
                     fi.direction_eci = eci_from_hill(&chief) * h;
                 }
-                if let Some(b) = burns.get(next.saturating_sub(1)) {
-                    fi.nominal_dir_eci = eci_from_hill(&chief) * b.direction_hill.normalize();
+                if let Some(a) = fi.axis_hill {
+                    fi.nominal_dir_eci = eci_from_hill(&chief) * a;
+                    self.slew.axis_eci = fi.nominal_dir_eci;
                 }
             }
         }

@@ -29,6 +29,7 @@ pub(in crate::sim) fn config() -> FormationConfig {
             direction_sigma_rad: 0.0,
         },
         slew_rate_rad_s: 0.05,
+        firing_tolerance_rad: 2f64.to_radians(),
         attitude_prediction: true,
         lqr: Lqr::from_row_major(&[0.0; 18]).unwrap(),
         record_period_s: 5.0,

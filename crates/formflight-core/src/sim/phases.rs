@@ -90,11 +90,15 @@ pub fn unrecorded_config(
 }
 
 /// Final relative states (chief Hill frame) of many candidate maneuvers flown from the
-/// same initial states, in parallel. `make_sim` builds a fresh simulation per candidate.
+/// same initial states, in parallel. `make_sim` builds a fresh simulation per candidate;
+/// it starts with the thrust axis `axis0_eci` (that of the simulation planned for, so a
+/// burn waits for its slew as it will in flight), or, without one, already turned onto
+/// the candidate's first burn.
 pub fn evaluate_maneuvers<F>(
     make_sim: F,
     candidates: &[Vec<PlannedBurn>],
     duration_s: f64,
+    axis0_eci: Option<crate::Vec3>,
 ) -> Vec<FfResult<(crate::State6, f64)>>
 where
     F: Fn() -> FfResult<FormationSim> + Sync,
@@ -103,6 +107,11 @@ where
         .par_iter()
         .map(|burns| {
             let mut sim = make_sim()?;
+            match (axis0_eci, burns.first()) {
+                (Some(a), _) => sim.set_axis_eci(&a)?,
+                (None, Some(b)) => sim.point_axis_hill(&b.direction_hill),
+                (None, None) => {}
+            }
             let s = sim.run_maneuver(burns, duration_s)?;
             Ok((sim.rel_hill(), s.dv_m_s))
         })
