@@ -77,3 +77,63 @@ def test_plan_separation_returns_impulses_coast_and_plan():
     assert coast == pytest.approx(math.ceil(CFG.period_s / CFG.gnc_period_s) * CFG.gnc_period_s)
     assert stop.method == "baseline" and len(stop.burns) == 2
     np.testing.assert_allclose(dc + dd, 0.0, atol=0)
+
+
+def test_a_radially_tilted_spring_drifts_as_hcw_says():
+    # A spring direction error: both impulses turned by 10 deg toward the radial, |dv| kept.
+    # HCW is linear, so after the coast the relative state is cos(tilt) times the untilted
+    # drift plus the HCW response to the relative radial impulse 2 dv sin(tilt) over the
+    # same time (a radial impulse alone leaves no secular drift: back at the start after a
+    # whole period, off only by the coast's rounding to the GNC grid). Flown in J2..J6 at
+    # e = 0.001 the difference to the untilted run agrees with that to 1 % of the radial
+    # impulse's HCW amplitudes (dv_x / n radial, 2 dv_x / n along-track, dv_x in velocity:
+    # J2 and e shift the epicycle's phase over the orbit, measured 0.85 % of them: 0.22 m of
+    # the 25.7 m radial one).
+    dv, at, tilt = 0.08, 0.026, 10.0
+    dc, dd = separation_impulses(dv, at, tilt)
+    np.testing.assert_allclose(dc, -dd, atol=0)
+    assert np.linalg.norm(dd) == pytest.approx(dv, rel=1e-12)
+    assert dd[0] == pytest.approx(dv * math.sin(math.radians(tilt)), rel=1e-12)
+    assert dd[1] / dd[2] == pytest.approx(-at / math.sqrt(dv**2 - at**2), rel=1e-12)
+    with pytest.raises(ValueError, match="radial_tilt_deg"):
+        separation_impulses(dv, at, 95.0)
+
+    cfg = planning_core_dict(CFG)
+    c0 = CFG.chief_state0()
+    n = CFG.mean_motion_rad_s
+    coast = math.ceil(CFG.period_s / CFG.gnc_period_s) * CFG.gnc_period_s
+
+    def drift(t_deg):
+        c, d = separation_impulses(dv, at, t_deg)
+        phases = [dict(kind="separation", dv_chief_hill_m_s=list(c), dv_deputy_hill_m_s=list(d)),
+                  dict(kind="coast", duration_s=coast)]
+        return np.asarray(_core.maneuver_final_states(cfg, c0, c0.copy(), phases)["rel_hill"])
+
+    straight, tilted = drift(0.0), drift(tilt)
+    c, s = math.cos(math.radians(tilt)), math.sin(math.radians(tilt))
+    radial = rel.hcw_propagate(np.array([0, 0, 0, 2 * dv * s, 0, 0]), n, coast)
+    want = (c - 1.0) * straight + radial
+    got = tilted - straight
+    dvx = 2 * dv * s
+    amp = np.array([dvx / n, 2 * dvx / n, dvx / n, dvx, 2 * dvx, dvx])
+    assert np.all(np.abs(got - want) < 0.01 * amp), (got - want) / amp
+    # The secular part is the untilted drift scaled by cos(tilt): 14 m closer along-track.
+    assert got[1] == pytest.approx((c - 1.0) * straight[1], rel=0.01)
+
+
+def test_the_mission_flies_the_tilted_springs():
+    # phases[].radial_tilt_deg reaches the impulses the mission flies: right after the
+    # separation the relative velocity is twice the deputy's impulse (equal and opposite
+    # springs), the deputy's normal part toward -z as in canx45; the Hill frame's own
+    # rotation terms stay below 1e-5 m/s.
+    import formflight as ff
+
+    data = ff.load("canx45").model_dump(mode="json")
+    data["phases"] = data["phases"][:2]
+    data["phases"][1]["orbits"] = 2.0
+    data["phases"][0]["radial_tilt_deg"] = 10.0
+    h = ff.run(data, seed=0).history
+    assert h["t_s"][0] == 0.0
+    got = np.array([h[f"rel_vel_hill_{a}_m_s"][0] for a in "xyz"])
+    _, dep = separation_impulses(0.08, 0.026, 10.0)
+    np.testing.assert_allclose(got, 2 * dep * np.array([1.0, 1.0, -1.0]), atol=1e-5)

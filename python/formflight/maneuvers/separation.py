@@ -63,14 +63,21 @@ class SeparationPlan:
                    coast_s=float(d["coast_s"]), stop=ManeuverPlan.from_dict(d["stop"]))
 
 
-def separation_impulses(dv_each_m_s: float = 0.08, along_track_each_m_s: float = 0.026) -> tuple[np.ndarray, np.ndarray]:
+def separation_impulses(dv_each_m_s: float = 0.08, along_track_each_m_s: float = 0.026,
+                        radial_tilt_deg: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(chief, deputy) spring impulses [m/s, Hill]: equal and opposite, |dv| = dv_each_m_s,
-    the deputy's along-track component -along_track_each_m_s, the rest along +z."""
+    the deputy's along-track component -along_track_each_m_s and the rest along the orbit
+    normal (+z), then both turned by `radial_tilt_deg` toward the radial (the deputy's toward
+    +x): a spring direction error; |dv| is kept."""
     dv = finite_positive("dv_each_m_s", dv_each_m_s)
     a = finite_non_negative("along_track_each_m_s", along_track_each_m_s)
     if a > dv:
         raise ValueError(f"along_track_each_m_s = {a!r}: must not exceed dv_each_m_s = {dv}")
-    deputy = np.array([0.0, -a, math.sqrt(dv * dv - a * a)])
+    tilt = float(radial_tilt_deg)
+    if not (math.isfinite(tilt) and -90.0 <= tilt <= 90.0):
+        raise ValueError(f"radial_tilt_deg = {radial_tilt_deg!r}: must be in [-90, 90] deg")
+    c, s = math.cos(math.radians(tilt)), math.sin(math.radians(tilt))
+    deputy = np.array([dv * s, -a * c, math.sqrt(dv * dv - a * a) * c])
     return -deputy, deputy
 
 

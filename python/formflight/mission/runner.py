@@ -15,6 +15,7 @@ from formflight.errors import SimulationStopped
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 from formflight.gravity import STANDARD_GRAVITY_M_S2
+from formflight.maneuvers.separation import separation_impulses
 from formflight.scenario.station_keeping import (
     FormationPhase,
     MissionScenario,
@@ -241,10 +242,12 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
         if progress is not None:
             progress(k, n_phase, getattr(p, "name", ""))
         if isinstance(p, SeparationPhase):
-            at = p.along_track_m_s
-            normal = math.sqrt(max(p.dv_each_m_s ** 2 - at ** 2, 0.0))
-            # Deputy backward along-track (lower, faster orbit): it drifts ahead of the chief.
-            fly(dict(kind="separation", dv_chief_hill_m_s=[0.0, at, normal], dv_deputy_hill_m_s=[0.0, -at, -normal]))
+            # Deputy backward along-track (lower, faster orbit): it drifts ahead of the chief;
+            # its normal part toward -z, and a spring direction error toward +x.
+            _, dep = separation_impulses(p.dv_each_m_s, p.along_track_m_s, p.radial_tilt_deg)
+            dep[2] = -dep[2]
+            fly(dict(kind="separation", dv_chief_hill_m_s=[float(v) for v in -dep],
+                     dv_deputy_hill_m_s=[float(v) for v in dep]))
             coast = math.ceil(p.coast_orbits * period / config.record_period_s) * config.record_period_s
             fly(dict(kind="coast", duration_s=coast))
             maneuver(p.name, "separation", _next_formation(phases, k).spec(), _method(p), p,

@@ -267,6 +267,9 @@ class SeparationPhase(Strict):
     dv_each_m_s: Real = Field(0.08, gt=0, le=10, description="Spring delta-v of each spacecraft, opposite directions [m/s].")
     along_track_m_s: Real = Field(0.026, ge=0, le=10, description=(
         "Along-track part of dv_each_m_s (the deputy's backward); the rest is along the orbit normal [m/s]."))
+    radial_tilt_deg: Real = Field(0.0, ge=-90, le=90, description=(
+        "Spring direction error: both impulses turned by this angle toward the radial, the deputy's "
+        "toward +x Hill [deg]; a Monte Carlo disperses it with dv_each_m_s and along_track_m_s."))
     coast_orbits: Real = Field(1.0, gt=0, le=50, description="Drift before the stop maneuver [orbits].")
     transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Duration of the stop maneuver [orbits].")
     optimize: bool = Field(True, description="SQP-optimized burn times (else the impulsive HCW baseline).")

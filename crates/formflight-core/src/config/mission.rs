@@ -21,6 +21,9 @@ pub enum MissionPhaseTable {
         name: String,
         dv_each_m_s: f64,
         along_track_m_s: f64,
+        /// Spring direction error toward the radial [deg] (the sequencer draws the impulses).
+        #[serde(default)]
+        radial_tilt_deg: f64,
         coast_orbits: f64,
         transfer_orbits: f64,
         optimize: bool,
