@@ -40,9 +40,11 @@ def test_regression_pin_mission_through_the_core_config(short_mission):
     # mission's simulation was built from the core config (the then FionaConfig/MissionSpec
     # path gave the same history, bit for bit: 0.4748124652144162); re-pinned when firings
     # began to wait for their slew and maneuvers to be planned from the thrust axis they start
-    # with (docs/models/attitude_prediction.md).
+    # with (docs/models/attitude_prediction.md) (0.4826548662284807); re-pinned when canx45's
+    # outages began to follow the antenna's geometry, the deputy starting with its antenna at
+    # the zenith, and the filter was told of the separation springs (docs/models/gps_outages.md).
     _, out, _ = short_mission
-    assert json.loads((out / "summary.json").read_text())["total_dv_m_s"] == 0.4826548662284807
+    assert json.loads((out / "summary.json").read_text())["total_dv_m_s"] == 0.482906737124558
 
 
 def test_summary_structure_and_bounds(short_mission):

@@ -217,8 +217,8 @@ def test_mission_report_states_conditions_ratios_and_requirements(runs, kind):
     start = dom.index('<div id="render-check">') + len('<div id="render-check">')
     check = json.loads(dom[start:dom.index("</div>", start)])
     assert check["errors"] == []
-    # Chief orbit, reference rule, mid-course, aim point, statistics, hand-off, truth.
-    assert check["sections"]["conditions"]["table_rows"] == 7
+    # Chief orbit, reference rule, mid-course, aim point, statistics, hand-off, truth, outages.
+    assert check["sections"]["conditions"]["table_rows"] == 8
     # < 1 m control, < 10 cm relative navigation, 14.22 m/s of dV.
     assert check["sections"]["requirements"]["table_rows"] == 3
     text = report.read_text()
@@ -228,6 +228,8 @@ def test_mission_report_states_conditions_ratios_and_requirements(runs, kind):
     on = "off" if kind == "mission_paper" else "on"
     assert f"<td>aim-point correction</td><td>{on}</td>" in text
     assert f"<td>mid-course correction</td><td>{on}</td>" in text
+    outages = "random (20-50 per orbit" if kind == "mission_paper" else "geometry (deputy antenna &gt; 70 deg"
+    assert f"<td>GPS outages</td><td>{outages}" in text
     window = "RMS tracking error over all orbits" if kind == "mission_paper" else "RMS tracking error after entry"
     assert window in text
     assert f"e = {sc.chief.e:.4g}" in text

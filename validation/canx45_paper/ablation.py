@@ -2,11 +2,12 @@
 difference isolated: from canx45 one choice at a time set to the paper's, and from
 canx45_paper one choice at a time set back to formflight's.
 
-Run: `python3 validation/canx45_paper/ablation.py [seed]` (default seed 0; 12 full
+Run: `python3 validation/canx45_paper/ablation.py [seed]` (default seed 0; 15 full
 missions, about 12 s each). Prints one markdown table: per variant the dV per
 orbit and the tracking error of the four formations, the arrival error of the separation
 and the three reconfigurations, and the total dV. The truth is the onboard J2..J6 model in
-both scenarios, so it has no row.
+both scenarios, so it has no row. canx45's GPS outages follow the deputy antenna's geometry,
+canx45_paper's the paper's random statistics; a row of each swaps them.
 """
 
 from __future__ import annotations
@@ -44,6 +45,16 @@ def with_orbit(sc, source: str):
     return sc.model_copy(update={"chief": ff.load(source).chief})
 
 
+def with_outages(sc, model: str, initial_axis_hill=None):
+    """`sc` with `navigation.gps.outage_model` set (and the deputy's initial thrust axis)."""
+    gps = sc.navigation.gps.model_copy(update={"outage_model": model})
+    sc = sc.model_copy(update={"navigation": sc.navigation.model_copy(update={"gps": gps})})
+    if initial_axis_hill is not None:
+        att = sc.attitude.model_copy(update={"initial_thrust_axis_hill": list(initial_axis_hill)})
+        sc = sc.model_copy(update={"attitude": att})
+    return sc
+
+
 def variants():
     """(label, scenario) of every run of the table, in its order."""
     base, paper = ff.load("canx45"), ff.load("canx45_paper")
@@ -54,12 +65,16 @@ def variants():
         ("canx45, no mid-course correction", with_phases(base, midcourse_correction=False)),
         ("canx45, no aim-point correction", with_phases(base, aim_point_correction=False)),
         ("canx45, statistics over all orbits", with_phases(base, settle_orbits=0.0)),
+        ("canx45, the paper's random outages", with_outages(base, "random")),
+        ("canx45, random outages, axis radial at the start", with_outages(base, "random", (-1.0, 0.0, 0.0))),
         ("canx45_paper (the paper's conditions)", paper),
         ("canx45_paper, formflight orbit (e = 0.001, 650 km)", with_orbit(paper, "canx45")),
         ("canx45_paper, formflight reference rules", with_reference(paper, None)),
         ("canx45_paper, mid-course correction on", with_phases(paper, midcourse_correction=True)),
         ("canx45_paper, aim-point correction on", with_phases(paper, aim_point_correction=True)),
         ("canx45_paper, statistics after the first orbit", with_phases(paper, settle_orbits=1.0)),
+        ("canx45_paper, geometry outages, antenna at the zenith at the start",
+         with_outages(paper, "geometry", (0.0, 1.0, 0.0))),
     ]
 
 

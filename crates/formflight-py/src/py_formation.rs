@@ -114,6 +114,7 @@ impl PyNavConfig {
                 warm_start_s: self.warm_start_s,
                 orbit_period_s: self.orbit_period_s,
                 slew_threshold_rad: self.slew_threshold_rad,
+                antenna_mask_rad: None,
             },
             tuning: EkfTuning {
                 chief_accel_psd: self.chief_accel_psd,
@@ -185,6 +186,9 @@ impl PyFormationConfig {
             },
             slew_rate_rad_s: self.slew_rate_rad_s,
             firing_tolerance_rad: self.firing_tolerance_rad,
+            initial_axis_hill: Vec3::from(
+                formflight_core::actuators::attitude::DEFAULT_INITIAL_AXIS_HILL,
+            ),
             attitude_prediction: self.attitude_prediction,
             lqr: Lqr::from_row_major(&self.lqr_gain).map_err(to_py_err)?,
             record_period_s: self.record_period_s,

@@ -41,6 +41,19 @@ def _truth_model(scenario: MissionScenario) -> str:
     return f"{', '.join(forces)}; onboard {onboard}"
 
 
+def _gps_outages(scenario: MissionScenario) -> str:
+    nav = scenario.navigation
+    g = nav.gps
+    if nav.mode == "perfect" or not g.outages:
+        return "none"
+    if g.outage_model == "geometry":
+        return f"geometry (deputy antenna > {g.antenna_mask_deg:g} deg off the zenith, warm start {g.warm_start_s:g} s)"
+    if g.outage_model == "slews":
+        return f"slews (every slew > {g.slew_threshold_deg:g} deg, warm start {g.warm_start_s:g} s)"
+    return (f"random ({g.outages_per_orbit_min}-{g.outages_per_orbit_max} per orbit, "
+            f"{g.outage_duration_min_s:g}-{g.outage_duration_max_s:g} s, warm start {g.warm_start_s:g} s)")
+
+
 def mission_conditions(scenario: MissionScenario, config=None) -> dict:
     """The conditions a mission ran under, where formflight's choices and the paper's differ.
 
@@ -61,7 +74,8 @@ def mission_conditions(scenario: MissionScenario, config=None) -> dict:
         the model it resolves to), ``midcourse_correction`` and ``aim_point_correction``
         ("on", "off" or "mixed" over the maneuvers), ``statistics_window`` (formation name
         to the orbits left out at its start), ``handoff`` ("on" or "off": errors too large
-        for the LQR handed to a planned correction) and ``truth_model`` (text).
+        for the LQR handed to a planned correction), ``truth_model`` and ``gps_outages``
+        (text: the outage model and its settings).
 
     Examples
     --------
@@ -86,6 +100,7 @@ def mission_conditions(scenario: MissionScenario, config=None) -> dict:
                               for p in forms},
         "handoff": "on" if scenario.handoff.enabled else "off",
         "truth_model": _truth_model(scenario),
+        "gps_outages": _gps_outages(scenario),
     }
 
 

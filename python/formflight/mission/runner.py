@@ -58,6 +58,7 @@ class MissionResult:
             `formflight.mission.conditions.mission_conditions` and `mission_requirements`.
         """
         from formflight.mission.conditions import mission_conditions, mission_requirements
+        from formflight.mission.gps_outages import outage_statistics
         from formflight.mission.table import with_paper
 
         return {
@@ -66,6 +67,7 @@ class MissionResult:
             "conditions": mission_conditions(self.scenario, self.config),
             "phases": with_paper(self.phases),
             "requirements": mission_requirements(self.phases, self.total_dv_m_s, self.history),
+            "gps_outages": outage_statistics(self.history, self.config.period_s),
             "total_dv_m_s": self.total_dv_m_s,
             "propellant_used_kg": self.propellant_used_kg,
             "dv_budget_m_s": self.dv_budget_m_s,

@@ -83,7 +83,7 @@ def condition_lines(conditions: dict) -> list[tuple[str, str]]:
     -------
     list of tuple of (str, str)
         The chief orbit, the reference rule per formation, the two maneuver corrections,
-        the statistics window per formation and the truth model.
+        the statistics window per formation, the truth model and the GPS outage model.
     """
     c = conditions
 
@@ -99,7 +99,31 @@ def condition_lines(conditions: dict) -> list[tuple[str, str]]:
         ("tracking statistics", per_phase(c["statistics_window"])),
         ("station-keeping hand-off", c.get("handoff", "-")),
         ("truth model", c["truth_model"]),
+        ("GPS outages", c.get("gps_outages", "-")),
     ]
+
+
+def outage_line(st: dict) -> str:
+    """One sentence on the run's GPS outages beside the paper's STK figures.
+
+    Parameters
+    ----------
+    st : dict
+        ``summary["gps_outages"]`` (`formflight.mission.gps_outages.outage_statistics`).
+
+    Returns
+    -------
+    str
+        The sentence.
+    """
+    lo, hi = st["paper_per_orbit"]
+    dlo, dhi = st["paper_duration_s"]
+    if not st["count"]:
+        return f"GPS outages: none (paper, STK: {lo}-{hi} per orbit, {dlo:g}-{dhi:g} s)"
+    return (f"GPS outages: {st['per_orbit']:.1f} per orbit, {st['duration_min_s']:.0f}-{st['duration_max_s']:.0f} s "
+            f"(median {st['duration_median_s']:.0f} s, warm start included), "
+            f"{100 * st['fraction_without_data']:.0f} % of the time without data "
+            f"(paper, STK: {lo}-{hi} per orbit, {dlo:g}-{dhi:g} s)")
 
 
 def error_measure_of(p: dict) -> str:
@@ -176,6 +200,8 @@ def print_table(summary: dict, console=None) -> None:
 
         for caveat in requirement_caveats(summary.get("conditions") or {}):
             console.print(caveat)
+    if summary.get("gps_outages"):
+        console.print(outage_line(summary["gps_outages"]))
     console.print(f"simulation {summary['wall_time_s']:.2f} s, maneuver optimization {summary['optimization_time_s']:.2f} s")
     for w in summary.get("warnings", []):
         console.print(f"[bold yellow]warning:[/] {w}")

@@ -63,8 +63,9 @@ def tracking_and_dv(history, phases, period_s, path: Path) -> Path:
     return path
 
 
-def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
-    """GPS outages over the first orbits, against time in minutes.
+def outage_timeline(history, period_s, path: Path, orbits: float = 3.0, mask_deg: float | None = None) -> Path:
+    """GPS outages over the first orbits, against time in minutes, with the deputy
+    antenna's angle off the zenith that causes them under the geometry model.
 
     The title gives the share of the whole run spent without GPS data.
 
@@ -72,34 +73,51 @@ def outage_timeline(history, period_s, path: Path, orbits: float = 3.0) -> Path:
     ----------
     history : dict of str to numpy.ndarray
         The run's time history, columns of shape (N,): ``t_s`` [s] and ``gps_available``
-        (1 with GPS data, 0 in an outage, a receiver's warm start included).
+        (1 with GPS data, 0 in an outage, a receiver's warm start included); with
+        ``axis_eci_{x,y,z}`` and ``deputy_pos_eci_{x,y,z}_m`` the antenna's angle is drawn.
     period_s : float
         The chief's orbital period [s].
     path : pathlib.Path
         The PNG file to write.
     orbits : float
         How many orbits from the start to draw [-].
+    mask_deg : float, optional
+        The geometry model's mask (``navigation.gps.antenna_mask_deg``), drawn as a line.
 
     Returns
     -------
     pathlib.Path
         `path`.
     """
+    from formflight.mission.gps_outages import antenna_off_zenith_deg
+
     t = history["t_s"]
     m = t <= orbits * period_s
-    fig, ax = plt.subplots(figsize=(9, 2.2))
-    ax.fill_between(t[m] / 60.0, 0, 1 - history["gps_available"][m], step="post", color="tab:red", alpha=0.7,
-                    label="GPS outage (incl. warm start)")
-    ax.set_yticks([])
+    fig, ax = plt.subplots(figsize=(11, 2.8))
+    ax.fill_between(t[m] / 60.0, 0, 90 * (1 - history["gps_available"][m]), step="post", color="tab:red",
+                    alpha=0.35, label="GPS outage (incl. warm start)")
+    if "axis_eci_x" in history and "deputy_pos_eci_x_m" in history:
+        ax.plot(t[m] / 60.0, antenna_off_zenith_deg(history)[m], color="tab:blue", lw=0.8,
+                label="deputy antenna off the zenith [deg]")
+    if mask_deg is not None:
+        ax.axhline(mask_deg, color="k", ls="--", lw=0.8, label=f"mask {mask_deg:g} deg")
+    ax.set_ylim(0, 92)
+    ax.set_ylabel("[deg]")
     ax.set_xlabel("time [min]")
     frac = 1 - history["gps_available"].mean()
     ax.set_title(f"GPS outages, first {orbits:g} orbits (whole mission: {100 * frac:.0f} % of the time without data)",
                  fontsize=9)
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def _mask_deg(result) -> float | None:
+    """The antenna mask when the run's outages follow the geometry, else None."""
+    g = result.scenario.navigation.gps
+    return float(g.antenna_mask_deg) if g.outages and g.outage_model == "geometry" else None
 
 
 def _formations(result) -> list[tuple[int, str, float]]:
@@ -139,5 +157,5 @@ def all_figures(result, out_dir: Path) -> dict[str, Path]:
         "tracking_dv": tracking_and_dv(h, result.phases, c.period_s, out_dir / "tracking_and_dv.png"),
         "attitude_targets": attitude_targets(h, result.firings, _formations(result), names, c.period_s,
                                              out_dir / "attitude_targets.png"),
-        "outages": outage_timeline(h, c.period_s, out_dir / "outage_timeline.png"),
+        "outages": outage_timeline(h, c.period_s, out_dir / "outage_timeline.png", mask_deg=_mask_deg(result)),
     }

@@ -65,6 +65,16 @@ Whole = Annotated[int, BeforeValidator(_whole)]
 Real = float  # finite by the model config (allow_inf_nan=False)
 
 
+def _tuple_as_list(value: Any) -> Any:
+    # A file gives arrays as lists, a script often as tuples; strict mode takes only one.
+    return list(value) if isinstance(value, tuple) else value
+
+
+# Lists of exactly two or three finite numbers (a tuple is accepted too).
+RealPair = Annotated[list[Real], BeforeValidator(_tuple_as_list), Field(min_length=2, max_length=2)]
+RealTriple = Annotated[list[Real], BeforeValidator(_tuple_as_list), Field(min_length=3, max_length=3)]
+
+
 class Strict(BaseModel):
     """Base of every scenario table: unknown keys rejected, no string->number coercion,
     NaN and infinity rejected, assignment re-validated."""

@@ -23,6 +23,8 @@ from formflight.scenario.common import (
     Dynamics,
     Problem,
     Real,
+    RealPair,
+    RealTriple,
     RelativeState,
     Strict,
     Whole,
@@ -101,6 +103,9 @@ class Attitude(Strict):
     firing_tolerance_deg: Real = Field(2.0, gt=0, le=180, description=(
         "A firing starts only with the thrust axis within this angle of its direction [deg]: twice the "
         "CanX-4&5 pointing accuracy (Eyer 2010, 2.4); 180 fires whatever the pointing."))
+    initial_thrust_axis_hill: RealTriple = Field([-1.0, 0.0, 0.0], description=(
+        "The deputy's thrust axis at the start, in the chief's Hill frame (normalized; not zero) [-]: "
+        "horizontal puts the GPS antenna, on a face orthogonal to it, at the zenith."))
 
 
 class Formation(Strict):
@@ -148,10 +153,20 @@ class Gps(Strict):
     outage_duration_min_s: Real = Field(5.0, ge=0, description="Shortest outage [s].")
     outage_duration_max_s: Real = Field(360.0, ge=0, description="Longest outage [s].")
     warm_start_s: Real = Field(30.0, ge=0, description="Time to reacquire lock after an outage [s].")
-    tie_to_slews: bool = Field(False, description="Start outages at large slews instead of at random times.")
+    outage_model: Literal["random", "slews", "geometry"] = Field("random", description=(
+        "random: the paper's statistics (counts and durations above, random times); slews: an outage at every "
+        "slew larger than slew_threshold_deg; geometry: no data while the deputy's antenna, on a face orthogonal "
+        "to the thrust axis and turned as near the zenith as the axis allows, is more than antenna_mask_deg off "
+        "the zenith, then the warm start (docs/models/gps_outages.md)."))
     slew_threshold_deg: Real = Field(30.0, gt=0, le=180, description=(
-        "With tie_to_slews: a slew larger than this starts an outage lasting the slew plus the warm start [deg]."))
-    scheduled_outages_s: list[tuple[Real, Real]] = Field(default_factory=list, description=(
+        "With outage_model = \"slews\": a slew larger than this starts an outage lasting the slew plus the warm "
+        "start [deg]."))
+    antenna_mask_deg: Real = Field(70.0, ge=0, le=90, description=(
+        "With outage_model = \"geometry\": the antenna boresight's largest angle off the zenith that keeps lock "
+        "on four satellites in common view with the chief [deg]; 70: four or more in 90 % of epochs "
+        "(validation/gps_antenna_mask/derive_mask.py)."))
+    scheduled_outages_s: list[RealPair] = Field(
+        default_factory=list, description=(
         "Blackouts at given times besides the random ones, [start_s, end_s] from the run's start "
         "(the 360 s test of Eyer 2010 section 7) [s]."))
 

@@ -9,6 +9,9 @@ from typing import Any
 
 from pydantic import BaseModel
 
+# Keys an earlier schema had, with what says the same now.
+REPLACED_KEYS = {"tie_to_slews": 'replaced by `outage_model = "slews"`'}
+
 
 def _models_in(annotation: Any) -> list[type[BaseModel]]:
     """Every pydantic model a field annotation can hold (through Optional, lists, unions)."""
@@ -68,5 +71,7 @@ def did_you_mean(root: type[BaseModel] | None, dotted: str) -> str:
     if root is None or not dotted:
         return ""
     parts = dotted.split(".")
+    if parts[-1] in REPLACED_KEYS:
+        return f" ({REPLACED_KEYS[parts[-1]]})"
     close = difflib.get_close_matches(parts[-1], sorted(known_keys(root, parts[:-1])), n=1, cutoff=0.6)
     return f" (did you mean `{close[0]}`?)" if close else ""

@@ -1,7 +1,7 @@
 //! Station keeping of one formation (`kind = "station_keeping"`): the scenario's tables,
 //! their cross-key rules and `build()`, which returns the simulation and the phase to fly.
 
-use super::spacecraft::{take, NavigationMode, SpacecraftConfig};
+use super::spacecraft::{take, NavigationMode, OutageModel, SpacecraftConfig};
 use crate::actuators::{PwmSettings, ThrusterSettings};
 use crate::astro::constants::EGM2008_GM_M3_S2;
 use crate::control::Lqr;
@@ -190,6 +190,7 @@ impl SpacecraftConfig {
             },
             slew_rate_rad_s: a.slew_rate_deg_s.to_radians(),
             firing_tolerance_rad: a.firing_tolerance_deg.to_radians(),
+            initial_axis_hill: crate::Vec3::from(a.initial_thrust_axis_hill),
             attitude_prediction: a.prediction,
             lqr: Lqr::from_row_major(&inputs.lqr_gain)?,
             record_period_s: g.record_period_s(),
@@ -225,11 +226,13 @@ impl SpacecraftConfig {
                 duration_max_s: gp.outage_duration_max_s.max(duration_min_s),
                 warm_start_s: gp.warm_start_s,
                 orbit_period_s: self.chief.period_s(),
-                slew_threshold_rad: if gp.tie_to_slews {
+                slew_threshold_rad: if gp.outage_model == OutageModel::Slews {
                     gp.slew_threshold_deg.to_radians()
                 } else {
                     0.0
                 },
+                antenna_mask_rad: (gp.outage_model == OutageModel::Geometry)
+                    .then(|| gp.antenna_mask_deg.to_radians()),
             },
             tuning: EkfTuning {
                 chief_accel_psd: ek.chief_accel_noise_m_s2_per_sqrt_hz,

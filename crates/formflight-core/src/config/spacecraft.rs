@@ -97,6 +97,13 @@ pub struct Attitude {
     /// A firing starts only with the thrust axis within this angle of its direction [deg].
     #[serde(default = "default_firing_tolerance_deg")]
     pub firing_tolerance_deg: f64,
+    /// The deputy's thrust axis at the start, in the chief's Hill frame (normalized).
+    #[serde(default = "default_initial_thrust_axis_hill")]
+    pub initial_thrust_axis_hill: [f64; 3],
+}
+
+fn default_initial_thrust_axis_hill() -> [f64; 3] {
+    crate::actuators::attitude::DEFAULT_INITIAL_AXIS_HILL
 }
 
 fn default_firing_tolerance_deg() -> f64 {
@@ -125,8 +132,12 @@ pub struct Gps {
     pub outage_duration_min_s: f64,
     pub outage_duration_max_s: f64,
     pub warm_start_s: f64,
-    pub tie_to_slews: bool,
+    /// What lays out the outages (nav/outages.rs, nav/antenna_lock.rs).
+    pub outage_model: OutageModel,
     pub slew_threshold_deg: f64,
+    /// With the geometry model: the deputy antenna's largest boresight angle off the
+    /// zenith that keeps lock [deg].
+    pub antenna_mask_deg: f64,
     /// Blackouts at given times, [start_s, end_s] from the run's start, besides the random
     /// ones (the paper's 360 s test of section 7).
     #[serde(default)]
@@ -145,6 +156,18 @@ pub struct Ekf {
     pub initial_pos_sigma_m: f64,
     pub initial_vel_sigma_m_s: f64,
     pub propagator_step_s: f64,
+}
+
+/// What lays out the GPS outages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OutageModel {
+    /// The paper's statistics: a count per orbit, log-uniform durations, random times.
+    Random,
+    /// An outage at every slew larger than `slew_threshold_deg`.
+    Slews,
+    /// The deputy's antenna off the zenith by more than `antenna_mask_deg`.
+    Geometry,
 }
 
 /// Where the controller's relative state comes from.
@@ -330,6 +353,20 @@ impl SpacecraftConfig {
                 "in (0, 180] deg (180: fire whatever the pointing)".to_string(),
             ));
         }
+        let ax = self.attitude.initial_thrust_axis_hill;
+        let n = (ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]).sqrt();
+        if !(n.is_finite() && n > 0.0) {
+            out.push(FfError::invalid(
+                "attitude.initial_thrust_axis_hill",
+                format!(
+                    "[{}, {}, {}]",
+                    fmt_value(ax[0]),
+                    fmt_value(ax[1]),
+                    fmt_value(ax[2])
+                ),
+                "a finite vector of non-zero length (normalized on use)",
+            ));
+        }
         let horizon = self.attitude.horizon_s;
         if horizon >= pwm {
             out.push(problem(
@@ -403,7 +440,8 @@ mod tests {
                     "rel_pos_sigma_m": 0.035, "rel_vel_sigma_m_s": 0.02, "outages": true,
                     "outages_per_orbit_min": 20, "outages_per_orbit_max": 50,
                     "outage_duration_min_s": 5.0, "outage_duration_max_s": 360.0,
-                    "warm_start_s": 30.0, "tie_to_slews": false, "slew_threshold_deg": 30.0},
+                    "warm_start_s": 30.0, "outage_model": "random", "slew_threshold_deg": 30.0,
+                    "antenna_mask_deg": 70.0},
             "ekf": {"chief_accel_noise_m_s2_per_sqrt_hz": 1e-8, "deputy_accel_noise_m_s2_per_sqrt_hz": 1e-8,
                     "burn_error_sigma_frac": 0.01, "measurement_noise_scale": 1.0,
                     "initial_pos_sigma_m": 1.0, "initial_vel_sigma_m_s": 0.01, "propagator_step_s": 5.0}},

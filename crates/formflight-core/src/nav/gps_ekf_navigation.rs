@@ -7,6 +7,7 @@
 //! The Hill rotation always uses the EKF chief state. During an outage every mode falls
 //! back to the EKF, which only propagates.
 
+use super::antenna_lock::AntennaLock;
 use super::ekf::{EkfTuning, FormationEkf, Mat12, Vec12};
 use super::gps::{measure, GpsMeasurement, GpsNoise};
 use super::navigator::{KnownBurn, NavDiagnostics, NavEstimate, Navigator};
@@ -81,6 +82,11 @@ pub struct GpsEkfNavigation {
     pub settings: NavSettings,
     pub ekf: FormationEkf,
     pub outages: OutageTimeline,
+    /// Geometry-driven lock (None: the timeline alone decides).
+    pub antenna: Option<AntennaLock>,
+    /// The deputy's thrust axis for the next update (None: not told; the antenna counts
+    /// as in view).
+    deputy_axis_eci: Option<Vec3>,
     rng: Pcg64Mcg,
     last_t_s: f64,
     pub diagnostics: NavDiagnostics,
@@ -133,10 +139,16 @@ impl GpsEkfNavigation {
         let mut orng = stream(seed, run, Component::Outages as u64);
         let mut outages = OutageTimeline::random(&settings.outages, settings.horizon_s, &mut orng);
         outages.add_all(&settings.scheduled_outages);
+        let antenna = (settings.outages.enabled)
+            .then_some(settings.outages.antenna_mask_rad)
+            .flatten()
+            .map(|m| AntennaLock::new(m, settings.outages.warm_start_s));
         Ok(GpsEkfNavigation {
             settings,
             ekf,
             outages,
+            antenna,
+            deputy_axis_eci: None,
             rng: stream(seed, run, Component::GpsNoise as u64),
             last_t_s: 0.0,
             diagnostics: NavDiagnostics::default(),
@@ -168,9 +180,18 @@ impl Navigator for GpsEkfNavigation {
         let dt = t_s - self.last_t_s;
         self.ekf.time_update(dt, burns);
         self.last_t_s = t_s;
-        let available = self.outages.available(t_s);
+        let mut available = self.outages.available(t_s);
+        let mut off_zenith = f64::NAN;
+        if let (Some(lock), Some(axis)) = (self.antenna.as_mut(), self.deputy_axis_eci) {
+            let r = Vec3::new(deputy[0], deputy[1], deputy[2]);
+            // Sampled every update, also inside a scheduled outage, so the warm start
+            // counts from the antenna's return.
+            available &= lock.sample(t_s, &axis, &r);
+            off_zenith = lock.last_off_zenith_rad;
+        }
         let mut d = NavDiagnostics {
             gps_available: available,
+            antenna_off_zenith_rad: off_zenith,
             ..Default::default()
         };
         self.last_gps = None;
@@ -249,6 +270,27 @@ impl Navigator for GpsEkfNavigation {
             self.outages
                 .push(t_s, t_s + angle_rad / rate_rad_s + s.warm_start_s);
         }
+    }
+
+    fn notify_impulses(&mut self, t_s: f64, dv_chief_eci: &Vec3, dv_deputy_eci: &Vec3) {
+        // The springs are commanded by the flight software, which knows their nominal
+        // velocity change as it knows a firing's, to the same relative execution error.
+        if t_s > self.last_t_s {
+            self.ekf.time_update(t_s - self.last_t_s, &[]);
+            self.last_t_s = t_s;
+        }
+        let sig = self.settings.tuning.burn_error_sigma;
+        for (off, dv) in [(3, dv_chief_eci), (9, dv_deputy_eci)] {
+            let var = (sig * dv.norm()).powi(2);
+            for k in 0..3 {
+                self.ekf.x[off + k] += dv[k];
+                self.ekf.p[(off + k, off + k)] += var;
+            }
+        }
+    }
+
+    fn observe_attitude(&mut self, deputy_axis_eci: &Vec3) {
+        self.deputy_axis_eci = Some(*deputy_axis_eci);
     }
 
     fn diagnostics(&self) -> NavDiagnostics {

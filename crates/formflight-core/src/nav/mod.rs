@@ -1,5 +1,6 @@
 //! Navigation: what the flight software knows of the two spacecraft.
 
+pub mod antenna_lock;
 pub mod ekf;
 pub mod gps;
 pub mod gps_ekf_navigation;

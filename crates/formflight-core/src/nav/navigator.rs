@@ -20,6 +20,8 @@ pub struct KnownBurn {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NavDiagnostics {
     pub gps_available: bool,
+    /// The deputy's GPS antenna boresight off the zenith [rad] (NaN: not modelled).
+    pub antenna_off_zenith_rad: f64,
     pub nees: f64,
     /// 1-sigma of the relative position estimate (sqrt of the trace of its covariance) [m].
     pub rel_pos_sigma_m: f64,
@@ -64,10 +66,19 @@ pub trait Navigator: Send {
     /// A slew of `angle_rad` starts at `t_s` (receivers may lose lock).
     fn notify_slew(&mut self, _t_s: f64, _angle_rad: f64, _rate_rad_s: f64) {}
 
+    /// Velocity changes the flight software commanded outside its thruster (the
+    /// separation springs), applied to the truth at `t_s`, ECI [m/s].
+    fn notify_impulses(&mut self, _t_s: f64, _dv_chief_eci: &Vec3, _dv_deputy_eci: &Vec3) {}
+
+    /// The deputy's true thrust axis (ECI unit vector) for the next update: its GPS
+    /// antenna sits on a face orthogonal to it (geometry-driven outages).
+    fn observe_attitude(&mut self, _deputy_axis_eci: &Vec3) {}
+
     /// Diagnostics of the last update.
     fn diagnostics(&self) -> NavDiagnostics {
         NavDiagnostics {
             gps_available: true,
+            antenna_off_zenith_rad: f64::NAN,
             ..Default::default()
         }
     }

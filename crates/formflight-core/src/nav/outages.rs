@@ -26,6 +26,9 @@ pub struct OutageSettings {
     /// Instead of the random process, start an outage at every slew larger than this [rad]
     /// (0 disables), lasting slew angle / slew rate plus the warm start.
     pub slew_threshold_rad: f64,
+    /// Instead of the random process, the deputy's antenna decides: no data while its
+    /// boresight is more than this off the zenith, and a warm start after (None: off) [rad].
+    pub antenna_mask_rad: Option<f64>,
 }
 
 impl OutageSettings {
@@ -52,6 +55,15 @@ impl OutageSettings {
         require_non_negative("outages.warm_start_s", self.warm_start_s)?;
         require_positive("outages.orbit_period_s", self.orbit_period_s)?;
         require_non_negative("outages.slew_threshold_rad", self.slew_threshold_rad)?;
+        if let Some(m) = self.antenna_mask_rad {
+            if !(0.0..=std::f64::consts::FRAC_PI_2).contains(&m) {
+                return Err(FfError::invalid(
+                    "navigation.gps.antenna_mask_deg",
+                    m.to_degrees(),
+                    "in [0, 90] deg (the boresight's largest angle off the zenith)",
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -67,7 +79,7 @@ impl OutageTimeline {
     /// Draw the random outages for [0, horizon_s).
     pub fn random<R: Rng>(s: &OutageSettings, horizon_s: f64, rng: &mut R) -> Self {
         let mut iv = Vec::new();
-        if s.enabled && s.slew_threshold_rad == 0.0 {
+        if s.enabled && s.slew_threshold_rad == 0.0 && s.antenna_mask_rad.is_none() {
             let orbits = (horizon_s / s.orbit_period_s).ceil() as usize;
             let (lo, hi) = (s.duration_min_s.ln(), s.duration_max_s.ln());
             for k in 0..orbits {
@@ -158,6 +170,7 @@ mod tests {
             warm_start_s: 0.0,
             orbit_period_s: 5860.0,
             slew_threshold_rad: 0.0,
+            antenna_mask_rad: None,
         };
         let mut rng = stream(1, 0, 3);
         let tl = OutageTimeline::random(&s, 100.0 * 5860.0, &mut rng);

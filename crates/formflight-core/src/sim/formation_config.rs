@@ -30,6 +30,8 @@ pub struct FormationConfig {
     /// A firing starts only with the thrust axis within this angle of its direction [rad]
     /// (actuators/attitude.rs); PI turns the check off.
     pub firing_tolerance_rad: f64,
+    /// The deputy's thrust axis at the start, chief Hill frame (normalized on use).
+    pub initial_axis_hill: crate::Vec3,
     /// Attitude prediction (section 6.1): on, or compute at the period start and thrust late.
     pub attitude_prediction: bool,
     pub lqr: Lqr,
@@ -50,6 +52,14 @@ impl FormationConfig {
                 "firing_tolerance_rad",
                 self.firing_tolerance_rad,
                 "must be in (0, pi]",
+            ));
+        }
+        let n = self.initial_axis_hill.norm();
+        if !(n.is_finite() && n > 0.0) {
+            return Err(FfError::invalid(
+                "initial_axis_hill",
+                format!("{:?}", self.initial_axis_hill.as_slice()),
+                "must be finite and of non-zero length",
             ));
         }
         require_positive("record_period_s", self.record_period_s)?;

@@ -144,7 +144,7 @@ impl FormationSim {
         let pwm_schedule = PwmSchedule::new(&cfg, pwm, gnc)?;
         let thruster = Thruster::new(cfg.thruster.clone())?;
         let r = rel_state_hill_model(&cfg.truth_model, &chief0, &deputy0);
-        let axis0 = eci_from_hill(&chief0) * Vec3::new(-1.0, 0.0, 0.0).normalize();
+        let axis0 = eci_from_hill(&chief0) * cfg.initial_axis_hill.normalize();
         let slew = SlewModel::new(cfg.slew_rate_rad_s, axis0)?;
         let last_nav = nav.update(0.0, &chief0, &deputy0, &[]);
         let thrust_rng = stream(cfg.seed, cfg.run, Component::ThrustErrors as u64);
@@ -212,6 +212,8 @@ impl FormationSim {
             self.chief[3 + k] += dc[k];
             self.deputy[3 + k] += dd[k];
         }
+        let t = self.t_s();
+        self.nav.notify_impulses(t, &dc, &dd);
     }
 
     fn navigate(&mut self) {
@@ -236,6 +238,7 @@ impl FormationSim {
                 _ => burns.push(b),
             }
         }
+        self.nav.observe_attitude(&self.slew.axis_eci);
         self.last_nav = self.nav.update(t, &self.chief, &self.deputy, &burns);
         self.last_nav_t_s = t;
     }
