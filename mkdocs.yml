@@ -51,6 +51,7 @@ nav:
   - Models:
       - models/atmospheric_drag.md
       - models/attitude_prediction.md
+      - models/attitude_dynamics.md
       - models/carrier_phase_relative_navigation.md
       - models/clohessy_wiltshire.md
       - models/cluster_navigation.md

@@ -24,6 +24,7 @@ pub enum Component {
     GnssDeputyReceiver = 7,
     GnssSignalInSpace = 8,
     GnssNavigationInputs = 9,
+    AttitudeKnowledge = 10,
 }
 
 fn splitmix(mut z: u64) -> u64 {

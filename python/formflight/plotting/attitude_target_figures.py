@@ -56,7 +56,8 @@ def pick_formations(formations: list[tuple[int, str, float]]) -> list[tuple[int,
 
 def _targets(history: dict, firings: dict, row: int, period_s: float):
     """Targets at the firings of the formation's first orbit: times [orbits since the
-    formation started], ECI unit vectors, and the same in the Hill frame."""
+    formation started], ECI unit vectors, the same in the Hill frame, and the thrust as
+    flown (the firing log's direction, errors included; None without it) in the Hill frame."""
     t = np.asarray(history["t_s"], dtype=float)
     rows = np.asarray(history["phase_row"], dtype=float).astype(int)
     idx = np.flatnonzero(rows == row)
@@ -68,7 +69,11 @@ def _targets(history: dict, firings: dict, row: int, period_s: float):
     chief = np.column_stack([history[f"chief_{q}_eci_{a}_{u}"][i] for q, u in (("pos", "m"), ("vel", "m_s"))
                              for a in "xyz"])
     hill = np.array([hill_from_eci(c) @ v for c, v in zip(chief, eci, strict=True)]).reshape(-1, 3)
-    return (ft[sel] - t0) / period_s, eci, hill
+    flown = None
+    if "dir_eci_x" in firings:
+        d = np.column_stack([np.asarray(firings[f"dir_eci_{a}"], dtype=float)[sel] for a in "xyz"])
+        flown = np.array([hill_from_eci(c) @ v for c, v in zip(chief, d, strict=True)]).reshape(-1, 3)
+    return (ft[sel] - t0) / period_s, eci, hill, flown
 
 
 def _vectors(ax, vec: np.ndarray, tt: np.ndarray, norm, labels: tuple[str, str, str]) -> None:
@@ -86,10 +91,16 @@ def _vectors(ax, vec: np.ndarray, tt: np.ndarray, norm, labels: tuple[str, str, 
         axis.set_major_locator(MaxNLocator(5))
 
 
-def _hill_angles(ax, hill: np.ndarray, tt: np.ndarray) -> None:
-    """In-plane angle from the radial axis toward along-track, and out-of-plane angle [deg]."""
-    ax.plot(tt, np.degrees(np.arctan2(hill[:, 1], hill[:, 0])), ".", ms=4, label="in-plane angle from radial")
-    ax.plot(tt, np.degrees(np.arcsin(np.clip(hill[:, 2], -1, 1))), ".", ms=4, label="angle out of the orbit plane")
+def _hill_angles(ax, hill: np.ndarray, tt: np.ndarray, flown: np.ndarray | None = None) -> None:
+    """In-plane angle from the radial axis toward along-track, and out-of-plane angle [deg],
+    of the targets (dots) and of the thrust as flown (rings)."""
+    ax.plot(tt, np.degrees(np.arctan2(hill[:, 1], hill[:, 0])), ".", ms=4, label="target: in-plane angle from radial")
+    ax.plot(tt, np.degrees(np.arcsin(np.clip(hill[:, 2], -1, 1))), ".", ms=4, label="target: angle out of the orbit plane")
+    if flown is not None and len(flown):
+        ax.plot(tt, np.degrees(np.arctan2(flown[:, 1], flown[:, 0])), "o", ms=5, mfc="none", mew=0.6,
+                color="tab:blue", label="flown: in-plane")
+        ax.plot(tt, np.degrees(np.arcsin(np.clip(flown[:, 2], -1, 1))), "o", ms=5, mfc="none", mew=0.6,
+                color="tab:orange", label="flown: out of plane")
     ax.set_ylim(-180, 180)
     ax.set_yticks(range(-180, 181, 90))
     ax.set_xlabel("time since the formation started [orbits]", fontsize=8)
@@ -101,13 +112,16 @@ def _hill_angles(ax, hill: np.ndarray, tt: np.ndarray) -> None:
 
 def attitude_targets(history: dict, firings: dict, formations: list[tuple[int, str, float]], names: list[str],
                      period_s: float, path):
-    """Attitude target vectors over the first orbit of the paper's ATO and PCO (Figs. 11-12).
+    """Attitude target vectors over the first orbit of the paper's ATO and PCO (Figs. 11-12),
+    with the thrust as flown beside them.
 
     One row per formation `pick_formations` finds: left, the unit thrust axis asked for at
     each firing of the formation's first orbit, drawn from the origin in ECI and coloured by
     time since the formation started [orbits]; right, the same vectors' in-plane angle from
     the radial axis toward along-track and their angle out of the orbit plane in the chief's
-    Hill frame [deg], against time. A firing's target is the record's at or before its start.
+    Hill frame [deg], against time, and (rings) the same angles of the thrust as flown, the
+    firing log's direction with every error; the title gives their angle from the target.
+    A firing's target is the record's at or before its start.
 
     Parameters
     ----------
@@ -116,7 +130,8 @@ def attitude_targets(history: dict, firings: dict, formations: list[tuple[int, s
         ``target_eci_{x,y,z}`` (unit thrust axis, ECI) [-], ``chief_pos_eci_{x,y,z}_m`` [m],
         ``chief_vel_eci_{x,y,z}_m_s`` [m/s].
     firings : dict of str to numpy.ndarray
-        The firing log, columns of shape (F,): ``t_start_s`` [s] and ``phase_row``.
+        The firing log, columns of shape (F,): ``t_start_s`` [s], ``phase_row`` and
+        (optional) ``dir_eci_{x,y,z}`` (thrust as flown, unit vector) [-].
     formations : list of tuple of (int, str, float)
         Summary row, kind and separation [m] of each formation phase.
     names : list of str
@@ -135,13 +150,17 @@ def attitude_targets(history: dict, firings: dict, formations: list[tuple[int, s
     fig = plt.figure(figsize=(11, 4.6 * max(len(picks), 1)))
     norm = plt.Normalize(0.0, 1.0)
     for n, (row, fig_no) in enumerate(picks):
-        tt, eci, hill = _targets(history, firings, row, period_s)
+        tt, eci, hill, flown = _targets(history, firings, row, period_s)
         a = fig.add_subplot(len(picks), 2, 2 * n + 1, projection="3d")
         _vectors(a, eci, tt, norm, ("ECI x [-]", "ECI y [-]", "ECI z [-]"))
         a.set_title(f"Fig. {fig_no}: {names[row]}, targets in ECI\n({len(tt)} firings)", fontsize=9)
         b = fig.add_subplot(len(picks), 2, 2 * n + 2)
-        _hill_angles(b, hill, tt)
-        b.set_title(f"{names[row]}: the same targets in the chief's Hill frame", fontsize=9)
+        _hill_angles(b, hill, tt, flown)
+        off = ""
+        if flown is not None and len(flown):
+            ang = np.degrees(np.arccos(np.clip(np.sum(flown * hill, axis=1), -1.0, 1.0)))
+            off = f"\n(flown off target: median {np.median(ang):.2f} deg, max {ang.max():.2f} deg)"
+        b.set_title(f"{names[row]}, Hill frame: targets and thrust as flown{off}", fontsize=9)
     fig.subplots_adjust(left=0.02, right=0.97, top=0.9, bottom=0.08, wspace=0.6, hspace=0.35)
     return save_with_time_colorbar(fig, norm, (0.42, 0.15, 0.012, 0.6), "time since the formation started [orbits]",
                                    "Attitude target vectors (unit thrust axis) over the first orbit of a formation",

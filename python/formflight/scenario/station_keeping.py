@@ -94,8 +94,29 @@ class Gnc(Strict):
         "The flight does not depend on it; phases are rounded up to whole record periods."))
 
 
+class AttitudeDynamics(Strict):
+    """The deputy as a rigid body with three reaction wheels and an eigenaxis slew controller
+    (docs/models/attitude_dynamics.md); used with ``model = "dynamics"``, checked always. Defaults:
+    CanX-4&5's 7 kg, 20 cm cube and nanosatellite wheels of its class."""
+
+    inertia_kg_m2: list[RealTriple] = Field(
+        default_factory=lambda: [[7 * 0.04 / 6, 0.0, 0.0], [0.0, 7 * 0.04 / 6, 0.0], [0.0, 0.0, 7 * 0.04 / 6]],
+        min_length=3, max_length=3, description=(
+            "Inertia about the centre of mass in the body frame (+x thrust axis, +z GPS antenna), rows; "
+            "symmetric positive definite [kg m^2]. Default: a uniform 7 kg, 20 cm cube, m a^2 / 6."))
+    wheel_torque_max_n_m: Real = Field(2e-3, gt=0, description="Largest torque of each wheel [N m].")
+    wheel_momentum_max_n_m_s: Real = Field(30e-3, gt=0, description="Largest momentum of each wheel [N m s].")
+    bandwidth_rad_s: Real = Field(0.5, gt=0, description=(
+        "Natural frequency of the critically damped small-error loop [rad/s]."))
+    control_period_s: Real = Field(0.5, gt=0, le=1.0, description=(
+        "ADCS control period (zero-order hold and integration step) [s]."))
+    knowledge_sigma_deg: Real = Field(0.3, ge=0, le=10, description=(
+        "Attitude knowledge error, 1-sigma per body axis (Gauss-Markov) [deg]."))
+    knowledge_tau_s: Real = Field(600.0, gt=0, description="Correlation time of the knowledge error [s].")
+
+
 class Attitude(Strict):
-    """Single thrust axis pointed by a finite-rate slew."""
+    """The thrust axis pointed by a finite-rate slew (kinematic) or by a rigid body with wheels."""
 
     slew_rate_deg_s: Real = Field(3.0, gt=0, le=180, description="Maximum slew rate [deg/s].")
     prediction: bool = Field(True, description="Point for the state predicted horizon_s ahead (Eyer 2010, 6.1).")
@@ -106,6 +127,11 @@ class Attitude(Strict):
     initial_thrust_axis_hill: RealTriple = Field([-1.0, 0.0, 0.0], description=(
         "The deputy's thrust axis at the start, in the chief's Hill frame (normalized; not zero) [-]: "
         "horizontal puts the GPS antenna, on a face orthogonal to it, at the zenith."))
+    model: Literal["kinematic", "dynamics"] = Field("kinematic", description=(
+        "kinematic: the axis turns along the great circle at slew_rate_deg_s; dynamics: a rigid body with "
+        "wheels, slew controller and knowledge error ([attitude.dynamics]) points it, firing through the body."))
+    dynamics: AttitudeDynamics = Field(default_factory=AttitudeDynamics, description=(
+        "The rigid body, wheels and ADCS of model = \"dynamics\"."))
 
 
 class Formation(Strict):

@@ -8,11 +8,11 @@ use crate::Vec3;
 /// Default angle within which the thrust axis must be of its commanded direction before a
 /// firing starts [deg]: twice the CanX-4&5 ADCS pointing accuracy of "better than 1 deg"
 /// (Eyer 2010, section 2.4), so a settled axis passes and a slewing one does not.
+pub const DEFAULT_FIRING_TOLERANCE_DEG: f64 = 2.0;
+
 /// The deputy's thrust axis at the start unless a scenario says otherwise: radially
 /// inward in the chief's Hill frame.
 pub const DEFAULT_INITIAL_AXIS_HILL: [f64; 3] = [-1.0, 0.0, 0.0];
-
-pub const DEFAULT_FIRING_TOLERANCE_DEG: f64 = 2.0;
 
 #[derive(Debug, Clone)]
 pub struct SlewModel {

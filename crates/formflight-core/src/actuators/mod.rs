@@ -2,6 +2,7 @@
 //! attitude slew model that points its single thrust axis.
 
 pub mod attitude;
+pub mod attitude_dynamics;
 pub mod pwm;
 pub mod thruster;
 

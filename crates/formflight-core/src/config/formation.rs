@@ -191,6 +191,7 @@ impl SpacecraftConfig {
             slew_rate_rad_s: a.slew_rate_deg_s.to_radians(),
             firing_tolerance_rad: a.firing_tolerance_deg.to_radians(),
             initial_axis_hill: crate::Vec3::from(a.initial_thrust_axis_hill),
+            attitude_dynamics: a.dynamics_settings(),
             attitude_prediction: a.prediction,
             lqr: Lqr::from_row_major(&inputs.lqr_gain)?,
             record_period_s: g.record_period_s(),

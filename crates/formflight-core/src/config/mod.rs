@@ -3,6 +3,7 @@
 //! `validate()` (the one home of the rules across keys) and turned into the simulation by
 //! `build()`.
 
+pub mod attitude_dynamics_config;
 pub mod chief;
 pub mod formation;
 pub mod mission;

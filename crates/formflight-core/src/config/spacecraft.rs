@@ -6,6 +6,7 @@
 //! `problems()` is the one home of the rules that join several keys (e.g. the PWM period
 //! a whole multiple of the GNC period); single-key ranges are the scenario models'.
 
+pub use super::attitude_dynamics_config::{AttitudeDynamics, AttitudeModel};
 use crate::error::FfError;
 use serde::Deserialize;
 
@@ -100,6 +101,11 @@ pub struct Attitude {
     /// The deputy's thrust axis at the start, in the chief's Hill frame (normalized).
     #[serde(default = "default_initial_thrust_axis_hill")]
     pub initial_thrust_axis_hill: [f64; 3],
+    /// Kinematic slew or rigid body with wheels (actuators/attitude_dynamics.rs).
+    #[serde(default)]
+    pub model: AttitudeModel,
+    #[serde(default)]
+    pub dynamics: AttitudeDynamics,
 }
 
 fn default_initial_thrust_axis_hill() -> [f64; 3] {
@@ -366,6 +372,10 @@ impl SpacecraftConfig {
                 ),
                 "a finite vector of non-zero length (normalized on use)",
             ));
+        }
+        // Checked whatever the model, so a file's table is right before it is switched on.
+        if let Err(e) = self.attitude.rigid_body().validate() {
+            out.push(e);
         }
         let horizon = self.attitude.horizon_s;
         if horizon >= pwm {

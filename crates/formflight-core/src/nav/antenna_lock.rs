@@ -46,9 +46,19 @@ impl AntennaLock {
         }
     }
 
-    /// Sample the geometry at `t_s` (non-decreasing) and tell whether data arrive.
+    /// Sample the geometry at `t_s` (non-decreasing), the antenna turned as near the zenith
+    /// as the thrust axis allows, and tell whether data arrive.
     pub fn sample(&mut self, t_s: f64, axis_eci: &Vec3, r_eci: &Vec3) -> bool {
-        let off = antenna_off_zenith_rad(axis_eci, r_eci);
+        self.sample_off_zenith(t_s, antenna_off_zenith_rad(axis_eci, r_eci))
+    }
+
+    /// As [`Self::sample`] with the antenna's boresight given (a simulated attitude).
+    pub fn sample_boresight(&mut self, t_s: f64, boresight_eci: &Vec3, r_eci: &Vec3) -> bool {
+        let off = crate::actuators::attitude::angle_between(boresight_eci, r_eci);
+        self.sample_off_zenith(t_s, off)
+    }
+
+    fn sample_off_zenith(&mut self, t_s: f64, off: f64) -> bool {
         self.last_off_zenith_rad = off;
         if off > self.mask_rad {
             self.visible_since_s = None;

@@ -84,9 +84,10 @@ pub struct GpsEkfNavigation {
     pub outages: OutageTimeline,
     /// Geometry-driven lock (None: the timeline alone decides).
     pub antenna: Option<AntennaLock>,
-    /// The deputy's thrust axis for the next update (None: not told; the antenna counts
-    /// as in view).
+    /// The deputy's thrust axis and antenna boresight for the next update (None: not
+    /// told; the antenna counts as in view).
     deputy_axis_eci: Option<Vec3>,
+    deputy_antenna_eci: Option<Vec3>,
     rng: Pcg64Mcg,
     last_t_s: f64,
     pub diagnostics: NavDiagnostics,
@@ -149,6 +150,7 @@ impl GpsEkfNavigation {
             outages,
             antenna,
             deputy_axis_eci: None,
+            deputy_antenna_eci: None,
             rng: stream(seed, run, Component::GpsNoise as u64),
             last_t_s: 0.0,
             diagnostics: NavDiagnostics::default(),
@@ -186,7 +188,10 @@ impl Navigator for GpsEkfNavigation {
             let r = Vec3::new(deputy[0], deputy[1], deputy[2]);
             // Sampled every update, also inside a scheduled outage, so the warm start
             // counts from the antenna's return.
-            available &= lock.sample(t_s, &axis, &r);
+            available &= match self.deputy_antenna_eci {
+                Some(b) => lock.sample_boresight(t_s, &b, &r),
+                None => lock.sample(t_s, &axis, &r),
+            };
             off_zenith = lock.last_off_zenith_rad;
         }
         let mut d = NavDiagnostics {
@@ -289,8 +294,9 @@ impl Navigator for GpsEkfNavigation {
         }
     }
 
-    fn observe_attitude(&mut self, deputy_axis_eci: &Vec3) {
+    fn observe_attitude(&mut self, deputy_axis_eci: &Vec3, antenna_eci: Option<&Vec3>) {
         self.deputy_axis_eci = Some(*deputy_axis_eci);
+        self.deputy_antenna_eci = antenna_eci.copied();
     }
 
     fn diagnostics(&self) -> NavDiagnostics {

@@ -71,8 +71,10 @@ pub trait Navigator: Send {
     fn notify_impulses(&mut self, _t_s: f64, _dv_chief_eci: &Vec3, _dv_deputy_eci: &Vec3) {}
 
     /// The deputy's true thrust axis (ECI unit vector) for the next update: its GPS
-    /// antenna sits on a face orthogonal to it (geometry-driven outages).
-    fn observe_attitude(&mut self, _deputy_axis_eci: &Vec3) {}
+    /// antenna sits on a face orthogonal to it (geometry-driven outages), along
+    /// `antenna_eci` when the attitude is simulated in full (None: turned as near the
+    /// zenith as the axis allows).
+    fn observe_attitude(&mut self, _deputy_axis_eci: &Vec3, _antenna_eci: Option<&Vec3>) {}
 
     /// Diagnostics of the last update.
     fn diagnostics(&self) -> NavDiagnostics {

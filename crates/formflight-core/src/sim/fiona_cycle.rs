@@ -120,7 +120,7 @@ impl FionaCycle {
         // The thrust goes along the axis; one still slewing would put it elsewhere, so the
         // firing waits (within the window) until the axis is within the tolerance.
         let tolerance = sim.cfg().firing_tolerance_rad;
-        if in_period >= window && sim.firing.is_none() && sim.slew.on_target(tolerance) {
+        if in_period >= window && sim.firing.is_none() && sim.axis_on_target(tolerance) {
             if let Some((t_on, u)) = self.waiting.take() {
                 let left_s = s_from_ticks(self.schedule.pwm.period - in_period);
                 sim.start_firing(t_on.min(left_s), &u);
@@ -153,7 +153,7 @@ impl FormationSim {
             return;
         }
         let t = self.t_s();
-        let nominal = self.slew.axis_eci;
+        let nominal = self.known_axis_eci();
         self.firing = Some(ActiveFiring {
             start_s: t,
             end_s: t + dur,
@@ -182,7 +182,9 @@ impl FormationSim {
         // starts (what is left is the thruster's own direction error), so a burn does not
         // inherit the lag of a re-target made at the last GNC tick: the arrival stays
         // smooth in the start time, which the planner differentiates.
-        self.slew.axis_eci = self.slew.target_eci;
+        if self.body.is_none() {
+            self.slew.axis_eci = self.slew.target_eci;
+        }
         let f = self
             .thruster
             .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
@@ -199,7 +201,7 @@ impl FormationSim {
         // from the first step on.
         let to_hill = crate::frames::hill_from_eci(&c_est);
         let dir_hill = to_hill * f.direction_eci;
-        let axis_hill = to_hill * self.slew.axis_eci;
+        let axis_hill = to_hill * self.known_axis_eci();
         let dir_eci = eci_from_hill(&self.chief) * dir_hill;
         self.firing = Some(ActiveFiring {
             start_s: ts,

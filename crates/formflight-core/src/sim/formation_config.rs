@@ -32,6 +32,8 @@ pub struct FormationConfig {
     pub firing_tolerance_rad: f64,
     /// The deputy's thrust axis at the start, chief Hill frame (normalized on use).
     pub initial_axis_hill: crate::Vec3,
+    /// Rigid-body attitude with wheels (None: the kinematic slew at `slew_rate_rad_s`).
+    pub attitude_dynamics: Option<crate::actuators::attitude_dynamics::AttitudeDynamicsSettings>,
     /// Attitude prediction (section 6.1): on, or compute at the period start and thrust late.
     pub attitude_prediction: bool,
     pub lqr: Lqr,
@@ -61,6 +63,9 @@ impl FormationConfig {
                 format!("{:?}", self.initial_axis_hill.as_slice()),
                 "must be finite and of non-zero length",
             ));
+        }
+        if let Some(d) = &self.attitude_dynamics {
+            d.validate()?;
         }
         require_positive("record_period_s", self.record_period_s)?;
         self.pwm.validate()?;

@@ -14,6 +14,7 @@ use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
 use super::truth_stepping::{pair_bodies, PairTruthRhs};
+use crate::actuators::attitude_dynamics::RigidBodyAttitude;
 use crate::actuators::{SlewModel, Thruster};
 use crate::control::saturation::validate_handoff_ratio;
 use crate::dynamics::SlowForceSampler;
@@ -83,6 +84,9 @@ pub struct FormationSim {
     pub deputy: State6,
     pub thruster: Thruster,
     pub(super) slew: SlewModel,
+    /// Rigid-body attitude (None: kinematic); `slew.axis_eci` then follows its true axis
+    /// and `slew.target_eci` is its command.
+    pub(super) body: Option<RigidBodyAttitude>,
     pub(super) nav: Box<dyn Navigator>,
     pub(super) thrust_rng: Pcg64Mcg,
     /// One row per record tick, columns of [`HistoryRow`].
@@ -145,7 +149,17 @@ impl FormationSim {
         let thruster = Thruster::new(cfg.thruster.clone())?;
         let r = rel_state_hill_model(&cfg.truth_model, &chief0, &deputy0);
         let axis0 = eci_from_hill(&chief0) * cfg.initial_axis_hill.normalize();
-        let slew = SlewModel::new(cfg.slew_rate_rad_s, axis0)?;
+        let mut slew = SlewModel::new(cfg.slew_rate_rad_s, axis0)?;
+        let body = match &cfg.attitude_dynamics {
+            Some(s) => {
+                let rng = stream(cfg.seed, cfg.run, Component::AttitudeKnowledge as u64);
+                let zenith = Vec3::new(deputy0[0], deputy0[1], deputy0[2]);
+                let b = RigidBodyAttitude::new(s.clone(), &axis0, &zenith, rng)?;
+                slew.axis_eci = b.axis_eci();
+                Some(b)
+            }
+            None => None,
+        };
         let last_nav = nav.update(0.0, &chief0, &deputy0, &[]);
         let thrust_rng = stream(cfg.seed, cfg.run, Component::ThrustErrors as u64);
         let truth_samplers = cfg.truth_world.as_ref().and_then(|w| {
@@ -163,6 +177,7 @@ impl FormationSim {
             deputy: deputy0,
             thruster,
             slew,
+            body,
             nav,
             thrust_rng,
             history: HistoryRow::recorder(),
@@ -238,7 +253,9 @@ impl FormationSim {
                 _ => burns.push(b),
             }
         }
-        self.nav.observe_attitude(&self.slew.axis_eci);
+        let antenna = self.body.as_ref().map(|b| b.antenna_eci());
+        self.nav
+            .observe_attitude(&self.slew.axis_eci, antenna.as_ref());
         self.last_nav = self.nav.update(t, &self.chief, &self.deputy, &burns);
         self.last_nav_t_s = t;
     }
@@ -374,7 +391,10 @@ impl FormationSim {
                 self.firing = None;
             }
         }
-        if self.firing.is_none() {
+        if self.body.is_some() {
+            // The attitude loop runs through firings too.
+            self.advance_body(t1 - t0);
+        } else if self.firing.is_none() {
             // The axis is free to slew after a firing that ends inside the step.
             let free = if on_end > t0 && on_end < t1 {
                 t1 - on_end
@@ -544,7 +564,13 @@ impl FormationSim {
             // A long burn holds its Hill direction: the attitude loop re-points every step,
             // and the axis turns with the frame (n = 0.06 deg/s, far below the slew rate).
             let chief = self.chief;
-            if let Some(fi) = self.firing.as_mut() {
+            if self.body.is_some() {
+                // The attitude loop holds the axis in the estimated chief's frame; the
+                // thrust follows the body (advance_body).
+                if let Some(a) = self.firing.as_ref().and_then(|f| f.axis_hill) {
+                    self.slew.target_eci = eci_from_hill(&self.last_nav.chief_eci) * a;
+                }
+            } else if let Some(fi) = self.firing.as_mut() {
                 if let Some(h) = fi.direction_hill {
                     fi.direction_eci = eci_from_hill(&chief) * h;
                 }

@@ -31,6 +31,7 @@ pub(in crate::sim) fn config() -> FormationConfig {
         slew_rate_rad_s: 0.05,
         firing_tolerance_rad: 2f64.to_radians(),
         initial_axis_hill: Vec3::new(-1.0, 0.0, 0.0),
+        attitude_dynamics: None,
         attitude_prediction: true,
         lqr: Lqr::from_row_major(&[0.0; 18]).unwrap(),
         record_period_s: 5.0,

@@ -1,5 +1,6 @@
 //! Simulations: the multi-rate scheduler, recorders and the formation simulation.
 
+mod deputy_attitude;
 pub mod fiona_cycle;
 pub mod formation_config;
 pub mod formation_history;

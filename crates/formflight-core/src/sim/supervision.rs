@@ -47,6 +47,7 @@ impl FormationSim {
         }
         self.slew.axis_eci = axis_eci / n;
         self.slew.target_eci = self.slew.axis_eci;
+        self.settle_body();
         Ok(())
     }
 
@@ -57,6 +58,7 @@ impl FormationSim {
             let d = eci_from_hill(&self.last_nav.chief_eci) * direction_hill.normalize();
             self.slew.set_target(&d);
             self.slew.axis_eci = self.slew.target_eci;
+            self.settle_body();
         }
     }
 
@@ -81,7 +83,7 @@ impl FormationSim {
                 let c_est = self.last_nav.chief_eci;
                 self.slew
                     .set_target(&(eci_from_hill(&c_est) * b.direction_hill.normalize()));
-                if !self.slew.on_target(tolerance) {
+                if !self.axis_on_target(tolerance) {
                     break;
                 }
                 let due = s_from_ticks(start) + b.start_s;
