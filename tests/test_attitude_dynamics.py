@@ -33,12 +33,13 @@ def test_body_turns_within_the_rate_limit_and_settles_to_its_knowledge_error():
     assert r_kin.max() == pytest.approx(3.0, rel=1e-6) and np.median(e_kin) < 1e-3
     # Rigid body: never faster (5 s records average the rate), settled off by the knowledge
     # error: 0.3 deg per axis, two axes across the thrust axis, a Rayleigh median of
-    # 0.3 x 1.18 = 0.35 deg (one run: between a third and three times that).
+    # 0.3 x 1.18 = 0.35 deg (2 orbits hold about 20 correlation times of 600 s: between
+    # half and twice that).
     assert r_dyn.max() <= 3.0 * 1.01
-    assert 0.12 < np.median(e_dyn) < 1.05
-    # The station keeping holds: RMS within 1.5x of the kinematic run's, dV within 20 %.
-    assert dyn.summary["rms_tracking_error_m"] < 1.5 * kin.summary["rms_tracking_error_m"]
-    assert dyn.summary["dv_m_s"] == pytest.approx(kin.summary["dv_m_s"], rel=0.2)
+    assert 0.18 < np.median(e_dyn) < 0.7
+    # The station keeping holds: RMS within 20 % of the kinematic run's, dV within 10 %.
+    assert dyn.summary["rms_tracking_error_m"] < 1.2 * kin.summary["rms_tracking_error_m"]
+    assert dyn.summary["dv_m_s"] == pytest.approx(kin.summary["dv_m_s"], rel=0.1)
 
 
 def test_without_knowledge_error_the_body_settles_on_target():

@@ -23,6 +23,9 @@ use nalgebra::{Quaternion, UnitQuaternion};
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
 
+/// Largest bandwidth x control period of a well-behaved sampled loop [-].
+pub const MAX_BANDWIDTH_TIMES_PERIOD: f64 = 0.5;
+
 /// Settings of the attitude dynamics (SI units).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AttitudeDynamicsSettings {
@@ -65,6 +68,18 @@ impl AttitudeDynamicsSettings {
         require_positive("attitude.slew_rate_deg_s", self.rate_max_rad_s)?;
         require_positive("attitude.dynamics.bandwidth_rad_s", self.bandwidth_rad_s)?;
         require_positive("attitude.dynamics.control_period_s", self.control_period_s)?;
+        // The rate loop's pole per control period is 1 - 2 w_n T: above w_n T = 0.5 it
+        // overshoots every period (unstable from w_n T = 1).
+        if self.bandwidth_rad_s * self.control_period_s > MAX_BANDWIDTH_TIMES_PERIOD {
+            return Err(FfError::invalid(
+                "attitude.dynamics.bandwidth_rad_s",
+                self.bandwidth_rad_s,
+                &format!(
+                    "<= {MAX_BANDWIDTH_TIMES_PERIOD} / control_period_s ({} s) for a stable sampled loop",
+                    self.control_period_s
+                ),
+            ));
+        }
         require_non_negative(
             "attitude.dynamics.knowledge_sigma_deg",
             self.knowledge_sigma_rad,
@@ -74,12 +89,31 @@ impl AttitudeDynamicsSettings {
     }
 }
 
+/// Below this sine of the thrust target's angle from the radial (11.5 deg) the zenith no
+/// longer picks the roll well (a small tilt would flip it): the current antenna's
+/// direction does instead, so the body does not turn about the axis for nothing.
+const ROLL_FROM_ZENITH_MIN_SIN: f64 = 0.2;
+
 /// The commanded attitude (ECI from body): +x along `thrust_eci`, +z as near `zenith_eci`
-/// as that allows (any direction orthogonal to +x when the two are parallel).
-pub fn target_attitude(thrust_eci: &Vec3, zenith_eci: &Vec3) -> UnitQuaternion<f64> {
+/// as that allows; within 11.5 deg of the radial, +z as near `current_antenna_eci` (when
+/// given) as that allows, else any direction orthogonal to +x.
+pub fn target_attitude(
+    thrust_eci: &Vec3,
+    zenith_eci: &Vec3,
+    current_antenna_eci: Option<&Vec3>,
+) -> UnitQuaternion<f64> {
     let x = thrust_eci.normalize();
-    let mut z = zenith_eci - x * x.dot(zenith_eci);
-    if z.norm() < 1e-9 * zenith_eci.norm().max(1.0) {
+    let zen = zenith_eci.normalize();
+    let mut z = zen - x * x.dot(&zen);
+    if z.norm() < ROLL_FROM_ZENITH_MIN_SIN {
+        if let Some(c) = current_antenna_eci {
+            let zc = c - x * x.dot(c);
+            if zc.norm() > 1e-6 {
+                z = zc;
+            }
+        }
+    }
+    if z.norm() < 1e-9 {
         z = crate::actuators::thruster::perpendicular_basis(&x).0;
     }
     let z = z.normalize();
@@ -144,7 +178,7 @@ impl RigidBodyAttitude {
         Ok(RigidBodyAttitude {
             settings,
             inertia_inv,
-            q_eci_from_body: target_attitude(axis_eci, zenith_eci),
+            q_eci_from_body: target_attitude(axis_eci, zenith_eci, None),
             rate_body_rad_s: Vec3::zeros(),
             wheel_momentum_body: Vec3::zeros(),
             knowledge_error_body: k,
@@ -179,15 +213,16 @@ impl RigidBodyAttitude {
         self.q_eci_from_body * (j * self.rate_body_rad_s + self.wheel_momentum_body)
     }
 
-    /// Put the body at rest on a target (a plan's evaluation starts from a settled attitude).
+    /// Put the body at rest with its true axis on `axis_eci` (a plan's evaluation starts
+    /// from the attitude it is given).
     pub fn settle_on(&mut self, axis_eci: &Vec3, zenith_eci: &Vec3) {
-        self.q_eci_from_body =
-            target_attitude(axis_eci, zenith_eci) * self.knowledge_rotation.inverse();
+        self.q_eci_from_body = target_attitude(axis_eci, zenith_eci, None);
         self.rate_body_rad_s = Vec3::zeros();
     }
 
-    /// The controller's wheel torque on the body for a target attitude [N m].
-    fn control_torque(&self, target: &UnitQuaternion<f64>) -> Vec3 {
+    /// The controller's wheel torque on the body for a target attitude over the next
+    /// `dt_s` [N m].
+    fn control_torque(&self, target: &UnitQuaternion<f64>, dt_s: f64) -> Vec3 {
         let s = &self.settings;
         let (wn, j) = (s.bandwidth_rad_s, &s.inertia_kg_m2);
         let r = rotation_vector(&(target.inverse() * self.estimate()));
@@ -202,11 +237,15 @@ impl RigidBodyAttitude {
         if peak > s.wheel_torque_max_n_m {
             tau *= s.wheel_torque_max_n_m / peak;
         }
+        let hmax = s.wheel_momentum_max_n_m_s;
         for i in 0..3 {
-            // dh/dt = -tau: a saturated wheel cannot take more momentum that way.
-            let h = self.wheel_momentum_body[i];
-            if h.abs() >= s.wheel_momentum_max_n_m_s && -tau[i] * h > 0.0 {
-                tau[i] = 0.0;
+            // dh/dt = -tau: no wheel is driven past its momentum limit within the period,
+            // so the wheels only ever trade momentum with the body.
+            let h_end = self.wheel_momentum_body[i] - tau[i] * dt_s;
+            if h_end > hmax {
+                tau[i] = (self.wheel_momentum_body[i] - hmax) / dt_s;
+            } else if h_end < -hmax {
+                tau[i] = (self.wheel_momentum_body[i] + hmax) / dt_s;
             }
         }
         tau
@@ -252,20 +291,19 @@ impl RigidBodyAttitude {
         self.q_eci_from_body = UnitQuaternion::from_quaternion(q);
         self.rate_body_rad_s = w0 + (k1.1 + k2.1 * 2.0 + k3.1 * 2.0 + k4.1) * c;
         let m = m0 + (k1.2 + k2.2 * 2.0 + k3.2 * 2.0 + k4.2) * c;
-        let hmax = self.settings.wheel_momentum_max_n_m_s;
-        self.wheel_momentum_body = m.map(|v| v.clamp(-hmax, hmax));
+        self.wheel_momentum_body = m;
     }
 
     /// Advance by `dt_s` toward the target (+x on `thrust_target_eci`, +z toward
     /// `zenith_eci`), one control period at a time (the last one shortened).
     pub fn advance(&mut self, dt_s: f64, thrust_target_eci: &Vec3, zenith_eci: &Vec3) {
-        let target = target_attitude(thrust_target_eci, zenith_eci);
+        let target = target_attitude(thrust_target_eci, zenith_eci, Some(&self.antenna_eci()));
         let n = (dt_s / self.settings.control_period_s - 1e-9)
             .ceil()
             .max(1.0) as usize;
         let h = dt_s / n as f64;
         for _ in 0..n {
-            let tau = self.control_torque(&target);
+            let tau = self.control_torque(&target, h);
             self.last_torque_body = tau;
             self.rk4(h, &tau);
         }

@@ -72,8 +72,8 @@ fn slew_of_90_deg_at_the_rate_limit_then_settles() {
     let target = Vec3::z();
     let (mut t, mut t_within_2deg, mut peak_rate) = (0.0, f64::NAN, 0.0_f64);
     while t < 80.0 {
-        a.advance(1.0, &target, &zenith());
-        t += 1.0;
+        a.advance(0.5, &target, &zenith());
+        t += 0.5;
         peak_rate = peak_rate.max(a.rate_body_rad_s.norm());
         if t_within_2deg.is_nan() && angle_between(&a.axis_eci(), &target) < 2f64.to_radians() {
             t_within_2deg = t;
@@ -96,7 +96,7 @@ fn commanded_roll_puts_the_antenna_nearest_the_zenith() {
     for deg in [0.0_f64, 20.0, 55.0, 89.0] {
         let th = deg.to_radians();
         let axis = Vec3::new(th.sin(), th.cos() * 0.6, th.cos() * 0.8);
-        let q = target_attitude(&axis, &z);
+        let q = target_attitude(&axis, &z, None);
         let ant = q * Vec3::z();
         assert!(angle_between(&(q * Vec3::x()), &axis) < 1e-12);
         let got = angle_between(&ant, &z);
@@ -143,7 +143,11 @@ fn knowledge_error_is_a_gauss_markov_process() {
 #[test]
 fn bad_settings_name_their_field() {
     type Spoil = fn(&mut AttitudeDynamicsSettings);
-    let cases: [(Spoil, &str); 4] = [
+    let cases: [(Spoil, &str); 5] = [
+        (
+            |s| s.bandwidth_rad_s = 1.2,
+            "attitude.dynamics.bandwidth_rad_s",
+        ),
         (
             |s| s.inertia_kg_m2[(2, 2)] = -0.01,
             "attitude.dynamics.inertia_kg_m2",
@@ -167,4 +171,23 @@ fn bad_settings_name_their_field() {
         let e = s.validate().unwrap_err().to_string();
         assert!(e.contains(field), "{e}");
     }
+}
+
+#[test]
+fn a_full_wheel_stops_taking_momentum_and_nothing_is_created() {
+    // Wheels nearly full along the slew's axis: the controller may not drive them past
+    // their limit, and the body's and wheels' total momentum stays what it was.
+    let mut s = settings();
+    s.wheel_momentum_max_n_m_s = 2.5e-3;
+    let mut a = RigidBodyAttitude::new(s, &Vec3::y(), &zenith(), stream(1, 0, 9)).unwrap();
+    a.wheel_momentum_body = Vec3::new(0.0, 0.0, -2.4e-3);
+    let h0 = a.angular_momentum_eci();
+    let mut peak = 0.0_f64;
+    for _ in 0..120 {
+        a.advance(0.5, &Vec3::new(1.0, 1.0, 0.0), &zenith());
+        peak = peak.max(a.wheel_momentum_body.abs().max());
+    }
+    assert!(peak <= 2.5e-3 * (1.0 + 1e-9), "{peak}");
+    let dh = (a.angular_momentum_eci() - h0).norm() / h0.norm();
+    assert!(dh < 1e-8, "{dh}");
 }

@@ -88,6 +88,8 @@ pub struct GpsEkfNavigation {
     /// told; the antenna counts as in view).
     deputy_axis_eci: Option<Vec3>,
     deputy_antenna_eci: Option<Vec3>,
+    /// Separation impulses after the last update (time [s], chief and deputy dV, ECI).
+    pending_impulse: Option<(f64, Vec3, Vec3)>,
     rng: Pcg64Mcg,
     last_t_s: f64,
     pub diagnostics: NavDiagnostics,
@@ -151,6 +153,7 @@ impl GpsEkfNavigation {
             antenna,
             deputy_axis_eci: None,
             deputy_antenna_eci: None,
+            pending_impulse: None,
             rng: stream(seed, run, Component::GpsNoise as u64),
             last_t_s: 0.0,
             diagnostics: NavDiagnostics::default(),
@@ -171,6 +174,58 @@ impl GpsEkfNavigation {
     }
 }
 
+impl GpsEkfNavigation {
+    /// The separation springs, known to the flight software as it knows a firing: their
+    /// nominal velocity change, with the same relative execution error as covariance.
+    fn apply_impulses(&mut self, dv_chief_eci: &Vec3, dv_deputy_eci: &Vec3) {
+        let sig = self.settings.tuning.burn_error_sigma;
+        for (off, dv) in [(3, dv_chief_eci), (9, dv_deputy_eci)] {
+            let var = (sig * dv.norm()).powi(2);
+            for k in 0..3 {
+                self.ekf.x[off + k] += dv[k];
+                self.ekf.p[(off + k, off + k)] += var;
+            }
+        }
+    }
+
+    /// Propagate by `dt` with the known firings, through a pending impulse at its time.
+    fn propagate(&mut self, dt: f64, burns: &[KnownBurn]) {
+        let Some((t_imp, dc, dd)) = self.pending_impulse.take() else {
+            self.ekf.time_update(dt, burns);
+            return;
+        };
+        let tau = (t_imp - self.last_t_s).clamp(0.0, dt);
+        let (before, after) = split_burns(burns, tau);
+        self.ekf.time_update(tau, &before);
+        self.apply_impulses(&dc, &dd);
+        self.ekf.time_update(dt - tau, &after);
+    }
+}
+
+/// The firings of an interval split at `tau` [s from its start]: the parts before, and
+/// the parts after timed from `tau`.
+fn split_burns(burns: &[KnownBurn], tau: f64) -> (Vec<KnownBurn>, Vec<KnownBurn>) {
+    let (mut before, mut after) = (Vec::new(), Vec::new());
+    for b in burns {
+        let end = b.start_s + b.duration_s;
+        if b.start_s < tau {
+            before.push(KnownBurn {
+                duration_s: end.min(tau) - b.start_s,
+                ..*b
+            });
+        }
+        if end > tau {
+            let s0 = b.start_s.max(tau);
+            after.push(KnownBurn {
+                start_s: s0 - tau,
+                duration_s: end - s0,
+                ..*b
+            });
+        }
+    }
+    (before, after)
+}
+
 impl Navigator for GpsEkfNavigation {
     fn update(
         &mut self,
@@ -180,7 +235,7 @@ impl Navigator for GpsEkfNavigation {
         burns: &[KnownBurn],
     ) -> NavEstimate {
         let dt = t_s - self.last_t_s;
-        self.ekf.time_update(dt, burns);
+        self.propagate(dt, burns);
         self.last_t_s = t_s;
         let mut available = self.outages.available(t_s);
         let mut off_zenith = f64::NAN;
@@ -278,20 +333,16 @@ impl Navigator for GpsEkfNavigation {
     }
 
     fn notify_impulses(&mut self, t_s: f64, dv_chief_eci: &Vec3, dv_deputy_eci: &Vec3) {
-        // The springs are commanded by the flight software, which knows their nominal
-        // velocity change as it knows a firing's, to the same relative execution error.
         if t_s > self.last_t_s {
-            self.ekf.time_update(t_s - self.last_t_s, &[]);
-            self.last_t_s = t_s;
+            // Applied at the next update, inside its interval (with the firings of that
+            // interval timed from its start).
+            let (dc, dd) = self
+                .pending_impulse
+                .map_or((Vec3::zeros(), Vec3::zeros()), |p| (p.1, p.2));
+            self.pending_impulse = Some((t_s, dc + dv_chief_eci, dd + dv_deputy_eci));
+            return;
         }
-        let sig = self.settings.tuning.burn_error_sigma;
-        for (off, dv) in [(3, dv_chief_eci), (9, dv_deputy_eci)] {
-            let var = (sig * dv.norm()).powi(2);
-            for k in 0..3 {
-                self.ekf.x[off + k] += dv[k];
-                self.ekf.p[(off + k, off + k)] += var;
-            }
-        }
+        self.apply_impulses(dv_chief_eci, dv_deputy_eci);
     }
 
     fn observe_attitude(&mut self, deputy_axis_eci: &Vec3, antenna_eci: Option<&Vec3>) {
@@ -305,5 +356,29 @@ impl Navigator for GpsEkfNavigation {
             d.nees = self.ekf.nees(truth);
         }
         d
+    }
+}
+
+#[cfg(test)]
+mod split_tests {
+    use super::*;
+
+    #[test]
+    fn burns_split_at_an_impulse_keep_their_times_and_lengths() {
+        let b = |s: f64, d: f64| KnownBurn {
+            start_s: s,
+            duration_s: d,
+            accel_eci: Vec3::x(),
+            firing_duration_s: 10.0,
+        };
+        // One before, one across, one after the impulse at 2 s.
+        let (before, after) = split_burns(&[b(0.0, 1.0), b(1.5, 1.0), b(3.0, 0.5)], 2.0);
+        let parts = |v: &[KnownBurn]| {
+            v.iter()
+                .map(|k| (k.start_s, k.duration_s))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(parts(&before), vec![(0.0, 1.0), (1.5, 0.5)]);
+        assert_eq!(parts(&after), vec![(0.0, 0.5), (1.0, 0.5)]);
     }
 }

@@ -50,8 +50,8 @@ impl FormationSim {
         }
     }
 
-    /// Put the rigid body at rest with its estimated axis on the slew target (a plan's
-    /// evaluation starts settled); no effect on the kinematic model.
+    /// Put the rigid body at rest with its true axis on the slew target (a plan's
+    /// evaluation starts with the attitude asked for); no effect on the kinematic model.
     pub(super) fn settle_body(&mut self) {
         let zenith = self.deputy_zenith();
         if let Some(b) = self.body.as_mut() {

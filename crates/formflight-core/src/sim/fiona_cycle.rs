@@ -201,15 +201,30 @@ impl FormationSim {
         // from the first step on.
         let to_hill = crate::frames::hill_from_eci(&c_est);
         let dir_hill = to_hill * f.direction_eci;
-        let axis_hill = to_hill * self.known_axis_eci();
-        let dir_eci = eci_from_hill(&self.chief) * dir_hill;
+        let (dir_eci, nominal, axis_hill) = if self.body.is_some() {
+            // The rigid body: the thrust leaves along the true axis and turns with the body,
+            // which the attitude loop holds on the burn's own direction in the estimated
+            // chief's frame; the filter is told the estimated axis.
+            (
+                f.direction_eci,
+                self.known_axis_eci(),
+                b.direction_hill.normalize(),
+            )
+        } else {
+            let axis_hill = to_hill * self.known_axis_eci();
+            (
+                eci_from_hill(&self.chief) * dir_hill,
+                eci_from_hill(&self.chief) * axis_hill,
+                axis_hill,
+            )
+        };
         self.firing = Some(ActiveFiring {
             start_s: ts,
             end_s: ts + dur,
             magnitude_factor: f.magnitude_factor,
             direction_eci: dir_eci,
             direction_hill: Some(dir_hill),
-            nominal_dir_eci: eci_from_hill(&self.chief) * axis_hill,
+            nominal_dir_eci: nominal,
             axis_hill: Some(axis_hill),
         });
         FiringRow {

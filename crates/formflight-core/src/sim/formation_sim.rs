@@ -549,7 +549,10 @@ impl FormationSim {
             if self.gnc.fires(local) {
                 self.navigate();
                 let c_est = self.last_nav.chief_eci;
-                if let Some(b) = burns.get(next) {
+                // The rigid body holds a burn in progress (below); the kinematic axis does
+                // not move during a firing, so its target may already be the next burn's.
+                let holding = self.body.is_some() && self.firing.is_some();
+                if let (Some(b), false) = (burns.get(next), holding) {
                     let dir = eci_from_hill(&c_est) * b.direction_hill.normalize();
                     self.retarget(&dir);
                     self.u_cmd_hill = b.direction_hill.normalize() * self.thruster.max_accel_m_s2();
