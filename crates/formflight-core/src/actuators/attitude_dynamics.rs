@@ -149,8 +149,6 @@ pub struct RigidBodyAttitude {
     pub wheel_momentum_body: Vec3,
     /// Knowledge error: the estimate is the truth turned by this rotation vector (body) [rad].
     pub knowledge_error_body: Vec3,
-    /// Wheel torque on the body during the last control period [N m].
-    pub last_torque_body: Vec3,
     /// The knowledge error as a rotation (kept with `knowledge_error_body`).
     knowledge_rotation: UnitQuaternion<f64>,
     rng: Pcg64Mcg,
@@ -182,7 +180,6 @@ impl RigidBodyAttitude {
             rate_body_rad_s: Vec3::zeros(),
             wheel_momentum_body: Vec3::zeros(),
             knowledge_error_body: k,
-            last_torque_body: Vec3::zeros(),
             knowledge_rotation: UnitQuaternion::from_scaled_axis(k),
             rng,
         })
@@ -304,7 +301,6 @@ impl RigidBodyAttitude {
         let h = dt_s / n as f64;
         for _ in 0..n {
             let tau = self.control_torque(&target, h);
-            self.last_torque_body = tau;
             self.rk4(h, &tau);
         }
         // The knowledge error drifts over hundreds of seconds: one exact Gauss-Markov

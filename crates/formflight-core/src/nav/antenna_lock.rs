@@ -31,8 +31,6 @@ pub struct AntennaLock {
     pub warm_start_s: f64,
     /// Since when the antenna has been inside the mask (None: outside).
     visible_since_s: Option<f64>,
-    /// Boresight angle off the zenith at the last sample [rad].
-    pub last_off_zenith_rad: f64,
 }
 
 impl AntennaLock {
@@ -42,7 +40,6 @@ impl AntennaLock {
             mask_rad,
             warm_start_s,
             visible_since_s: Some(f64::NEG_INFINITY),
-            last_off_zenith_rad: 0.0,
         }
     }
 
@@ -59,7 +56,6 @@ impl AntennaLock {
     }
 
     fn sample_off_zenith(&mut self, t_s: f64, off: f64) -> bool {
-        self.last_off_zenith_rad = off;
         if off > self.mask_rad {
             self.visible_since_s = None;
         } else if self.visible_since_s.is_none() {

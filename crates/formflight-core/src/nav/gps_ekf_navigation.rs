@@ -238,7 +238,6 @@ impl Navigator for GpsEkfNavigation {
         self.propagate(dt, burns);
         self.last_t_s = t_s;
         let mut available = self.outages.available(t_s);
-        let mut off_zenith = f64::NAN;
         if let (Some(lock), Some(axis)) = (self.antenna.as_mut(), self.deputy_axis_eci) {
             let r = Vec3::new(deputy[0], deputy[1], deputy[2]);
             // Sampled every update, also inside a scheduled outage, so the warm start
@@ -247,11 +246,9 @@ impl Navigator for GpsEkfNavigation {
                 Some(b) => lock.sample_boresight(t_s, &b, &r),
                 None => lock.sample(t_s, &axis, &r),
             };
-            off_zenith = lock.last_off_zenith_rad;
         }
         let mut d = NavDiagnostics {
             gps_available: available,
-            antenna_off_zenith_rad: off_zenith,
             ..Default::default()
         };
         self.last_gps = None;

@@ -20,8 +20,6 @@ pub struct KnownBurn {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NavDiagnostics {
     pub gps_available: bool,
-    /// The deputy's GPS antenna boresight off the zenith [rad] (NaN: not modelled).
-    pub antenna_off_zenith_rad: f64,
     pub nees: f64,
     /// 1-sigma of the relative position estimate (sqrt of the trace of its covariance) [m].
     pub rel_pos_sigma_m: f64,
@@ -80,7 +78,6 @@ pub trait Navigator: Send {
     fn diagnostics(&self) -> NavDiagnostics {
         NavDiagnostics {
             gps_available: true,
-            antenna_off_zenith_rad: f64::NAN,
             ..Default::default()
         }
     }
