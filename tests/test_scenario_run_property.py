@@ -3,8 +3,9 @@ files of every kind (short runs, every default on: the hand-off of station keepi
 planned transfers of missions) with values over and past what the checker allows: either
 the checker refuses them, or the run completes with finite figures, or it ends in a typed
 stop documented in docs/models/resource_limits.md ("Stops": a spacecraft below the
-surface, re-entered under drag, off every bound orbit, or a transfer no burns fit) with
-its time and reason."""
+surface, re-entered under drag, or off every bound orbit) with its time and reason. A
+transfer or hand-off no plan can serve is flown as far as the thruster allows, with a
+warning (tests/test_mission_unreachable.py), never a stop."""
 
 from __future__ import annotations
 
@@ -49,7 +50,7 @@ epoch = st.builds(lambda y, m, d, h: f"{y:04d}-{m:02d}-{d:02d}T{h:02d}:00:00", s
 
 # The reasons a run may stop (SimulationStopped.reason), each documented.
 STOP_REASONS = re.compile(r"^(\w+|deputy '\w+') (below the surface|re-entered|left every bound Earth orbit)$"
-                          r"|^non-finite state$|^phases\.\d+: no transfer fits$|^hand-off found no correction$")
+                          r"|^non-finite state$")
 
 
 def run_or_refused(data: dict, out_dir) -> str:
@@ -163,22 +164,3 @@ cluster = st.builds(
 @given(cluster)
 def test_accepted_clusters_run(tmp_path_factory, data):
     _run_or_refused(data, tmp_path_factory)
-
-
-def test_an_infeasible_transfer_is_a_typed_stop_naming_its_key(tmp_path):
-    # Whether a reconfiguration's burns fit its window is found by the planner at run time
-    # (it needs the states there). 1000 m ATO -> 100 m PCO in one orbit at 5 mN does not
-    # fit: a typed stop naming the file's key, at the end of the one-orbit formation phase.
-    import pytest
-
-    model = validate_scenario({
-        "kind": "mission", "deputy": {"initial": {"rel_pos_hill_y_m": 1000.0}},
-        "phases": [{"kind": "formation", "orbits": 1}, {"kind": "reconfiguration"},
-                   {"kind": "formation", "orbits": 1, "formation": {"kind": "pco", "separation_m": 100.0}}]})
-    with pytest.raises(SimulationStopped, match=r"^phases\.1\.transfer_orbits = 1\.0: the planner found no burns") as info:
-        with campaign_run():
-            run_scenario(model, tmp_path, seed=1)
-    assert info.value.reason == "phases.1: no transfer fits"
-    # One chief period (Kepler's third law, the default 650 km orbit), on the record grid.
-    record_s = model.gnc.record_period_s or model.gnc.gnc_period_s
-    assert info.value.t_s == math.ceil(model.chief.period_s() / record_s) * record_s

@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from formflight.errors import SimulationStopped
 from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 
@@ -37,6 +36,9 @@ class HandoffRecord:
     dv_m_s: float
     duration_s: float
     following_max_saturation_ratio: float | None = None
+    # Predicted arrival miss [m] when no thrust history reached the reference within
+    # max_transfer_orbits and the correction flew to the nearest reachable state; else None.
+    unreachable_miss_m: float | None = None
 
 
 @dataclass
@@ -70,7 +72,9 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
     (`_core.FormationSimulation`), handing errors beyond `handoff_ratio` to a planned
     transfer of `transfer_orbits` orbits (at most `max_handoffs` times; after that the LQR
     keeps the error). A correction whose burns do not fit in the window is planned over
-    a window 1.5 times longer, up to `max_transfer_orbits`. `fly(phase)` flies one core phase (default `sim.run_phase`);
+    a window 1.5 times longer, up to `max_transfer_orbits`; beyond that, and where a re-plan
+    of the correction cannot reach the reference, it flies to the reachable state nearest
+    the reference (`HandoffRecord.unreachable_miss_m`). `fly(phase)` flies one core phase (default `sim.run_phase`);
     `planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=, axis_eci=)` plans
     a transfer (default `plan_reconfiguration`). `start_on_reference` puts the deputy on
     the reference at the start (a station-keeping study)."""
@@ -103,13 +107,13 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
             return SupervisedSummary(start, float(s["end_s"]), dv, s["rms_tracking_error_m"],
                                      s["max_tracking_error_m"], firings, handoffs)
         window = min(transfer_s, _whole(left - grid, grid))
-        m_dv, m_firings, used_s = _fly_correction(sim, fly, planner, config, formation, method, window,
-                                                  min(left - grid, max_transfer_orbits * config.period_s))
+        m_dv, m_firings, used_s, miss = _fly_correction(sim, fly, planner, config, formation, method, window,
+                                                        min(left - grid, max_transfer_orbits * config.period_s))
         dv += m_dv
         firings += m_firings
         left = _whole(left - used_s, grid)
         handoffs.append(HandoffRecord(t_s=float(s["end_s"]), saturation_ratio=float(s["max_saturation_ratio"]),
-                                      dv_m_s=float(m_dv), duration_s=used_s))
+                                      dv_m_s=float(m_dv), duration_s=used_s, unreachable_miss_m=miss))
         # The first segment's settle time was spent; settle again after the arrival.
         settle = min(config.period_s, max(left - grid, 0.0))
 
@@ -150,23 +154,32 @@ def _plan(planner, config, chief, deputy, formation, methods, dur, mass, axis):
 
 
 def _fly_correction(sim, fly, planner, config: FionaConfig, formation: FormationSpec, method: str, transfer_s: float,
-                    longest_s: float) -> tuple[float, int, float]:
+                    longest_s: float) -> tuple[float, int, float, float | None]:
     """Plan from the estimates and fly a transfer onto the reference: the cheaper of the
     two-burn plan (`method`) and the multi-arc plan, re-planned (multi-arc) from the
-    estimates after each group of burns; returns (dV [m/s], firings, duration [s])."""
+    estimates after each group of burns; returns (dV [m/s], firings, duration [s], the
+    predicted miss [m] if the reference was out of reach, else None)."""
     grid = config.record_period_s
     dur = transfer_s
     chief, deputy = sim.estimate()
     mass = float(sim.mass_kg())
     methods = (method, "multi_arc")
+    miss = None
     while (plan := _plan(planner, config, chief, deputy, formation, methods, dur, mass, sim.axis_eci())) is None:
         # The thrust cannot make the correction in the window: give it more time.
         longer = _whole(1.5 * dur, grid)
         if longer > longest_s:
-            t_s = float(sim.t_s())
-            raise SimulationStopped(f"hand-off found no correction at t = {t_s:.1f} s: none onto the {formation.kind} "
-                                    f"reference fits in {dur:.0f} s (max_transfer_orbits); the error is beyond what "
-                                    "the thruster can remove", t_s=t_s, reason="hand-off found no correction")
+            # Beyond what the thruster can remove in the longest window: fly to the reachable
+            # state nearest the reference; the LQR (and the next hand-off) go on from there.
+            try:
+                plan = planner(config, chief, deputy, formation, "multi_arc", duration_s=dur, deputy_mass_kg=mass,
+                               axis_eci=sim.axis_eci(), least_miss=True)
+            except ValueError:
+                # Nothing to plan with (an empty tank, or a coast the onboard model cannot
+                # propagate): no correction, the LQR goes on and the stop rules watch the truth.
+                return 0.0, 0, 0.0, None
+            miss = float(np.linalg.norm(plan.predicted_error_hill[:3]))
+            break
         dur = longer
     dv, firings, t = 0.0, 0, 0.0
     # Closed-loop guidance: fly to the end of a burn group, re-plan the rest, repeat.
@@ -182,9 +195,15 @@ def _fly_correction(sim, fly, planner, config: FionaConfig, formation: Formation
         nxt = _plan(planner, config, chief, deputy, formation, ("multi_arc",), dur - t, float(sim.mass_kg()),
                     sim.axis_eci())
         if nxt is None:
-            t_s = float(sim.t_s())
-            raise SimulationStopped(f"hand-off found no correction at t = {t_s:.1f} s: the re-plan {t:.0f} s into "
-                                    "the correction found no plan", t_s=t_s, reason="hand-off found no correction")
+            # The rest cannot reach the reference from here: the reachable state nearest it.
+            try:
+                nxt = planner(config, chief, deputy, formation, "multi_arc", duration_s=dur - t,
+                              deputy_mass_kg=float(sim.mass_kg()), axis_eci=sim.axis_eci(), least_miss=True,
+                              segment_s=min(60.0, 0.25 * (dur - t)))
+            except ValueError:
+                # Nothing left to plan (an empty tank): the LQR goes on from here.
+                return dv, firings, t, miss
+            miss = float(np.linalg.norm(nxt.predicted_error_hill[:3]))
         plan = nxt
     m = fly(plan.to_phase())
-    return dv + float(m["dv_m_s"]), firings + int(m["firings"]), dur
+    return dv + float(m["dv_m_s"]), firings + int(m["firings"]), dur, miss

@@ -53,10 +53,13 @@ def _segment_matrices(p: TransferProblem, segment_s: float) -> tuple[np.ndarray,
     return starts, eff.reshape(6, -1)
 
 
-def solve_segment_impulses(p: TransferProblem, segment_s: float, aim=None) -> tuple[np.ndarray, np.ndarray, float]:
+def solve_segment_impulses(p: TransferProblem, segment_s: float, aim=None,
+                           least_miss: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
     """Segment starts (K,) [s], impulses (K, 3) [m/s, Hill] and the program's cost [m/s]
     taking p.rel0 to `aim` (default the target) at the end; ValueError if the thrust
-    cannot make it in the window."""
+    cannot make it in the window. With `least_miss` the arrival condition becomes a
+    penalty: the program then always has a solution, the reachable state nearest the aim
+    (scaled miss in the L1 sense, at the least delta-v among the nearest)."""
     starts, eff = _segment_matrices(p, segment_s)
     x_aim = p.target_rel_hill if aim is None else np.asarray(aim, dtype=float)
     rhs = x_aim - rel.hcw_stm(p.n_rad_s, p.duration_s) @ p.rel0
@@ -65,13 +68,21 @@ def solve_segment_impulses(p: TransferProblem, segment_s: float, aim=None) -> tu
     scale = np.array([1.0, 1.0, 1.0, 1 / p.n_rad_s, 1 / p.n_rad_s, 1 / p.n_rad_s])
     a_ub = np.kron(np.eye(k), np.ones((1, nd)))
     cap = p.u_max_m_s2 * segment_s
-    res = linprog(np.ones(k * nd), A_ub=a_ub, b_ub=np.full(k, cap), A_eq=eff * scale[:, None], b_eq=rhs * scale,
+    a_eq, cost = eff * scale[:, None], np.ones(k * nd)
+    if least_miss:
+        # Slacks s+ - s- on each scaled arrival row; a metre of miss outweighs any delta-v
+        # the window can hold (U_max T m/s), so the miss is minimized first.
+        weight = 1.0 + p.u_max_m_s2 * p.duration_s * 1e3
+        a_eq = np.hstack([a_eq, np.eye(6), -np.eye(6)])
+        a_ub = np.hstack([a_ub, np.zeros((k, 12))])
+        cost = np.concatenate([cost, np.full(12, weight)])
+    res = linprog(cost, A_ub=a_ub, b_ub=np.full(k, cap), A_eq=a_eq, b_eq=rhs * scale,
                   bounds=(0, None), method="highs")
     if res.status != 0:
         raise ValueError(f"multi-arc plan: no thrust history within U_max = {p.u_max_m_s2:.3g} m/s^2 reaches the "
                          f"target in {p.duration_s:.0f} s ({res.message})")
-    m = res.x.reshape(k, nd)
-    return starts, m @ _DIRECTIONS, float(res.fun)
+    m = res.x[:k * nd].reshape(k, nd)
+    return starts, m @ _DIRECTIONS, float(m.sum())
 
 
 def _burns(starts: np.ndarray, impulses: np.ndarray, u_max: float, segment_s: float, min_on_s: float) -> list[dict]:
@@ -83,8 +94,12 @@ def _burns(starts: np.ndarray, impulses: np.ndarray, u_max: float, segment_s: fl
     return burns_as_core(starts[keep] + 0.5 * (segment_s - on[keep]), on[keep], dirs)
 
 
-def plan_multi_arc(p: TransferProblem, *, segment_s: float = 60.0, aim_corrections: int = 4) -> ManeuverPlan:
-    """The multi-arc plan of a transfer problem, aim-corrected in the J2..J6 propagation."""
+def plan_multi_arc(p: TransferProblem, *, segment_s: float = 60.0, aim_corrections: int = 4,
+                   least_miss: bool = False) -> ManeuverPlan:
+    """The multi-arc plan of a transfer problem, aim-corrected in the J2..J6 propagation.
+    `least_miss`: where no thrust history reaches the target in the window, the one that
+    ends nearest it (see `solve_segment_impulses`); the plan then misses by its
+    `predicted_error_hill`."""
     t0 = time.perf_counter()
     if not (segment_s > 0 and segment_s < p.duration_s):
         raise ValueError(f"segment_s = {segment_s!r}: must be > 0 and shorter than the transfer ({p.duration_s} s)")
@@ -92,7 +107,7 @@ def plan_multi_arc(p: TransferProblem, *, segment_s: float = 60.0, aim_correctio
     aim = p.target_rel_hill.copy()
     best = None
     for _ in range(aim_corrections + 1):
-        starts, imp, cost = solve_segment_impulses(p, segment_s, aim)
+        starts, imp, cost = solve_segment_impulses(p, segment_s, aim, least_miss)
         burns = _burns(starts, imp, p.u_max_m_s2, segment_s, min_on)
         err, dvs = evaluate(p, [burns])
         if best is None or np.linalg.norm(err[0][:3]) < np.linalg.norm(best[1][:3]):
@@ -103,5 +118,5 @@ def plan_multi_arc(p: TransferProblem, *, segment_s: float = 60.0, aim_correctio
     return ManeuverPlan(
         burns=[Burn.from_dict(b) for b in burns], duration_s=p.duration_s, method="multi_arc", target=p.target,
         target_rel_hill=p.target_rel_hill, predicted_error_hill=err, predicted_dv_m_s=dv, mass_kg=p.mass_kg,
-        info=dict(segment_s=segment_s, program_dv_m_s=cost, hcw_rate_rad_s=p.n_rad_s,
+        info=dict(segment_s=segment_s, program_dv_m_s=cost, hcw_rate_rad_s=p.n_rad_s, least_miss=bool(least_miss),
                   planning_time_s=time.perf_counter() - t0))

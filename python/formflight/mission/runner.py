@@ -117,6 +117,30 @@ def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> floa
     return math.floor(0.5 * (a + b) / gnc_period_s) * gnc_period_s
 
 
+def fallback_plan(planner, config: FionaConfig, chief, deputy, target: FormationSpec, kw: dict, key: str,
+                  thrust_n: float, exc: ValueError, warnings: list[str]):
+    """A plan where the phase's method found none from the state reached: many short burns
+    (multi-arc) and, where no thrust history reaches the target in the window, the one
+    ending nearest it (its predicted miss in the warning); None when the tank is empty (the
+    window is coasted). Each case leaves a warning naming the phase's key."""
+    if "the tank is empty" in str(exc):
+        warnings.append(f"{key}: no propellant left, the transfer window is coasted")
+        return None
+    # A window too short for 60 s segments gets four.
+    seg = dict(segment_s=min(60.0, 0.25 * float(kw["duration_s"])))
+    try:
+        p = planner(config, chief, deputy, target, "multi_arc", **kw, **seg)
+        warnings.append(f"{key}: no two-burn plan fits from the state reached ({exc}); flown as a multi-arc plan")
+        return p
+    except ValueError:
+        p = planner(config, chief, deputy, target, "multi_arc", least_miss=True, **kw, **seg)
+        miss = float(np.linalg.norm(p.predicted_error_hill[:3]))
+        warnings.append(f"{key}.transfer_orbits: no thrust history at thruster.thrust_n = {thrust_n:g} N reaches the "
+                        f"{target.kind} reference in {kw['duration_s']:.0f} s from the state reached; flown to the "
+                        f"nearest reachable state (predicted to arrive {miss:.1f} m off)")
+        return p
+
+
 def _next_formation(phases: list, k: int):
     """The formation of the phase after the k-th (the scenario's checks make it a
     formation phase)."""
@@ -197,33 +221,44 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
         c_sim += time.process_time() - c0
         return s
 
-    def plan(target, method, duration_s=None, aim_point_correction=True):
+    def plan(target, method, duration_s, key, aim_point_correction=True):
+        """The phase's plan from the estimates, or its fallback; None: the tank is empty."""
         nonlocal t_opt, c_opt
         t0, c0 = time.perf_counter(), time.process_time()
         chief, deputy = sim.estimate()
         # Only a switched-off correction is passed on: a custom planner need not know the option.
         options = {} if aim_point_correction or method != "optimized" else {"aim_corrections": 0}
+        kw = dict(duration_s=duration_s, deputy_mass_kg=float(sim.mass_kg()), axis_eci=sim.axis_eci())
         try:
-            p = planner(config, chief, deputy, target, method, duration_s=duration_s,
-                        deputy_mass_kg=float(sim.mass_kg()), axis_eci=sim.axis_eci(), **options)
+            p = planner(config, chief, deputy, target, method, **kw, **options)
         except ValueError as exc:
-            # Whether burns fit the window shows only from the states reached: a typed stop.
-            t_s = float(sim.t_s())
-            raise SimulationStopped(f"no transfer fits at t = {t_s:.1f} s: {exc}", t_s=t_s,
-                                    reason="no transfer fits") from exc
+            # Whether burns fit the window shows only from the states reached.
+            try:
+                p = fallback_plan(planner, config, chief, deputy, target, kw, key, scenario.thruster.thrust_n, exc,
+                                  warnings)
+            except ValueError as last:
+                t_s = float(sim.t_s())
+                history, firings = sim.records()
+                raise SimulationStopped(f"no transfer fits at t = {t_s:.1f} s: {last}", t_s=t_s,
+                                        reason="no transfer fits",
+                                        partial={"history": history, "firings": firings, "phases": rows}) from last
         t_opt += time.perf_counter() - t0
         c_opt += time.process_time() - c0
-        plans.append(p)
+        if p is not None:
+            plans.append(p)
         return p
 
-    def maneuver(name, kind, target, method, phase, orbits_extra=0.0):
+    def fly_plan(p, duration_s):
+        return fly(dict(kind="coast", duration_s=float(duration_s)) if p is None else p.to_phase())
+
+    def maneuver(name, kind, target, method, phase, key, orbits_extra=0.0):
         dur = math.ceil(phase.transfer_orbits * period / config.gnc_period_s) * config.gnc_period_s
         aim = getattr(phase, "aim_point_correction", True)
-        p = plan(target, method, duration_s=dur, aim_point_correction=aim)
-        use_mc = midcourse and getattr(phase, "midcourse_correction", True) and method == "optimized"
+        p = plan(target, method, dur, key, aim_point_correction=aim)
+        use_mc = midcourse and getattr(phase, "midcourse_correction", True) and p is not None and p.method == "optimized"
         t_mc = _midcourse_time(p, config.gnc_period_s) if use_mc else None
         if t_mc is None:
-            s = fly(p.to_phase())
+            s = fly_plan(p, dur)
             dv, start, end = s["dv_m_s"], s["start_s"], s["end_s"]
         else:
             # Fly to the mid-course point, then re-plan the rest from the estimates: the
@@ -231,8 +266,8 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
             first = dict(kind="maneuver", duration_s=float(t_mc),
                          burns=[b for b in p.to_phase()["burns"] if b["start_s"] + b["duration_s"] <= t_mc])
             s1 = fly(first)
-            p2 = plan(target, method, duration_s=p.duration_s - t_mc, aim_point_correction=aim)
-            s2 = fly(p2.to_phase())
+            p2 = plan(target, method, p.duration_s - t_mc, key, aim_point_correction=aim)
+            s2 = fly_plan(p2, p.duration_s - t_mc)
             dv, start, end = s1["dv_m_s"] + s2["dv_m_s"], s1["start_s"], s2["end_s"]
         pos, vel = _arrival_error(sim, target, config)
         orbits = (end - start) / period + orbits_extra
@@ -252,20 +287,25 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
                      dv_deputy_hill_m_s=[float(v) for v in dep]))
             coast = math.ceil(p.coast_orbits * period / config.record_period_s) * config.record_period_s
             fly(dict(kind="coast", duration_s=coast))
-            maneuver(p.name, "separation", _next_formation(phases, k).spec(), _method(p), p,
+            maneuver(p.name, "separation", _next_formation(phases, k).spec(), _method(p), p, f"phases.{k}",
                      orbits_extra=coast / period)
         elif isinstance(p, FormationPhase):
             duration = math.ceil(p.orbits * period / config.record_period_s) * config.record_period_s
             settle_s = p.settle_orbits * period
+            # A mission that begins in a formation starts on its reference unless deputy.initial says where.
+            on_reference = k == 0 and scenario.deputy.initial is None
             if handoff is None:
-                s = fly(formation_phase(p.formation.spec(), config.e, duration, settle_s, False))
+                s = fly(formation_phase(p.formation.spec(), config.e, duration, settle_s, on_reference))
             else:
                 from formflight.fiona.handoff import fly_supervised_formation
 
                 s = fly_supervised_formation(sim, config, p.formation.spec(), duration, settle_s, fly=fly,
-                                             **handoff).as_dict()
+                                             start_on_reference=on_reference, **handoff).as_dict()
                 warnings.extend(f"{p.name}: station keeping handed a {h['saturation_ratio']:.1f}x saturated error "
                                 f"to a planned correction at t = {h['t_s']:.0f} s ({h['dv_m_s']:.4f} m/s)"
+                                + ("" if h["unreachable_miss_m"] is None else
+                                   f"; the reference was out of reach within handoff.max_transfer_orbits, flown to "
+                                   f"the nearest reachable state ({h['unreachable_miss_m']:.1f} m off)")
                                 for h in s["handoffs"])
             # settle_orbits leave the statistics; a phase with no sample after them has none (None, not NaN).
             settled = math.isfinite(s["rms_tracking_error_m"])
@@ -276,7 +316,7 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
             prev = phases[k - 1]
             a = prev.formation if isinstance(prev, FormationPhase) else b
             name = p.name or f"{a.kind.upper()} -> {b.kind.upper()}"
-            maneuver(name, "reconfiguration", b.spec(), _method(p), p)
+            maneuver(name, "reconfiguration", b.spec(), _method(p), p, f"phases.{k}")
     history, firings = sim.records()
     # The summary row each record belongs to (a separation spans three core phases).
     lookup = np.asarray(sim_phase_row, dtype=float)

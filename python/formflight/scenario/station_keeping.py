@@ -68,7 +68,9 @@ class Deputy(Strict):
     """The thrusting spacecraft."""
 
     wet_mass_kg: Real = Field(7.0, gt=0, description="Deputy mass with its propellant at the start [kg].")
-    initial: RelativeState | None = Field(None, description="Initial relative state; default: on the reference.")
+    initial: RelativeState | None = Field(None, description=(
+        "Initial relative state; default: on the reference (station keeping, and a mission that begins in a "
+        "formation). A mission that begins with a separation starts joined and takes none."))
 
 
 class Thruster(Strict):
@@ -379,6 +381,11 @@ class MissionScenario(SpacecraftScenario):
 
     def problems(self, path: str) -> Iterator[Problem]:
         yield from super().problems(path)
+        if self.deputy.initial is not None and isinstance(self.phases[0], SeparationPhase):
+            # Both spacecraft sit at the chief until the springs part them.
+            yield Problem(join(path, "deputy.initial"), "a relative state",
+                          "none when phases.0 is a separation (the mission starts joined); a start off the "
+                          "chief needs a formation as the first phase")
         for i, ph in enumerate(self.phases):
             p = f"phases.{i}"
             if isinstance(ph, SeparationPhase) and i != 0:

@@ -92,7 +92,8 @@ impl MissionConfig {
     }
 
     /// The simulation the mission flies: both spacecraft at the chief's start (the
-    /// separation parts them), outages drawn over the formation phases and a margin.
+    /// separation parts them) or, when it begins in a formation, the deputy at
+    /// `deputy.initial`; outages drawn over the formation phases and a margin.
     pub fn build(&self, inputs: &RunInputs) -> FfResult<FormationSim> {
         if self.phases.is_empty() {
             return Err(FfError::invalid("phases", "[]", "at least one phase"));
@@ -119,8 +120,15 @@ impl MissionConfig {
             }
         }
         let mut sc = self.spacecraft.clone();
-        // The mission starts joined: deputy.initial is a station-keeping key.
-        sc.deputy.initial = None;
+        // A mission that begins with a separation starts joined (the scenario layer refuses
+        // deputy.initial there); one that begins in a formation starts at deputy.initial, or
+        // at the chief to be placed on the reference by its first phase.
+        if matches!(
+            self.phases.first(),
+            Some(MissionPhaseTable::Separation { .. })
+        ) {
+            sc.deputy.initial = None;
+        }
         let period = sc.chief.period_s();
         let formation_orbits: u32 = self
             .phases
