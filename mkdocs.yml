@@ -84,6 +84,7 @@ nav:
       - models/sun_moon_ephemerides.md
       - models/third_body.md
       - models/thruster.md
+      - models/thruster_nozzles.md
       - models/time_scales.md
       - models/tle_start.md
       - models/truth_and_onboard_models.md

@@ -25,6 +25,8 @@ pub enum Component {
     GnssSignalInSpace = 8,
     GnssNavigationInputs = 9,
     AttitudeKnowledge = 10,
+    ThrusterBias = 11,
+    ImpulseBits = 12,
 }
 
 fn splitmix(mut z: u64) -> u64 {

@@ -190,6 +190,7 @@ impl PyFormationConfig {
                 formflight_core::actuators::attitude::DEFAULT_INITIAL_AXIS_HILL,
             ),
             attitude_dynamics: None,
+            thruster_set: None,
             attitude_prediction: self.attitude_prediction,
             lqr: Lqr::from_row_major(&self.lqr_gain).map_err(to_py_err)?,
             record_period_s: self.record_period_s,

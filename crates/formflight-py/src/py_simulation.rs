@@ -111,6 +111,11 @@ impl PySimulation {
         self.sim().axis_eci().as_slice().to_pyarray(py)
     }
 
+    /// The largest wheel momentum so far, of any wheel [N m s] (None: kinematic attitude).
+    fn wheel_momentum_peak_n_m_s(&self) -> Option<f64> {
+        self.sim().wheel_momentum_peak_n_m_s()
+    }
+
     /// Deputy mass [kg] and the dV delivered so far [m/s].
     fn mass_kg(&self) -> f64 {
         self.sim().thruster.mass_kg

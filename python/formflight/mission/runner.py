@@ -46,6 +46,8 @@ class MissionResult:
     simulation_cpu_s: float = float("nan")
     optimization_cpu_s: float = float("nan")
     warnings: list = field(default_factory=list)
+    # The largest momentum any reaction wheel held [N m s]; None with the kinematic attitude.
+    wheel_momentum_peak_n_m_s: float | None = None
 
     def summary(self) -> dict:
         """The run's summary (``summary.json``): per-phase rows with the paper's Table 1
@@ -75,6 +77,7 @@ class MissionResult:
             "optimization_time_s": self.optimization_time_s,
             "simulation_cpu_s": self.simulation_cpu_s,
             "optimization_cpu_s": self.optimization_cpu_s,
+            "wheel_momentum_peak_n_m_s": self.wheel_momentum_peak_n_m_s,
             "warnings": self.warnings,
         }
 
@@ -328,7 +331,14 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
         warnings.append(f"total dV {total:.3f} m/s exceeds the dV budget {budget:.3f} m/s")
     if float(sim.mass_kg()) <= config.wet_mass_kg - config.propellant_kg + 1e-9:
         warnings.append("the deputy ran out of propellant: thrusting stopped before the mission ended")
+    wheel_peak = sim.wheel_momentum_peak_n_m_s()
+    wheel_max = scenario.attitude.dynamics.wheel_momentum_max_n_m_s
+    if wheel_peak is not None and wheel_peak >= (1.0 - 1e-6) * wheel_max:
+        warnings.append(f"a reaction wheel saturated ({wheel_max:g} N m s, "
+                        "attitude.dynamics.wheel_momentum_max_n_m_s): the nozzles' torque about the centre of "
+                        "mass was more than the wheels hold (thruster.nozzles)")
     return MissionResult(scenario=scenario, seed=int(seed), config=config, phases=rows, history=history, firings=firings,
                          total_dv_m_s=total, propellant_used_kg=config.wet_mass_kg - float(sim.mass_kg()),
                          dv_budget_m_s=budget, wall_time_s=t_sim, optimization_time_s=t_opt, plans=plans,
-                         warnings=warnings, simulation_cpu_s=c_sim, optimization_cpu_s=c_opt)
+                         warnings=warnings, simulation_cpu_s=c_sim, optimization_cpu_s=c_opt,
+                         wheel_momentum_peak_n_m_s=wheel_peak)

@@ -73,6 +73,26 @@ class Deputy(Strict):
         "formation). A mission that begins with a separation starts joined and takes none."))
 
 
+class Nozzles(Strict):
+    """The nozzles behind the thrust (docs/models/thruster_nozzles.md)."""
+
+    layout: Literal["ideal", "single", "cruciform"] = Field("ideal", description=(
+        "ideal: one error-free nozzle on the thrust axis; single: one nozzle with the errors below; cruciform: "
+        "CNAPS's four, each a quarter of thruster.thrust_n, at +-arm_m along body y and z."))
+    arm_m: Real = Field(0.07, ge=0, le=1, description="Distance of each cruciform nozzle from the face centre [m].")
+    face_offset_m: Real = Field(0.1, ge=0, le=1, description="Distance of the thrust face from the body centre [m].")
+    com_offset_body_m: RealTriple = Field([0.0, 0.0, 0.0], description=(
+        "Centre of mass from the body centre, body frame (x the thrust axis, z the antenna) [m]."))
+    bias_sigma_frac: Real = Field(0.0, ge=0, le=0.5, description="1-sigma magnitude bias of each nozzle, drawn per run [-].")
+    misalignment_sigma_deg: Real = Field(0.0, ge=0, le=10, description=(
+        "1-sigma misalignment of each nozzle per transverse axis, drawn per run [deg]."))
+    impulse_bit_sigma_n_s: Real = Field(0.0, ge=0, le=1, description=(
+        "1-sigma impulse error of each nozzle's pulse, whatever its length (relative error grows as 1/on-time) [N s]."))
+    off_pulsing: bool = Field(True, description="Cruciform: shorten nozzles' pulses so the thrust passes the centre of mass.")
+    calibration_residual_frac: Real = Field(1.0, ge=0, le=1, description=(
+        "Fraction of each nozzle's bias and misalignment its calibration leaves unknown (1: uncalibrated) [-]."))
+
+
 class Thruster(Strict):
     """Constant-thrust cold-gas thruster fired by pulse-width modulation."""
 
@@ -83,6 +103,7 @@ class Thruster(Strict):
         "Propellant on board at the start [kg]; the default gives the paper's 14.22 m/s on 7 kg at Isp 35 s."))
     magnitude_error_sigma_frac: Real = Field(0.01, ge=0, le=1, description="1-sigma thrust magnitude error [fraction of thrust].")
     direction_error_sigma_deg: Real = Field(0.5, ge=0, le=90, description="1-sigma thrust direction error [deg].")
+    nozzles: Nozzles = Field(default_factory=Nozzles)
 
 
 class Gnc(Strict):
@@ -407,6 +428,6 @@ class MissionScenario(SpacecraftScenario):
         return n
 
 
-__all__ = ["StationKeepingScenario", "MissionScenario", "Formation", "Thruster", "Gnc", "Attitude",
+__all__ = ["StationKeepingScenario", "MissionScenario", "Formation", "Thruster", "Nozzles", "Gnc", "Attitude",
            "Lqr", "Navigation", "Gps", "Ekf", "Deputy", "SeparationPhase", "FormationPhase",
            "ReconfigurationPhase", "PWM_STABILITY_LIMIT_S"]

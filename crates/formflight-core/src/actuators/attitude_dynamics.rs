@@ -147,6 +147,9 @@ pub struct RigidBodyAttitude {
     /// Body rate [rad/s] and wheel momentum [N m s], body frame.
     pub rate_body_rad_s: Vec3,
     pub wheel_momentum_body: Vec3,
+    /// Torque on the body from outside the wheels (the nozzles about the centre of mass),
+    /// body frame, held over each `advance` [N m].
+    pub external_torque_body_n_m: Vec3,
     /// Knowledge error: the estimate is the truth turned by this rotation vector (body) [rad].
     pub knowledge_error_body: Vec3,
     /// The knowledge error as a rotation (kept with `knowledge_error_body`).
@@ -179,6 +182,7 @@ impl RigidBodyAttitude {
             q_eci_from_body: target_attitude(axis_eci, zenith_eci, None),
             rate_body_rad_s: Vec3::zeros(),
             wheel_momentum_body: Vec3::zeros(),
+            external_torque_body_n_m: Vec3::zeros(),
             knowledge_error_body: k,
             knowledge_rotation: UnitQuaternion::from_scaled_axis(k),
             rng,
@@ -202,6 +206,11 @@ impl RigidBodyAttitude {
     /// The thrust axis the flight software believes it has (ECI unit vector).
     pub fn estimated_axis_eci(&self) -> Vec3 {
         self.estimate() * Vec3::x()
+    }
+
+    /// The attitude the flight software believes it has (ECI from body).
+    pub fn estimated_q_eci_from_body(&self) -> UnitQuaternion<f64> {
+        self.estimate()
     }
 
     /// Total angular momentum, ECI [N m s] (conserved without external torque).
@@ -257,12 +266,12 @@ impl RigidBodyAttitude {
         tau: &Vec3,
     ) -> (Quaternion<f64>, Vec3, Vec3) {
         let j = &self.settings.inertia_kg_m2;
-        let dw = self.inertia_inv * (tau - w.cross(&(j * w + h)));
+        let dw = self.inertia_inv * (tau + self.external_torque_body_n_m - w.cross(&(j * w + h)));
         let dq = q * Quaternion::from_imag(*w) * 0.5;
         (dq, dw, -tau)
     }
 
-    /// Integrate the torque-free-except-wheels dynamics by `h_s` under `tau` (RK4).
+    /// Integrate the dynamics by `h_s` under the wheel torque `tau` and the external torque (RK4).
     fn rk4(&mut self, h_s: f64, tau: &Vec3) {
         let (q0, w0, m0) = (
             self.q_eci_from_body.into_inner(),
@@ -319,4 +328,4 @@ impl RigidBodyAttitude {
 
 #[cfg(test)]
 #[path = "attitude_dynamics_tests.rs"]
-mod tests;
+pub(crate) mod tests;

@@ -4,7 +4,7 @@ use crate::nav::antenna_lock::antenna_off_zenith_rad;
 use crate::rng::stream;
 
 /// A 7 kg, 20 cm cube: J = m a^2 / 6 = 0.0467 kg m^2 about every axis.
-fn settings() -> AttitudeDynamicsSettings {
+pub(crate) fn settings() -> AttitudeDynamicsSettings {
     AttitudeDynamicsSettings {
         inertia_kg_m2: Mat3::identity() * (7.0 * 0.2 * 0.2 / 6.0),
         wheel_torque_max_n_m: 2e-3,
@@ -190,4 +190,29 @@ fn a_full_wheel_stops_taking_momentum_and_nothing_is_created() {
     assert!(peak <= 2.5e-3 * (1.0 + 1e-9), "{peak}");
     let dh = (a.angular_momentum_eci() - h0).norm() / h0.norm();
     assert!(dh < 1e-8, "{dh}");
+}
+
+#[test]
+fn an_external_torque_held_by_the_controller_goes_into_the_wheels() {
+    // The nozzles' torque about the centre of mass is the only external torque: the total
+    // angular momentum grows by its time integral (dH/dt = tau, inertial), and with the
+    // attitude held the body stays near rest, so the wheels take it all.
+    let mut a = RigidBodyAttitude::new(settings(), &Vec3::y(), &zenith(), stream(1, 0, 9)).unwrap();
+    let tau = Vec3::new(2e-6, -5e-6, 1e-6);
+    a.external_torque_body_n_m = tau;
+    let q0 = a.q_eci_from_body;
+    let h0 = a.angular_momentum_eci();
+    let t_s = 600.0;
+    for _ in 0..60 {
+        a.advance(10.0, &Vec3::y(), &zenith());
+    }
+    let gained = a.angular_momentum_eci() - h0;
+    let want = q0 * (tau * t_s);
+    assert!(
+        (gained - want).norm() / want.norm() < 1e-3,
+        "{gained} {want}"
+    );
+    assert!((a.wheel_momentum_body - tau * t_s).norm() / (tau * t_s).norm() < 1e-2);
+    // The steady pointing error of a PD loop under a constant torque stays small.
+    assert!(angle_between(&a.axis_eci(), &Vec3::y()) < 1e-3);
 }

@@ -192,6 +192,7 @@ impl SpacecraftConfig {
             firing_tolerance_rad: a.firing_tolerance_deg.to_radians(),
             initial_axis_hill: crate::Vec3::from(a.initial_thrust_axis_hill),
             attitude_dynamics: a.dynamics_settings(),
+            thruster_set: t.nozzle_settings(),
             attitude_prediction: a.prediction,
             lqr: Lqr::from_row_major(&inputs.lqr_gain)?,
             record_period_s: g.record_period_s(),

@@ -8,6 +8,7 @@ pub mod chief;
 pub mod formation;
 pub mod mission;
 pub mod spacecraft;
+pub mod thruster_nozzles_config;
 pub mod truth;
 
 pub use formation::{RunInputs, StationKeepingConfig};

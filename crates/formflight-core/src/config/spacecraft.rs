@@ -71,6 +71,8 @@ pub struct Thruster {
     pub propellant_kg: f64,
     pub magnitude_error_sigma_frac: f64,
     pub direction_error_sigma_deg: f64,
+    #[serde(default)]
+    pub nozzles: super::thruster_nozzles_config::Nozzles,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -375,6 +377,9 @@ impl SpacecraftConfig {
         }
         // Checked whatever the model, so a file's table is right before it is switched on.
         if let Err(e) = self.attitude.rigid_body().validate() {
+            out.push(e);
+        }
+        if let Some(Err(e)) = self.thruster.nozzle_settings().map(|n| n.validate()) {
             out.push(e);
         }
         let horizon = self.attitude.horizon_s;

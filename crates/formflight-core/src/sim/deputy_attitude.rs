@@ -41,13 +41,19 @@ impl FormationSim {
         let before = b.axis_eci();
         b.advance(dt_s, &self.slew.target_eci, &zenith);
         let after = b.axis_eci();
+        self.wheel_peak_n_m_s = self.wheel_peak_n_m_s.max(b.wheel_momentum_body.abs().max());
         self.slew.axis_eci = after;
         if let Some(fi) = self.firing.as_mut() {
             if let Some(turn) = UnitQuaternion::rotation_between(&before, &after) {
                 fi.direction_eci = turn * fi.direction_eci;
             }
-            fi.nominal_dir_eci = b.estimated_axis_eci();
+            fi.nominal_dir_eci = b.estimated_q_eci_from_body() * fi.known_dir_body;
         }
+    }
+
+    /// The largest wheel momentum so far, of any wheel [N m s] (None: kinematic attitude).
+    pub fn wheel_momentum_peak_n_m_s(&self) -> Option<f64> {
+        self.body.as_ref().map(|_| self.wheel_peak_n_m_s)
     }
 
     /// Put the rigid body at rest with its true axis on the slew target (a plan's

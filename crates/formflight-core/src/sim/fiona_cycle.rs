@@ -123,7 +123,7 @@ impl FionaCycle {
         if in_period >= window && sim.firing.is_none() && sim.axis_on_target(tolerance) {
             if let Some((t_on, u)) = self.waiting.take() {
                 let left_s = s_from_ticks(self.schedule.pwm.period - in_period);
-                sim.start_firing(t_on.min(left_s), &u);
+                sim.start_firing(t_on, left_s, &u);
             }
         }
         Ok(())
@@ -142,26 +142,29 @@ impl FormationSim {
         }
     }
 
-    /// Start a firing now for `on_time` along the current axis (with errors), limited by
-    /// the propellant left.
-    fn start_firing(&mut self, on_time: f64, cmd_hill: &Vec3) {
-        let f = self
-            .thruster
-            .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
-        let dur = on_time.min(self.thruster.burn_time_left_s(f.magnitude_factor));
+    /// Start a firing now for `on_time` along the current axis (with errors), at most
+    /// `max_s` [s] and limited by the propellant left.
+    fn start_firing(&mut self, on_time: f64, max_s: f64, cmd_hill: &Vec3) {
+        let f = self.draw_thrust(on_time);
+        let dur = f
+            .on_time_s
+            .min(max_s)
+            .min(self.thruster.burn_time_left_s(f.magnitude_factor));
         if dur <= 0.0 {
             return;
         }
         let t = self.t_s();
-        let nominal = self.known_axis_eci();
         self.firing = Some(ActiveFiring {
             start_s: t,
             end_s: t + dur,
             magnitude_factor: f.magnitude_factor,
             direction_eci: f.direction_eci,
             direction_hill: None,
-            nominal_dir_eci: nominal,
+            nominal_dir_eci: f.known_dir_eci,
             axis_hill: None,
+            known_factor: f.known_factor,
+            known_dir_body: f.known_dir_body,
+            torque_body_n_m: f.torque_body_n_m,
         });
         FiringRow {
             t_start_s: t,
@@ -185,11 +188,9 @@ impl FormationSim {
         if self.body.is_none() {
             self.slew.axis_eci = self.slew.target_eci;
         }
-        let f = self
-            .thruster
-            .draw_firing(&self.slew.axis_eci, &mut self.thrust_rng);
-        let dur = b
-            .duration_s
+        let f = self.draw_thrust(b.duration_s);
+        let dur = f
+            .on_time_s
             .min(max_s)
             .min(self.thruster.burn_time_left_s(f.magnitude_factor));
         if dur <= 0.0 {
@@ -207,7 +208,7 @@ impl FormationSim {
             // chief's frame; the filter is told the estimated axis.
             (
                 f.direction_eci,
-                self.known_axis_eci(),
+                f.known_dir_eci,
                 b.direction_hill.normalize(),
             )
         } else {
@@ -226,6 +227,9 @@ impl FormationSim {
             direction_hill: Some(dir_hill),
             nominal_dir_eci: nominal,
             axis_hill: Some(axis_hill),
+            known_factor: f.known_factor,
+            known_dir_body: f.known_dir_body,
+            torque_body_n_m: f.torque_body_n_m,
         });
         FiringRow {
             t_start_s: ts,

@@ -34,6 +34,8 @@ pub struct FormationConfig {
     pub initial_axis_hill: crate::Vec3,
     /// Rigid-body attitude with wheels (None: the kinematic slew at `slew_rate_rad_s`).
     pub attitude_dynamics: Option<crate::actuators::attitude_dynamics::AttitudeDynamicsSettings>,
+    /// The nozzles behind the thrust (None: one ideal nozzle on the thrust axis).
+    pub thruster_set: Option<crate::actuators::thruster_set::ThrusterSetSettings>,
     /// Attitude prediction (section 6.1): on, or compute at the period start and thrust late.
     pub attitude_prediction: bool,
     pub lqr: Lqr,
@@ -66,6 +68,9 @@ impl FormationConfig {
         }
         if let Some(d) = &self.attitude_dynamics {
             d.validate()?;
+        }
+        if let Some(t) = &self.thruster_set {
+            t.validate()?;
         }
         require_positive("record_period_s", self.record_period_s)?;
         self.pwm.validate()?;

@@ -13,8 +13,9 @@ use super::formation_config::{
 use super::formation_history::{FiringRow, HistoryRow};
 use super::recorder::Recorder;
 use super::ticks::{s_from_ticks, ticks_from_s, ticks_nearest, RateGroup};
-use super::truth_stepping::{pair_bodies, PairTruthRhs};
+use super::truth_stepping::{pair_bodies, PairRhs, PairTruthRhs, State12};
 use crate::actuators::attitude_dynamics::RigidBodyAttitude;
+use crate::actuators::thruster_set::ThrusterSet;
 use crate::actuators::{SlewModel, Thruster};
 use crate::control::saturation::validate_handoff_ratio;
 use crate::dynamics::SlowForceSampler;
@@ -28,10 +29,7 @@ use crate::propagation::impact_floor_radius_m;
 use crate::rng::{stream, Component};
 use crate::stop_rule::StopRule;
 use crate::{State6, Vec3};
-use nalgebra::SVector;
 use rand_pcg::Pcg64Mcg;
-
-type State12 = SVector<f64, 12>;
 
 /// A firing under way.
 #[derive(Debug, Clone, Copy)]
@@ -49,27 +47,12 @@ pub(super) struct ActiveFiring {
     /// Maneuver burns: the thrust axis held in the Hill frame (without the thruster's
     /// errors), the direction the attitude system knows it thrusts along.
     pub(super) axis_hill: Option<Vec3>,
-}
-
-/// Chief and deputy stacked in one 12-state, the deputy with a constant thrust
-/// acceleration; a struct rather than a closure so RK4 inlines the force model.
-struct PairRhs<'a> {
-    model: &'a crate::dynamics::ForceModel,
-    u_deputy: Vec3,
-}
-
-impl crate::integrators::rk4::Rhs<12> for PairRhs<'_> {
-    #[inline(always)]
-    fn eval(&self, _t: f64, x: &State12) -> State12 {
-        let c = x.fixed_rows::<6>(0).into_owned();
-        let d = x.fixed_rows::<6>(6).into_owned();
-        let dc = self.model.derivative(&c, &Vec3::zeros());
-        let dd = self.model.derivative(&d, &self.u_deputy);
-        let mut out = State12::zeros();
-        out.fixed_rows_mut::<6>(0).copy_from(&dc);
-        out.fixed_rows_mut::<6>(6).copy_from(&dd);
-        out
-    }
+    /// The thrust the flight software expects over the nominal (off-pulsing, calibration),
+    /// and its direction in the body frame (+x for nominal nozzles).
+    pub(super) known_factor: f64,
+    pub(super) known_dir_body: Vec3,
+    /// Torque of the nozzles about the centre of mass, body frame [N m].
+    pub(super) torque_body_n_m: Vec3,
 }
 
 pub struct FormationSim {
@@ -87,8 +70,12 @@ pub struct FormationSim {
     /// Rigid-body attitude (None: kinematic); `slew.axis_eci` then follows its true axis
     /// and `slew.target_eci` is its command.
     pub(super) body: Option<RigidBodyAttitude>,
+    pub(super) wheel_peak_n_m_s: f64,
     pub(super) nav: Box<dyn Navigator>,
     pub(super) thrust_rng: Pcg64Mcg,
+    /// The nozzles behind the thrust (None: one ideal nozzle on the axis).
+    pub(super) nozzles: Option<ThrusterSet>,
+    pub(super) impulse_rng: Pcg64Mcg,
     /// One row per record tick, columns of [`HistoryRow`].
     pub history: Recorder,
     /// One row per firing, columns of [`FiringRow`].
@@ -162,6 +149,12 @@ impl FormationSim {
         };
         let last_nav = nav.update(0.0, &chief0, &deputy0, &[]);
         let thrust_rng = stream(cfg.seed, cfg.run, Component::ThrustErrors as u64);
+        let mut bias_rng = stream(cfg.seed, cfg.run, Component::ThrusterBias as u64);
+        let nozzles = match &cfg.thruster_set {
+            Some(t) => Some(ThrusterSet::new(t.clone(), &mut bias_rng)?),
+            None => None,
+        };
+        let impulse_rng = stream(cfg.seed, cfg.run, Component::ImpulseBits as u64);
         let truth_samplers = cfg.truth_world.as_ref().and_then(|w| {
             let s = w.forces.sampler()?;
             Some([s.clone(), s])
@@ -178,8 +171,11 @@ impl FormationSim {
             thruster,
             slew,
             body,
+            wheel_peak_n_m_s: 0.0,
             nav,
             thrust_rng,
+            nozzles,
+            impulse_rng,
             history: HistoryRow::recorder(),
             firings: FiringRow::recorder(),
             firing: None,
@@ -373,12 +369,15 @@ impl FormationSim {
         }
         self.chief = x.fixed_rows::<6>(0).into_owned();
         self.deputy = x.fixed_rows::<6>(6).into_owned();
+        let mut torque_avg = Vec3::zeros();
         if let Some(fi) = self.firing {
             let a = on_start.max(t0);
             let b = on_end.min(t1);
             if b > a {
-                let nominal =
-                    fi.nominal_dir_eci * (self.cfg.thruster.thrust_n / self.thruster.mass_kg);
+                // The rigid body steps once per truth step: the firing's torque averaged over it.
+                torque_avg = fi.torque_body_n_m * ((b - a) / (t1 - t0));
+                let nominal = fi.nominal_dir_eci
+                    * (self.cfg.thruster.thrust_n * fi.known_factor / self.thruster.mass_kg);
                 self.thruster.consume(b - a, fi.magnitude_factor);
                 self.pending_burns.push(KnownBurn {
                     start_s: a,
@@ -391,8 +390,9 @@ impl FormationSim {
                 self.firing = None;
             }
         }
-        if self.body.is_some() {
-            // The attitude loop runs through firings too.
+        if let Some(b) = self.body.as_mut() {
+            // The attitude loop runs through firings too; the wheels take the nozzles' torque.
+            b.external_torque_body_n_m = torque_avg;
             self.advance_body(t1 - t0);
         } else if self.firing.is_none() {
             // The axis is free to slew after a firing that ends inside the step.

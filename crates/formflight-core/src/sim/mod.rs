@@ -1,6 +1,7 @@
 //! Simulations: the multi-rate scheduler, recorders and the formation simulation.
 
 mod deputy_attitude;
+mod deputy_thrust;
 pub mod fiona_cycle;
 pub mod formation_config;
 pub mod formation_history;

@@ -1,4 +1,5 @@
-//! The formation's truth stepping under a `TruthWorld`: both spacecraft under the full
+//! The formation's truth stepping: both spacecraft under the onboard-equal model, or under
+//! a `TruthWorld`: both spacecraft under the full
 //! truth forces at their own attitude and mass, the Earth orientation and the Sun and Moon
 //! taken once per evaluation for both.
 //!
@@ -10,8 +11,30 @@ use crate::dynamics::{SlowForceSampler, SpacecraftBody, StepSurface, TruthWorld}
 use crate::frames::hill::hill_from_eci;
 use crate::integrators::rk4::Rhs;
 use crate::{Mat3, State6, Vec3};
+use nalgebra::SVector;
 
-type State12 = nalgebra::SVector<f64, 12>;
+pub(super) type State12 = SVector<f64, 12>;
+
+/// Chief and deputy stacked in one 12-state, the deputy with a constant thrust
+/// acceleration; a struct rather than a closure so RK4 inlines the force model.
+pub(super) struct PairRhs<'a> {
+    pub(super) model: &'a crate::dynamics::ForceModel,
+    pub(super) u_deputy: Vec3,
+}
+
+impl Rhs<12> for PairRhs<'_> {
+    #[inline(always)]
+    fn eval(&self, _t: f64, x: &State12) -> State12 {
+        let c = x.fixed_rows::<6>(0).into_owned();
+        let d = x.fixed_rows::<6>(6).into_owned();
+        let dc = self.model.derivative(&c, &Vec3::zeros());
+        let dd = self.model.derivative(&d, &self.u_deputy);
+        let mut out = State12::zeros();
+        out.fixed_rows_mut::<6>(0).copy_from(&dc);
+        out.fixed_rows_mut::<6>(6).copy_from(&dd);
+        out
+    }
+}
 
 /// Chief and deputy stacked in one 12-state under the truth world, the deputy with a
 /// constant thrust acceleration; with `slow` (multirate truth) the slow forces come from
