@@ -1,8 +1,9 @@
 """3D clusters of 6 and 12 satellites over 20 seeds each (the paper's field guidance):
-formed, never inside the keep-out, and each satellite's dV against its own two-impulse
-yardstick, the best Lambert transfer to where it formed, stored in
+never inside the keep-out, and each satellite's dV against its own two-impulse
+yardstick, the best Lambert transfer to where it ended, stored in
 validation/cluster_3d/lambert_yardstick.json (lamberthub's Izzo solver, closed-form
-circular orbits; its script beside it)."""
+circular orbits; its script beside it). Whether these runs formed, and how close their
+nearest neighbours come to the spacing: tests/test_cluster_3d.py (the same runs)."""
 
 from __future__ import annotations
 
@@ -34,18 +35,16 @@ def campaign(request):
     return n, [(run, run_cluster(campaign_scenario(n), run["seed"])) for run in YARDSTICK["campaigns"][str(n)]]
 
 
-def test_every_seed_forms_without_a_keep_out_violation(campaign):
+def test_every_seed_ends_without_a_keep_out_violation(campaign):
     n, runs = campaign
     assert len(runs) == 20
     for run, res in runs:
         assert res.error is None
         assert res.min_distance_m > res.keep_out_m, (run["seed"], res.min_distance_m)
-        nn = res.nearest_neighbour_distances()[-1]
-        assert np.all(np.abs(nn / res.spacing_m - 1.0) < 0.10), (run["seed"], nn)
 
 
 def test_yardstick_belongs_to_these_runs(campaign):
-    # The stored transfers start where these runs start and end where they formed.
+    # The stored transfers start where these runs start and end where they ended.
     n, runs = campaign
     for run, res in runs:
         starts = np.array([s["start_eci"] for s in run["satellites"]])
