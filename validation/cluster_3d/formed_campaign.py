@@ -15,8 +15,10 @@ max_step_m 20 km). For every run it records, at the end and over the last 5000 s
   when every chaser sits at its peak, up to the guidance loop's lag (`loop_lag_m`).
 
 Writes formed_campaign_<label>.json beside this file. Run with the formflight to measure
-(label: the nalgebra it was built with; about 1 minute for 100 seeds):
+(label: the nalgebra it was built with; about 1 minute for 100 seeds), then print the
+table of docs/models/cluster_navigation.md from the stored files:
     python validation/cluster_3d/formed_campaign.py --label nalgebra-0.35 --seeds 100
+    python validation/cluster_3d/formed_campaign.py --summarize
 """
 
 from __future__ import annotations
@@ -38,8 +40,8 @@ REPLAN_S, T_F_S = 30.0, 200.0  # the scenario defaults: re-planning period, CW t
 WINDOW_S = 5000.0  # the end window over which settling is judged
 LINK = 1.2  # satellites closer than LINK * d count as neighbours
 # A chaser is at its fixed point when it lies within its loop lag plus this of its field
-# peak. The sensor noise scatters that residual by +-17 m (1st-99th percentile of the 2200
-# chasers of formed_campaign_*.json); a chaser moving between places is 100-360 m off.
+# peak. The sensor noise scatters that residual by -14/+17 m (1st-99th percentile of the
+# 1600 chasers per build in formed_campaign_*.json); one moving between places is 60-360 m off.
 FIXED_POINT_TOL_M = 50.0
 
 
@@ -165,11 +167,37 @@ def formed_metrics(res) -> dict:
     }
 
 
+def summarize() -> None:
+    """Print the table of docs/models/cluster_navigation.md ("3D clusters") from the JSON files."""
+    for path in sorted(HERE.glob("formed_campaign_*.json")):
+        data = json.loads(path.read_text())
+        for n_sat, runs in data["campaigns"].items():
+            nn = np.array([r["nn_error_end"] for r in runs])
+            win = np.array([r["nn_error_window_max"] for r in runs])
+            fixed = np.array([r["fixed_point"] for r in runs])
+            resid = np.concatenate([np.subtract(r["peak_offset_end_m"], r["loop_lag_end_m"]) for r in runs])
+            moving = sum(r["shape_change_window_m"] > 100.0 for r in runs)
+            pct = np.percentile(100 * nn, [50, 90, 100])
+            print(f"| {data['label']} | {n_sat} | {sum(r['formed'] for r in runs)} of {len(runs)} "
+                  f"| {pct[0]:.1f} / {pct[1]:.1f} / {pct[2]:.1f} % | {np.sum(nn >= 0.1)} | {np.sum(win >= 0.1)} "
+                  f"({100 * win.max():.1f} %) | {100 * nn[fixed].max():.1f} % | {moving} "
+                  f"| {np.percentile(resid, 1):.0f} / {np.percentile(resid, 99):.0f} m "
+                  f"| {min(r['min_distance_m'] for r in runs):.0f} m |")
+            print("   not at their fixed point:", [(r["seed"], round(max(r["peak_offset_end_m"]))) for r in runs
+                                                  if not r["fixed_point"]])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--label", required=True, help="what the measured formflight was built with")
+    ap.add_argument("--label", help="what the measured formflight was built with")
     ap.add_argument("--seeds", type=int, default=100)
+    ap.add_argument("--summarize", action="store_true", help="print the docs' table from the stored files")
     args = ap.parse_args()
+    if args.summarize:
+        summarize()
+        return
+    if not args.label:
+        ap.error("--label is needed to measure")
     from formflight.cluster import run_cluster
 
     out = {"source": __doc__.splitlines()[0], "label": args.label, "window_s": WINDOW_S, "link": LINK,
