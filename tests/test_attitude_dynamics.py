@@ -63,3 +63,26 @@ def test_bad_rigid_body_is_refused_by_key(update, field):
     data["attitude"]["dynamics"].update(update)
     with pytest.raises(ValueError, match=field.replace(".", r"\.")):
         type(sc).model_validate(data)
+
+
+def test_tip_off_rates_are_damped_into_the_wheels_and_refused_without_the_rigid_body():
+    # The springs leave the deputy tumbling at (2, -3, 1.5) deg/s: the wheels take its
+    # momentum J w0 (0.0467 kg m^2 x 0.071 rad/s = 3.3 mN m s over the three axes, at
+    # most 2.4 mN m s on one), and the stop maneuver flies as without it.
+    from formflight.mission import run_mission
+    from formflight.scenario import ScenarioError, validate_scenario
+
+    def mission(rate, model="dynamics"):
+        return validate_scenario({"kind": "mission", "attitude": {"model": model},
+                                  "phases": [{"kind": "separation", "tip_off_rate_deg_s": rate},
+                                             {"kind": "formation", "orbits": 2}]})
+    still = run_mission(mission([0.0, 0.0, 0.0]), seed=0)
+    tumbling = run_mission(mission([2.0, -3.0, 1.5]), seed=0)
+    j = 7.0 * 0.2 ** 2 / 6.0
+    w0 = np.radians([2.0, -3.0, 1.5])
+    assert tumbling.wheel_momentum_peak_n_m_s >= j * np.abs(w0).max() * 0.99
+    assert tumbling.wheel_momentum_peak_n_m_s <= still.wheel_momentum_peak_n_m_s + j * np.linalg.norm(w0)
+    assert tumbling.phases[0]["overshoot_m"] == pytest.approx(still.phases[0]["overshoot_m"], abs=0.1)
+    assert not tumbling.warnings
+    with pytest.raises(ScenarioError, match=r"phases\.0\.tip_off_rate_deg_s"):
+        mission([1.0, 0.0, 0.0], model="kinematic")

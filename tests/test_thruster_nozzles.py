@@ -57,5 +57,5 @@ def test_wheels_saturated_by_the_nozzles_torque_are_named_in_a_warning():
     att = sc.attitude.model_copy(update={"dynamics": sc.attitude.dynamics.model_copy(
         update={"wheel_momentum_max_n_m_s": 1e-3})})
     r = run_mission(sc.model_copy(update={"attitude": att}), seed=0)
-    assert any(w.startswith("a reaction wheel saturated (0.001 N m s") for w in r.warnings), r.warnings
+    assert any(w.startswith("a reaction wheel saturated (0.001 N m s") and "thruster.nozzles" in w for w in r.warnings), r.warnings
     assert r.wheel_momentum_peak_n_m_s == pytest.approx(1e-3, rel=1e-6)

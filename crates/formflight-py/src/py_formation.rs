@@ -254,6 +254,10 @@ pub fn parse_phases(list: &Bound<'_, PyList>) -> PyResult<Vec<Phase>> {
             "separation" => Phase::Separation {
                 dv_chief_hill: vec3(get(d, "dv_chief_hill_m_s", &ctx)?),
                 dv_deputy_hill: vec3(get(d, "dv_deputy_hill_m_s", &ctx)?),
+                tip_off_rate_body_rad_s: match d.get_item("tip_off_rate_body_rad_s")? {
+                    Some(v) => vec3(v.extract()?),
+                    None => Vec3::zeros(),
+                },
             },
             "coast" => Phase::Coast { duration_s: get(d, "duration_s", &ctx)? },
             "station_keeping" => {

@@ -287,7 +287,8 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
             _, dep = separation_impulses(p.dv_each_m_s, p.along_track_m_s, p.radial_tilt_deg)
             dep[2] = -dep[2]
             fly(dict(kind="separation", dv_chief_hill_m_s=[float(v) for v in -dep],
-                     dv_deputy_hill_m_s=[float(v) for v in dep]))
+                     dv_deputy_hill_m_s=[float(v) for v in dep],
+                     tip_off_rate_body_rad_s=[math.radians(float(v)) for v in p.tip_off_rate_deg_s]))
             coast = math.ceil(p.coast_orbits * period / config.record_period_s) * config.record_period_s
             fly(dict(kind="coast", duration_s=coast))
             maneuver(p.name, "separation", _next_formation(phases, k).spec(), _method(p), p, f"phases.{k}",
@@ -335,8 +336,8 @@ def run_mission(scenario: MissionScenario, seed: int = 0, *, progress=None, plan
     wheel_max = scenario.attitude.dynamics.wheel_momentum_max_n_m_s
     if wheel_peak is not None and wheel_peak >= (1.0 - 1e-6) * wheel_max:
         warnings.append(f"a reaction wheel saturated ({wheel_max:g} N m s, "
-                        "attitude.dynamics.wheel_momentum_max_n_m_s): the nozzles' torque about the centre of "
-                        "mass was more than the wheels hold (thruster.nozzles)")
+                        "attitude.dynamics.wheel_momentum_max_n_m_s): more momentum than the wheels hold came "
+                        "into the body (the separation's tip_off_rate_deg_s, the thruster.nozzles torque)")
     return MissionResult(scenario=scenario, seed=int(seed), config=config, phases=rows, history=history, firings=firings,
                          total_dv_m_s=total, propellant_used_kg=config.wet_mass_kg - float(sim.mass_kg()),
                          dv_budget_m_s=budget, wall_time_s=t_sim, optimization_time_s=t_opt, plans=plans,

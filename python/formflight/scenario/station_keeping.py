@@ -334,6 +334,9 @@ class SeparationPhase(Strict):
     radial_tilt_deg: Real = Field(0.0, ge=-90, le=90, description=(
         "Spring direction error: both impulses turned by this angle toward the radial, the deputy's "
         "toward +x Hill [deg]; a Monte Carlo disperses it with dv_each_m_s and along_track_m_s."))
+    tip_off_rate_deg_s: RealTriple = Field([0.0, 0.0, 0.0], description=(
+        "The deputy's body rates the springs leave, body frame (x the thrust axis, z the antenna) [deg/s]; "
+        "non-zero needs attitude.model = \"dynamics\", whose wheels damp them."))
     coast_orbits: Real = Field(1.0, gt=0, le=50, description="Drift before the stop maneuver [orbits].")
     transfer_orbits: Real = Field(1.0, gt=0, le=50, description="Duration of the stop maneuver [orbits].")
     optimize: bool = Field(True, description="SQP-optimized burn times (else the impulsive HCW baseline).")
@@ -409,6 +412,10 @@ class MissionScenario(SpacecraftScenario):
                           "chief needs a formation as the first phase")
         for i, ph in enumerate(self.phases):
             p = f"phases.{i}"
+            if isinstance(ph, SeparationPhase) and any(ph.tip_off_rate_deg_s) and self.attitude.model != "dynamics":
+                yield Problem(join(p, "tip_off_rate_deg_s"), list(ph.tip_off_rate_deg_s),
+                              "[0, 0, 0] under attitude.model = \"kinematic\" (the rigid body, attitude.model = "
+                              "\"dynamics\", takes body rates)")
             if isinstance(ph, SeparationPhase) and i != 0:
                 yield Problem(join(p, "kind"), ph.kind, "separation only as the first phase")
             if isinstance(ph, ReconfigurationPhase):

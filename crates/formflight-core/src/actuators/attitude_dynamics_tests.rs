@@ -216,3 +216,26 @@ fn an_external_torque_held_by_the_controller_goes_into_the_wheels() {
     // The steady pointing error of a PD loop under a constant torque stays small.
     assert!(angle_between(&a.axis_eci(), &Vec3::y()) < 1e-3);
 }
+
+#[test]
+fn tip_off_rates_are_damped_into_the_wheels() {
+    // No external torque: the body's momentum J w0 after the springs ends in the wheels
+    // once the controller has brought the body back to rest on its target (|h| = |J w0|,
+    // the total being conserved), within the wheel torque limit's time.
+    let mut a = RigidBodyAttitude::new(settings(), &Vec3::y(), &zenith(), stream(1, 0, 9)).unwrap();
+    let w0 = Vec3::new(2.0, -3.0, 1.5).map(f64::to_radians);
+    a.rate_body_rad_s = w0;
+    let h0 = a.angular_momentum_eci();
+    let j = a.settings.inertia_kg_m2;
+    for _ in 0..12 {
+        a.advance(10.0, &Vec3::y(), &zenith());
+    }
+    assert!((a.angular_momentum_eci() - h0).norm() / h0.norm() < 1e-6);
+    assert!(
+        a.rate_body_rad_s.norm() < 1e-4,
+        "{}",
+        a.rate_body_rad_s.norm()
+    );
+    assert!((a.wheel_momentum_body.norm() / (j * w0).norm() - 1.0).abs() < 1e-3);
+    assert!(angle_between(&a.axis_eci(), &Vec3::y()) < 1e-3);
+}

@@ -24,6 +24,9 @@ pub enum MissionPhaseTable {
         /// Spring direction error toward the radial [deg] (the sequencer draws the impulses).
         #[serde(default)]
         radial_tilt_deg: f64,
+        /// The deputy's body rates the springs leave, body frame [deg/s].
+        #[serde(default)]
+        tip_off_rate_deg_s: [f64; 3],
         coast_orbits: f64,
         transfer_orbits: f64,
         optimize: bool,

@@ -56,6 +56,25 @@ impl FormationSim {
         self.body.as_ref().map(|_| self.wheel_peak_n_m_s)
     }
 
+    /// The body rates a separation leaves [rad/s, body frame], added to the rigid body's;
+    /// the kinematic attitude has no rates to take them.
+    pub fn apply_tip_off(&mut self, rate_body_rad_s: &Vec3) -> crate::FfResult<()> {
+        if rate_body_rad_s.norm() == 0.0 {
+            return Ok(());
+        }
+        match self.body.as_mut() {
+            Some(b) => {
+                b.rate_body_rad_s += rate_body_rad_s;
+                Ok(())
+            }
+            None => Err(crate::FfError::invalid(
+                "tip_off_rate_deg_s",
+                format!("{:?}", rate_body_rad_s.map(f64::to_degrees).as_slice()),
+                "zero under the kinematic attitude (attitude.model = \"dynamics\" flies body rates)",
+            )),
+        }
+    }
+
     /// Put the rigid body at rest with its true axis on the slew target (a plan's
     /// evaluation starts with the attitude asked for); no effect on the kinematic model.
     pub(super) fn settle_body(&mut self) {

@@ -13,6 +13,8 @@ pub enum Phase {
     Separation {
         dv_chief_hill: Vec3,
         dv_deputy_hill: Vec3,
+        /// The deputy's body rates the springs leave, body frame [rad/s] (rigid body only).
+        tip_off_rate_body_rad_s: Vec3,
     },
     /// Free drift [s].
     Coast { duration_s: f64 },
@@ -51,14 +53,16 @@ pub fn run_phases_indexed(
             Phase::Separation {
                 dv_chief_hill,
                 dv_deputy_hill,
+                tip_off_rate_body_rad_s,
             } => {
                 let t = sim.t_s();
                 sim.apply_impulses_hill(dv_chief_hill, dv_deputy_hill);
-                Ok(SegmentSummary {
-                    start_s: t,
-                    end_s: t,
-                    ..Default::default()
-                })
+                sim.apply_tip_off(tip_off_rate_body_rad_s)
+                    .map(|()| SegmentSummary {
+                        start_s: t,
+                        end_s: t,
+                        ..Default::default()
+                    })
             }
             Phase::Coast { duration_s } => sim.coast(*duration_s),
             Phase::StationKeeping { segment, settle_s } => {
