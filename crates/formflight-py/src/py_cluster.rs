@@ -131,6 +131,12 @@ fn cluster_run<'py>(py: Python<'py>, config_json: &str, seed: u64) -> PyResult<B
     d.set_item("planned_dv_m_s", res.planned_dv_m_s.to_pyarray(py))?;
     d.set_item("replans", res.replans.clone())?;
     d.set_item("safety_vetoes", res.safety_vetoes.clone())?;
+    let arrived: Vec<f64> = res
+        .arrived_t_s
+        .iter()
+        .map(|a| a.unwrap_or(f64::NAN))
+        .collect();
+    d.set_item("arrived_t_s", arrived.to_pyarray(py))?;
     d.set_item("min_distance_m", res.min_distance_m)?;
     d.set_item("min_distance_t_s", res.min_distance_t_s)?;
     d.set_item("min_distance_pair", res.min_distance_pair)?;

@@ -29,7 +29,9 @@ class ClusterResults:
     satellites ignored by the guard; phase (K, N) guidance phase (0 gather, 1 wait,
     2 coast on a planned arc, 3 field); planned_dv_m_s (N,) each planned rendezvous'
     two-impulse cost; replans (N,) (hold: corrections); safety_vetoes (N,) hold corrections
-    the collision-risk check refused; min_distance_m (smallest distance between any two
+    the collision-risk check refused; arrived_t_s (N,) when each fuel-aware chaser reached
+    its slot at the end of its planned rendezvous [s] (NaN: no plan, or handed to the field
+    before it); min_distance_m (smallest distance between any two
     satellites, checked at every truth step) with its time and pair; error (why the run
     stopped early, or None).
     """
@@ -55,6 +57,7 @@ class ClusterResults:
     error: str | None
     failure: FailedSatellite | None = None
     safety_vetoes: np.ndarray | None = None
+    arrived_t_s: np.ndarray | None = None
 
     @property
     def n_satellites(self) -> int:
@@ -213,7 +216,7 @@ def run_cluster(scenario: ClusterScenario, seed: int = 0) -> ClusterResults:
         min_distance_t_s=float(out["min_distance_t_s"]),
         min_distance_pair=tuple(int(i) for i in out["min_distance_pair"]), error=out["error"],
         failure=None if failed is None else FailedSatellite(int(failed), float(scenario.failure.t_s)),
-        safety_vetoes=np.asarray(out["safety_vetoes"]),
+        safety_vetoes=np.asarray(out["safety_vetoes"]), arrived_t_s=np.asarray(out["arrived_t_s"]),
     )
 
 

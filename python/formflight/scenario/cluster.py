@@ -93,6 +93,8 @@ class Guidance(Strict):
     search_step_s: Real = Field(120.0, gt=0, description="Grid of the departure / flight-time search [s]; a multiple "
                                 "of replan_s.")
     max_revolutions: Whole = Field(1, ge=0, le=5, description="Whole revolutions of the transfer arcs searched [-].")
+    onboard_gravity_degree: Whole = Field(1, ge=1, le=2, description="The fuel-aware chasers' onboard model (orbit fits, "
+                                          "predictions, arcs): 1 two-body, 2 J2 (arcs corrected to arrive under J2) [-].")
 
 
 class Formation(Strict):

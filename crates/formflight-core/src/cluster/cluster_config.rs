@@ -9,6 +9,7 @@ use super::cluster_sim::ClusterSim;
 use super::cluster_starts::{circular_state, random_starts};
 use super::formation_config::FormationConfig;
 use super::fuel_aware::FuelAwareParams;
+use super::onboard_model::OnboardModel;
 use super::potential_field::FieldConstants;
 use crate::dynamics::Gravity;
 use crate::error::{require_finite, require_non_negative, require_positive, FfError, FfResult};
@@ -152,6 +153,9 @@ pub struct GuidanceConfig {
     pub search_step_s: f64,
     /// Most whole revolutions of the transfer arc searched [-].
     pub max_revolutions: usize,
+    /// Zonal degree of the chasers' onboard model in the fuel-aware mode (1 two-body,
+    /// 2 J2) [-]; named as `formation.onboard_gravity_degree` of the hold mode.
+    pub onboard_gravity_degree: usize,
 }
 
 /// A cluster scenario, keys as in the file (SI units).
@@ -348,6 +352,7 @@ impl ClusterConfig {
                 "0 to 5",
             ));
         }
+        OnboardModel::of_degree(g.onboard_gravity_degree)?;
         Ok(())
     }
 
@@ -565,6 +570,7 @@ impl ClusterConfig {
                 search_step_s: g.search_step_s,
                 max_revolutions: g.max_revolutions,
             },
+            onboard: OnboardModel::of_degree(g.onboard_gravity_degree)?,
         })
     }
 }

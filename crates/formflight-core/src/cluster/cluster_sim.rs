@@ -11,6 +11,7 @@ use super::cluster_sensors::{GpsSensor, RelativePositionSensor};
 use super::formation_keeping::{FormationKeeper, KeepingParams};
 use super::fuel_aware::{FuelAwareParams, Phase, PlanContext, RendezvousChaser};
 use super::natural_formation::FormationDesign;
+use super::onboard_model::OnboardModel;
 use super::potential_field::FieldConstants;
 use crate::dynamics::{ForceModel, Gravity};
 use crate::error::{FfError, FfResult};
@@ -71,6 +72,8 @@ pub struct ClusterSim {
     pub guard_bound_m: Option<f64>,
     pub mode: GuidanceMode,
     pub fuel_aware: FuelAwareParams,
+    /// The fuel-aware chasers' onboard model.
+    pub onboard: OnboardModel,
     pub formation: Option<HeldFormation>,
 }
 
@@ -99,6 +102,9 @@ pub struct ClusterResults {
     pub phase: Vec<Vec<u8>>,
     /// Planned two-impulse cost of each satellite's rendezvous [m/s] (0 without one).
     pub planned_dv_m_s: Vec<f64>,
+    /// Time each satellite reached its slot at the end of its planned rendezvous [s]
+    /// (None: no plan, or handed to the field before the arrival).
+    pub arrived_t_s: Vec<Option<f64>>,
     /// Re-plans of each satellite's rendezvous after its first plan (hold: corrections).
     pub replans: Vec<usize>,
     /// Hold: corrections vetoed by the collision-risk check, per satellite.
@@ -158,7 +164,7 @@ impl ClusterSim {
         };
         let ctx = PlanContext {
             lead: cfg.lead,
-            mu: cfg.gravity.mu,
+            model: cfg.onboard.clone(),
             spacing_m: cfg.constants.spacing_m,
             keep_out_m: cfg.constants.keep_out_m,
             planar: cfg.planar,
@@ -366,6 +372,7 @@ impl ClusterResults {
             .map(|r| r.plan.as_ref().map_or(0.0, |p| p.dv_planned_m_s))
             .collect();
         self.safety_vetoes = keep.iter().map(|k| k.vetoes).collect();
+        self.arrived_t_s = rdv.iter().map(|r| r.arrived_s).collect();
         self.replans = match mode {
             GuidanceMode::Hold => keep.iter().map(|k| k.corrections).collect(),
             _ => rdv.iter().map(|r| r.replans).collect(),

@@ -4,7 +4,8 @@
 //!
 //! Per cycle, a chaser in this mode:
 //! 1. gathers `fit_samples` positions of the lead (own GPS position plus the sensed
-//!    offset) and fits a two-body orbit to them (Gauss-Newton, onboard model);
+//!    offset) and fits an orbit to them (Gauss-Newton, onboard model: two-body or J2,
+//!    `onboard_model`);
 //! 2. searches departure times and flight times on a grid within the window (arrival at
 //!    least `settle_s` before its end) for the cheapest Lambert transfer from its own
 //!    predicted orbit to its slot (a point fixed in the lead's Hill frame), then refines
@@ -15,12 +16,14 @@
 //! 4. at the arrival matches the slot's velocity and hands over to the field, as it
 //!    does at once when any satellite comes within `field_range_m`.
 
-use super::two_body::{lambert, periapsis_radius, propagate_kepler};
+use super::fuel_aware_clearance::{arc_min_distance, CLEARANCE_WATCH_M};
+use super::onboard_model::OnboardModel;
+use super::two_body::{lambert, periapsis_radius};
 use crate::error::FfResult;
 use crate::frames::{eci_state_from_rel_hill, hill_from_eci};
 use crate::{State6, Vec3};
 use nalgebra::{SMatrix, SVector};
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 
 /// Settings of the fuel-aware mode (the scenario's `[guidance]` table, slots resolved).
 #[derive(Debug, Clone, PartialEq)]
@@ -37,10 +40,11 @@ pub struct FuelAwareParams {
 }
 
 /// What the planner needs besides its own settings.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct PlanContext {
     pub lead: usize,
-    pub mu: f64,
+    /// The chasers' onboard model (fits, predictions and arcs).
+    pub model: OnboardModel,
     pub spacing_m: f64,
     pub keep_out_m: f64,
     pub planar: bool,
@@ -74,11 +78,34 @@ pub struct RendezvousPlan {
     /// Two-impulse cost when planned [m/s].
     pub dv_planned_m_s: f64,
     /// Fitted lead state and its epoch.
-    lead_ref: State6,
-    t_ref_s: f64,
+    pub(super) lead_ref: State6,
+    pub(super) t_ref_s: f64,
     /// Chaser state on the arc after the departure burn, at the burn's time.
-    arc: State6,
-    t_arc_s: f64,
+    pub(super) arc: State6,
+    pub(super) t_arc_s: f64,
+    /// The lead's and the arc's predictions last computed (time, state): the J2 model
+    /// steps on from them each cycle instead of from the fits.
+    lead_now: (f64, State6),
+    arc_now: (f64, State6),
+}
+
+impl RendezvousPlan {
+    /// The lead's and the chaser's predicted states at `t` (>= the last call's time for
+    /// the J2 model to step on from there).
+    fn predict(&mut self, t: f64, model: &OnboardModel) -> FfResult<(State6, State6)> {
+        let step = |r: &State6, tr: f64, now: &mut (f64, State6)| -> FfResult<State6> {
+            let x = if model.is_two_body() || t < now.0 {
+                model.propagate(r, t - tr)?
+            } else {
+                model.propagate(&now.1, t - now.0)?
+            };
+            *now = (t, x);
+            Ok(x)
+        };
+        let lead = step(&self.lead_ref, self.t_ref_s, &mut self.lead_now)?;
+        let own = step(&self.arc, self.t_arc_s, &mut self.arc_now)?;
+        Ok((lead, own))
+    }
 }
 
 /// One chaser's fuel-aware guidance memory.
@@ -93,36 +120,43 @@ pub struct RendezvousChaser {
     pub plan: Option<RendezvousPlan>,
     /// Re-plans after the first plan (prediction error past the threshold).
     pub replans: usize,
+    /// Time of the arrival at the slot, when the plan was flown to its end [s].
+    pub arrived_s: Option<f64>,
 }
 
-fn pos(s: &State6) -> Vec3 {
+pub(super) fn pos(s: &State6) -> Vec3 {
     Vec3::new(s[0], s[1], s[2])
 }
 
-fn vel(s: &State6) -> Vec3 {
+pub(super) fn vel(s: &State6) -> Vec3 {
     Vec3::new(s[3], s[4], s[5])
 }
 
-fn with_vel(s: &State6, v: Vec3) -> State6 {
+pub(super) fn with_vel(s: &State6, v: Vec3) -> State6 {
     State6::new(s[0], s[1], s[2], v.x, v.y, v.z)
 }
 
-/// Two-body state at `t_ref` that best fits the positions `samples` (time, ECI) in least
-/// squares, from `guess` (Gauss-Newton, finite-difference Jacobian).
-pub fn fit_orbit(samples: &[(f64, Vec3)], t_ref: f64, guess: &State6, mu: f64) -> FfResult<State6> {
+/// State at `t_ref` whose `model` orbit best fits the positions `samples` (time, ECI) in
+/// least squares, from `guess` (Gauss-Newton, finite-difference Jacobian).
+pub fn fit_orbit(
+    samples: &[(f64, Vec3)],
+    t_ref: f64,
+    guess: &State6,
+    model: &OnboardModel,
+) -> FfResult<State6> {
     let mut x = *guess;
     let steps = [1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3];
     for _ in 0..10 {
         let mut jtj = SMatrix::<f64, 6, 6>::zeros();
         let mut jtr = SVector::<f64, 6>::zeros();
         for (t, p) in samples {
-            let base = pos(&propagate_kepler(&x, t - t_ref, mu)?);
+            let base = pos(&model.propagate(&x, t - t_ref)?);
             let res = p - base;
             let mut jac = SMatrix::<f64, 3, 6>::zeros();
             for (k, h) in steps.iter().enumerate() {
                 let mut xp = x;
                 xp[k] += h;
-                let col = (pos(&propagate_kepler(&xp, t - t_ref, mu)?) - base) / *h;
+                let col = (pos(&model.propagate(&xp, t - t_ref)?) - base) / *h;
                 jac.set_column(k, &col);
             }
             jtj += jac.transpose() * jac;
@@ -140,16 +174,24 @@ pub fn fit_orbit(samples: &[(f64, Vec3)], t_ref: f64, guess: &State6, mu: f64) -
 }
 
 /// The slot's ECI state for the lead state `lead` (fixed in the lead's Hill frame).
-fn slot_state(lead: &State6, slot_hill: &Vec3) -> State6 {
+pub(super) fn slot_state(lead: &State6, slot_hill: &Vec3) -> State6 {
     eci_state_from_rel_hill(
         lead,
         &State6::new(slot_hill.x, slot_hill.y, slot_hill.z, 0.0, 0.0, 0.0),
     )
 }
 
+/// Key of a grid time in the search's tables [ms]: the grid's sums of steps differ in
+/// their last bits.
+fn time_key(t: f64) -> i64 {
+    (t * 1e3).round() as i64
+}
+
 /// Cheapest transfer from `own` (at `t_own`) to the slot of `lead` (at `t_lead`), on the
-/// grid: departures from `t0` in steps of `step`, arrivals up to `t_latest`. Returns
-/// (cost, t_depart, t_arrive, departure velocity).
+/// grid: departures `deps` (ascending, from `t_own` on), arrivals `tof_of(departure)`.
+/// Both orbits are predicted by the onboard model; the arcs between those predictions
+/// are two-body Lambert arcs (under the J2 model corrected when flown,
+/// `burn_to_arrival`). Returns (cost, t_depart, t_arrive, departure velocity).
 #[allow(clippy::too_many_arguments)]
 fn search(
     own: &State6,
@@ -160,20 +202,39 @@ fn search(
     deps: &[f64],
     tof_of: &dyn Fn(f64) -> Vec<f64>,
     p: &FuelAwareParams,
-    mu: f64,
+    model: &OnboardModel,
     min_radius_m: f64,
 ) -> FfResult<Option<(f64, f64, f64, Vec3)>> {
+    let mu = model.mu();
     let normal = pos(own).cross(&vel(own));
-    let mut best: Option<(f64, f64, f64, Vec3)> = None;
+    // Every state the grid needs, predicted once (the J2 model steps along the grid).
+    let own_at = model.sample(own, &deps.iter().map(|td| td - t_own).collect::<Vec<_>>())?;
+    let mut arrivals: BTreeMap<i64, f64> = BTreeMap::new();
     for &td in deps {
-        let c = propagate_kepler(own, td - t_own, mu)?;
         for ta in tof_of(td) {
-            let s = slot_state(&propagate_kepler(lead, ta - t_lead, mu)?, slot);
-            for arc in lambert(&pos(&c), &pos(&s), ta - td, mu, &normal, p.max_revolutions) {
-                if periapsis_radius(&pos(&c), &arc.v1, mu) < min_radius_m {
+            arrivals.entry(time_key(ta)).or_insert(ta);
+        }
+    }
+    let dts: Vec<f64> = arrivals.values().map(|ta| ta - t_lead).collect();
+    let slots: BTreeMap<i64, State6> = arrivals
+        .keys()
+        .copied()
+        .zip(
+            model
+                .sample(lead, &dts)?
+                .iter()
+                .map(|l| slot_state(l, slot)),
+        )
+        .collect();
+    let mut best: Option<(f64, f64, f64, Vec3)> = None;
+    for (&td, c) in deps.iter().zip(&own_at) {
+        for ta in tof_of(td) {
+            let s = slots[&time_key(ta)];
+            for arc in lambert(&pos(c), &pos(&s), ta - td, mu, &normal, p.max_revolutions) {
+                if periapsis_radius(&pos(c), &arc.v1, mu) < min_radius_m {
                     continue;
                 }
-                let cost = (arc.v1 - vel(&c)).norm() + (vel(&s) - arc.v2).norm();
+                let cost = (arc.v1 - vel(c)).norm() + (vel(&s) - arc.v2).norm();
                 if !matches!(best, Some(b) if cost >= b.0) {
                     best = Some((cost, td, ta, arc.v1));
                 }
@@ -193,22 +254,33 @@ impl RendezvousChaser {
             phase: Phase::Gather,
             plan: None,
             replans: 0,
+            arrived_s: None,
         }
     }
 
     /// Own state estimate: a fit to the GPS positions since the last burn (the GPS
     /// state itself while fewer than three).
-    fn own_estimate(&self, t: f64, gps: &State6, mu: f64) -> FfResult<State6> {
+    pub(super) fn own_estimate(
+        &self,
+        t: f64,
+        gps: &State6,
+        model: &OnboardModel,
+    ) -> FfResult<State6> {
         if self.own_samples.len() < 3 {
             return Ok(*gps);
         }
         let s: Vec<(f64, Vec3)> = self.own_samples.iter().copied().collect();
-        fit_orbit(&s, t, gps, mu)
+        fit_orbit(&s, t, gps, model)
     }
 
-    fn lead_estimate(&self, t: f64, guess: &State6, mu: f64) -> FfResult<State6> {
+    pub(super) fn lead_estimate(
+        &self,
+        t: f64,
+        guess: &State6,
+        model: &OnboardModel,
+    ) -> FfResult<State6> {
         let s: Vec<(f64, Vec3)> = self.lead_samples.iter().copied().collect();
-        fit_orbit(&s, t, guess, mu)
+        fit_orbit(&s, t, guess, model)
     }
 
     /// One cycle: Some(impulse, ECI) while the rendezvous guides (zero while waiting or
@@ -243,7 +315,7 @@ impl RendezvousChaser {
             // The lead unseen: keep to the plan (coast) and gather nothing.
             return Ok(Some(Vec3::zeros()));
         };
-        let mu = ctx.mu;
+        let model = &ctx.model;
         self.lead_samples.push_back((t, pos(gps) + lead_rel));
         self.own_samples.push_back((t, pos(gps)));
         while self.lead_samples.len() > p.fit_samples {
@@ -271,8 +343,8 @@ impl RendezvousChaser {
             if self.lead_samples.len() < p.fit_samples {
                 return Ok(Some(Vec3::zeros()));
             }
-            let lead = self.lead_estimate(t, &lead_guess(self), mu)?;
-            let own = self.own_estimate(t, gps, mu)?;
+            let lead = self.lead_estimate(t, &lead_guess(self), model)?;
+            let own = self.own_estimate(t, gps, model)?;
             let slot = p.slots_hill_m[index].unwrap_or_else(|| {
                 let mut u = hill_from_eci(&lead) * (pos(&own) - pos(&lead));
                 if ctx.planar {
@@ -300,7 +372,7 @@ impl RendezvousChaser {
                 &deps,
                 &coarse,
                 p,
-                mu,
+                model,
                 ctx.min_radius_m,
             )?
             else {
@@ -329,7 +401,7 @@ impl RendezvousChaser {
                 &fine_deps,
                 &fine,
                 p,
-                mu,
+                model,
                 ctx.min_radius_m,
             )?
             .expect("the coarse optimum lies on the fine grid");
@@ -342,6 +414,8 @@ impl RendezvousChaser {
                 t_ref_s: t,
                 arc: own,
                 t_arc_s: t,
+                lead_now: (t, lead),
+                arc_now: (t, own),
             });
             self.phase = Phase::Wait;
         }
@@ -353,34 +427,27 @@ impl RendezvousChaser {
                     return Ok(Some(Vec3::zeros()));
                 }
                 let ta = plan.t_arrive_s;
-                let dv =
-                    self.burn_to_arrival(t, gps, ta, &lead_guess(self), mu, ctx.min_radius_m)?;
+                let dv = self.burn_to_arrival(t, gps, ta, &lead_guess(self), ctx)?;
                 self.phase = Phase::Coast;
                 Ok(Some(dv))
             }
             Phase::Coast => {
-                let plan = self.plan.clone().expect("a plan while coasting");
+                let mut plan = self.plan.clone().expect("a plan while coasting");
                 if t + half >= plan.t_arrive_s {
-                    let lead = self.lead_estimate(t, &lead_guess(self), mu)?;
-                    let own = self.own_estimate(t, gps, mu)?;
+                    let lead = self.lead_estimate(t, &lead_guess(self), model)?;
+                    let own = self.own_estimate(t, gps, model)?;
                     let slot = slot_state(&lead, &plan.slot_hill_m);
                     self.phase = Phase::Field;
+                    self.arrived_s = Some(t);
                     return Ok(Some(vel(&slot) - vel(&own)));
                 }
-                let lead_pred = propagate_kepler(&plan.lead_ref, t - plan.t_ref_s, mu)?;
-                let own_pred = propagate_kepler(&plan.arc, t - plan.t_arc_s, mu)?;
+                let (lead_pred, own_pred) = plan.predict(t, model)?;
+                self.plan = Some(plan.clone());
                 let err = (pos(&lead_pred) - pos(&own_pred) - lead_rel).norm();
                 let mut dv = Vec3::zeros();
                 if err > p.replan_error_m && plan.t_arrive_s - t > 2.0 * ctx.guidance_period_s {
                     self.replans += 1;
-                    dv = self.burn_to_arrival(
-                        t,
-                        gps,
-                        plan.t_arrive_s,
-                        &lead_guess(self),
-                        mu,
-                        ctx.min_radius_m,
-                    )?;
+                    dv = self.burn_to_arrival(t, gps, plan.t_arrive_s, &lead_guess(self), ctx)?;
                 }
                 // Clearance of the rest of the arc from the others, held where they are
                 // in the lead's Hill frame (a formed satellite stays near its place).
@@ -389,7 +456,7 @@ impl RendezvousChaser {
                     let clear = ctx.keep_out_m + p.replan_error_m;
                     let others: Vec<Vec3> = sensed.iter().map(|(_, r)| *r - lead_rel).collect();
                     let plan = self.plan.as_ref().expect("a plan while coasting");
-                    if arc_min_distance(plan, t, &others, mu)? < clear {
+                    if arc_min_distance(plan, t, &others, model)? < clear {
                         self.replans += 1;
                         let before = self.plan.clone().expect("a plan");
                         match self.clear_arrival(t, gps, &others, clear, &lead_guess(self), ctx)? {
@@ -409,41 +476,60 @@ impl RendezvousChaser {
     }
 
     /// Burn now onto the cheapest arc that reaches the slot at `t_arrive` (fresh
-    /// estimates of both orbits); the plan's prediction restarts from here.
-    fn burn_to_arrival(
+    /// estimates of both orbits); the plan's prediction restarts from here. Under the J2
+    /// model the chosen Lambert arc is corrected to arrive under J2 (kept as it is if the
+    /// correction does not converge). Without any arc to that arrival nothing is burnt.
+    pub(super) fn burn_to_arrival(
         &mut self,
         t: f64,
         gps: &State6,
         t_arrive: f64,
         lead_guess: &State6,
-        mu: f64,
-        min_radius_m: f64,
+        ctx: &PlanContext,
     ) -> FfResult<Vec3> {
-        let lead = self.lead_estimate(t, lead_guess, mu)?;
-        let own = self.own_estimate(t, gps, mu)?;
+        Ok(self
+            .burn_onto_arc(t, gps, t_arrive, lead_guess, ctx)?
+            .unwrap_or_else(Vec3::zeros))
+    }
+
+    /// As `burn_to_arrival`, None when no arc reaches the slot at `t_arrive` (the plan
+    /// then coasts from here on the chaser's own orbit).
+    pub(super) fn burn_onto_arc(
+        &mut self,
+        t: f64,
+        gps: &State6,
+        t_arrive: f64,
+        lead_guess: &State6,
+        ctx: &PlanContext,
+    ) -> FfResult<Option<Vec3>> {
+        let model = &ctx.model;
+        let mu = model.mu();
+        let lead = self.lead_estimate(t, lead_guess, model)?;
+        let own = self.own_estimate(t, gps, model)?;
         let plan = self.plan.as_mut().expect("a plan to fly");
-        let s = slot_state(
-            &propagate_kepler(&lead, t_arrive - t, mu)?,
-            &plan.slot_hill_m,
-        );
+        let s = slot_state(&model.propagate(&lead, t_arrive - t)?, &plan.slot_hill_m);
         let normal = pos(&own).cross(&vel(&own));
         let best = lambert(&pos(&own), &pos(&s), t_arrive - t, mu, &normal, 5)
             .into_iter()
-            .filter(|a| periapsis_radius(&pos(&own), &a.v1, mu) >= min_radius_m)
+            .filter(|a| periapsis_radius(&pos(&own), &a.v1, mu) >= ctx.min_radius_m)
             .map(|a| ((a.v1 - vel(&own)).norm() + (vel(&s) - a.v2).norm(), a.v1))
             .min_by(|a, b| a.0.total_cmp(&b.0));
-        let dv = match best {
-            Some((_, v1)) => v1 - vel(&own),
-            None => Vec3::zeros(),
-        };
+        let dv =
+            best.map(
+                |(_, v1)| match model.correct_arc(&pos(&own), &v1, &pos(&s), t_arrive - t) {
+                    Some((w1, _)) => w1 - vel(&own),
+                    None => v1 - vel(&own),
+                },
+            );
         plan.lead_ref = lead;
         plan.t_ref_s = t;
         plan.t_arrive_s = t_arrive;
-        plan.arc = with_vel(&own, vel(&own) + dv);
+        plan.arc = with_vel(&own, vel(&own) + dv.unwrap_or_else(Vec3::zeros));
         plan.t_arc_s = t;
+        plan.lead_now = (t, plan.lead_ref);
+        plan.arc_now = (t, plan.arc);
         // Own samples before the burn no longer fit one orbit.
-        self.own_samples.clear();
-        self.own_samples.push_back((t, pos(gps)));
+        self.restart_own_samples(t, gps);
         Ok(dv)
     }
 }
@@ -482,86 +568,22 @@ impl RendezvousChaser {
     }
 }
 
-/// Distance within which a coasting chaser checks its arc's clearance from others [m].
-const CLEARANCE_WATCH_M: f64 = 50e3;
-/// Sampling step of the clearance check along the arc [s].
-const CLEARANCE_STEP_S: f64 = 5.0;
-/// Arrival shifts tried, in guidance periods either way, to clear the others.
-const ARRIVAL_SHIFTS: i64 = 20;
-
-/// Smallest distance of the plan's arc, from `t` to its arrival, to the points `others`
-/// held fixed (offsets from the lead at `t`, ECI) in the lead's Hill frame.
-fn arc_min_distance(plan: &RendezvousPlan, t: f64, others: &[Vec3], mu: f64) -> FfResult<f64> {
-    let lead_now = propagate_kepler(&plan.lead_ref, t - plan.t_ref_s, mu)?;
-    let hill_now = hill_from_eci(&lead_now);
-    let held: Vec<Vec3> = others.iter().map(|o| hill_now * o).collect();
-    let mut dmin = f64::INFINITY;
-    let mut prev: Option<Vec3> = None;
-    let mut tau = t;
-    loop {
-        let lead = propagate_kepler(&plan.lead_ref, tau - plan.t_ref_s, mu)?;
-        let own = propagate_kepler(&plan.arc, tau - plan.t_arc_s, mu)?;
-        let own_hill = hill_from_eci(&lead) * (pos(&own) - pos(&lead));
-        // Closest point of each straight piece between samples: at the 150-200 m/s of a
-        // final approach a sample every 5 s is 1 km apart.
-        let a = prev.unwrap_or(own_hill);
-        let ab = own_hill - a;
-        for h in &held {
-            let u = if ab.norm_squared() > 0.0 {
-                ((h - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            dmin = dmin.min((a + u * ab - h).norm());
-        }
-        prev = Some(own_hill);
-        if tau >= plan.t_arrive_s {
-            break;
-        }
-        tau = (tau + CLEARANCE_STEP_S).min(plan.t_arrive_s);
-    }
-    Ok(dmin)
-}
+/// The lead's and the own position samples, kept across trial burns.
+pub(super) type Samples = (VecDeque<(f64, Vec3)>, VecDeque<(f64, Vec3)>);
 
 impl RendezvousChaser {
-    /// Re-target the slot at a nearby arrival time whose arc clears `others` by `clear`;
-    /// the cheapest such arc is flown (its impulse returned), None if none clears.
-    fn clear_arrival(
-        &mut self,
-        t: f64,
-        gps: &State6,
-        others: &[Vec3],
-        clear: f64,
-        lead_guess: &State6,
-        ctx: &PlanContext,
-    ) -> FfResult<Option<Vec3>> {
-        let base = self.plan.as_ref().expect("a plan").t_arrive_s;
-        let g = ctx.guidance_period_s;
-        let samples = (self.lead_samples.clone(), self.own_samples.clone());
-        let keep = self.plan.clone();
-        let mut best: Option<(f64, Vec3, RendezvousPlan)> = None;
-        for k in -ARRIVAL_SHIFTS..=ARRIVAL_SHIFTS {
-            let ta = base + k as f64 * g;
-            if ta < t + 2.0 * g || ta > ctx.duration_s {
-                continue;
-            }
-            (self.lead_samples, self.own_samples) = samples.clone();
-            self.plan = keep.clone();
-            let dv = self.burn_to_arrival(t, gps, ta, lead_guess, ctx.mu, ctx.min_radius_m)?;
-            let cand = self.plan.clone().expect("a plan");
-            let ok = arc_min_distance(&cand, t, others, ctx.mu)? >= clear;
-            if ok && !matches!(&best, Some(b) if dv.norm() >= b.0) {
-                best = Some((dv.norm(), dv, cand));
-            }
-        }
-        (self.lead_samples, self.own_samples) = samples;
-        self.plan = keep;
-        Ok(best.map(|(_, dv, plan)| {
-            self.plan = Some(plan);
-            self.own_samples.clear();
-            self.own_samples.push_back((t, pos(gps)));
-            dv
-        }))
+    pub(super) fn samples(&self) -> Samples {
+        (self.lead_samples.clone(), self.own_samples.clone())
+    }
+
+    pub(super) fn restore_samples(&mut self, s: &Samples) {
+        (self.lead_samples, self.own_samples) = s.clone();
+    }
+
+    /// After a burn the own samples restart from its time.
+    pub(super) fn restart_own_samples(&mut self, t: f64, gps: &State6) {
+        self.own_samples.clear();
+        self.own_samples.push_back((t, pos(gps)));
     }
 }
 

@@ -12,11 +12,15 @@ fn orbit_fit_recovers_the_orbit_from_positions_only() {
     let samples: Vec<(f64, Vec3)> = (0..5)
         .map(|k| {
             let t = -30.0 * k as f64;
-            (t, pos(&propagate_kepler(&truth, t, MU).unwrap()))
+            (
+                t,
+                pos(&super::super::two_body::propagate_kepler(&truth, t, MU).unwrap()),
+            )
         })
         .collect();
     let guess = truth + State6::new(1e3, -500.0, 200.0, 5.0, -3.0, 2.0);
-    let fit = fit_orbit(&samples, 0.0, &guess, MU).unwrap();
+    let model = OnboardModel::TwoBody { mu: MU };
+    let fit = fit_orbit(&samples, 0.0, &guess, &model).unwrap();
     assert!(
         (pos(&fit) - pos(&truth)).norm() < 1e-3,
         "{}",

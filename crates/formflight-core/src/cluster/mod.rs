@@ -12,7 +12,9 @@ pub mod collision_monte_carlo;
 pub mod formation_config;
 pub mod formation_keeping;
 pub mod fuel_aware;
+mod fuel_aware_clearance;
 pub mod natural_formation;
+pub mod onboard_model;
 pub mod potential_field;
 #[cfg(test)]
 pub(crate) mod test_support;

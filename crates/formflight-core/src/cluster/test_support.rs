@@ -72,6 +72,7 @@ pub fn table1(mode: GuidanceMode) -> ClusterConfig {
             settle_s: 2000.0,
             search_step_s: 120.0,
             max_revolutions: 1,
+            onboard_gravity_degree: 1,
         },
         failure: None,
         guard: None,
