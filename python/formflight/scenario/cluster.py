@@ -95,6 +95,9 @@ class Guidance(Strict):
     max_revolutions: Whole = Field(1, ge=0, le=5, description="Whole revolutions of the transfer arcs searched [-].")
     onboard_gravity_degree: Whole = Field(1, ge=1, le=2, description="The fuel-aware chasers' onboard model (orbit fits, "
                                           "predictions, arcs): 1 two-body, 2 J2 (arcs corrected to arrive under J2) [-].")
+    safety_n_sigma: Real = Field(0.0, ge=0, description="The fuel-aware clearance step: an arc must also keep the "
+                                 "keep-out radius at this many sigma of the orbit fits' covariances, or is re-timed "
+                                 "(or handed to the field); 0 = the deterministic margin only [-].")
 
 
 class Formation(Strict):

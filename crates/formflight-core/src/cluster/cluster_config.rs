@@ -156,6 +156,9 @@ pub struct GuidanceConfig {
     /// Zonal degree of the chasers' onboard model in the fuel-aware mode (1 two-body,
     /// 2 J2) [-]; named as `formation.onboard_gravity_degree` of the hold mode.
     pub onboard_gravity_degree: usize,
+    /// The clearance step's N: a fuel-aware arc must keep the keep-out radius at this
+    /// many sigma of the fits' covariances; 0 = off [-] (as `formation.safety_n_sigma`).
+    pub safety_n_sigma: f64,
 }
 
 /// A cluster scenario, keys as in the file (SI units).
@@ -353,6 +356,7 @@ impl ClusterConfig {
             ));
         }
         OnboardModel::of_degree(g.onboard_gravity_degree)?;
+        require_non_negative("guidance.safety_n_sigma", g.safety_n_sigma)?;
         Ok(())
     }
 
@@ -569,6 +573,7 @@ impl ClusterConfig {
                 settle_s: g.settle_s,
                 search_step_s: g.search_step_s,
                 max_revolutions: g.max_revolutions,
+                safety_n_sigma: g.safety_n_sigma,
             },
             onboard: OnboardModel::of_degree(g.onboard_gravity_degree)?,
         })

@@ -172,6 +172,9 @@ impl ClusterSim {
             duration_s: cfg.duration_s,
             // A transfer arc must not pass below the surface.
             min_radius_m: cfg.gravity.radius_m,
+            gps_pos_sigma_m: cfg.gps_pos_sigma_m,
+            gps_vel_sigma_m_s: cfg.gps_vel_sigma_m_s,
+            rel_pos_sigma_m: cfg.rel_pos_sigma_m,
         };
         let mut gps = Vec::with_capacity(n);
         let mut rel = Vec::with_capacity(n);

@@ -16,13 +16,13 @@
 //! 4. at the arrival matches the slot's velocity and hands over to the field, as it
 //!    does at once when any satellite comes within `field_range_m`.
 
-use super::fuel_aware_clearance::{arc_min_distance, CLEARANCE_WATCH_M};
+use super::fuel_aware_clearance::{arc_clearance, CLEARANCE_WATCH_M};
+pub use super::fuel_aware_fit::{fit_covariance, fit_orbit};
 use super::onboard_model::OnboardModel;
 use super::two_body::{lambert, periapsis_radius};
 use crate::error::FfResult;
 use crate::frames::{eci_state_from_rel_hill, hill_from_eci};
 use crate::{State6, Vec3};
-use nalgebra::{SMatrix, SVector};
 use std::collections::{BTreeMap, VecDeque};
 
 /// Settings of the fuel-aware mode (the scenario's `[guidance]` table, slots resolved).
@@ -37,6 +37,9 @@ pub struct FuelAwareParams {
     pub settle_s: f64,
     pub search_step_s: f64,
     pub max_revolutions: usize,
+    /// The clearance step's N: an arc must keep the keep-out radius at this many sigma of
+    /// the fits' covariances; 0 = only the deterministic margin [-].
+    pub safety_n_sigma: f64,
 }
 
 /// What the planner needs besides its own settings.
@@ -52,6 +55,11 @@ pub struct PlanContext {
     pub duration_s: f64,
     /// Transfers whose periapsis lies below this radius are not flown [m].
     pub min_radius_m: f64,
+    /// Per-axis 1-sigma noise of the GPS position and velocity and of the sensed offsets
+    /// [m, m/s, m]: the weights of the fits' covariances.
+    pub gps_pos_sigma_m: f64,
+    pub gps_vel_sigma_m_s: f64,
+    pub rel_pos_sigma_m: f64,
 }
 
 /// Where a chaser is in its rendezvous.
@@ -111,8 +119,8 @@ impl RendezvousPlan {
 /// One chaser's fuel-aware guidance memory.
 #[derive(Debug, Clone)]
 pub struct RendezvousChaser {
-    lead_samples: VecDeque<(f64, Vec3)>,
-    own_samples: VecDeque<(f64, Vec3)>,
+    pub(super) lead_samples: VecDeque<(f64, Vec3)>,
+    pub(super) own_samples: VecDeque<(f64, Vec3)>,
     prev_rel: Option<(f64, Vec3)>,
     /// Last sensed offset of every satellite, for the field's view (`field_view`).
     prev_seen: Vec<Option<(f64, Vec3)>>,
@@ -122,6 +130,8 @@ pub struct RendezvousChaser {
     pub replans: usize,
     /// Time of the arrival at the slot, when the plan was flown to its end [s].
     pub arrived_s: Option<f64>,
+    /// Clearance failures of arcs clear as predicted but not at N sigma.
+    pub sigma_retimes: usize,
 }
 
 pub(super) fn pos(s: &State6) -> Vec3 {
@@ -134,43 +144,6 @@ pub(super) fn vel(s: &State6) -> Vec3 {
 
 pub(super) fn with_vel(s: &State6, v: Vec3) -> State6 {
     State6::new(s[0], s[1], s[2], v.x, v.y, v.z)
-}
-
-/// State at `t_ref` whose `model` orbit best fits the positions `samples` (time, ECI) in
-/// least squares, from `guess` (Gauss-Newton, finite-difference Jacobian).
-pub fn fit_orbit(
-    samples: &[(f64, Vec3)],
-    t_ref: f64,
-    guess: &State6,
-    model: &OnboardModel,
-) -> FfResult<State6> {
-    let mut x = *guess;
-    let steps = [1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3];
-    for _ in 0..10 {
-        let mut jtj = SMatrix::<f64, 6, 6>::zeros();
-        let mut jtr = SVector::<f64, 6>::zeros();
-        for (t, p) in samples {
-            let base = pos(&model.propagate(&x, t - t_ref)?);
-            let res = p - base;
-            let mut jac = SMatrix::<f64, 3, 6>::zeros();
-            for (k, h) in steps.iter().enumerate() {
-                let mut xp = x;
-                xp[k] += h;
-                let col = (pos(&model.propagate(&xp, t - t_ref)?) - base) / *h;
-                jac.set_column(k, &col);
-            }
-            jtj += jac.transpose() * jac;
-            jtr += jac.transpose() * res;
-        }
-        let Some(dx) = jtj.lu().solve(&jtr) else {
-            break;
-        };
-        x += dx;
-        if dx.fixed_rows::<3>(0).norm() < 1e-4 && dx.fixed_rows::<3>(3).norm() < 1e-7 {
-            break;
-        }
-    }
-    Ok(x)
 }
 
 /// The slot's ECI state for the lead state `lead` (fixed in the lead's Hill frame).
@@ -255,6 +228,7 @@ impl RendezvousChaser {
             plan: None,
             replans: 0,
             arrived_s: None,
+            sigma_retimes: 0,
         }
     }
 
@@ -456,10 +430,24 @@ impl RendezvousChaser {
                     let clear = ctx.keep_out_m + p.replan_error_m;
                     let others: Vec<Vec3> = sensed.iter().map(|(_, r)| *r - lead_rel).collect();
                     let plan = self.plan.as_ref().expect("a plan while coasting");
-                    if arc_min_distance(plan, t, &others, model)? < clear {
+                    let guess = lead_guess(self);
+                    let sig = self.clearance_sigma(t, gps, &guess, p.safety_n_sigma, ctx)?;
+                    let c = arc_clearance(plan, t, &others, model, sig.as_ref())?;
+                    if !c.passes(clear, ctx.keep_out_m) {
                         self.replans += 1;
+                        if c.min_distance_m >= clear {
+                            self.sigma_retimes += 1;
+                        }
                         let before = self.plan.clone().expect("a plan");
-                        match self.clear_arrival(t, gps, &others, clear, &lead_guess(self), ctx)? {
+                        match self.clear_arrival(
+                            t,
+                            gps,
+                            &others,
+                            clear,
+                            sig.as_ref(),
+                            &guess,
+                            ctx,
+                        )? {
                             Some(d) => dv += d,
                             None => {
                                 self.plan = Some(before);
@@ -565,25 +553,6 @@ impl RendezvousChaser {
             }
         }
         out
-    }
-}
-
-/// The lead's and the own position samples, kept across trial burns.
-pub(super) type Samples = (VecDeque<(f64, Vec3)>, VecDeque<(f64, Vec3)>);
-
-impl RendezvousChaser {
-    pub(super) fn samples(&self) -> Samples {
-        (self.lead_samples.clone(), self.own_samples.clone())
-    }
-
-    pub(super) fn restore_samples(&mut self, s: &Samples) {
-        (self.lead_samples, self.own_samples) = s.clone();
-    }
-
-    /// After a burn the own samples restart from its time.
-    pub(super) fn restart_own_samples(&mut self, t: f64, gps: &State6) {
-        self.own_samples.clear();
-        self.own_samples.push_back((t, pos(gps)));
     }
 }
 

@@ -13,6 +13,7 @@ pub mod formation_config;
 pub mod formation_keeping;
 pub mod fuel_aware;
 mod fuel_aware_clearance;
+mod fuel_aware_fit;
 pub mod natural_formation;
 pub mod onboard_model;
 pub mod potential_field;

@@ -73,6 +73,7 @@ pub fn table1(mode: GuidanceMode) -> ClusterConfig {
             search_step_s: 120.0,
             max_revolutions: 1,
             onboard_gravity_degree: 1,
+            safety_n_sigma: 0.0,
         },
         failure: None,
         guard: None,
