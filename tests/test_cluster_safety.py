@@ -38,3 +38,19 @@ def test_three_sigma_check_never_passes_a_true_approach_and_rarely_flags_a_safe_
     assert c3["unsafe_passed"] == 0
     assert c0["unsafe_passed"] > 0
     assert c3["safe_flagged"] / c3["safe_total"] < 0.05, c3
+
+
+def test_collision_table_script_prints_the_documented_table():
+    # validation/cluster_collision/collision_table.py regenerates the table both docs quote.
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("collision_table", root / "validation/cluster_collision/collision_table.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    table = mod.rows()
+    for doc in ("docs/models/natural_formations.md", "docs/validation/cluster_navigation.md"):
+        lines = (root / doc).read_text().splitlines()
+        start = lines.index(table[0])
+        assert lines[start:start + len(table)] == table, doc

@@ -76,7 +76,9 @@ def test_random_cluster_settles_through_the_runner(tmp_path):
 
 
 @pytest.mark.parametrize("edit,path", [
-    ("[dynamics]\ndrag = true\n", "dynamics.drag"),
+    ("[failure]\nsatellite = \"lead\"\nt_s = 10.0\nballistic_coeff_kg_m2 = 2.0\n", "failure.satellite"),
+    ("[[satellites]]\nname = \"extra\"\npos_x_m = 6879000.0\npos_y_m = 0.0\nballistic_coeff_kg_m2 = 5.0\n",
+     "satellites.1.ballistic_coeff_kg_m2"),
     ("[sensing]\nrel_pos_sigma_m = -1.0\n", "sensing.rel_pos_sigma_m"),
     ("[failure]\nsatellite = \"lead\"\nt_s = 10.0\n", "failure.satellite"),
     ("[[satellites]]\nname = \"random2\"\npos_x_m = 6879000.0\npos_y_m = 0.0\n", "satellites.1.name"),

@@ -21,7 +21,7 @@ _NAME = r"^[A-Za-z][A-Za-z0-9_]{0,31}$"
 
 
 class ClusterDynamics(Dynamics):
-    """Truth dynamics of the cluster: two-body by default, as in the paper."""
+    """Truth dynamics of the cluster: two-body by default, as in the paper; drag (Vallado's table) optional."""
 
     gravity_degree: Whole = Field(1, ge=1, le=6, description="Zonal degree: 1 point mass (paper), up to 6 (J2..J6) [-].")
 
@@ -41,6 +41,9 @@ class Satellite(Strict):
                                        "[m]; all three or none (one spacing from the lead toward the chaser's start).")
     slot_hill_y_m: Real | None = Field(None, description="Slot, Hill y (along-track) [m].")
     slot_hill_z_m: Real | None = Field(None, description="Slot, Hill z (orbit normal) [m].")
+    ballistic_coeff_kg_m2: Real | None = Field(None, gt=0, description="This satellite's ballistic coefficient "
+                                               "m/(C_D A) under dynamics.drag [kg/m^2]; left out = "
+                                               "dynamics.ballistic_coeff_kg_m2.")
 
 
 class RandomCluster(Strict):
@@ -123,13 +126,27 @@ class Formation(Strict):
 
 
 class Failure(Strict):
-    """A chaser that stops maneuvering (the paper's conclusion)."""
+    """A chaser that stops maneuvering (the paper's conclusion), and whose orbit may decay."""
 
     satellite: str = Field(..., pattern=_NAME, description="Name of the failing chaser.")
     t_s: Real = Field(..., ge=0, description="Time it stops maneuvering [s].")
     dv_hill_x_m_s: Real = Field(0.0, description="Last impulse at the failure, its Hill x (radial) [m/s].")
     dv_hill_y_m_s: Real = Field(0.0, description="Last impulse, Hill y (along-track; < 0 starts a decay) [m/s].")
     dv_hill_z_m_s: Real = Field(0.0, description="Last impulse, Hill z (normal) [m/s].")
+    ballistic_coeff_kg_m2: Real | None = Field(None, gt=0, description="Its ballistic coefficient from t_s on, under "
+                                               "dynamics.drag (a deployed panel or sail: its orbit decays) [kg/m^2]; "
+                                               "left out = unchanged.")
+
+
+class Monitor(Strict):
+    """Detecting a failed member from its residual: each chaser predicts every watched member's
+    offset from the lead (the mean over a window that ended one window ago) and excludes one whose
+    sensed offset misses it by more than residual_m twice in a row."""
+
+    residual_m: Real = Field(60.0, gt=0, description="Residual between the sensed and the predicted offset that "
+                             "counts as a miss [m].")
+    window_s: Real = Field(300.0, gt=0, description="Window the prediction averages, and its lag [s]; a multiple of "
+                           "replan_s, at least 2 x replan_s.")
 
 
 class Guard(Strict):
@@ -158,8 +175,9 @@ class ClusterScenario(ScenarioBase):
     random: RandomCluster | None = Field(None, description="Random chasers around the lead, in addition to the listed satellites.")
     sensing: Sensing = Field(default_factory=Sensing)
     field: PotentialField = Field(default_factory=PotentialField)
-    failure: Failure | None = Field(None, description="A chaser that stops navigating.")
+    failure: Failure | None = Field(None, description="A chaser that stops navigating (its orbit decaying when it gets a ballistic coefficient).")
     guard: Guard | None = Field(None, description="Guidance that does not follow a failed chaser.")
+    monitor: Monitor | None = Field(None, description="Excluding a member whose sensed offset leaves its prediction.")
 
     guidance: Guidance = Field(default_factory=Guidance)
     formation: Formation | None = Field(None, description="The formation held under guidance.mode = \"hold\".")

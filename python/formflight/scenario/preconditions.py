@@ -214,12 +214,17 @@ def drag_step_problems(dynamics) -> Iterator[Problem]:
     """
     if not dynamics.drag:
         return
+    yield from _ballistic_problems("dynamics.ballistic_coeff_kg_m2", dynamics.ballistic_coeff_kg_m2, dynamics.step_s)
+
+
+def _ballistic_problems(key: str, b: float, step_s: float) -> Iterator[Problem]:
+    # The RK4 bound of drag_step_problems for one ballistic coefficient under `key`.
     r = EARTH_RADIUS_M + REENTRY_ALTITUDE_M
     v_rel = math.sqrt(EARTH_MU_M3_S2 / r) + EARTH_ROTATION_RATE_RAD_S * r
-    b_min = dynamics.step_s * DENSITY_AT_REENTRY_KG_M3 * v_rel / RK4_STABILITY_LIMIT
-    if dynamics.ballistic_coeff_kg_m2 < b_min:
-        yield Problem("dynamics.ballistic_coeff_kg_m2", dynamics.ballistic_coeff_kg_m2,
-                      f">= {b_min:.3g} kg/m^2 at dynamics.step_s = {dynamics.step_s:g} s: above the re-entry altitude "
+    b_min = step_s * DENSITY_AT_REENTRY_KG_M3 * v_rel / RK4_STABILITY_LIMIT
+    if b < b_min:
+        yield Problem(key, b,
+                      f">= {b_min:.3g} kg/m^2 at dynamics.step_s = {step_s:g} s: above the re-entry altitude "
                       f"({REENTRY_ALTITUDE_M / 1e3:.0f} km) step_s x rho x |v| / B must stay <= {RK4_STABILITY_LIMIT} "
                       "for RK4 to decay the orbit instead of diverging; or a shorter dynamics.step_s")
 
@@ -344,6 +349,14 @@ def cluster_problems(sc) -> Iterator[Problem]:
             v = np.array([s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s])
             yield from orbit_problems(f"satellites.{i}.vel_x_m_s", s.vel_x_m_s, r, v, f"satellite {s.name!r}")
     yield from drag_step_problems(sc.dynamics)
+    if sc.dynamics.drag:  # the per-satellite and the failed satellite's coefficients too
+        for i, s in enumerate(sc.satellites):
+            if s.ballistic_coeff_kg_m2 is not None:
+                yield from _ballistic_problems(f"satellites.{i}.ballistic_coeff_kg_m2", s.ballistic_coeff_kg_m2,
+                                               sc.dynamics.step_s)
+        if sc.failure is not None and sc.failure.ballistic_coeff_kg_m2 is not None:
+            yield from _ballistic_problems("failure.ballistic_coeff_kg_m2", sc.failure.ballistic_coeff_kg_m2,
+                                           sc.dynamics.step_s)
     n = len(sc.satellites) + (sc.random.count if sc.random is not None else 0)
     yield from steps_problem("dynamics.step_s", sc.dynamics.step_s, sc.duration_s / sc.dynamics.step_s * max(n, 1),
                              f"duration_s = {sc.duration_s:g} s for {n} satellites")

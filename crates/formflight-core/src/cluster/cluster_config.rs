@@ -7,12 +7,13 @@
 
 use super::cluster_sim::ClusterSim;
 use super::cluster_starts::{circular_state, random_starts};
+use super::failure_monitor::MonitorParams;
 use super::formation_config::FormationConfig;
 use super::fuel_aware::FuelAwareParams;
 use super::onboard_model::OnboardModel;
 use super::potential_field::FieldConstants;
 use crate::dynamics::Gravity;
-use crate::error::{require_finite, require_non_negative, require_positive, FfError, FfResult};
+use crate::error::{require_non_negative, require_positive, FfError, FfResult};
 use crate::sim::ticks::{require_multiple, RateGroup};
 use crate::{State6, Vec3};
 use serde::Deserialize;
@@ -89,6 +90,10 @@ pub struct SatelliteConfig {
     pub slot_hill_x_m: Option<f64>,
     pub slot_hill_y_m: Option<f64>,
     pub slot_hill_z_m: Option<f64>,
+    /// This satellite's ballistic coefficient m / (C_D A) under `dynamics.drag` [kg/m^2];
+    /// None = `dynamics.ballistic_coeff_kg_m2`.
+    #[serde(default)]
+    pub ballistic_coeff_kg_m2: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -128,6 +133,21 @@ pub struct FailureConfig {
     pub dv_hill_x_m_s: f64,
     pub dv_hill_y_m_s: f64,
     pub dv_hill_z_m_s: f64,
+    /// The failed satellite's ballistic coefficient from `t_s` on (a deployed panel or
+    /// sail: its orbit decays faster than the others') [kg/m^2]; None = unchanged.
+    #[serde(default)]
+    pub ballistic_coeff_kg_m2: Option<f64>,
+}
+
+/// The `[monitor]` table: each chaser predicts where every other member holds its place
+/// and excludes one whose sensed offset leaves that prediction (`failure_monitor.rs`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonitorConfig {
+    /// Residual between the sensed and the predicted offset that counts as a miss [m].
+    pub residual_m: f64,
+    /// Length of the window the prediction averages, and its lag [s] (a multiple of replan_s).
+    pub window_s: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -182,6 +202,8 @@ pub struct ClusterConfig {
     pub guidance: GuidanceConfig,
     pub failure: Option<FailureConfig>,
     pub guard: Option<GuardConfig>,
+    #[serde(default)]
+    pub monitor: Option<MonitorConfig>,
     pub formation: Option<FormationConfig>,
 }
 
@@ -189,10 +211,6 @@ pub struct ClusterConfig {
 pub const MIN_START_ALTITUDE_M: f64 = 100e3;
 /// Highest altitude a cluster start may have [m].
 pub const MAX_START_ALTITUDE_M: f64 = 40_000e3;
-
-fn sat_path(i: usize, key: &str) -> String {
-    format!("satellites.{i}.{key}")
-}
 
 impl ClusterConfig {
     pub fn normal_eci(&self) -> Vec3 {
@@ -264,11 +282,10 @@ impl ClusterConfig {
         })?;
         self.gravity()?;
         if self.dynamics.drag {
-            return Err(FfError::invalid(
-                "dynamics.drag",
-                true,
-                "false (the cluster truth models gravity only)",
-            ));
+            require_positive(
+                "dynamics.ballistic_coeff_kg_m2",
+                self.dynamics.ballistic_coeff_kg_m2,
+            )?;
         }
         if self.normal_eci().norm() == 0.0 || !self.normal_eci().iter().all(|v| v.is_finite()) {
             return Err(FfError::invalid(
@@ -323,6 +340,18 @@ impl ClusterConfig {
         if let Some(g) = &self.guard {
             require_positive("guard.bound_m", g.bound_m)?;
         }
+        if let Some(m) = &self.monitor {
+            require_positive("monitor.residual_m", m.residual_m)?;
+            let w = RateGroup::new("monitor.window_s", m.window_s)?;
+            require_multiple("monitor.window_s", w, replan)?;
+            if m.window_s < 2.0 * self.replan_s {
+                return Err(FfError::invalid(
+                    "monitor.window_s",
+                    m.window_s,
+                    &format!(">= 2 x replan_s ({} s)", 2.0 * self.replan_s),
+                ));
+            }
+        }
         Ok(consts)
     }
 
@@ -357,133 +386,6 @@ impl ClusterConfig {
         }
         OnboardModel::of_degree(g.onboard_gravity_degree)?;
         require_non_negative("guidance.safety_n_sigma", g.safety_n_sigma)?;
-        Ok(())
-    }
-
-    fn validate_satellites(&self) -> FfResult<()> {
-        if self.satellites.is_empty() {
-            return Err(FfError::invalid(
-                "satellites",
-                "[]",
-                "at least the lead satellite (with chasers, or a [random] table)",
-            ));
-        }
-        let lead = self.lead_index()?;
-        if self.random.is_none() && self.satellites.len() < 2 {
-            return Err(FfError::invalid(
-                "satellites",
-                self.satellites.len(),
-                "at least two satellites, or a [random] table",
-            ));
-        }
-        let mut names: Vec<&str> = Vec::new();
-        let random_names: Vec<String> = match &self.random {
-            Some(r) => (1..=r.count).map(|k| format!("random{k}")).collect(),
-            None => vec![],
-        };
-        let radius = self.gravity()?.radius_m;
-        for (i, s) in self.satellites.iter().enumerate() {
-            if names.contains(&s.name.as_str()) {
-                return Err(FfError::invalid(
-                    &sat_path(i, "name"),
-                    &s.name,
-                    "a name not used by another satellite",
-                ));
-            }
-            if random_names.contains(&s.name) {
-                return Err(FfError::invalid(
-                    &sat_path(i, "name"),
-                    &s.name,
-                    "a name other than random1..randomN (the [random] chasers' names)",
-                ));
-            }
-            names.push(&s.name);
-            let p = [s.pos_x_m, s.pos_y_m, s.pos_z_m];
-            require_finite(&sat_path(i, "pos_m"), &p)?;
-            let vel = [s.vel_x_m_s, s.vel_y_m_s, s.vel_z_m_s];
-            if vel.iter().any(|v| v.is_none()) && vel.iter().any(|v| v.is_some()) {
-                return Err(FfError::invalid(
-                    &sat_path(i, "vel_x_m_s"),
-                    format!("{:?}", s.vel_x_m_s),
-                    "all of vel_x_m_s, vel_y_m_s, vel_z_m_s or none",
-                ));
-            }
-            let slot = [s.slot_hill_x_m, s.slot_hill_y_m, s.slot_hill_z_m];
-            if slot.iter().any(|v| v.is_none()) && slot.iter().any(|v| v.is_some()) {
-                return Err(FfError::invalid(
-                    &sat_path(i, "slot_hill_x_m"),
-                    format!("{:?}", s.slot_hill_x_m),
-                    "all of slot_hill_x_m, slot_hill_y_m, slot_hill_z_m or none",
-                ));
-            }
-            if i == lead && slot.iter().any(|v| v.is_some()) {
-                return Err(FfError::invalid(
-                    &sat_path(i, "slot_hill_x_m"),
-                    format!("{:?}", s.slot_hill_x_m),
-                    "left out for the lead (slots are relative to it)",
-                ));
-            }
-            if self.dims == 2 && (s.pos_z_m != 0.0 || s.vel_z_m_s.unwrap_or(0.0) != 0.0) {
-                let (k, v) = if s.pos_z_m != 0.0 {
-                    ("pos_z_m", s.pos_z_m)
-                } else {
-                    ("vel_z_m_s", s.vel_z_m_s.unwrap_or(0.0))
-                };
-                return Err(FfError::invalid(
-                    &sat_path(i, k),
-                    v,
-                    "0 when dims = 2 (co-planar)",
-                ));
-            }
-            let alt = Vec3::new(p[0], p[1], p[2]).norm() - radius;
-            if !(MIN_START_ALTITUDE_M..=MAX_START_ALTITUDE_M).contains(&alt) {
-                return Err(FfError::invalid(
-                    &sat_path(i, "pos_x_m"),
-                    s.pos_x_m,
-                    &format!(
-                        "a position {MIN_START_ALTITUDE_M:.0} to {MAX_START_ALTITUDE_M:.0} m above the surface (this one is at {alt:.0} m)"
-                    ),
-                ));
-            }
-        }
-        if let Some(r) = &self.random {
-            if r.count < 1 {
-                return Err(FfError::invalid("random.count", r.count, ">= 1"));
-            }
-            require_positive("random.radius_m", r.radius_m)?;
-            require_non_negative("random.min_separation_m", r.min_separation_m)?;
-            if r.min_separation_m >= r.radius_m {
-                return Err(FfError::invalid(
-                    "random.min_separation_m",
-                    r.min_separation_m,
-                    &format!("< random.radius_m ({} m)", r.radius_m),
-                ));
-            }
-        }
-        if let Some(f) = &self.failure {
-            match names.iter().position(|n| *n == f.satellite) {
-                None => {
-                    return Err(FfError::invalid(
-                        "failure.satellite",
-                        &f.satellite,
-                        &format!("the name of a listed chaser ({})", names.join(", ")),
-                    ))
-                }
-                Some(k) if k == lead => {
-                    return Err(FfError::invalid(
-                        "failure.satellite",
-                        &f.satellite,
-                        "a chaser, not the lead",
-                    ))
-                }
-                Some(_) => {}
-            }
-            require_non_negative("failure.t_s", f.t_s)?;
-            require_finite(
-                "failure.dv_hill_m_s",
-                &[f.dv_hill_x_m_s, f.dv_hill_y_m_s, f.dv_hill_z_m_s],
-            )?;
-        }
         Ok(())
     }
 
@@ -531,6 +433,20 @@ impl ClusterConfig {
             satellite: names.iter().position(|n| *n == f.satellite).unwrap_or(0),
             t_s: f.t_s,
             dv_hill_m_s: Vec3::new(f.dv_hill_x_m_s, f.dv_hill_y_m_s, f.dv_hill_z_m_s),
+            ballistic_coeff_kg_m2: f.ballistic_coeff_kg_m2,
+        });
+        // Listed satellites may carry their own coefficient; the random chasers take the
+        // [dynamics] one.
+        let b_default = self.dynamics.ballistic_coeff_kg_m2;
+        let ballistic_coeffs_kg_m2 = self.dynamics.drag.then(|| {
+            (0..names.len())
+                .map(|i| {
+                    self.satellites
+                        .get(i)
+                        .and_then(|s| s.ballistic_coeff_kg_m2)
+                        .unwrap_or(b_default)
+                })
+                .collect()
         });
         let g = &self.guidance;
         let formation = match (self.formation_design(&states)?, &self.formation) {
@@ -564,6 +480,11 @@ impl ClusterConfig {
             seed,
             failure,
             guard_bound_m: self.guard.as_ref().map(|g| g.bound_m),
+            ballistic_coeffs_kg_m2,
+            monitor: self.monitor.as_ref().map(|m| MonitorParams {
+                residual_m: m.residual_m,
+                window_cycles: (m.window_s / self.replan_s).round() as usize,
+            }),
             mode: g.mode,
             fuel_aware: FuelAwareParams {
                 slots_hill_m: slots,

@@ -69,15 +69,27 @@ pub struct ChaserGuidance {
     prev: Vec<Option<(f64, Vec3)>>,
     joined: Vec<bool>,
     pub ignored: Vec<bool>,
+    /// Members the residual monitor excluded: left out of the field beyond one spacing (not
+    /// followed), kept inside it, where their field only pushes the chaser out to a spacing
+    /// (a failed satellite still next to the chaser must still be avoided).
+    pub excluded: Vec<bool>,
 }
 
 impl ChaserGuidance {
+    /// Satellites left out of the field now or from now on (guard or monitor).
+    pub fn left_out_count(&self) -> usize {
+        (0..self.ignored.len())
+            .filter(|&j| self.ignored[j] || self.excluded[j])
+            .count()
+    }
+
     pub fn new(index: usize, n_satellites: usize) -> Self {
         ChaserGuidance {
             index,
             prev: vec![None; n_satellites],
             joined: vec![false; n_satellites],
             ignored: vec![false; n_satellites],
+            excluded: vec![false; n_satellites],
         }
     }
 
@@ -90,10 +102,11 @@ impl ChaserGuidance {
         p: &GuidanceParams,
     ) -> FfResult<Plan> {
         self.update_guard(sensed, p);
+        let d = p.constants.spacing_m;
         let used: Vec<(usize, Vec3)> = sensed
             .iter()
             .copied()
-            .filter(|(j, _)| !self.ignored[*j])
+            .filter(|(j, r)| !(self.ignored[*j] || (self.excluded[*j] && r.norm() >= d)))
             .collect();
         let plan = self.plan_with(t_s, gps, &used, p);
         for (j, r) in sensed {

@@ -8,14 +8,15 @@
 use super::cluster_config::{ClusterConfig, ContinuationAnchor, GuidanceMode, TargetVelocity};
 use super::cluster_guidance::{ChaserGuidance, GuidanceParams};
 use super::cluster_sensors::{GpsSensor, RelativePositionSensor};
+use super::failure_monitor::{FailureMonitor, MonitorParams};
 use super::formation_keeping::{FormationKeeper, KeepingParams};
 use super::fuel_aware::{FuelAwareParams, Phase, PlanContext, RendezvousChaser};
 use super::natural_formation::FormationDesign;
 use super::onboard_model::OnboardModel;
 use super::potential_field::FieldConstants;
-use crate::dynamics::{ForceModel, Gravity};
+use crate::dynamics::{Atmosphere, Drag, ForceModel, ForceRhs, Gravity};
 use crate::error::{FfError, FfResult};
-use crate::frames::eci_from_hill;
+use crate::frames::{eci_from_hill, hill_from_eci};
 use crate::integrators::rk4_step;
 use crate::sim::ticks::{s_from_ticks, RateGroup};
 use crate::stop_rule::StopRule;
@@ -30,6 +31,8 @@ pub struct Failure {
     pub t_s: f64,
     /// One last impulse at the failure, in its own Hill frame [m/s].
     pub dv_hill_m_s: Vec3,
+    /// Its ballistic coefficient from the failure on (a deployed panel) [kg/m^2].
+    pub ballistic_coeff_kg_m2: Option<f64>,
 }
 
 /// The formation held under `guidance.mode = "hold"`.
@@ -70,6 +73,10 @@ pub struct ClusterSim {
     pub seed: u64,
     pub failure: Option<Failure>,
     pub guard_bound_m: Option<f64>,
+    /// Drag in the truth: each satellite's ballistic coefficient [kg/m^2]; None = no drag.
+    pub ballistic_coeffs_kg_m2: Option<Vec<f64>>,
+    /// The residual check of the other members (`failure_monitor.rs`); None = off.
+    pub monitor: Option<MonitorParams>,
     pub mode: GuidanceMode,
     pub fuel_aware: FuelAwareParams,
     /// The fuel-aware chasers' onboard model.
@@ -94,7 +101,7 @@ pub struct ClusterResults {
     pub peak_eci: Vec<Vec<Vec3>>,
     /// Working spacing [m] (0 for non-planners).
     pub working_spacing_m: Vec<Vec<f64>>,
-    /// Satellites each planner ignores (guard), per row.
+    /// Satellites each planner leaves out of its field (guard, or excluded by the monitor), per row.
     pub ignored_count: Vec<Vec<usize>>,
     /// Guidance phase per row and satellite: 0 gather, 1 wait, 2 coast (fuel-aware
     /// rendezvous), 3 field (the paper's mode always; the lead and a failed chaser too),
@@ -147,7 +154,17 @@ impl ClusterSim {
         let replan = RateGroup::new("replan_s", cfg.guidance_period_s)?;
         let step = RateGroup::new("dynamics.step_s", cfg.truth_step_s)?;
         let steps_per_cycle = (replan.period / step.period) as usize;
-        let fm = ForceModel::new(cfg.gravity.clone(), None);
+        let model = |b: Option<f64>| -> FfResult<ForceModel> {
+            let drag = match b {
+                Some(b) => Some(Drag::new(b, Atmosphere::Vallado, cfg.gravity.radius_m)?),
+                None => None,
+            };
+            Ok(ForceModel::new(cfg.gravity.clone(), drag))
+        };
+        let mut fms = (0..n)
+            .map(|i| model(cfg.ballistic_coeffs_kg_m2.as_ref().map(|b| b[i])))
+            .collect::<FfResult<Vec<_>>>()?;
+        let mut monitors = vec![FailureMonitor::new(n); n];
         let params = GuidanceParams {
             lead: cfg.lead,
             planar: cfg.planar,
@@ -231,8 +248,7 @@ impl ClusterSim {
         out.min_distance_pair = (i0, j0);
         let mut dv_cum = vec![0.0; n];
         let mut failed_applied = false;
-        let f = |_t: f64, s: &State6| fm.derivative(s, &Vec3::zeros());
-        let rule = StopRule::of(&fm);
+        let rule = StopRule::of(&fms[0]);
 
         for k in 0..=n_cycles {
             let tick = k as i64 * replan.period;
@@ -252,6 +268,11 @@ impl ClusterSim {
                             if !failed_applied {
                                 dv[i] = eci_from_hill(&x[i]) * fl.dv_hill_m_s;
                                 failed_applied = true;
+                                if let (Some(b), Some(_)) =
+                                    (fl.ballistic_coeff_kg_m2, &cfg.ballistic_coeffs_kg_m2)
+                                {
+                                    fms[i] = model(Some(b))?;
+                                }
                             }
                             rdv[i].phase = Phase::Field;
                             continue;
@@ -263,6 +284,16 @@ impl ClusterSim {
                         if j != i {
                             if let Some(r) = rel[i].measure(&x[i], &x[j]) {
                                 sensed.push((j, r));
+                            }
+                        }
+                    }
+                    if let Some(mp) = &cfg.monitor {
+                        // Excluded members are not followed (`ChaserGuidance::excluded`); the
+                        // hold mode's collision check still sees them.
+                        monitors[i].update(t, cfg.lead, &hill_from_eci(&meas_gps), &sensed, mp);
+                        for (j, e) in monitors[i].excluded_t_s.iter().enumerate() {
+                            if e.is_some() {
+                                guid[i].excluded[j] = true;
                             }
                         }
                     }
@@ -310,7 +341,7 @@ impl ClusterSim {
                             stp[i] = p.step_eci;
                             peak[i] = p.peak_eci;
                             ws[i] = p.working_spacing_m;
-                            ign[i] = guid[i].ignored.iter().filter(|b| **b).count();
+                            ign[i] = guid[i].left_out_count();
                         }
                         Err(e) => {
                             out.error = Some(e);
@@ -341,8 +372,8 @@ impl ClusterSim {
             for sub in 0..steps_per_cycle {
                 let ts = s_from_ticks(tick + sub as i64 * step.period);
                 let t1 = s_from_ticks(tick + (sub as i64 + 1) * step.period);
-                for s in x.iter_mut() {
-                    *s = rk4_step(&f, ts, s, h);
+                for (s, fm) in x.iter_mut().zip(&fms) {
+                    *s = rk4_step(&ForceRhs::coast(fm), ts, s, h);
                 }
                 let (dmin, a, b) = closest_pair(&x);
                 if dmin < out.min_distance_m {

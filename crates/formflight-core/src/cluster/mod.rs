@@ -3,12 +3,14 @@
 //! and a fuel-aware mode that plans a two-impulse rendezvous to each chaser's slot.
 
 pub mod cluster_config;
+mod cluster_config_satellites;
 pub mod cluster_guidance;
 pub mod cluster_sensors;
 pub mod cluster_sim;
 pub mod cluster_starts;
 pub mod collision_check;
 pub mod collision_monte_carlo;
+pub mod failure_monitor;
 pub mod formation_config;
 pub mod formation_keeping;
 pub mod fuel_aware;

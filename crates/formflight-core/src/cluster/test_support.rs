@@ -16,6 +16,7 @@ fn sat(name: &str, role: Role, x_m: f64, y_m: f64) -> SatelliteConfig {
         slot_hill_x_m: None,
         slot_hill_y_m: None,
         slot_hill_z_m: None,
+        ballistic_coeff_kg_m2: None,
     }
 }
 
@@ -77,6 +78,7 @@ pub fn table1(mode: GuidanceMode) -> ClusterConfig {
         },
         failure: None,
         guard: None,
+        monitor: None,
         formation: None,
     }
 }
