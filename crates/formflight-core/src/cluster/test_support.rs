@@ -16,6 +16,7 @@ fn sat(name: &str, role: Role, x_m: f64, y_m: f64) -> SatelliteConfig {
         slot_hill_x_m: None,
         slot_hill_y_m: None,
         slot_hill_z_m: None,
+        ballistic_coeff_kg_m2: None,
     }
 }
 
@@ -72,9 +73,12 @@ pub fn table1(mode: GuidanceMode) -> ClusterConfig {
             settle_s: 2000.0,
             search_step_s: 120.0,
             max_revolutions: 1,
+            onboard_gravity_degree: 1,
+            safety_n_sigma: 0.0,
         },
         failure: None,
         guard: None,
+        monitor: None,
         formation: None,
     }
 }
