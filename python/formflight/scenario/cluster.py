@@ -67,7 +67,7 @@ class PotentialField(Strict):
     """Guidance field: valley -a/r^6 plus ridge k exp(-r/L) per satellite (eqs. 1-3), its
     constants derived from spacing_m and keep_out_m."""
 
-    ridge_length_m: Real | None = Field(None, gt=0, description="Ridge decay length L [m]; left out = (spacing - keep_out)/2.")
+    ridge_length_m: Real | None = Field(None, gt=0, description="Ridge decay length L [m]; left out = spacing / 4.")
     continuation_ratio: Real = Field(1.3, ge=0, description="Working spacing max(d, anchor distance / ratio); 0 = off [-].")
     continuation_anchor: Literal["lead", "farthest"] = Field(
         "lead", description="Distance that sets the working spacing: to the lead, or to the farthest satellite.")
