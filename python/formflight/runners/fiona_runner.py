@@ -46,17 +46,36 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
         thrust_direction_sigma_deg=t.direction_error_sigma_deg, slew_rate_deg_s=a.slew_rate_deg_s,
         firing_tolerance_deg=a.firing_tolerance_deg,
         attitude_prediction=a.prediction, lqr_q_pos_scale=q_pos, lqr_q_vel_scale=q_vel, lqr_r_scale=sc.lqr.r_scale,
-        seed=int(seed), run=int(run), truth=truth_dict(sc))
+        seed=int(seed), run=int(run), truth=truth_dict(sc, o.a_m))
 
 
-def truth_dict(sc: sk.SpacecraftScenario) -> dict | None:
+def truth_dict(sc: sk.SpacecraftScenario, a_m: float | None = None) -> dict | None:
     """The `[truth]` table for the core with the run's place in time: the scenario epoch,
-    and the run length the Earth orientation and ephemerides are tabulated over."""
+    and the run length the Earth orientation and ephemerides are tabulated over.
+
+    Parameters
+    ----------
+    sc : SpacecraftScenario
+        A station-keeping or mission scenario.
+    a_m : float, optional
+        The chief's semi-major axis at the start [m] (a TLE, state or OEM chief's
+        osculating one); default the elements' (`chief.semi_major_axis_m()`).
+
+    Returns
+    -------
+    dict or None
+        The core's truth table, or None without a `[truth]` table.
+    """
     if sc.truth is None:
         return None
-    o = sc.chief
-    period = 2 * math.pi * math.sqrt(o.semi_major_axis_m() ** 3 / 3.986004415e14)
-    orbits = sc.orbits if isinstance(sc, sk.StationKeepingScenario) else cast(sk.MissionScenario, sc).total_orbits()
+    a = sc.chief.semi_major_axis_m() if a_m is None else float(a_m)
+    period = 2 * math.pi * math.sqrt(a ** 3 / 3.986004415e14)
+    if isinstance(sc, sk.StationKeepingScenario):
+        orbits = float(sc.orbits)
+    else:
+        # The separation's coast too: the run lasts every phase.
+        mission = cast(sk.MissionScenario, sc)
+        orbits = mission.total_orbits() + sum(getattr(p, "coast_orbits", 0.0) for p in mission.phases)
     return {**sc.truth.core_dict(), "epoch": sc.epoch, "time_scale": sc.time_scale,
             "eop_file": sc.eop_file, "duration_s": (float(orbits) + 1.0) * period}
 

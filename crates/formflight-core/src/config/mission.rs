@@ -56,14 +56,16 @@ pub enum MissionPhaseTable {
 
 impl MissionPhaseTable {
     /// Orbits the phase lasts as the file gives them (a transfer's window for the
-    /// maneuvers).
+    /// maneuvers; a separation's coast and stop maneuver).
     fn orbits(&self) -> f64 {
         match self {
             MissionPhaseTable::Formation { orbits, .. } => *orbits as f64,
             MissionPhaseTable::Separation {
-                transfer_orbits, ..
-            }
-            | MissionPhaseTable::Reconfiguration {
+                coast_orbits,
+                transfer_orbits,
+                ..
+            } => coast_orbits + transfer_orbits,
+            MissionPhaseTable::Reconfiguration {
                 transfer_orbits, ..
             } => *transfer_orbits,
         }
@@ -168,7 +170,7 @@ mod tests {
         )
         .unwrap();
         let total: f64 = p.iter().map(|x| x.orbits()).sum();
-        assert_eq!(total, 52.5);
+        assert_eq!(total, 53.5);
         let e = serde_json::from_str::<MissionPhaseTable>(
             r#"{"kind": "coast", "name": "c", "orbits": 1}"#,
         )
