@@ -11,15 +11,10 @@ import pytest
 import typer
 from docstring_check import documented_names, problems, sections, walk
 
-# Modules being rewritten on another branch (issue #12, the configuration spine); their
-# docstrings come with that rewrite. The integrator empties this list after the merge.
-EXEMPT_UNTIL_CONFIG_SPINE_MERGE = (
-    "formflight.fiona",
-    "formflight.mission",
-    "formflight.maneuvers",
-    "formflight.runners",
-    "formflight.scenario.station_keeping",
-)
+# Modules left out of the check. Empty since issue #17 (item 6) documented fiona, mission,
+# maneuvers, runners and scenario.station_keeping; a module may be listed here only while it
+# is being rewritten elsewhere, with the issue that brings its docstrings.
+EXEMPT_UNTIL_CONFIG_SPINE_MERGE: tuple[str, ...] = ()
 
 
 def _exempt(qualname: str) -> bool:

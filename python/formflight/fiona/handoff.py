@@ -29,7 +29,16 @@ _MAX_REPLANS = 10
 
 @dataclass
 class HandoffRecord:
-    """One hand-off: when, how saturated the command was, and the correction flown."""
+    """One hand-off: when, how saturated the command was, and the correction flown.
+
+    `t_s` [s] is the end of the station-keeping segment that handed off (simulation
+    time); `saturation_ratio` [-] the largest command over PWM authority in it; `dv_m_s`
+    [m/s] and `duration_s` [s] the correction's dV and the time it took;
+    `following_max_saturation_ratio` [-] the largest ratio of the station keeping that
+    followed (None if none followed); `unreachable_miss_m` [m] the predicted arrival miss
+    when the reference was out of reach and the correction flew to the nearest reachable
+    state, else None.
+    """
 
     t_s: float
     saturation_ratio: float
@@ -55,6 +64,20 @@ class SupervisedSummary:
     handoffs: list = field(default_factory=list)
 
     def as_dict(self) -> dict:
+        """The summary as plain values.
+
+        Returns
+        -------
+        dict
+            ``start_s``, ``end_s`` [s], ``dv_m_s`` [m/s], ``rms_tracking_error_m``,
+            ``max_tracking_error_m`` [m], ``firings`` and ``handoffs`` (one dict of
+            `HandoffRecord` fields each).
+
+        Examples
+        --------
+        >>> SupervisedSummary(0.0, 600.0, 0.01, 0.2, 0.5, 3).as_dict()["handoffs"]
+        []
+        """
         return dict(start_s=self.start_s, end_s=self.end_s, dv_m_s=self.dv_m_s,
                     rms_tracking_error_m=self.rms_tracking_error_m, max_tracking_error_m=self.max_tracking_error_m,
                     firings=self.firings, handoffs=[vars(h) for h in self.handoffs])
@@ -68,16 +91,71 @@ def fly_supervised_formation(sim, config: FionaConfig, formation: FormationSpec,
                              *, handoff_ratio: float = HANDOFF_SATURATION_RATIO, transfer_orbits: float = 2.0,
                              method: str = "optimized", max_handoffs: int = 3, max_transfer_orbits: float = 3.0,
                              planner=None, fly=None, start_on_reference: bool = False) -> SupervisedSummary:
-    """Hold `formation` for `duration_s` [s] on the core simulation `sim`
-    (`_core.FormationSimulation`), handing errors beyond `handoff_ratio` to a planned
-    transfer of `transfer_orbits` orbits (at most `max_handoffs` times; after that the LQR
-    keeps the error). A correction whose burns do not fit in the window is planned over
-    a window 1.5 times longer, up to `max_transfer_orbits`; beyond that, and where a re-plan
-    of the correction cannot reach the reference, it flies to the reachable state nearest
-    the reference (`HandoffRecord.unreachable_miss_m`). `fly(phase)` flies one core phase (default `sim.run_phase`);
-    `planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=, axis_eci=)` plans
-    a transfer (default `plan_reconfiguration`). `start_on_reference` puts the deputy on
-    the reference at the start (a station-keeping study)."""
+    """Hold `formation` on the core simulation `sim`, handing errors too large for the LQR
+    to planned transfers onto the reference.
+
+    The core ends a station-keeping segment at the PWM period start where the command
+    exceeds `handoff_ratio` times the PWM authority; a transfer of `transfer_orbits`
+    orbits is then planned from the flight software's estimates (the cheaper of `method`
+    and a multi-arc plan, re-planned after each burn group) and flown, and station keeping
+    resumes for the time left. After `max_handoffs` hand-offs, or when less than an orbit
+    and a record period is left, the LQR keeps the error. A correction whose burns do not
+    fit in the window is planned over a window 1.5 times longer, up to
+    `max_transfer_orbits`; beyond that, and where a re-plan cannot reach the reference, it
+    flies to the reachable state nearest the reference
+    (`HandoffRecord.unreachable_miss_m`). Durations are rounded up to whole record periods.
+
+    Parameters
+    ----------
+    sim : formflight._core.FormationSimulation
+        The core simulation, flown from its current time.
+    config : FionaConfig
+        The planner's settings (timing, thruster, onboard model, orbital period).
+    formation : FormationSpec
+        The formation held.
+    duration_s : float
+        Time to hold it [s], corrections included.
+    settle_s : float
+        Time left out of the tracking statistics at the start of the first segment [s]
+        (after a correction: one orbit, or what is left).
+    handoff_ratio : float
+        Command over PWM authority above which the LQR hands off [-], > 0.
+    transfer_orbits : float
+        Window of a correction [orbits], finite and > 0.
+    method : str
+        Planning method of `plan_reconfiguration` ("optimized", "baseline" or
+        "multi_arc"); the multi-arc plan is always tried beside it.
+    max_handoffs : int
+        Hand-offs at most [-].
+    max_transfer_orbits : float
+        Longest window a correction may be widened to [orbits].
+    planner : callable, optional
+        ``planner(config, chief, deputy, target, method, duration_s=, deputy_mass_kg=,
+        axis_eci=)`` returning a `ManeuverPlan` (default
+        `formflight.maneuvers.plan_reconfiguration`).
+    fly : callable, optional
+        ``fly(phase) -> dict`` flies one core phase dict and returns its summary (default
+        ``sim.run_phase``).
+    start_on_reference : bool
+        Put the deputy on the reference at the start (a station-keeping study).
+
+    Returns
+    -------
+    SupervisedSummary
+        Totals over every segment and correction (dV [m/s], firings), the last
+        station-keeping segment's tracking statistics [m] and the hand-offs.
+
+    Raises
+    ------
+    ValueError
+        `handoff_ratio` not > 0 or `transfer_orbits` not a finite number > 0.
+
+    Examples
+    --------
+    >>> s = fly_supervised_formation(sim, config, FormationSpec("ato", 1000.0),
+    ...                              10 * config.period_s, config.period_s)  # doctest: +SKIP
+    >>> [h.dv_m_s for h in s.handoffs]  # doctest: +SKIP
+    """
     if not (handoff_ratio > 0):
         raise ValueError(f"handoff_ratio = {handoff_ratio!r}: must be > 0 (command over PWM authority)")
     if not (math.isfinite(transfer_orbits) and transfer_orbits > 0):

@@ -23,6 +23,26 @@ def _d(table, key: str):
 
 @dataclass(frozen=True)
 class NavigationConfig:
+    """GPS noise and outages, EKF tuning and the control state of a FIONA run.
+
+    Defaults are those of the scenario model (`formflight.scenario.station_keeping.Gps`
+    and `Ekf`). Sigmas are 1-sigma per axis: absolute and relative position [m] and
+    velocity [m/s]; outage counts are per orbit [-] and durations [s]; the EKF's
+    white-acceleration densities [m/s^2/sqrt(Hz)], its assumed burn execution error
+    [fraction of the burn's dV], measurement-noise factor [-], initial sigmas [m, m/s] and
+    propagator step [s]. `control_state` is "gps", "hybrid" (GPS position, EKF velocity,
+    eq. 27) or "ekf"; `scheduled_outages` holds ``(start_s, end_s)`` pairs [s] on top of
+    the random outages; `slew_threshold_deg` > 0 makes outages follow slews larger than it
+    [deg] instead of the random process.
+
+    Raises
+    ------
+    ValueError
+        On construction: a negative or non-finite sigma, a duration or step <= 0, counts
+        that are not whole numbers >= 0 or whose minimum exceeds the maximum, a scheduled
+        outage not ``0 <= start_s < end_s``, or an unknown `control_state`.
+    """
+
     abs_pos_sigma_m: float = _d(Gps, "abs_pos_sigma_m")
     abs_vel_sigma_m_s: float = _d(Gps, "abs_vel_sigma_m_s")
     rel_pos_sigma_m: float = _d(Gps, "rel_pos_sigma_m")
@@ -77,9 +97,49 @@ class NavigationConfig:
             raise ValueError(f"navigation.control_state = {self.control_state!r}: must be one of {', '.join(map(repr, CONTROL_STATES))}")
 
     def replace(self, **kw) -> NavigationConfig:
+        """A copy with some fields changed (checked again).
+
+        Parameters
+        ----------
+        **kw
+            Field names and their new values (units as the field names say).
+
+        Returns
+        -------
+        NavigationConfig
+            The new settings.
+
+        Examples
+        --------
+        >>> NavigationConfig().replace(control_state="ekf").control_state
+        'ekf'
+        """
         return replace(self, **kw)
 
     def core_dict(self, orbit_period_s: float, horizon_s: float) -> dict:
+        """The plain dict of the core's navigation settings.
+
+        Every field as is, except `slew_threshold_deg`, given as ``slew_threshold_rad``
+        [rad], and `scheduled_outages` as a list of ``(start_s, end_s)`` tuples [s].
+
+        Parameters
+        ----------
+        orbit_period_s : float
+            The chief's orbital period [s] (the outage counts are per orbit).
+        horizon_s : float
+            Time span over which the core draws the random outages [s].
+
+        Returns
+        -------
+        dict
+            The settings, plus ``orbit_period_s`` and ``horizon_s`` [s].
+
+        Examples
+        --------
+        >>> d = NavigationConfig(slew_threshold_deg=180.0).core_dict(5800.0, 6e4)
+        >>> round(d["slew_threshold_rad"], 6), d["horizon_s"]
+        (3.141593, 60000.0)
+        """
         d = asdict(self)
         d["slew_threshold_rad"] = math.radians(d.pop("slew_threshold_deg"))
         d["orbit_period_s"] = float(orbit_period_s)

@@ -38,9 +38,24 @@ SPEED_M_S = 0.5
 
 
 def grid_offsets() -> list[np.ndarray]:
-    """Initial offsets [m, m/s, Hill] from the reference: every combination of
-    {-, 0, +} extreme position offsets (26 without the origin), the six velocity errors
-    of 0.5 m/s along the axes, and four position corners with 0.5 m/s along a diagonal."""
+    """The grid of initial offsets from the reference a region-of-attraction study flies.
+
+    Every combination of {-, 0, +} extreme position offsets (radial `RADIAL_M`, along
+    track `ALONG_TRACK_M`, cross track `CROSS_TRACK_M`; 26 without the origin), the six
+    velocity errors of `SPEED_M_S` along the axes, and four position corners with
+    `SPEED_M_S` along a diagonal.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        36 offsets, each shape (6,) [m, m/s], chief Hill frame.
+
+    Examples
+    --------
+    >>> g = grid_offsets()
+    >>> len(g), g[0].tolist()
+    (36, [-500.0, -2000.0, -500.0, 0.0, 0.0, 0.0])
+    """
     out = []
     for x, y, z in itertools.product((-RADIAL_M, 0.0, RADIAL_M), (-ALONG_TRACK_M, 0.0, ALONG_TRACK_M),
                                      (-CROSS_TRACK_M, 0.0, CROSS_TRACK_M)):
@@ -103,8 +118,30 @@ def reference_start(scenario: StationKeepingScenario) -> np.ndarray:
 
 
 def two_impulse_optimum_m_s(config: FionaConfig, chief0, deputy0, formation: FormationSpec, duration_s: float) -> float:
-    """Fuel-optimal impulsive two-impulse HCW dV [m/s] from (chief0, deputy0) to the
-    formation's reference at `duration_s`, the impulse times free in the window."""
+    """Fuel-optimal impulsive two-impulse HCW dV to the formation's reference, the
+    impulse times free in the window: the best of a 61-point grid of time pairs, refined
+    by Nelder-Mead (no check that finite burns would fit).
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings (the HCW rate is the Keplerian mean motion).
+    chief0, deputy0 : array_like, shape (6,)
+        ECI states at the start [m, m/s].
+    formation : FormationSpec
+        The target formation; its reference is taken at the window's end.
+    duration_s : float
+        Window [s], a whole multiple of `config.step_s`.
+
+    Returns
+    -------
+    float
+        |dv1| + |dv2| [m/s].
+
+    Examples
+    --------
+    >>> two_impulse_optimum_m_s(config, c0, d0, FormationSpec("ato", 1000.0), 5800.0)  # doctest: +SKIP
+    """
     p = transfer_problem(config, chief0, deputy0, formation, duration_s)
 
     def cost(t):
@@ -175,8 +212,25 @@ def fly_offset(scenario: StationKeepingScenario, offset, orbits: int, **handoff)
 
 
 def station_keeping_cost_per_s(scenario: StationKeepingScenario, orbits: int) -> float:
-    """dV per second [m/s/s] of holding the scenario's formation from its reference (no
-    offset), over `orbits` orbits."""
+    """The cost of holding the scenario's formation from its reference (no offset).
+
+    Parameters
+    ----------
+    scenario : StationKeepingScenario
+        The settings and the formation.
+    orbits : int
+        Orbits flown [-].
+
+    Returns
+    -------
+    float
+        dV per second of station keeping [m/s per s].
+
+    Examples
+    --------
+    >>> sc = study_scenario(Formation(kind="ato", separation_m=1000.0))
+    >>> station_keeping_cost_per_s(sc, 3)  # doctest: +SKIP
+    """
     from formflight.runners.fiona_runner import fiona_config
 
     r = fly_offset(scenario, np.zeros(6), orbits)
@@ -184,7 +238,28 @@ def station_keeping_cost_per_s(scenario: StationKeepingScenario, orbits: int) ->
 
 
 def correction_ratio(run: dict, sk_cost_per_s: float) -> float | None:
-    """(run dV - station keeping of its station-keeping time) / two-impulse optimum."""
+    """The correction's dV over the two-impulse optimum for it.
+
+    Parameters
+    ----------
+    run : dict
+        A record of `fly_offset` (``dv_m_s`` [m/s], ``station_keeping_s`` [s],
+        ``two_impulse_optimum_m_s`` [m/s]).
+    sk_cost_per_s : float
+        Station-keeping cost [m/s per s] (`station_keeping_cost_per_s`).
+
+    Returns
+    -------
+    float or None
+        (run dV - `sk_cost_per_s` x its station-keeping time) / the optimum [-]; None for
+        a run without a hand-off.
+
+    Examples
+    --------
+    >>> correction_ratio({"dv_m_s": 1.0, "station_keeping_s": 1000.0,
+    ...                   "two_impulse_optimum_m_s": 0.5}, 1e-4)
+    1.8
+    """
     if run["two_impulse_optimum_m_s"] is None:
         return None
     return (run["dv_m_s"] - sk_cost_per_s * run["station_keeping_s"]) / run["two_impulse_optimum_m_s"]

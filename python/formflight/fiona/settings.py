@@ -49,7 +49,27 @@ class FormationSpec:
             raise ValueError(f"formation.reference = {self.reference!r}: must be one of {', '.join(map(repr, REFERENCE_CHOICES))}")
 
     def reference_model(self, e: float) -> str:
-        """The reference model flown for a chief of eccentricity e."""
+        """The reference model flown for a chief of eccentricity e.
+
+        Parameters
+        ----------
+        e : float
+            The chief's eccentricity [-].
+
+        Returns
+        -------
+        str
+            "circular", "elliptical" or "elliptical_mean": the forced model if `reference`
+            names one; otherwise "circular" for a PCO, and for an ATO "elliptical" under
+            "paper", and under "auto" "elliptical" only for ``e >= ATO_ELLIPTICAL_MIN_E``.
+
+        Examples
+        --------
+        >>> FormationSpec("ato", 1000.0).reference_model(0.001)
+        'circular'
+        >>> FormationSpec("ato", 1000.0, reference="paper").reference_model(0.001)
+        'elliptical'
+        """
         if self.reference in ("circular", "elliptical", "elliptical_mean"):
             return self.reference
         if self.kind == "pco":
@@ -61,7 +81,26 @@ class FormationSpec:
 
 @dataclass(frozen=True)
 class FionaConfig:
-    """Chief orbit, force models, timing, thruster, attitude and controller settings."""
+    """Chief orbit, force models, timing, thruster, attitude and controller settings.
+
+    Every field carries its unit in its name: the chief's osculating elements at the start
+    (altitude of the semi-major axis above the EGM2008 radius [m], eccentricity [-],
+    angles [deg]), the zonal degrees of the truth and onboard gravity (1 point mass to 6,
+    J2..J6), the periods [s] (integration step, GNC, PWM, thrust window, attitude
+    prediction step, record period), the thruster (thrust [N], Isp [s], masses [kg],
+    shortest on-time [s], 1-sigma magnitude error [fraction] and direction error [deg]),
+    the attitude (slew rate [deg/s], firing tolerance [deg]), the LQR weight factors [-]
+    and the random streams (`seed`, `run`). `truth` is the full truth force model's core
+    dict (`formflight.scenario.truth.Truth.core_dict()`), None for the zonal truth.
+
+    Raises
+    ------
+    ValueError
+        On construction: a period, the thrust, Isp, mass, slew rate or weight factor not
+        finite and > 0; an eccentricity outside [0, 1); a gravity degree outside 1..6; the
+        propellant not below the wet mass; a thrust window longer than the PWM period; or a
+        period that is not a whole multiple of the faster one it runs on.
+    """
 
     # Chief orbit (osculating elements at the start).
     altitude_m: float = 650e3
@@ -139,13 +178,45 @@ class FionaConfig:
                 raise ValueError(f"{name} = {v!r}: must be a whole number >= 0")
 
     def replace(self, **kw) -> FionaConfig:
+        """A copy with some fields changed (checked again).
+
+        Parameters
+        ----------
+        **kw
+            Field names and their new values (units as the field names say).
+
+        Returns
+        -------
+        FionaConfig
+            The new settings.
+
+        Examples
+        --------
+        >>> FionaConfig().replace(pwm_period_s=130.0).pwm_period_s
+        130.0
+        """
         return replace(self, **kw)
 
     @property
     def gravity(self) -> Gravity:
+        """The truth gravity: EGM2008 zonal terms up to `gravity_degree`."""
         return Gravity.egm2008(self.gravity_degree)
 
     def chief_state0(self) -> np.ndarray:
+        """The chief's ECI state at the start, from its osculating elements.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (6,): position [m] and velocity [m/s], ECI, with the semi-major axis
+            ``gravity.radius + altitude_m`` and the mu of `gravity`.
+
+        Examples
+        --------
+        >>> x = FionaConfig().chief_state0()
+        >>> x.shape
+        (6,)
+        """
         g = self.gravity
         a = g.radius + self.altitude_m
         return elements_to_state(a, self.e, math.radians(self.inc_deg), math.radians(self.raan_deg),
@@ -153,21 +224,61 @@ class FionaConfig:
 
     @property
     def a_m(self) -> float:
+        """Semi-major axis [m]: the EGM2008 radius plus `altitude_m`."""
         return self.gravity.radius + self.altitude_m
 
     @property
     def mean_motion_rad_s(self) -> float:
+        """Keplerian mean motion sqrt(mu / a^3) [rad/s]."""
         return math.sqrt(self.gravity.mu / self.a_m**3)
 
     @property
     def period_s(self) -> float:
+        """Keplerian orbital period 2 pi / n [s]."""
         return 2 * math.pi / self.mean_motion_rad_s
 
     def gain(self) -> np.ndarray:
+        """The LQR gain of the paper's weights scaled by the `lqr_*_scale` fields, at the
+        Keplerian mean motion.
+
+        Returns
+        -------
+        numpy.ndarray
+            K, shape (3, 6), from the Hill relative state [m, m/s] to the commanded
+            acceleration [m/s^2].
+
+        Examples
+        --------
+        >>> FionaConfig().gain().shape
+        (3, 6)
+        """
         return paper_gain(self.mean_motion_rad_s, self.lqr_q_scale, self.lqr_r_scale, self.lqr_q_pos_scale,
                           self.lqr_q_vel_scale)
 
     def core_dict(self, gain: np.ndarray | None = None) -> dict:
+        """The plain dict the Rust core builds its formation simulation from.
+
+        Angles are converted to radians (``direction_sigma_rad``, ``slew_rate_rad_s``,
+        ``firing_tolerance_rad``); `navigation` is None (the caller adds
+        `NavigationConfig.core_dict`); drag is set only with `drag_ballistic_coeff_kg_m2`.
+
+        Parameters
+        ----------
+        gain : array_like, shape (3, 6), optional
+            The LQR gain [m/s^2 per m, m/s]; default `gain()`.
+
+        Returns
+        -------
+        dict
+            Gravity (``mu`` [m^3/s^2], ``radius_m`` [m], truth and onboard zonal
+            coefficients), timing [s], thruster, attitude, the gain flattened row-major
+            (``lqr_gain``, 18 values), ``seed``, ``run`` and ``truth``.
+
+        Examples
+        --------
+        >>> len(FionaConfig().core_dict()["lqr_gain"])
+        18
+        """
         g = self.gravity
         k = self.gain() if gain is None else np.asarray(gain, dtype=float)
         drag = None

@@ -28,24 +28,77 @@ class StationKeepingResult:
 
     @property
     def t_s(self) -> np.ndarray:
+        """Record times (N,) [s] from the start."""
         return self.history["t_s"]
 
     @property
     def dv_per_orbit_m_s(self) -> float:
+        """Total dV over the orbits flown [m/s per orbit]."""
         return self.summary["dv_m_s"] / self.orbits
 
     def rel_pos_hill_m(self) -> np.ndarray:
+        """The deputy's true position relative to the chief at each record.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (N, 3) [m], chief Hill frame (x radial, y along track, z orbit normal).
+
+        Examples
+        --------
+        >>> r = run_station_keeping(orbits=2)  # doctest: +SKIP
+        >>> r.rel_pos_hill_m().shape[1]  # doctest: +SKIP
+        3
+        """
         h = self.history
         return np.column_stack([h["rel_pos_hill_x_m"], h["rel_pos_hill_y_m"], h["rel_pos_hill_z_m"]])
 
     def ref_pos_hill_m(self) -> np.ndarray:
+        """The reference position the deputy tracks at each record.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (N, 3) [m], chief Hill frame.
+
+        Examples
+        --------
+        >>> r = run_station_keeping(orbits=2)  # doctest: +SKIP
+        >>> err = r.rel_pos_hill_m() - r.ref_pos_hill_m()  # doctest: +SKIP
+        """
         h = self.history
         return np.column_stack([h["ref_pos_hill_x_m"], h["ref_pos_hill_y_m"], h["ref_pos_hill_z_m"]])
 
 
 def formation_phase(formation: FormationSpec, e: float, duration_s: float, settle_s: float,
                     start_on_reference: bool) -> dict:
-    """The core's description of a station-keeping phase."""
+    """The core's description of a station-keeping phase.
+
+    Parameters
+    ----------
+    formation : FormationSpec
+        The formation held.
+    e : float
+        The chief's eccentricity [-], which resolves the formation's reference model.
+    duration_s : float
+        Length of the phase [s].
+    settle_s : float
+        Time at the phase start left out of the tracking statistics [s].
+    start_on_reference : bool
+        Put the deputy on the reference when the phase starts.
+
+    Returns
+    -------
+    dict
+        ``kind = "station_keeping"``, the formation's kind, ``separation_m`` [m],
+        ``phase_rad`` [rad], ``reference`` (the resolved model), ``duration_s``,
+        ``start_on_reference`` and ``settle_s`` [s].
+
+    Examples
+    --------
+    >>> formation_phase(FormationSpec("pco", 50.0), 0.001, 600.0, 0.0, True)["reference"]
+    'circular'
+    """
     return dict(kind="station_keeping", formation=formation.kind, separation_m=float(formation.separation_m),
                 phase_rad=math.radians(formation.phase_deg), reference=formation.reference_model(e),
                 duration_s=float(duration_s), start_on_reference=bool(start_on_reference), settle_s=float(settle_s))
@@ -57,12 +110,53 @@ def run_station_keeping(config: FionaConfig | None = None, formation: FormationS
                         initial_rel_hill=None, handoff: dict | None = None) -> StationKeepingResult:
     """Fly `orbits` whole orbits of station keeping, starting on the reference.
 
-    `initial_rel_hill` (6,) [m, m/s, chief Hill frame] starts the deputy there instead of
-    on the reference. The tracking statistics in `summary` (RMS and maximum 3D error, truth against the
+    The phase lasts `orbits` Keplerian periods rounded up to a whole record period. The
+    tracking statistics in `summary` (RMS and maximum 3D error, truth against the
     reference) skip the first `settle_orbits` orbits, as the deputy settles into its
-    controlled limit cycle. `handoff` (keyword arguments of
-    `formflight.fiona.handoff.fly_supervised_formation`) hands errors too large for the
-    LQR to planned corrections; None leaves every error to the LQR.
+    controlled limit cycle.
+
+    Parameters
+    ----------
+    config : FionaConfig, optional
+        Chief, forces, timing, thruster and controller (default: the paper's).
+    formation : FormationSpec, optional
+        The formation held (default: the 1000 m ATO).
+    orbits : int
+        Orbits flown [-], >= 1.
+    settle_orbits : float
+        Orbits left out of the statistics [-], ``0 <= settle_orbits < orbits``.
+    gain : array_like, shape (3, 6), optional
+        LQR gain [m/s^2 per m, m/s]; default `config.gain()`.
+    navigation : NavigationConfig, optional
+        GPS and EKF settings; None: the controller sees the true states.
+    initial_rel_hill : array_like, shape (6,), optional
+        Start of the deputy relative to the chief [m, m/s], chief Hill frame; default: on
+        the reference.
+    handoff : dict, optional
+        Keyword arguments of `formflight.fiona.handoff.fly_supervised_formation`: hands
+        errors too large for the LQR to planned corrections; None leaves every error to
+        the LQR.
+
+    Returns
+    -------
+    StationKeepingResult
+        The histories, the firing log and the phase summary (dV [m/s], RMS and maximum
+        tracking error [m], firings; with `handoff` the hand-offs, propellant [kg] and
+        on-time [s]); `error` holds the core's message if the run stopped early (or, with
+        `handoff`, a planning error).
+
+    Raises
+    ------
+    ValueError
+        `orbits` or `settle_orbits` out of range, or a configuration the core rejects.
+    SimulationStopped
+        With `handoff`: a run that could not go on, its records in `.partial`.
+
+    Examples
+    --------
+    >>> r = run_station_keeping(orbits=3)  # doctest: +SKIP
+    >>> r.summary["rms_tracking_error_m"] < 1.0  # doctest: +SKIP
+    True
     """
     config = FionaConfig() if config is None else config
     formation = FormationSpec() if formation is None else formation

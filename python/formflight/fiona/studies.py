@@ -165,8 +165,38 @@ def pwm_period_sweep(periods_s, *, scenario: StationKeepingScenario | None = Non
 
 def instability_period_s(records: list[dict], *, prediction: bool = True, factor: float = 3.0,
                          nominal_period_s: float = 65.0) -> float:
-    """First swept period whose dV per orbit exceeds `factor` times the nominal period's:
-    the PWM loop has left its linear regime and runs a saturated limit cycle [s]."""
+    """The first swept PWM period whose dV per orbit exceeds `factor` times the nominal
+    period's: there the loop has left its linear regime and runs a saturated limit cycle.
+
+    Parameters
+    ----------
+    records : list of dict
+        Records of `pwm_period_sweep` (``pwm_period_s`` [s], ``prediction``,
+        ``dv_per_orbit_m_s`` [m/s]); a stopped run (NaN dV) counts as unstable.
+    prediction : bool
+        Which attitude-prediction setting to read.
+    factor : float
+        dV ratio to the nominal period's that marks instability [-].
+    nominal_period_s : float
+        The period the ratio is taken to [s]; it must be among the records.
+
+    Returns
+    -------
+    float
+        The period [s]; infinite if no swept period exceeds the factor.
+
+    Raises
+    ------
+    StopIteration
+        No record at `nominal_period_s` with this `prediction`.
+
+    Examples
+    --------
+    >>> rows = [dict(pwm_period_s=p, prediction=True, dv_per_orbit_m_s=v)
+    ...         for p, v in ((65.0, 0.05), (130.0, 0.08), (195.0, 0.4))]
+    >>> instability_period_s(rows)
+    195.0
+    """
     rows = sorted((r for r in records if r["prediction"] == prediction), key=lambda r: r["pwm_period_s"])
     base = next(r["dv_per_orbit_m_s"] for r in rows if r["pwm_period_s"] == nominal_period_s)
     for r in rows:
@@ -241,7 +271,26 @@ def velocity_noise_sweep(rel_vel_sigmas_m_s, *, control_states=("gps", "hybrid")
 
 
 def crossing(xs, ys, level: float) -> float:
-    """First x at which the piecewise-linear y(x) reaches `level` (inf if never)."""
+    """The first x at which the piecewise-linear y(x) rises to `level`.
+
+    Parameters
+    ----------
+    xs, ys : array_like, shape (N,)
+        Samples of the curve, `xs` increasing (units of the caller's quantities).
+    level : float
+        The level, in the units of `ys`.
+
+    Returns
+    -------
+    float
+        The interpolated x of the first upward crossing; without one, 0.0 (not
+        ``xs[0]``) if the first sample is already at or above the level, else infinity.
+
+    Examples
+    --------
+    >>> crossing([0.0, 1.0, 2.0], [0.0, 0.5, 1.5], 1.0)
+    1.5
+    """
     xs = np.asarray(xs, float)
     ys = np.asarray(ys, float)
     for i in range(1, len(xs)):

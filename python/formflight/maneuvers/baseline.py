@@ -40,8 +40,33 @@ def _centred_fits(p: TransferProblem, t1: float, t2: float, dv1, dv2) -> bool:
 
 
 def impulsive_cost(p: TransferProblem, t, fit: bool = True) -> float:
-    """Impulsive delta-v [m/s] at times t, or inf where the solve is singular or (with
-    `fit`) the centred burns do not fit."""
+    """The impulsive HCW delta-v of a two-impulse transfer at given impulse times.
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    t : sequence of float, length 2
+        Impulse times t1, t2 [s] from the maneuver start.
+    fit : bool
+        Also require both burns of on-time |dv| / U_max, centred on the impulse times, to
+        lie inside the window without overlapping.
+
+    Returns
+    -------
+    float
+        |dv1| + |dv2| [m/s]; infinite unless ``0 <= t1 < t2 <= duration_s``, where eq. 28
+        is singular, or (with `fit`) where the centred burns do not fit.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> impulsive_cost(p, (600.0, 5200.0))  # doctest: +SKIP
+    """
     t1, t2 = float(t[0]), float(t[1])
     if not (0.0 <= t1 < t2 <= p.duration_s):
         return np.inf
@@ -55,8 +80,33 @@ def impulsive_cost(p: TransferProblem, t, fit: bool = True) -> float:
 
 
 def impulse_time_grid(p: TransferProblem) -> list[tuple[float, float, float]]:
-    """(impulsive delta-v [m/s], t1 [s], t2 [s]) over a grid of the window where both
-    centred burns fit, cheapest first."""
+    """The impulsive cost over a grid of impulse-time pairs (39 interior points of the
+    window, t1 < t2), where both centred burns fit.
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+
+    Returns
+    -------
+    list of tuple of (float, float, float)
+        (impulsive delta-v [m/s], t1 [s], t2 [s]), cheapest first.
+
+    Raises
+    ------
+    ValueError
+        No pair of grid times fits both burns in the window.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> cost, t1, t2 = impulse_time_grid(p)[0]  # doctest: +SKIP
+    """
     T = p.duration_s
     grid = np.linspace(0.0, T, _GRID_POINTS + 1)[1:-1]
     out = []
@@ -71,8 +121,30 @@ def impulse_time_grid(p: TransferProblem) -> list[tuple[float, float, float]]:
 
 
 def refine_impulse_times(p: TransferProblem, t) -> tuple[float, float]:
-    """Local refinement of impulse times t (derivative-free: the cost has kinks where a
-    burn touches the window edge)."""
+    """Local refinement of impulse times by Nelder-Mead on `impulsive_cost` (derivative
+    free: the cost has kinks where a burn touches the window edge).
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    t : sequence of float, length 2
+        Impulse times to start from [s].
+
+    Returns
+    -------
+    tuple of (float, float)
+        The refined times [s]; `t` itself if the search found nothing cheaper.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> refine_impulse_times(p, (600.0, 5200.0))  # doctest: +SKIP
+    """
     T = p.duration_s
     t = np.asarray(t, dtype=float)
     res = minimize(lambda x: impulsive_cost(p, x), t, method="Nelder-Mead",
@@ -83,14 +155,66 @@ def refine_impulse_times(p: TransferProblem, t) -> tuple[float, float]:
 
 
 def optimal_impulse_times(p: TransferProblem) -> tuple[float, float]:
-    """Impulse times [s] minimizing the impulsive HCW delta-v over the window."""
+    """Impulse times minimizing the impulsive HCW delta-v over the window: the grid's
+    cheapest pair (`impulse_time_grid`), refined (`refine_impulse_times`).
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+
+    Returns
+    -------
+    tuple of (float, float)
+        t1, t2 [s] from the maneuver start.
+
+    Raises
+    ------
+    ValueError
+        No pair of impulse times fits both burns in the window.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> t1, t2 = optimal_impulse_times(p)  # doctest: +SKIP
+    """
     _, t1, t2 = impulse_time_grid(p)[0]
     return refine_impulse_times(p, (t1, t2))
 
 
 def centred_burns(p: TransferProblem, times_s) -> tuple[list[dict], np.ndarray, np.ndarray]:
-    """Core burns realizing the impulses at times_s as finite burns centred on them.
-    Returns (core burns, impulses (2, 3) [m/s], on-times (2,) [s])."""
+    """Core burns realizing the impulses at `times_s` as finite burns centred on them,
+    each of on-time |dv| / U_max along its impulse (zero impulses give no burn).
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    times_s : sequence of float, length 2
+        Impulse times [s] from the maneuver start.
+
+    Returns
+    -------
+    burns : list of dict
+        Core burn dicts (``start_s``, ``duration_s`` [s], ``direction_hill`` unit vector).
+    impulses : numpy.ndarray
+        Shape (2, 3) [m/s], chief Hill frame.
+    on_times : numpy.ndarray
+        Shape (2,) [s].
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> burns, dv, on = centred_burns(p, optimal_impulse_times(p))  # doctest: +SKIP
+    """
     dv1, dv2 = impulsive_solution(p, times_s)
     dv = np.vstack([dv1, dv2])
     mag = np.linalg.norm(dv, axis=1)
@@ -101,8 +225,37 @@ def centred_burns(p: TransferProblem, times_s) -> tuple[list[dict], np.ndarray, 
 
 
 def plan_baseline(p: TransferProblem) -> ManeuverPlan:
-    """The baseline plan of a transfer problem, with its arrival error in the
-    high-fidelity propagation (thrust errors off)."""
+    """The baseline plan of a transfer problem: the fuel-optimal impulsive HCW times,
+    flown as centred finite burns, with the arrival error of the J2..J6 planning
+    propagation (thrust errors off).
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+
+    Returns
+    -------
+    ManeuverPlan
+        ``method = "baseline"``; `info` holds the impulse times [s], the impulses [m/s,
+        Hill], the impulsive dV [m/s], the HCW rate [rad/s] and the planning time [s].
+
+    Raises
+    ------
+    ValueError
+        No pair of impulse times fits both burns in the window, or the propagation of the
+        plan failed.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> plan_baseline(p).method  # doctest: +SKIP
+    'baseline'
+    """
     t0 = time.perf_counter()
     times = optimal_impulse_times(p)
     burns, dv, on = centred_burns(p, times)

@@ -52,7 +52,26 @@ class MissionManeuvers:
 
     def phases(self, config: FionaConfig, *, settle_s: float = 0.0) -> list[dict]:
         """The core's phase list of the whole mission: separation, coast, stop, then each
-        formation's station keeping followed by the reconfiguration to the next."""
+        formation's station keeping followed by the reconfiguration to the next.
+
+        Parameters
+        ----------
+        config : FionaConfig
+            The settings (the chief's eccentricity resolves each reference model).
+        settle_s : float
+            Time left out of each formation's tracking statistics [s].
+
+        Returns
+        -------
+        list of dict
+            Core phase dicts, in flight order.
+
+        Examples
+        --------
+        >>> m = plan_mission_maneuvers(FionaConfig())  # doctest: +SKIP
+        >>> [p["kind"] for p in m.phases(FionaConfig())][:4]  # doctest: +SKIP
+        ['separation', 'coast', 'maneuver', 'station_keeping']
+        """
         out = list(self.separation.phases())
         for k, (f, d) in enumerate(zip(self.formations, self.formation_durations_s)):
             out.append(formation_phase(f, config.e, d, settle_s, False))
@@ -61,6 +80,18 @@ class MissionManeuvers:
         return out
 
     def to_dict(self) -> dict:
+        """The plans as JSON-ready values (the inverse of `from_dict`).
+
+        Returns
+        -------
+        dict
+            ``separation``, ``reconfigurations``, ``formations`` (kind, ``separation_m``
+            [m], ``phase_deg`` [deg], reference) and ``formation_durations_s`` [s].
+
+        Examples
+        --------
+        >>> d = plan_mission_maneuvers(FionaConfig()).to_dict()  # doctest: +SKIP
+        """
         return dict(separation=self.separation.to_dict(),
                     reconfigurations=[p.to_dict() for p in self.reconfigurations],
                     formations=[dict(kind=f.kind, separation_m=f.separation_m, phase_deg=f.phase_deg,
@@ -69,18 +100,73 @@ class MissionManeuvers:
 
     @classmethod
     def from_dict(cls, d: dict) -> MissionManeuvers:
+        """The plans of a `to_dict` dict.
+
+        Parameters
+        ----------
+        d : dict
+            As `to_dict` writes it.
+
+        Returns
+        -------
+        MissionManeuvers
+            The plans.
+
+        Raises
+        ------
+        KeyError
+            A key missing.
+        ValueError
+            A plan or formation whose values fail their checks.
+
+        Examples
+        --------
+        >>> m = MissionManeuvers.from_dict(plans.to_dict())  # doctest: +SKIP
+        """
         return cls(separation=SeparationPlan.from_dict(d["separation"]),
                    reconfigurations=[ManeuverPlan.from_dict(p) for p in d["reconfigurations"]],
                    formations=[FormationSpec(**f) for f in d["formations"]],
                    formation_durations_s=[float(x) for x in d["formation_durations_s"]])
 
     def save(self, path) -> Path:
+        """Write the plans as JSON (`to_dict`).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file, overwritten.
+
+        Returns
+        -------
+        pathlib.Path
+            The file.
+
+        Examples
+        --------
+        >>> plans.save("mission_plans.json")  # doctest: +SKIP
+        """
         p = Path(path)
         p.write_text(json.dumps(self.to_dict(), indent=2))
         return p
 
     @classmethod
     def load(cls, path) -> MissionManeuvers:
+        """Read plans written by `save`.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The JSON file.
+
+        Returns
+        -------
+        MissionManeuvers
+            The plans.
+
+        Examples
+        --------
+        >>> plans = MissionManeuvers.load("mission_plans.json")  # doctest: +SKIP
+        """
         return cls.from_dict(json.loads(Path(path).read_text()))
 
 
@@ -89,12 +175,51 @@ def plan_mission_maneuvers(config: FionaConfig, *, orbits_per_formation: float =
                            formations: tuple[FormationSpec, ...] = MISSION_FORMATIONS,
                            method: str = "optimized", fly_station_keeping: bool = False,
                            **options) -> MissionManeuvers:
-    """Plan the separation and every reconfiguration of the mission from the config's
-    chief start. Station-keeping durations: `formation_durations_s` (one per formation)
-    or `orbits_per_formation` orbits each, rounded up to a whole GNC period. `options`
-    go to `plan_reconfiguration` (e.g. duration_s). fly_station_keeping: plan each
-    reconfiguration from the state and mass an error-free station keeping reaches
-    instead of the nominal reference state (see the module notes)."""
+    """Plan the separation and every reconfiguration of the mission ahead of the run,
+    from the config's chief start.
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings (chief start, thruster, timing).
+    orbits_per_formation : float
+        Station keeping per formation [orbits], rounded up to a whole GNC period; used
+        when `formation_durations_s` is not given.
+    formation_durations_s : list of float, optional
+        Station keeping per formation [s], one per formation, each > 0 and a whole
+        multiple of `config.step_s`.
+    formations : tuple of FormationSpec
+        The formation sequence (default the CanX-4&5 one); the separation stops into the
+        first.
+    method : str
+        "optimized", "baseline" or "multi_arc" (for the separation stop and every
+        reconfiguration).
+    fly_station_keeping : bool
+        Plan each reconfiguration from the state, mass and thrust axis an error-free
+        station keeping (onboard model) reaches, instead of the nominal reference state
+        at the wet mass (see the module notes).
+    **options
+        Keyword arguments of `plan_reconfiguration` (e.g. ``duration_s``) for the
+        reconfigurations.
+
+    Returns
+    -------
+    MissionManeuvers
+        The separation plan, one plan per formation change, the formations and their
+        durations [s].
+
+    Raises
+    ------
+    ValueError
+        An unknown method, no formation, durations not one per formation or not whole
+        steps, or a plan that cannot be made.
+
+    Examples
+    --------
+    >>> plans = plan_mission_maneuvers(FionaConfig(), orbits_per_formation=2)  # doctest: +SKIP
+    >>> len(plans.reconfigurations)  # doctest: +SKIP
+    3
+    """
     if method not in PLAN_METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(map(repr, PLAN_METHODS))}")
     if len(formations) < 1:

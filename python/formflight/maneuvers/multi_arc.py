@@ -55,11 +55,49 @@ def _segment_matrices(p: TransferProblem, segment_s: float) -> tuple[np.ndarray,
 
 def solve_segment_impulses(p: TransferProblem, segment_s: float, aim=None,
                            least_miss: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
-    """Segment starts (K,) [s], impulses (K, 3) [m/s, Hill] and the program's cost [m/s]
-    taking p.rel0 to `aim` (default the target) at the end; ValueError if the thrust
-    cannot make it in the window. With `least_miss` the arrival condition becomes a
-    penalty: the program then always has a solution, the reachable state nearest the aim
-    (scaled miss in the L1 sense, at the least delta-v among the nearest)."""
+    """Solve the linear program of the module notes (HiGHS): the segment impulses taking
+    ``p.rel0`` to `aim` at the end under HCW, each segment's impulse at most U_max times
+    `segment_s`.
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer (its HCW rate, start state, target and U_max).
+    segment_s : float
+        Segment length [s]; the segments start every `segment_s` from 0 while a whole
+        segment fits in the window.
+    aim : array_like, shape (6,), optional
+        The Hill relative state aimed at [m, m/s]; default ``p.target_rel_hill``.
+    least_miss : bool
+        Make the arrival condition a penalty: the program then always has a solution, the
+        reachable state nearest the aim (the miss, velocity rows scaled by 1/n, in the L1
+        sense, at the least delta-v among the nearest).
+
+    Returns
+    -------
+    starts : numpy.ndarray
+        Segment starts, shape (K,) [s].
+    impulses : numpy.ndarray
+        Shape (K, 3) [m/s], chief Hill frame.
+    cost : float
+        The program's cost, the sum of the direction weights [m/s] (an upper bound of
+        the sum of |impulse|).
+
+    Raises
+    ------
+    ValueError
+        The thrust cannot reach the aim in the window (without `least_miss`), or the
+        solver failed.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> starts, imp, cost = solve_segment_impulses(p, 60.0)  # doctest: +SKIP
+    """
     starts, eff = _segment_matrices(p, segment_s)
     x_aim = p.target_rel_hill if aim is None else np.asarray(aim, dtype=float)
     rhs = x_aim - rel.hcw_stm(p.n_rad_s, p.duration_s) @ p.rel0
@@ -97,9 +135,47 @@ def _burns(starts: np.ndarray, impulses: np.ndarray, u_max: float, segment_s: fl
 def plan_multi_arc(p: TransferProblem, *, segment_s: float = 60.0, aim_corrections: int = 4,
                    least_miss: bool = False) -> ManeuverPlan:
     """The multi-arc plan of a transfer problem, aim-corrected in the J2..J6 propagation.
-    `least_miss`: where no thrust history reaches the target in the window, the one that
-    ends nearest it (see `solve_segment_impulses`); the plan then misses by its
-    `predicted_error_hill`."""
+
+    Each pass solves the linear program, flies its burns (one per segment, centred in
+    it, shorter than ``max(min_on_time_s, 0.2 s)`` dropped) in the planning propagation
+    and moves the aim point by the arrival error; the plan with the smallest arrival
+    position error among the passes is returned.
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    segment_s : float
+        Segment length [s], > 0 and shorter than the transfer.
+    aim_corrections : int
+        Aim-point corrections after the first solve [-] (passes: one more).
+    least_miss : bool
+        Where no thrust history reaches the target in the window, the one that ends
+        nearest it (see `solve_segment_impulses`); the plan then misses by its
+        `predicted_error_hill`.
+
+    Returns
+    -------
+    ManeuverPlan
+        ``method = "multi_arc"``; `info` holds ``segment_s`` [s], the program's dV
+        [m/s], the HCW rate [rad/s], ``least_miss`` and the planning time [s].
+
+    Raises
+    ------
+    ValueError
+        `segment_s` out of range, the target out of reach (without `least_miss`), or
+        the propagation of a candidate failed.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> plan_multi_arc(p, segment_s=60.0).method  # doctest: +SKIP
+    'multi_arc'
+    """
     t0 = time.perf_counter()
     if not (segment_s > 0 and segment_s < p.duration_s):
         raise ValueError(f"segment_s = {segment_s!r}: must be > 0 and shorter than the transfer ({p.duration_s} s)")

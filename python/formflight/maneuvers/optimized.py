@@ -217,14 +217,56 @@ def _aim_corrected(p: TransferProblem, prob: _Problem, x, n_max: int):
 
 def plan_optimized(p: TransferProblem, *, initial_starts_s=None, fd_step_s: float = 2.0, gap_s: float = 10.0,
                    tolerance_scale: float = 1.0, max_iter: int = 60, aim_corrections: int = 8) -> ManeuverPlan:
-    """Optimize the burn start times of a transfer problem (see the module notes).
+    """Optimize the burn start times of a transfer problem by SLSQP (see the module notes).
 
-    initial_starts_s: start times [s] to begin from; by default those of the baseline's
-    centred burns (the impulsive HCW optimum). fd_step_s: finite-difference step [s].
-    gap_s: least coast between the two burns [s]. tolerance_scale: scales the 2.5 m /
-    0.1 m/s constraints (1 = the paper's). aim_corrections: if no start times meet the
-    constraints, up to this many differential corrections of eq. 28's aim point at the
-    best start times found (0 = the paper's method only).
+    The candidates are SLSQP's best feasible point and, unless `aim_corrections` is 0
+    (and SLSQP found a feasible point), the aim-point correction at the initial times and
+    at SLSQP's last point; the plan of least on-time among those meeting the constraints
+    wins, else the one of least on-time.
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    initial_starts_s : sequence of float, length 2, optional
+        Burn start times to begin from [s]; by default those of the baseline's centred
+        burns at the impulsive HCW optimum, moved inside the window and after the slew
+        onto the first burn.
+    fd_step_s : float
+        Finite-difference step of the start times [s].
+    gap_s : float
+        Least coast between the two burns [s].
+    tolerance_scale : float
+        Factor on the 2.5 m / 0.1 m/s arrival constraints [-] (1: the paper's).
+    max_iter : int
+        SLSQP iterations at most [-].
+    aim_corrections : int
+        Differential corrections of eq. 28's aim point at fixed start times, at most [-]
+        (0: the paper's method only).
+
+    Returns
+    -------
+    ManeuverPlan
+        ``method = "optimized"``; `info` holds ``feasible`` (the constraints met),
+        ``aim_corrections`` used, SLSQP's success, message and iterations, the
+        high-fidelity evaluations and batches, the initial starts [s], the HCW rate
+        [rad/s] and the optimization time [s].
+
+    Raises
+    ------
+    ValueError
+        No start times where eq. 28's finite burns stay near the impulses, or no
+        candidate plan at all.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states, transfer_problem
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> plan_optimized(p).method  # doctest: +SKIP
+    'optimized'
     """
     t0 = time.perf_counter()
     prob = _Problem(p, fd_step_s, gap_s, tolerance_scale)

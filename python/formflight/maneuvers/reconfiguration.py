@@ -39,7 +39,32 @@ PLAN_METHODS = ("optimized", "baseline", "multi_arc")
 
 
 def default_duration_s(config: FionaConfig, orbits: float = 1.0) -> float:
-    """`orbits` orbital periods rounded up to a whole GNC period [s]."""
+    """A maneuver duration: `orbits` Keplerian periods rounded up to a whole GNC period.
+
+    Parameters
+    ----------
+    config : FionaConfig
+        Its orbital period and ``gnc_period_s`` [s].
+    orbits : float
+        Orbits [-], finite and > 0.
+
+    Returns
+    -------
+    float
+        The duration [s].
+
+    Raises
+    ------
+    ValueError
+        `orbits` not a finite number > 0.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig
+    >>> cfg = FionaConfig()
+    >>> default_duration_s(cfg) % cfg.gnc_period_s, default_duration_s(cfg) >= cfg.period_s
+    (0.0, True)
+    """
     if not (math.isfinite(orbits) and orbits > 0):
         raise ValueError(f"orbits = {orbits!r}: must be a finite number > 0")
     g = config.gnc_period_s
@@ -49,17 +74,56 @@ def default_duration_s(config: FionaConfig, orbits: float = 1.0) -> float:
 def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: FormationSpec, method: str = "optimized", *,
                          duration_s: float | None = None, deputy_mass_kg: float | None = None,
                          hcw_rate: str = "nominal", axis_eci=None, **options) -> ManeuverPlan:
-    """Plan a two-burn reconfiguration from ECI states chief0, deputy0 [m, m/s] to the
-    reference state of `target` at the maneuver end.
+    """Plan a reconfiguration from the ECI states at the maneuver start to the reference
+    state of `target` at the maneuver end (`transfer_problem`, then the method's planner).
 
-    method: "optimized" (eq. 28 burns, SQP start times, checked in the J2..J6
-    propagation), "baseline" (impulsive HCW, centred finite burns) or "multi_arc"
-    (a linear program over many short burns, for corrections too large for two burns). duration_s: the
-    maneuver duration [s], one orbit by default. deputy_mass_kg: the deputy's mass at the
-    start (default: the wet mass). axis_eci: the deputy's thrust axis (ECI) at the start, so
-    the plan's flights wait for the slew onto a burn as the flight will (a firing starts
-    only on target); default: turned onto the first burn. Further options go to the method
-    (`plan_optimized`).
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings (thruster, timing, onboard model).
+    chief0, deputy0 : array_like, shape (6,)
+        ECI states at the start [m, m/s].
+    target : FormationSpec
+        The formation the maneuver leads into.
+    method : str
+        "optimized" (eq. 28 burns, SQP start times, checked in the J2..J6 propagation),
+        "baseline" (impulsive HCW, centred finite burns) or "multi_arc" (a linear program
+        over many short burns, for corrections too large for two burns).
+    duration_s : float, optional
+        Maneuver duration [s], a whole multiple of ``config.step_s``; default one orbit
+        (`default_duration_s`).
+    deputy_mass_kg : float, optional
+        The deputy's mass at the start [kg]; default the wet mass.
+    hcw_rate : str
+        "nominal" (the Keplerian mean motion) or "swept" (the chief's mean angular rate
+        over the transfer) for the HCW model.
+    axis_eci : array_like, shape (3,), optional
+        The deputy's thrust axis (ECI) at the start, so the plan's flights wait for the
+        slew onto a burn as the flight will (a firing starts only on target); default:
+        turned onto the first burn.
+    **options
+        Keyword arguments of the method's planner: `plan_optimized` or `plan_multi_arc`
+        (none for "baseline").
+
+    Returns
+    -------
+    ManeuverPlan
+        The plan; `info` also holds the start states ``start_chief_eci`` and
+        ``start_deputy_eci`` [m, m/s].
+
+    Raises
+    ------
+    ValueError
+        An unknown method, options given to "baseline", bad states or duration, an empty
+        tank, or no plan the method can make.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, MISSION_FORMATIONS[0])  # doctest: +SKIP
+    >>> plan = plan_reconfiguration(cfg, c0, d0, MISSION_FORMATIONS[1])  # doctest: +SKIP
+    >>> plan.method, len(plan.burns)  # doctest: +SKIP
     """
     if method not in PLAN_METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(map(repr, PLAN_METHODS))}")
@@ -84,9 +148,41 @@ def plan_reconfiguration(config: FionaConfig, chief0, deputy0, target: Formation
 
 def formation_start_states(config: FionaConfig, formation: FormationSpec, chief0=None, *,
                            phase_gain_rad: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """ECI states (chief, deputy) with the deputy exactly on `formation`'s reference for
-    the chief state chief0 (default the config's start), the formation's phase advanced
-    by `phase_gain_rad` (the argument of latitude a station keeping has gained)."""
+    """ECI states with the deputy exactly on a formation's reference, converted to ECI by
+    the core's own Hill-frame conversion (a one-step station-keeping run started on the
+    reference).
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings.
+    formation : FormationSpec
+        The formation.
+    chief0 : array_like, shape (6,), optional
+        The chief's ECI state [m, m/s]; default `config.chief_state0()`.
+    phase_gain_rad : float
+        Added to the formation's phase [rad] (the argument of latitude a station keeping
+        has gained).
+
+    Returns
+    -------
+    chief : numpy.ndarray
+        Shape (6,) [m, m/s], ECI.
+    deputy : numpy.ndarray
+        Shape (6,) [m, m/s], ECI.
+
+    Raises
+    ------
+    RuntimeError
+        The recorded relative state differs from the reference by more than 1e-6.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig
+    >>> c0, d0 = formation_start_states(FionaConfig(), MISSION_FORMATIONS[0])
+    >>> c0.shape, d0.shape
+    ((6,), (6,))
+    """
     c0 = config.chief_state0() if chief0 is None else float_array("chief0", chief0, (6,))
     phase = math.radians(formation.phase_deg) + float(phase_gain_rad)
     x = np.asarray(_core.formation_reference_state(formation.kind, float(formation.separation_m), phase,
@@ -117,12 +213,43 @@ def _argument_of_latitude(states: np.ndarray) -> np.ndarray:
 
 def states_after_formation(config: FionaConfig, chief0, formation: FormationSpec,
                            duration_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Nominal ECI states (chief, deputy) at the end of `duration_s` [s] of station keeping
-    in `formation` started at chief0: the chief propagated (it never thrusts), the deputy
-    on the formation's reference there. A PCO's reference phase turns with the chief's
-    argument of latitude, which J2 advances ~7e-4 faster than 2 pi per Keplerian
-    period (~13 deg over 50 orbits), so the phase gain is taken from the propagation;
-    the reconfiguration that follows can be planned from these states before the run."""
+    """Nominal ECI states at the end of a station-keeping phase, for planning the
+    reconfiguration that follows before the run.
+
+    The chief is propagated in the onboard model (it never thrusts), the deputy put on
+    the formation's reference there. A PCO's reference phase turns with the chief's
+    argument of latitude, which J2 advances ~7e-4 faster than 2 pi per Keplerian period
+    (~13 deg over 50 orbits), so the phase gain is taken from the propagation.
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings (the truth model is replaced by the onboard one).
+    chief0 : array_like, shape (6,)
+        The chief's ECI state at the phase start [m, m/s].
+    formation : FormationSpec
+        The formation held.
+    duration_s : float
+        Length of the phase [s], > 0.
+
+    Returns
+    -------
+    chief : numpy.ndarray
+        Shape (6,) [m, m/s], ECI, at the phase end.
+    deputy : numpy.ndarray
+        Shape (6,) [m, m/s], ECI, on the reference there.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, or the core's propagation failed.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig
+    >>> cfg = FionaConfig()
+    >>> c, d = states_after_formation(cfg, cfg.chief_state0(), MISSION_FORMATIONS[0], 6000.0)  # doctest: +SKIP
+    """
     c0 = float_array("chief0", chief0, (6,))
     dur = finite_positive("duration_s", duration_s)
     cfg = config.core_dict()

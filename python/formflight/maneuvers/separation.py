@@ -45,19 +45,65 @@ class SeparationPlan:
     stop: ManeuverPlan
 
     def phases(self) -> list[dict]:
-        """The core's phases: separation, coast, stop maneuver."""
+        """The core's phases: separation, coast, stop maneuver.
+
+        Returns
+        -------
+        list of dict
+            The separation (both impulses [m/s, chief Hill frame]), the coast
+            (``duration_s`` [s]) and the stop (`ManeuverPlan.to_phase`).
+
+        Examples
+        --------
+        >>> sep = separation_plan(FionaConfig())  # doctest: +SKIP
+        >>> [p["kind"] for p in sep.phases()]  # doctest: +SKIP
+        ['separation', 'coast', 'maneuver']
+        """
         return [dict(kind="separation", dv_chief_hill_m_s=[float(v) for v in self.dv_chief_hill_m_s],
                      dv_deputy_hill_m_s=[float(v) for v in self.dv_deputy_hill_m_s]),
                 dict(kind="coast", duration_s=float(self.coast_s)),
                 self.stop.to_phase()]
 
     def to_dict(self) -> dict:
+        """The plan as JSON-ready values (the inverse of `from_dict`).
+
+        Returns
+        -------
+        dict
+            ``dv_chief_hill_m_s``, ``dv_deputy_hill_m_s`` [m/s] (lists of 3),
+            ``coast_s`` [s] and ``stop`` (`ManeuverPlan.to_dict`).
+
+        Examples
+        --------
+        >>> d = separation_plan(FionaConfig()).to_dict()  # doctest: +SKIP
+        """
         return dict(dv_chief_hill_m_s=[float(v) for v in self.dv_chief_hill_m_s],
                     dv_deputy_hill_m_s=[float(v) for v in self.dv_deputy_hill_m_s],
                     coast_s=float(self.coast_s), stop=self.stop.to_dict())
 
     @classmethod
     def from_dict(cls, d: dict) -> SeparationPlan:
+        """The plan of a `to_dict` dict.
+
+        Parameters
+        ----------
+        d : dict
+            As `to_dict` writes it.
+
+        Returns
+        -------
+        SeparationPlan
+            The plan.
+
+        Raises
+        ------
+        ValueError
+            Impulses not of 3 finite values, or a stop plan failing its checks.
+
+        Examples
+        --------
+        >>> sep = SeparationPlan.from_dict(separation_plan(FionaConfig()).to_dict())  # doctest: +SKIP
+        """
         return cls(dv_chief_hill_m_s=float_array("dv_chief_hill_m_s", d["dv_chief_hill_m_s"], (3,)),
                    dv_deputy_hill_m_s=float_array("dv_deputy_hill_m_s", d["dv_deputy_hill_m_s"], (3,)),
                    coast_s=float(d["coast_s"]), stop=ManeuverPlan.from_dict(d["stop"]))
@@ -65,10 +111,38 @@ class SeparationPlan:
 
 def separation_impulses(dv_each_m_s: float = 0.08, along_track_each_m_s: float = 0.026,
                         radial_tilt_deg: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """(chief, deputy) spring impulses [m/s, Hill]: equal and opposite, |dv| = dv_each_m_s,
-    the deputy's along-track component -along_track_each_m_s and the rest along the orbit
-    normal (+z), then both turned by `radial_tilt_deg` toward the radial (the deputy's toward
-    +x): a spring direction error; |dv| is kept."""
+    """The spring impulses of both spacecraft: equal and opposite, |dv| = `dv_each_m_s`,
+    the deputy's along-track component -`along_track_each_m_s` and the rest along the
+    orbit normal (+z), then both turned by `radial_tilt_deg` toward the radial (the
+    deputy's toward +x): a spring direction error; |dv| is kept.
+
+    Parameters
+    ----------
+    dv_each_m_s : float
+        Spring delta-v of each spacecraft [m/s], > 0.
+    along_track_each_m_s : float
+        Its along-track part [m/s], ``0 <= along_track_each_m_s <= dv_each_m_s``.
+    radial_tilt_deg : float
+        Tilt toward the radial [deg], in [-90, 90].
+
+    Returns
+    -------
+    chief : numpy.ndarray
+        Shape (3,) [m/s], chief Hill frame.
+    deputy : numpy.ndarray
+        Shape (3,) [m/s], chief Hill frame; minus the chief's.
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range.
+
+    Examples
+    --------
+    >>> chief, deputy = separation_impulses(0.08, 0.026)
+    >>> deputy.round(4).tolist()
+    [0.0, -0.026, 0.0757]
+    """
     dv = finite_positive("dv_each_m_s", dv_each_m_s)
     a = finite_non_negative("along_track_each_m_s", along_track_each_m_s)
     if a > dv:
@@ -84,11 +158,48 @@ def separation_impulses(dv_each_m_s: float = 0.08, along_track_each_m_s: float =
 def plan_separation(config: FionaConfig, chief0=None, *, dv_each_m_s: float = 0.08, along_track_each_m_s: float = 0.026,
                     coast_orbits: float = 1.0, stop_orbits: float = 1.0, target: FormationSpec | None = None,
                     method: str = "optimized", **options) -> tuple[tuple[np.ndarray, np.ndarray], float, ManeuverPlan]:
-    """Plan the separation from the joined spacecraft at chief0 (ECI; default the
-    config's chief start).
+    """Plan the separation from the joined spacecraft: the spring impulses (no radial
+    tilt), the coast, and the stop maneuver planned from the state the coast reaches in the
+    planning propagation (thrust errors off).
 
-    Returns ((dv_chief_hill, dv_deputy_hill) [m/s], coast duration [s], the stop
-    ManeuverPlan into `target` (default the 1000 m ATO) lasting `stop_orbits` orbits).
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings.
+    chief0 : array_like, shape (6,), optional
+        ECI state of both spacecraft at the separation [m, m/s]; default
+        `config.chief_state0()`.
+    dv_each_m_s, along_track_each_m_s : float
+        The springs' delta-v and its along-track part [m/s] (`separation_impulses`).
+    coast_orbits : float
+        Drift before the stop [orbits], rounded up to a whole GNC period.
+    stop_orbits : float
+        Duration of the stop maneuver [orbits], rounded up to a whole GNC period.
+    target : FormationSpec, optional
+        The first formation (default the 1000 m ATO).
+    method : str
+        "optimized", "baseline" or "multi_arc".
+    **options
+        Keyword arguments of the method's planner (`plan_reconfiguration`).
+
+    Returns
+    -------
+    impulses : tuple of numpy.ndarray
+        (chief, deputy) impulses, each shape (3,) [m/s], chief Hill frame.
+    coast_s : float
+        The coast [s].
+    stop : ManeuverPlan
+        The stop into `target`; `info` also holds ``separation_start_rel_hill`` (the
+        relative state where the stop starts [m, m/s]).
+
+    Raises
+    ------
+    ValueError
+        An unknown method, a parameter out of range, or no plan the method can make.
+
+    Examples
+    --------
+    >>> (dv_c, dv_d), coast_s, stop = plan_separation(FionaConfig())  # doctest: +SKIP
     """
     if method not in PLAN_METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(map(repr, PLAN_METHODS))}")
@@ -107,6 +218,25 @@ def plan_separation(config: FionaConfig, chief0=None, *, dv_each_m_s: float = 0.
 
 
 def separation_plan(config: FionaConfig, chief0=None, **kw) -> SeparationPlan:
-    """`plan_separation` packed as a SeparationPlan (with its core phases)."""
+    """`plan_separation` packed as a SeparationPlan (with its core phases).
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings.
+    chief0 : array_like, shape (6,), optional
+        ECI state at the separation [m, m/s]; default `config.chief_state0()`.
+    **kw
+        Keyword arguments of `plan_separation`.
+
+    Returns
+    -------
+    SeparationPlan
+        The impulses [m/s, Hill], the coast [s] and the stop plan.
+
+    Examples
+    --------
+    >>> separation_plan(FionaConfig()).coast_s  # doctest: +SKIP
+    """
     (dv_c, dv_d), coast, stop = plan_separation(config, chief0, **kw)
     return SeparationPlan(dv_chief_hill_m_s=dv_c, dv_deputy_hill_m_s=dv_d, coast_s=coast, stop=stop)

@@ -31,8 +31,36 @@ from formflight.gravity import STANDARD_GRAVITY_M_S2
 
 
 def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None) -> dict:
-    """Core config for planning: thrust errors off; the deputy's mass at the maneuver
-    start (the propellant left shrinks by what has been used)."""
+    """The core configuration for planning: `FionaConfig.core_dict` with the thrust
+    errors and the navigation off, the onboard model as the truth, and the deputy's mass
+    at the maneuver start (the propellant left shrinks by what has been used).
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings.
+    deputy_mass_kg : float, optional
+        The deputy's mass at the maneuver start [kg], between the dry and the wet mass;
+        default the wet mass.
+
+    Returns
+    -------
+    dict
+        The core configuration.
+
+    Raises
+    ------
+    ValueError
+        The mass is at the dry mass (to rounding: "the tank is empty") or outside
+        [dry, wet].
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig
+    >>> cfg = planning_core_dict(FionaConfig(), deputy_mass_kg=6.95)
+    >>> cfg["magnitude_sigma"], cfg["wet_mass_kg"], cfg["truth"]
+    (0.0, 6.95, None)
+    """
     cfg = config.core_dict()
     cfg["magnitude_sigma"] = 0.0
     cfg["direction_sigma_rad"] = 0.0
@@ -56,16 +84,60 @@ def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None)
 
 
 def reference_state(target: FormationSpec, config: FionaConfig, chief: np.ndarray) -> np.ndarray:
-    """The reference state [m, m/s] the station keeping of `target` starts from, for a chief
-    ECI state (as the station-keeping phase computes it at its first tick)."""
+    """The reference state the station keeping of `target` starts from, for a chief ECI
+    state (as the station-keeping phase computes it at its first tick).
+
+    Parameters
+    ----------
+    target : FormationSpec
+        The formation.
+    config : FionaConfig
+        The settings (the chief's eccentricity resolves the reference model; mu).
+    chief : array_like, shape (6,)
+        The chief's ECI state [m, m/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,) [m, m/s], chief Hill frame.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> cfg = FionaConfig()
+    >>> x = reference_state(FormationSpec("pco", 100.0), cfg, cfg.chief_state0())
+    >>> x.shape
+    (6,)
+    """
     return np.asarray(_core.formation_reference_state(
         target.kind, float(target.separation_m), math.radians(target.phase_deg),
         target.reference_model(config.e), np.asarray(chief, dtype=float), config.gravity.mu), dtype=float)
 
 
 def swept_rate(chief_track: np.ndarray, t_s: np.ndarray) -> float:
-    """Mean angular rate [rad/s] of chief ECI positions (N, 3) sampled at t_s (N,): the
-    unwrapped in-plane angle swept from the first to the last sample over the time."""
+    """The mean angular rate of a chief track: the unwrapped in-plane angle swept from
+    the first to the last sample over the time (the plane of the first two samples).
+
+    Parameters
+    ----------
+    chief_track : numpy.ndarray
+        ECI positions, shape (N, 3) [m], N >= 2.
+    t_s : numpy.ndarray
+        Sample times, shape (N,) [s].
+
+    Returns
+    -------
+    float
+        The rate [rad/s].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 100.0, 11)
+    >>> r = 7e6 * np.column_stack([np.cos(1e-3 * t), np.sin(1e-3 * t), np.zeros(11)])
+    >>> round(swept_rate(r, t), 9)
+    0.001
+    """
     r0 = chief_track[0]
     h = np.cross(chief_track[0], chief_track[1])
     e1 = r0 / np.linalg.norm(r0)
@@ -76,7 +148,16 @@ def swept_rate(chief_track: np.ndarray, t_s: np.ndarray) -> float:
 
 @dataclass
 class TransferProblem:
-    """Everything a planner needs for one transfer of `duration_s` [s]."""
+    """Everything a planner needs for one transfer of `duration_s` [s] (`transfer_problem`).
+
+    `core` is the planning core configuration (`planning_core_dict`); `chief0`,
+    `deputy0` the ECI start states (6,) [m, m/s]; `rel0` the deputy's start relative to
+    the chief (6,) [m, m/s, chief Hill frame]; `chief_end` the chief's ECI state at the
+    end; `target_rel_hill` the target formation's reference state there (6,) [m, m/s];
+    `n_rad_s` the HCW rate [rad/s]; `mass_kg` the deputy's start mass [kg]; `axis0_eci`
+    the thrust axis (3,) at the start, None when each candidate starts turned onto its
+    first burn.
+    """
 
     config: FionaConfig
     core: dict
@@ -94,10 +175,12 @@ class TransferProblem:
 
     @property
     def thrust_n(self) -> float:
+        """Thrust when on [N]."""
         return float(self.core["thrust_n"])
 
     @property
     def mass_flow_kg_s(self) -> float:
+        """Propellant flow while thrusting, F / (Isp g0) [kg/s]."""
         return self.thrust_n / (float(self.core["isp_s"]) * STANDARD_GRAVITY_M_S2)
 
     @property
@@ -112,10 +195,51 @@ HCW_RATES = ("nominal", "swept")
 def transfer_problem(config: FionaConfig, chief0, deputy0, target: FormationSpec, duration_s: float, *,
                      deputy_mass_kg: float | None = None, hcw_rate: str = "nominal",
                      axis_eci=None) -> TransferProblem:
-    """Set up the transfer from the ECI states chief0, deputy0 [m, m/s] to the reference
-    of `target` at `duration_s` [s] after the start. `axis_eci` (3,): the deputy's thrust
-    axis at the start (its candidate flights wait for the slew onto a burn as the flight
-    will); None: each candidate starts turned onto its first burn."""
+    """Set up a transfer: coast both spacecraft over the window in the planning
+    propagation for the start relative state, the chief at the end and the target's
+    reference state there.
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings.
+    chief0, deputy0 : array_like, shape (6,)
+        ECI states at the start [m, m/s].
+    target : FormationSpec
+        The formation to arrive on.
+    duration_s : float
+        The window [s], > 0 and a whole multiple of ``config.step_s``.
+    deputy_mass_kg : float, optional
+        The deputy's mass at the start [kg]; default the wet mass.
+    hcw_rate : str
+        "nominal" (the Keplerian mean motion of the nominal orbit) or "swept" (the
+        chief's mean angular rate over the window, `swept_rate`).
+    axis_eci : array_like, shape (3,), optional
+        The deputy's thrust axis at the start, ECI (its candidate flights wait for the
+        slew onto a burn as the flight will); None: each candidate starts turned onto its
+        first burn.
+
+    Returns
+    -------
+    TransferProblem
+        The transfer.
+
+    Raises
+    ------
+    ValueError
+        Bad states, axis, target, duration, rate or mass (an empty tank included), or the
+        coast failed in the core.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> p.target_rel_hill.shape  # doctest: +SKIP
+    (6,)
+    """
     c0 = float_array("chief0", chief0, (6,))
     d0 = float_array("deputy0", deputy0, (6,))
     axis = None if axis_eci is None else float_array("axis_eci", axis_eci, (3,))
@@ -164,8 +288,37 @@ def _two_thrusts(p: TransferProblem, xt: np.ndarray, starts_s, durations_s) -> t
 
 
 def impulsive_solution(p: TransferProblem, times_s, aim=None) -> tuple[np.ndarray, np.ndarray]:
-    """Impulses dv1, dv2 [m/s, Hill] at times_s (2,) meeting the target at the end (eq. 28,
-    zero durations); `aim` replaces the target state the linear model aims at."""
+    """The two impulses at given times that meet the target at the end under HCW
+    (eq. 28 with zero durations).
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    times_s : sequence of float, length 2
+        Impulse times [s] from the maneuver start.
+    aim : array_like, shape (6,), optional
+        Replaces the target state the linear model aims at [m, m/s, chief Hill frame].
+
+    Returns
+    -------
+    dv1, dv2 : numpy.ndarray
+        Each shape (3,) [m/s], chief Hill frame.
+
+    Raises
+    ------
+    ValueError
+        Negative or non-finite times, or a singular pair of times.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> dv1, dv2 = impulsive_solution(p, (600.0, 5200.0))  # doctest: +SKIP
+    """
     xt = p.target_rel_hill if aim is None else float_array("aim", aim, (6,))
     return _two_thrusts(p, xt, times_s, (0.0, 0.0))
 
@@ -184,13 +337,48 @@ def _burn_accels(p: TransferProblem, durations) -> np.ndarray:
 
 
 def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40, aim=None):
-    """Eq. 28 with finite constant-thrust burns starting at starts_s (2,) [s].
+    """Eq. 28 with finite constant-thrust burns starting at given times.
 
     The thruster has one thrust level, so the unknowns are each burn's direction and
     on-time: the durations are iterated until the accelerations eq. 28 asks for equal
-    the thruster's (D <- D |u| / U, starting from the impulsive |dv| / U).
-    `aim` replaces the target state the linear model aims at (differential correction).
-    Returns (directions (2, 3) unit Hill vectors, durations (2,) [s], accelerations (2, 3)).
+    the thruster's at each burn's mid-burn mass (D <- D |u| / U, starting from the
+    impulsive |dv| / U).
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer.
+    starts_s : sequence of float, length 2
+        Burn start times [s] from the maneuver start, increasing and before the end.
+    max_iter : int
+        Iterations of the on-times at most [-] (stops earlier at a 1e-9 s change).
+    aim : array_like, shape (6,), optional
+        Replaces the target state the linear model aims at [m, m/s, chief Hill frame]
+        (differential correction).
+
+    Returns
+    -------
+    directions : numpy.ndarray
+        Shape (2, 3), unit vectors in the chief's Hill frame (+x for a zero burn).
+    durations : numpy.ndarray
+        On-times, shape (2,) [s].
+    accelerations : numpy.ndarray
+        The accelerations eq. 28 asks for, shape (2, 3) [m/s^2], chief Hill frame.
+
+    Raises
+    ------
+    ValueError
+        Starts not increasing or not before the end, a singular solve, or converged burns
+        that overlap or run past the end.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> dirs, dur, u = finite_burn_solution(p, (600.0, 5200.0))  # doctest: +SKIP
     """
     st = (float(starts_s[0]), float(starts_s[1]))
     xt = p.target_rel_hill if aim is None else float_array("aim", aim, (6,))
@@ -219,7 +407,28 @@ def finite_burn_solution(p: TransferProblem, starts_s, *, max_iter: int = 40, ai
 
 
 def burns_as_core(starts_s, durations_s, directions) -> list[dict]:
-    """Core burn dicts (zero-length burns dropped)."""
+    """Core burn dicts of burn starts, on-times and directions (zero-length burns dropped).
+
+    Parameters
+    ----------
+    starts_s : sequence of float
+        Burn starts [s] from the maneuver start.
+    durations_s : sequence of float
+        On-times [s].
+    directions : sequence of array_like, each shape (3,)
+        Thrust directions, chief Hill frame (unit).
+
+    Returns
+    -------
+    list of dict
+        ``start_s``, ``duration_s`` [s] and ``direction_hill`` per burn with an on-time
+        > 0.
+
+    Examples
+    --------
+    >>> burns_as_core([0.0, 10.0], [5.0, 0.0], [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0)])
+    [{'start_s': 0.0, 'duration_s': 5.0, 'direction_hill': [1.0, 0.0, 0.0]}]
+    """
     out = []
     for s, d, u in zip(starts_s, durations_s, directions):
         if d > 0:
@@ -231,9 +440,39 @@ def burns_as_core(starts_s, durations_s, directions) -> list[dict]:
 
 
 def evaluate(p: TransferProblem, candidates: list[list[dict]]) -> tuple[np.ndarray, np.ndarray]:
-    """Fly candidate burn lists in the J2..J6 propagation with the constant-thrust
-    thruster (in parallel in the core). Returns (arrival errors (N, 6) [m, m/s]: final
-    relative state minus the target; delta-v (N,) [m/s])."""
+    """Fly candidate burn lists in the planning propagation (the onboard J2..J6 model)
+    with the constant-thrust thruster, in parallel in the core.
+
+    Parameters
+    ----------
+    p : TransferProblem
+        The transfer (its core configuration, start states and thrust axis).
+    candidates : list of list of dict
+        N burn lists (core burn dicts).
+
+    Returns
+    -------
+    errors : numpy.ndarray
+        Arrival errors, shape (N, 6) [m, m/s]: the final relative state minus the
+        target, chief Hill frame.
+    dv : numpy.ndarray
+        Delta-v of each candidate, shape (N,) [m/s].
+
+    Raises
+    ------
+    ValueError
+        A candidate the core could not fly (its index and the core's message).
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig, FormationSpec
+    >>> from formflight.maneuvers import formation_start_states
+    >>> cfg = FionaConfig()
+    >>> c0, d0 = formation_start_states(cfg, FormationSpec("ato", 1000.0))  # doctest: +SKIP
+    >>> p = transfer_problem(cfg, c0, d0, FormationSpec("ato", 500.0), 5800.0)  # doctest: +SKIP
+    >>> err, dv = evaluate(p, [[{"start_s": 600.0, "duration_s": 30.0,
+    ...                          "direction_hill": [0.0, 1.0, 0.0]}]])  # doctest: +SKIP
+    """
     states, dv, errs = _core.evaluate_maneuver_batch(p.core, p.chief0, p.deputy0, candidates, p.duration_s,
                                                      p.axis0_eci)
     for k, e in enumerate(errs):

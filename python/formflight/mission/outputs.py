@@ -10,6 +10,30 @@ from formflight.io.tables import write_table
 
 
 def write_mission_outputs(result, out_dir: str | Path, scenario=None) -> dict[str, Path]:
+    """Write a mission run's files into `out_dir` (created if missing).
+
+    ``summary.json``, ``history.parquet`` and ``firings.parquet`` (with the ECI and Hill
+    frame definitions and the scenario name in their metadata), the PNG figures
+    (`formflight.plotting.mission_figures.all_figures`) and ``report.html``.
+
+    Parameters
+    ----------
+    result : MissionResult
+        The run (`run_mission`).
+    out_dir : str or pathlib.Path
+        The directory.
+    scenario : MissionScenario, optional
+        The scenario, for the report's provenance.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        ``summary``, ``history``, ``firings``, ``report`` and each figure's key to its file.
+
+    Examples
+    --------
+    >>> files = write_mission_outputs(run_mission(ff.load("canx45")), "out/canx45")  # doctest: +SKIP
+    """
     from formflight.plotting.mission_figures import all_figures
     from formflight.report.html_report import write_report
 

@@ -83,7 +83,23 @@ class MissionResult:
 
 
 def dv_budget_from_propellant(config: FionaConfig) -> float:
-    """Rocket-equation dV of the deputy's propellant [m/s]."""
+    """Rocket-equation dV of the deputy's propellant: Isp g0 ln(m_wet / (m_wet - m_prop)).
+
+    Parameters
+    ----------
+    config : FionaConfig
+        Its ``isp_s`` [s], ``wet_mass_kg`` and ``propellant_kg`` [kg].
+
+    Returns
+    -------
+    float
+        dV [m/s].
+
+    Examples
+    --------
+    >>> round(dv_budget_from_propellant(FionaConfig()), 2)  # the paper's budget
+    14.22
+    """
     m0 = config.wet_mass_kg
     return config.isp_s * STANDARD_GRAVITY_M_S2 * math.log(m0 / (m0 - config.propellant_kg))
 
@@ -123,9 +139,48 @@ def _midcourse_time(plan, gnc_period_s: float, min_gap_s: float = 600.0) -> floa
 def fallback_plan(planner, config: FionaConfig, chief, deputy, target: FormationSpec, kw: dict, key: str,
                   thrust_n: float, exc: ValueError, warnings: list[str]):
     """A plan where the phase's method found none from the state reached: many short burns
-    (multi-arc) and, where no thrust history reaches the target in the window, the one
-    ending nearest it (its predicted miss in the warning); None when the tank is empty (the
-    window is coasted). Each case leaves a warning naming the phase's key."""
+    (multi-arc, 60 s segments or a quarter of the window) and, where no thrust history
+    reaches the target in the window, the one ending nearest it (its predicted miss in the
+    warning); None when the tank is empty (the window is coasted). Each case appends a
+    warning naming the phase's key.
+
+    Parameters
+    ----------
+    planner : callable
+        The mission's planner (`formflight.maneuvers.plan_reconfiguration` or a
+        replacement with its signature).
+    config : FionaConfig
+        The planner's settings.
+    chief, deputy : numpy.ndarray, shape (6,)
+        Estimated ECI states at the maneuver start [m, m/s].
+    target : FormationSpec
+        The formation the maneuver leads into.
+    kw : dict
+        The planner's keywords: ``duration_s`` [s], ``deputy_mass_kg`` [kg], ``axis_eci``.
+    key : str
+        The phase's key in the scenario file (``phases.K``), for the warnings.
+    thrust_n : float
+        Thrust [N], for the warning.
+    exc : ValueError
+        Why the phase's own method found no plan.
+    warnings : list of str
+        Appended to.
+
+    Returns
+    -------
+    ManeuverPlan or None
+        The multi-arc plan, or None for an empty tank.
+
+    Raises
+    ------
+    ValueError
+        The least-miss multi-arc plan failed too.
+
+    Examples
+    --------
+    >>> p = fallback_plan(plan_reconfiguration, config, c, d, target, kw, "phases.2",
+    ...                   0.005, exc, warnings)  # doctest: +SKIP
+    """
     if "the tank is empty" in str(exc):
         warnings.append(f"{key}: no propellant left, the transfer window is coasted")
         return None

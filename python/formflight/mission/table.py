@@ -127,13 +127,46 @@ def outage_line(st: dict) -> str:
 
 
 def error_measure_of(p: dict) -> str:
-    """What the row's error column measures (the run's own words, or the rule for older
-    summaries: formations RMS tracking error, maneuvers arrival position error)."""
+    """What the row's error column measures.
+
+    Parameters
+    ----------
+    p : dict
+        A per-phase row (``error_measure``, ``kind``).
+
+    Returns
+    -------
+    str
+        The row's ``error_measure``, or for older summaries without it "RMS tracking
+        error" (formations) or "arrival position error" (maneuvers).
+
+    Examples
+    --------
+    >>> error_measure_of({"kind": "reconfiguration"})
+    'arrival position error'
+    """
     return p.get("error_measure") or ("RMS tracking error" if p["kind"] == "formation" else "arrival position error")
 
 
 def short_measure(p: dict) -> str:
-    """The printed table's few words for `error_measure_of` (the summary keeps the sentence)."""
+    """The printed table's few words for `error_measure_of` (the summary keeps the sentence).
+
+    Parameters
+    ----------
+    p : dict
+        A per-phase row.
+
+    Returns
+    -------
+    str
+        The shortened measure.
+
+    Examples
+    --------
+    >>> short_measure({"kind": "formation",
+    ...                "error_measure": "RMS tracking error after entry (first 1 orbit(s) left out)"})
+    'RMS after entry (first 1 orbit(s))'
+    """
     m = error_measure_of(p)
     if m.startswith("RMS tracking error after entry"):
         return "RMS after entry" + m[len("RMS tracking error after entry"):].replace(" left out", "")
@@ -141,7 +174,23 @@ def short_measure(p: dict) -> str:
 
 
 def fmt_pass(passed) -> str:
-    """"pass", "FAIL" or "not measured" for a requirement's ``passed``."""
+    """The verdict word of a requirement.
+
+    Parameters
+    ----------
+    passed : bool or None
+        The requirement's ``passed``.
+
+    Returns
+    -------
+    str
+        "pass", "FAIL" or "not measured" (None).
+
+    Examples
+    --------
+    >>> fmt_pass(True), fmt_pass(False), fmt_pass(None)
+    ('pass', 'FAIL', 'not measured')
+    """
     return "not measured" if passed is None else "pass" if passed else "FAIL"
 
 

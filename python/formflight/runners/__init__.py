@@ -44,6 +44,10 @@ WriteFn = Callable[[Any, Result, Path], None]
 
 @dataclass(frozen=True)
 class Runner:
+    """A registered runner (`register`): the kind, the function that runs a scenario into a
+    directory, the time history a campaign keeps as its envelope, how `formflight run`
+    prints the summary, and, for kinds that run in memory, `compute` and `write`."""
+
     kind: str
     fn: RunnerFn
     envelope_file: str | None = None
@@ -55,6 +59,24 @@ class Runner:
     write: WriteFn | None = None
 
     def envelope_column_for(self, scenario: Any) -> str | None:
+        """The envelope column of a scenario of this kind.
+
+        Parameters
+        ----------
+        scenario : scenario model
+            A scenario of this kind.
+
+        Returns
+        -------
+        str or None
+            `envelope_column`, or what it returns for `scenario` when it is a function;
+            None without an envelope.
+
+        Examples
+        --------
+        >>> get_runner("station_keeping").envelope_column_for(None)
+        'tracking_error_m'
+        """
         c = self.envelope_column
         return c(scenario) if callable(c) else c
 
@@ -79,12 +101,39 @@ _FIGURES: contextvars.ContextVar = contextvars.ContextVar("formflight_figures", 
 
 
 def figures_wanted() -> bool:
+    """Whether the run in hand should write figures and reports.
+
+    Returns
+    -------
+    bool
+        False inside `campaign_run` (a Monte Carlo run keeps its tables only), else True.
+
+    Examples
+    --------
+    >>> figures_wanted()
+    True
+    >>> with campaign_run():
+    ...     figures_wanted()
+    False
+    """
     return bool(_FIGURES.get())
 
 
 @contextlib.contextmanager
 def campaign_run():
-    """Inside: runners write their tables only (no figures, no reports)."""
+    """A context in which runners write their tables only (no figures, no reports).
+
+    Yields
+    ------
+    None
+        The context; `figures_wanted` is False inside it (this thread's context).
+
+    Examples
+    --------
+    >>> with campaign_run():
+    ...     figures_wanted()
+    False
+    """
     token = _FIGURES.set(False)
     try:
         yield
@@ -93,6 +142,21 @@ def campaign_run():
 
 
 def report_progress(done: float, total: float, label: str = "") -> None:
+    """Tell the caller's progress reporter, if any (`progress_reporter`), how far the run is.
+
+    Parameters
+    ----------
+    done, total : float
+        Work done and the whole, in the runner's own units (phases, orbits, ...).
+    label : str
+        What is being done now.
+
+    Examples
+    --------
+    >>> with progress_reporter(lambda d, t, s: print(d, t, s)):
+    ...     report_progress(1, 4, "phase 1")
+    1 4 phase 1
+    """
     cb = _PROGRESS.get()
     if cb is not None:
         cb(done, total, label)
@@ -100,6 +164,26 @@ def report_progress(done: float, total: float, label: str = "") -> None:
 
 @contextlib.contextmanager
 def progress_reporter(callback: Callable[[float, float, str], None]):
+    """A context in which `report_progress` calls `callback` (the CLI's progress bar).
+
+    Parameters
+    ----------
+    callback : callable
+        ``callback(done, total, label)``.
+
+    Yields
+    ------
+    None
+        The context.
+
+    Examples
+    --------
+    >>> seen = []
+    >>> with progress_reporter(lambda d, t, s: seen.append((d, t))):
+    ...     report_progress(2, 3)
+    >>> seen
+    [(2, 3)]
+    """
     token = _PROGRESS.set(callback)
     try:
         yield
@@ -111,12 +195,44 @@ def register(kind: str, fn: RunnerFn | None = None, *, envelope_file: str | None
              envelope_column: str | Callable[[Any], str] | None = None, cli_table: bool = True,
              printer: Callable[[dict], None] | None = None, compute: ComputeFn | None = None,
              write: WriteFn | None = None) -> None:
-    """Register the runner of `kind`. envelope_file/envelope_column: the time history a
-    Monte Carlo campaign keeps per run for its envelope plot (e.g. the tracking error);
-    a column of a Parquet file the runner writes, beside a `t_s` column; envelope_column
-    may be a function of the scenario returning the column name. cli_table=False: the runner
-    prints its own table, so `formflight run` does not print the flattened summary.
-    A kind that runs in memory gives `compute` and `write` instead of `fn`."""
+    """Register the runner of `kind` (replacing any runner it had).
+
+    Parameters
+    ----------
+    kind : str
+        The scenario kind (its ``kind`` key).
+    fn : callable, optional
+        ``fn(scenario, out_dir, seed) -> dict``: runs into `out_dir` and returns the
+        summary. A kind that runs in memory gives `compute` and `write` instead; `fn` is
+        then made of them.
+    envelope_file : str, optional
+        The Parquet file (written by the runner, with a ``t_s`` column [s]) whose column a
+        Monte Carlo campaign keeps per run for its envelope plot.
+    envelope_column : str or callable, optional
+        That column (e.g. the tracking error [m]), or a function of the scenario returning
+        its name.
+    cli_table : bool
+        False: the runner prints its own table, so `formflight run` does not print the
+        flattened summary.
+    printer : callable, optional
+        ``printer(summary)``: prints the summary in `formflight run`.
+    compute : callable, optional
+        ``compute(scenario, seed) -> Result``: runs in memory.
+    write : callable, optional
+        ``write(scenario, result, out_dir)``: writes a computed result's files.
+
+    Raises
+    ------
+    ValueError
+        Neither a callable `fn` nor both `compute` and `write`.
+
+    Examples
+    --------
+    >>> register("echo", lambda scenario, out_dir, seed: {"seed": seed})
+    >>> "echo" in registered_kinds()
+    True
+    >>> _ = _REGISTRY.pop("echo")
+    """
     if fn is None and compute is not None and write is not None:
         def fn(scenario, out_dir, seed, _compute=compute, _write=write):
             result = _compute(scenario, seed)
@@ -128,6 +244,28 @@ def register(kind: str, fn: RunnerFn | None = None, *, envelope_file: str | None
 
 
 def get_runner(kind: str) -> Runner:
+    """The runner of a kind, importing the built-in kind's module on first use.
+
+    Parameters
+    ----------
+    kind : str
+        The scenario kind.
+
+    Returns
+    -------
+    Runner
+        Its registered runner.
+
+    Raises
+    ------
+    ValueError
+        No runner registered for `kind` (the message lists the runnable kinds).
+
+    Examples
+    --------
+    >>> get_runner("propagation").kind
+    'propagation'
+    """
     if kind not in _REGISTRY and kind in _BUILTIN_MODULES:
         importlib.import_module(_BUILTIN_MODULES[kind])
     if kind not in _REGISTRY:
@@ -137,6 +275,18 @@ def get_runner(kind: str) -> Runner:
 
 
 def registered_kinds() -> list[str]:
+    """Every runnable kind: the registered ones and the built-in ones not yet imported.
+
+    Returns
+    -------
+    list of str
+        Sorted.
+
+    Examples
+    --------
+    >>> {"cluster", "mission", "propagation", "station_keeping"} <= set(registered_kinds())
+    True
+    """
     return sorted(set(_REGISTRY) | set(_BUILTIN_MODULES))
 
 
@@ -177,10 +327,39 @@ def _as_model(scenario: Any) -> Any:
 
 
 def run(scenario: Any, seed: int = 0) -> Result:
-    """Run `scenario` (a scenario model, e.g. `formflight.load("canx45")`, a dict of a file's
-    keys or a file path) in memory: the summary `formflight run` writes to summary.json, and
+    """Run a scenario in memory: the summary `formflight run` writes to summary.json, and
     the records, without writing files. A kind without an in-memory runner runs into a
-    temporary folder whose summary is kept."""
+    temporary folder (no figures) whose summary is kept, with empty records.
+
+    Parameters
+    ----------
+    scenario : scenario model, dict, str or pathlib.Path
+        A scenario model (e.g. ``formflight.load("canx45")``), a dict of a scenario file's
+        keys, or a file path or built-in name.
+    seed : int
+        Seed of the random streams, 0 to 2**64 - 1.
+
+    Returns
+    -------
+    Result
+        The summary (with ``scenario``, ``seed`` and ``wall_time_s`` [s] added where the
+        runner did not set them), the history and firing tables (column name to array,
+        unit-suffixed) and the kind's own result in `details`.
+
+    Raises
+    ------
+    InputError
+        A bad seed, or an argument that is not a scenario; the scenario's checks raise
+        their own errors.
+    SimulationStopped
+        A run that could not go on (`.partial` holds the records so far).
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> r = run(ff.load("sk_pco100"), seed=1)  # doctest: +SKIP
+    >>> r.summary["dv_per_orbit_m_s"]  # doctest: +SKIP
+    """
     import tempfile
 
     _check_seed(seed)
@@ -197,7 +376,39 @@ def run(scenario: Any, seed: int = 0) -> Result:
 
 
 def run_scenario(scenario: Any, out_dir: str | Path, seed: int = 0) -> dict:
-    """Run `scenario` into `out_dir`: histories, summary.json, then manifest.json (last)."""
+    """Run a scenario into a directory: its histories and figures, summary.json, then
+    manifest.json (last: a directory with a manifest is complete; a stale one is removed
+    first). Absolute epochs in the Parquet files come from the scenario's ``epoch`` and
+    ``time_scale``.
+
+    Parameters
+    ----------
+    scenario : scenario model
+        A checked scenario (`formflight.load`).
+    out_dir : str or pathlib.Path
+        The directory, created if missing.
+    seed : int
+        Seed of the random streams, 0 to 2**64 - 1.
+
+    Returns
+    -------
+    dict
+        The summary as written to summary.json.
+
+    Raises
+    ------
+    InputError
+        A bad seed.
+    ValueError
+        No runner for the scenario's kind.
+    SimulationStopped
+        A run that could not go on.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> summary = run_scenario(ff.load("sk_pco100"), "out/sk_pco100", seed=0)  # doctest: +SKIP
+    """
     from formflight.io.results import write_json, write_manifest
 
     _check_seed(seed)

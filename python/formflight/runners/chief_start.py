@@ -21,7 +21,10 @@ from formflight.scenario.chief_sources import (
 
 @dataclass(frozen=True)
 class ChiefStart:
-    """State (6,) [m, m/s] in the simulation's inertial frame and its osculating elements."""
+    """The chief's start: its state (6,) [m, m/s] in the simulation's inertial frame, its
+    osculating elements (semi-major axis [m], eccentricity [-], angles [deg]), the source
+    that gave it ("elements", "tle", "gcrf" or "ndm") and the frame realisation it is
+    given in."""
 
     state_eci: np.ndarray
     a_m: float
@@ -34,13 +37,51 @@ class ChiefStart:
     frame: str
 
     def manifest(self) -> dict[str, Any]:
+        """The start as manifest.json records it (``chief_start``).
+
+        Returns
+        -------
+        dict
+            ``source``, ``frame``, ``a_m`` and ``altitude_m`` (above 6378136.3 m) [m],
+            ``e``, the angles [deg] and ``state_eci`` (6 floats [m, m/s]).
+
+        Examples
+        --------
+        >>> import formflight as ff
+        >>> sc = ff.load("sk_pco100")
+        >>> chief_start(sc, Gravity.egm2008(sc.dynamics.gravity_degree)).manifest()["source"]
+        'elements'
+        """
         return {"source": self.source, "frame": self.frame, "a_m": self.a_m, "altitude_m": self.a_m - 6378136.3, "e": self.e,
                 "inc_deg": self.inc_deg, "raan_deg": self.raan_deg, "argp_deg": self.argp_deg,
                 "nu_deg": self.nu_deg, "state_eci": [float(v) for v in self.state_eci]}
 
 
 def chief_start(scenario: Any, gravity: Gravity) -> ChiefStart:
-    """The chief's start of `scenario` under `gravity` (its mu defines the elements)."""
+    """The chief's start of a scenario, whatever gives it: its osculating elements
+    (converted to a state with `gravity`'s mu), or the GCRF state of its TLE, GCRF or
+    CCSDS source at the scenario epoch (the elements then osculating under that mu).
+
+    Parameters
+    ----------
+    scenario : scenario model
+        A scenario with a ``chief`` table (and ``epoch``).
+    gravity : Gravity
+        The gravity whose mu (and zonal terms, for elements) define the elements.
+
+    Returns
+    -------
+    ChiefStart
+        The state [m, m/s], the elements, the source and the frame.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> sc = ff.load("sk_pco100")
+    >>> s = chief_start(sc, Gravity.egm2008(sc.dynamics.gravity_degree))
+    >>> s.state_eci.shape
+    (6,)
+    """
     o = scenario.chief
     src = source_of(o)
     if src is None:

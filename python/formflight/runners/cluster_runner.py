@@ -36,7 +36,28 @@ DISTANCES_FILE = "distances.parquet"
 
 
 def load_cluster(scenario: str | Path | ClusterScenario) -> ClusterScenario:
-    """The checked cluster scenario of a file path, built-in name or model."""
+    """The checked cluster scenario of a file path, built-in name or model.
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path or ClusterScenario
+        A scenario file, a built-in name or a model (returned as is).
+
+    Returns
+    -------
+    ClusterScenario
+        The scenario.
+
+    Raises
+    ------
+    ValueError
+        The scenario is of another kind (or fails its checks).
+
+    Examples
+    --------
+    >>> load_cluster("kimmich2009").kind
+    'cluster'
+    """
     from formflight.scenario import load_scenario
 
     sc = scenario if isinstance(scenario, ClusterScenario) else load_scenario(scenario)
@@ -46,7 +67,30 @@ def load_cluster(scenario: str | Path | ClusterScenario) -> ClusterScenario:
 
 
 def summarize(res: ClusterResults) -> dict:
-    """The numbers of a run that summary.json reports (SI units, keys unit-suffixed)."""
+    """The numbers of a run that summary.json reports (SI units, keys unit-suffixed).
+
+    Convergence is judged on the satellites other than a failed one, with the relative
+    tolerance `CONVERGE_TOL` on the nearest-neighbour distances.
+
+    Parameters
+    ----------
+    res : ClusterResults
+        The run.
+
+    Returns
+    -------
+    dict
+        Final pairwise and nearest-neighbour distances [m], the smallest distance ever
+        [m], when [s] and between whom, whether the keep-out was violated, the time to
+        converge [s] (None if never), dV per satellite and in total [m/s], the planned
+        rendezvous dV [m/s] and re-plans per satellite, the duration [s], the field
+        constants and, for a held formation, ``hold`` (dV per orbit [m/s], corrections,
+        safety vetoes).
+
+    Examples
+    --------
+    >>> summary = summarize(run_cluster(load_cluster("kimmich2009"), 0))  # doctest: +SKIP
+    """
     cfg = res
     names = res.names
     d = res.pairwise_distances()[-1]
@@ -104,6 +148,26 @@ def _hold_summary(res: ClusterResults) -> dict:
 
 
 def write_histories(res: ClusterResults, out_dir: Path) -> list[Path]:
+    """Write a run's time histories: the ECI ephemerides (with each row's impulses, for the
+    OEM export), ``distances.parquet`` and ``guidance.parquet`` (columns in the module
+    notes).
+
+    Parameters
+    ----------
+    res : ClusterResults
+        The run.
+    out_dir : pathlib.Path
+        The directory (existing).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The ephemeris, distances and guidance files.
+
+    Examples
+    --------
+    >>> write_histories(run_cluster(load_cluster("kimmich2009"), 0), Path("out"))  # doctest: +SKIP
+    """
     from formflight.io.results import write_ephemerides
     from formflight.io.tables import write_table
 
@@ -138,7 +202,26 @@ def write_histories(res: ClusterResults, out_dir: Path) -> list[Path]:
 def run_model(sc: ClusterScenario, out_dir: str | Path, seed: int = 0) -> dict:
     """Run a checked scenario, write its histories and figures into `out_dir`, return the
     summary (the framework's runner function; summary.json and manifest.json are the
-    framework's)."""
+    framework's). Inside a campaign run no figures are written.
+
+    Parameters
+    ----------
+    sc : ClusterScenario
+        The scenario.
+    out_dir : str or pathlib.Path
+        The directory, created if missing.
+    seed : int
+        Seed of the random streams.
+
+    Returns
+    -------
+    dict
+        The summary (`summarize`).
+
+    Examples
+    --------
+    >>> run_model(load_cluster("kimmich2009"), "out/kimmich2009")  # doctest: +SKIP
+    """
     from formflight.plotting import cluster_figures as plots
     from formflight.runners import figures_wanted
 
@@ -156,9 +239,29 @@ def run_model(sc: ClusterScenario, out_dir: str | Path, seed: int = 0) -> dict:
 
 def run_scenario(scenario: str | Path | ClusterScenario, out_dir: str | Path, seed: int = 0, *,
                  animation: bool = True) -> dict:
-    """Run a cluster scenario (file path, built-in name or model) into `out_dir`: the
-    histories, figures, summary.json and manifest.json. animation=False leaves out the GIF.
-    Returns the summary."""
+    """Run a cluster scenario into `out_dir`: the histories, figures, summary.json and
+    manifest.json.
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path or ClusterScenario
+        A scenario file, a built-in name or a model.
+    out_dir : str or pathlib.Path
+        The directory, created if missing.
+    seed : int
+        Seed of the random streams.
+    animation : bool
+        False leaves out the GIF (``animation_frames = 0``).
+
+    Returns
+    -------
+    dict
+        The summary.
+
+    Examples
+    --------
+    >>> summary = run_scenario("kimmich2009", "out/kimmich2009", animation=False)  # doctest: +SKIP
+    """
     from formflight.runners import run_scenario as run_framework
 
     sc = load_cluster(scenario)

@@ -30,7 +30,41 @@ _DEPUTY = [c.replace("chief_", "deputy_") for c in _CHIEF]
 
 
 def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaConfig:
-    """The FIONA settings a station-keeping or mission scenario describes."""
+    """The FIONA settings a station-keeping or mission scenario describes: what the
+    planner and the figures read (the simulation itself is built by the core from
+    `to_core()`).
+
+    The chief's elements are those of `chief_start` (whatever source gave them), its
+    altitude taken above 6378136.3 m; the onboard gravity degree is the truth's
+    (``dynamics.gravity_degree``); the thrust window is the PWM period less the attitude
+    horizon; the record period defaults to the GNC period. The LQR's overall Q factor
+    stays 1 (the scenario has only the position, velocity and R factors).
+
+    Parameters
+    ----------
+    sc : StationKeepingScenario or MissionScenario
+        The scenario.
+    seed : int
+        Seed of the random streams.
+    run : int
+        The run's index in a campaign.
+
+    Returns
+    -------
+    FionaConfig
+        The settings.
+
+    Raises
+    ------
+    ValueError
+        Settings that fail `FionaConfig`'s checks.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> fiona_config(ff.load("sk_pco100"), 0).thrust_window_s
+    15.0
+    """
     d, t, g, a = sc.dynamics, sc.thruster, sc.gnc, sc.attitude
     o = chief_start(sc, Gravity.egm2008(d.gravity_degree))
     altitude = o.a_m - 6378136.3
@@ -51,7 +85,27 @@ def fiona_config(sc: sk.SpacecraftScenario, seed: int, run: int = 0) -> FionaCon
 
 def truth_dict(sc: sk.SpacecraftScenario) -> dict | None:
     """The `[truth]` table for the core with the run's place in time: the scenario epoch,
-    and the run length the Earth orientation and ephemerides are tabulated over."""
+    and the run length the Earth orientation and ephemerides are tabulated over.
+
+    Parameters
+    ----------
+    sc : StationKeepingScenario or MissionScenario
+        The scenario.
+
+    Returns
+    -------
+    dict or None
+        `Truth.core_dict()` with ``epoch``, ``time_scale``, ``eop_file`` and
+        ``duration_s``: (orbits + 1) Keplerian periods of the chief's elements (mu
+        3.986004415e14 m^3/s^2) [s], the orbits of a mission being
+        `MissionScenario.total_orbits`; None without a ``[truth]`` table.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> truth_dict(ff.load("sk_pco100")) is None
+    True
+    """
     if sc.truth is None:
         return None
     o = sc.chief
@@ -198,6 +252,23 @@ def _stopped(message: str, partial: dict) -> SimulationStopped:
 
 
 def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -> None:
+    """Write a station-keeping run's files: ``history.parquet``, ``firings.parquet``, the
+    chief and deputy ECI ephemerides and ``report.html``; inside a campaign run only
+    ``history.parquet`` with ``t_s`` and ``tracking_error_m``.
+
+    Parameters
+    ----------
+    sc : StationKeepingScenario
+        The scenario (for the report).
+    r : Result
+        The run (`compute_station_keeping`).
+    out : pathlib.Path
+        The directory (existing).
+
+    Examples
+    --------
+    >>> write_station_keeping(sc, compute_station_keeping(sc, 0), Path("out"))  # doctest: +SKIP
+    """
     if figures_wanted():
         write_table(out / "history.parquet", r.history, metadata={"frames": "eci, hill (chief's: x radial, z normal)"})
         write_table(out / "firings.parquet", r.firings)
@@ -211,6 +282,32 @@ def write_station_keeping(sc: sk.StationKeepingScenario, r: Result, out: Path) -
 
 
 def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
+    """Fly a mission scenario in memory (`formflight.mission.run_mission`).
+
+    Parameters
+    ----------
+    sc : MissionScenario
+        The scenario.
+    seed : int
+        Seed of the random streams.
+
+    Returns
+    -------
+    Result
+        The summary (`MissionResult.summary`), the history and firing tables, and the
+        `MissionResult` in `details`.
+
+    Raises
+    ------
+    SimulationStopped
+        A run that could not go on; a transfer the planner could not fit names the
+        phase's ``transfer_orbits`` key and what would help.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> r = compute_mission(ff.load("canx45"), 0)  # doctest: +SKIP
+    """
     from formflight.mission import run_mission
 
     current = [0]
@@ -235,6 +332,23 @@ def compute_mission(sc: sk.MissionScenario, seed: int) -> Result:
 
 
 def write_mission(sc: sk.MissionScenario, r: Result, out: Path) -> None:
+    """Write a mission run's files (`formflight.mission.outputs.write_mission_outputs`)
+    and the chief and deputy ECI ephemerides; inside a campaign run only
+    ``history.parquet`` with ``t_s`` and ``tracking_error_m``, and the ephemerides.
+
+    Parameters
+    ----------
+    sc : MissionScenario
+        The scenario.
+    r : Result
+        The run (`compute_mission`).
+    out : pathlib.Path
+        The directory (existing).
+
+    Examples
+    --------
+    >>> write_mission(sc, compute_mission(sc, 0), Path("out"))  # doctest: +SKIP
+    """
     from formflight.mission.outputs import write_mission_outputs
 
     n = len(sc.phases)
@@ -260,13 +374,54 @@ register("mission", compute=compute_mission, write=write_mission, envelope_file=
 
 
 def run_station_keeping_scenario(sc: sk.StationKeepingScenario, out_dir: Path, seed: int) -> dict:
-    """Run into `out_dir` and return the summary (the registered runner of the kind)."""
+    """Fly a station-keeping scenario and write its files into `out_dir`
+    (`compute_station_keeping`, then `write_station_keeping`).
+
+    Parameters
+    ----------
+    sc : StationKeepingScenario
+        The scenario.
+    out_dir : pathlib.Path
+        The directory (existing).
+    seed : int
+        Seed of the random streams.
+
+    Returns
+    -------
+    dict
+        The summary.
+
+    Examples
+    --------
+    >>> run_station_keeping_scenario(sc, Path("out"), 0)  # doctest: +SKIP
+    """
     r = compute_station_keeping(sc, seed)
     write_station_keeping(sc, r, Path(out_dir))
     return r.summary
 
 
 def run_mission_scenario(sc: sk.MissionScenario, out_dir: Path, seed: int) -> dict:
+    """Fly a mission scenario and write its files into `out_dir` (`compute_mission`, then
+    `write_mission`).
+
+    Parameters
+    ----------
+    sc : MissionScenario
+        The scenario.
+    out_dir : pathlib.Path
+        The directory (existing).
+    seed : int
+        Seed of the random streams.
+
+    Returns
+    -------
+    dict
+        The summary.
+
+    Examples
+    --------
+    >>> run_mission_scenario(sc, Path("out"), 0)  # doctest: +SKIP
+    """
     r = compute_mission(sc, seed)
     write_mission(sc, r, Path(out_dir))
     return r.summary

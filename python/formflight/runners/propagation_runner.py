@@ -70,6 +70,43 @@ def _trajectory(x0, duration, sc: PropagationScenario, gravity, drag, body: str 
 
 
 def run_propagation(sc: PropagationScenario, out_dir: Path, seed: int) -> dict:
+    """Propagate the chief and each deputy in free flight for ``orbits`` Keplerian periods
+    and write the ECI ephemerides and ``relative.parquet`` (each deputy's Hill relative
+    state [m, m/s] and range [m], the chief's radius [m]).
+
+    Each spacecraft is propagated on its own (RK4 in chunks of about 3000 s, output
+    every ``output_step_s``, or DOP853), from the deputies' Hill offsets at the start.
+
+    Parameters
+    ----------
+    sc : PropagationScenario
+        The scenario.
+    out_dir : pathlib.Path
+        The directory (existing).
+    seed : int
+        Unused: free flight has no random streams (the runner signature).
+
+    Returns
+    -------
+    dict
+        ``duration_s`` [s], ``samples``, the chief's smallest and largest radius and final
+        position [m] and its point-mass energy change [J/kg], and per deputy its final
+        Hill position and smallest, largest and RMS range [m].
+
+    Raises
+    ------
+    SimulationStopped
+        A spacecraft re-entered or left orbit (named, with the run's time).
+    FloatingPointError
+        A state that is not finite.
+    RuntimeError
+        A deputy's output times differ from the chief's.
+
+    Examples
+    --------
+    >>> import formflight as ff
+    >>> run_propagation(ff.load("propagation_demo"), Path("out"), 0)  # doctest: +SKIP
+    """
     gravity = Gravity.egm2008(sc.dynamics.gravity_degree)
     drag = Drag(sc.dynamics.ballistic_coeff_kg_m2) if sc.dynamics.drag else None
     start = chief_start(sc, gravity)

@@ -170,10 +170,39 @@ class Formation(Strict):
                              "e >= 0.007 (measured crossover, docs/validation.md)."))
 
     def resolved_reference(self, e: float) -> str:
-        """"circular" or "elliptical" for a chief of eccentricity e."""
+        """The reference model flown for a chief of eccentricity e
+        (`FormationSpec.reference_model`).
+
+        Parameters
+        ----------
+        e : float
+            The chief's eccentricity [-].
+
+        Returns
+        -------
+        str
+            "circular", "elliptical" or "elliptical_mean".
+
+        Examples
+        --------
+        >>> Formation(kind="ato", reference="auto").resolved_reference(0.01)
+        'elliptical'
+        """
         return self.spec().reference_model(e)
 
     def spec(self):
+        """The formation as the FIONA code's `FormationSpec`.
+
+        Returns
+        -------
+        FormationSpec
+            Kind, separation [m], phase [deg] and reference rule.
+
+        Examples
+        --------
+        >>> Formation(kind="pco", separation_m=50.0).spec().separation_m
+        50.0
+        """
         from formflight.fiona.settings import FormationSpec
 
         return FormationSpec(self.kind, self.separation_m, self.phase_deg, self.reference)
@@ -252,7 +281,20 @@ class Handoff(Strict):
     max_handoffs: Whole = Field(3, ge=0, le=100, description="Hand-offs per formation phase, at most [-].")
 
     def options(self) -> dict | None:
-        """Keyword arguments of `fly_supervised_formation`, or None when disabled."""
+        """The hand-off settings as keyword arguments of
+        `formflight.fiona.handoff.fly_supervised_formation`.
+
+        Returns
+        -------
+        dict or None
+            ``handoff_ratio`` [-], ``transfer_orbits``, ``max_transfer_orbits`` [orbits]
+            and ``max_handoffs``; None when disabled.
+
+        Examples
+        --------
+        >>> Handoff().options()["handoff_ratio"], Handoff(enabled=False).options()
+        (2.0, None)
+        """
         if not self.enabled:
             return None
         return dict(handoff_ratio=self.saturation_ratio, transfer_orbits=self.transfer_orbits,
@@ -319,7 +361,19 @@ class StationKeepingScenario(SpacecraftScenario):
 
     def to_core(self) -> dict:
         """The core's station-keeping configuration: the spacecraft tables, `formation`
-        and `orbits` (see `SpacecraftScenario.to_core`)."""
+        and `orbits` (see `SpacecraftScenario.to_core`).
+
+        Returns
+        -------
+        dict
+            The tables, keys as in the file (SI units as the key names say), a
+            source-given chief as its GCRF state [m, m/s] at the scenario epoch.
+
+        Examples
+        --------
+        >>> StationKeepingScenario().to_core()["orbits"]
+        50
+        """
         return _with_resolved_chief(self, self.model_dump(include=set(SPACECRAFT_TABLES) | {"formation", "orbits"}))
 
 
@@ -400,7 +454,18 @@ class MissionScenario(SpacecraftScenario):
 
     def to_core(self) -> dict:
         """The core's mission configuration: the spacecraft tables and `phases` (see
-        `SpacecraftScenario.to_core`)."""
+        `SpacecraftScenario.to_core`).
+
+        Returns
+        -------
+        dict
+            The tables and the phase list, keys as in the file.
+
+        Examples
+        --------
+        >>> [p["kind"] for p in MissionScenario().to_core()["phases"]][:3]
+        ['separation', 'formation', 'reconfiguration']
+        """
         return _with_resolved_chief(self, self.model_dump(include=set(SPACECRAFT_TABLES) | {"phases"}))
 
     def problems(self, path: str) -> Iterator[Problem]:
@@ -429,6 +494,19 @@ class MissionScenario(SpacecraftScenario):
                 yield Problem(join(p, "kind"), ph.kind, "separation must be followed by a formation phase")
 
     def total_orbits(self) -> float:
+        """The mission's length in orbits: each formation phase's ``orbits`` and each
+        maneuver's ``transfer_orbits`` (a separation's coast is not counted).
+
+        Returns
+        -------
+        float
+            Orbits [-].
+
+        Examples
+        --------
+        >>> MissionScenario().total_orbits()  # 4 x 50 formation orbits, 4 one-orbit maneuvers
+        204.0
+        """
         n = 0.0
         for ph in self.phases:
             n += ph.orbits if isinstance(ph, FormationPhase) else ph.transfer_orbits
