@@ -96,6 +96,8 @@ nav:
   - Reference:
       - reference/propagation.md
       - reference/relative.md
+      - reference/fiona.md
+      - reference/maneuvers.md
       - reference/time.md
       - reference/gnss.md
       - reference/scenarios.md

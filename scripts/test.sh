@@ -23,6 +23,7 @@ python3 -m mypy.stubtest formflight._core
 cargo test --release -p formflight-core
 python3 -m pytest -q
 # The documentation site, warnings as errors (broken links, docstrings that do not parse).
-NO_MKDOCS_2_WARNING=1 python3 -m mkdocs build --strict --quiet --site-dir "$(mktemp -d)"
+# Not --quiet: it silences the warnings before --strict counts them, and the build passes.
+NO_MKDOCS_2_WARNING=1 python3 -m mkdocs build --strict --site-dir "$(mktemp -d)"
 # The manylinux wheel installs and flies the CanX-4&5 mission where no Rust toolchain is.
 bash scripts/wheel_check.sh canx45

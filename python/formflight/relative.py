@@ -71,7 +71,7 @@ def hcw_system_matrix(n) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        A, shape (6, 6), acting on [x, y, z, vx, vy, vz] [m, m/s].
+        A, shape (6, 6), acting on ``[x, y, z, vx, vy, vz]`` [m, m/s].
 
     Examples
     --------

@@ -23,7 +23,7 @@ def hcw_a_matrix(n: float) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        A, shape (6, 6), acting on the Hill relative state [x, y, z, vx, vy, vz] [m, m/s].
+        A, shape (6, 6), acting on the Hill relative state ``[x, y, z, vx, vy, vz]`` [m, m/s].
 
     Raises
     ------
