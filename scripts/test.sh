@@ -16,6 +16,14 @@ python3 -m pip install --quiet -e '.[test,docs]'
 cargo fmt --all --check
 cargo clippy --release -p formflight-core --all-targets -- -D warnings
 cargo clippy --release -p formflight-py --all-targets -- -D warnings
+# The MSRV (Cargo.toml's rust-version) builds the locked dependencies, where that toolchain is
+# installed (`rustup toolchain install <msrv> --profile minimal`); skipped, and said so, elsewhere.
+msrv=$(sed -n 's/^rust-version = "\(.*\)"$/\1/p' Cargo.toml)
+if command -v rustup >/dev/null 2>&1 && rustup toolchain list | grep -q "^$msrv-"; then
+    cargo "+$msrv" check --workspace --all-targets --locked
+else
+    echo "MSRV check skipped: the Rust $msrv toolchain is not installed" >&2
+fi
 python3 -m ruff check python tests bench examples scripts
 # Types: the package (pydantic plugin) and the native module's stub against the module.
 python3 -m mypy
