@@ -440,8 +440,9 @@ def burns_as_core(starts_s, durations_s, directions) -> list[dict]:
 
 
 def evaluate(p: TransferProblem, candidates: list[list[dict]]) -> tuple[np.ndarray, np.ndarray]:
-    """Fly candidate burn lists in the planning propagation (the onboard J2..J6 model)
-    with the constant-thrust thruster, in parallel in the core.
+    """Fly candidate burn lists in the planning propagation (`p.core`: the zonal J2..J6
+    model, no full truth, thrust errors off) with the constant-thrust thruster, in
+    parallel in the core.
 
     Parameters
     ----------

@@ -67,7 +67,7 @@ def chief_start(scenario: Any, gravity: Gravity) -> ChiefStart:
     scenario : scenario model
         A scenario with a ``chief`` table (and ``epoch``).
     gravity : Gravity
-        The gravity whose mu (and zonal terms, for elements) define the elements.
+        The gravity whose mu (and radius) the conversion between elements and state uses.
 
     Returns
     -------
