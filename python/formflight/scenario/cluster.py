@@ -12,10 +12,13 @@ from pydantic import Field
 
 from formflight.scenario.base import ScenarioBase
 from formflight.scenario.common import Dynamics, Problem, Real, Strict, Whole
+from formflight.scenario.truth import Truth
 
 #: Keys of a cluster scenario that do not reach the simulation: those every scenario has
-#: (file, epoch, campaign; the cluster's truth is epoch-free), its kind and its figures.
-NOT_SIMULATED = frozenset(ScenarioBase.model_fields) | {"kind", "figures", "animation_frames"}
+#: (file, campaign) but the sky a [truth] world flies in (epoch, time_scale, eop_file),
+#: its kind and its figures.
+SKY = frozenset({"epoch", "time_scale", "eop_file"})
+NOT_SIMULATED = (frozenset(ScenarioBase.model_fields) - SKY) | {"kind", "figures", "animation_frames"}
 
 _NAME = r"^[A-Za-z][A-Za-z0-9_]{0,31}$"
 
@@ -181,6 +184,9 @@ class ClusterScenario(ScenarioBase):
 
     guidance: Guidance = Field(default_factory=Guidance)
     formation: Formation | None = Field(None, description="The formation held under guidance.mode = \"hold\".")
+    truth: Truth | None = Field(None, description=(
+        "Truth force model every satellite flies, in the sky of `epoch` (absent: the [dynamics] zonal truth); "
+        "with it dynamics.gravity_degree = 1 and dynamics.drag = false, the onboard models unchanged."))
 
     def lead_index(self) -> int:
         """Index of the lead among the satellites.

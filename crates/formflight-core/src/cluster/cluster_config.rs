@@ -12,6 +12,7 @@ use super::formation_config::FormationConfig;
 use super::fuel_aware::FuelAwareParams;
 use super::onboard_model::OnboardModel;
 use super::potential_field::FieldConstants;
+use crate::config::truth::TruthTable;
 use crate::dynamics::Gravity;
 use crate::error::{require_non_negative, require_positive, FfError, FfResult};
 use crate::sim::ticks::{require_multiple, RateGroup};
@@ -205,6 +206,17 @@ pub struct ClusterConfig {
     #[serde(default)]
     pub monitor: Option<MonitorConfig>,
     pub formation: Option<FormationConfig>,
+    /// The simulated world's forces (`cluster_truth.rs`); None: the `[dynamics]` zonal truth.
+    #[serde(default)]
+    pub truth: Option<TruthTable>,
+    /// Where the run sits in time, for a `[truth]` world's sky: the file's `epoch`,
+    /// `time_scale` and `eop_file` (None: the core's default sky).
+    #[serde(default)]
+    pub epoch: Option<String>,
+    #[serde(default)]
+    pub time_scale: Option<String>,
+    #[serde(default)]
+    pub eop_file: Option<String>,
 }
 
 /// Lowest altitude a cluster start may have (the scenario framework's perigee floor) [m].
@@ -337,6 +349,7 @@ impl ClusterConfig {
         self.validate_guidance()?;
         self.validate_satellites()?;
         self.validate_formation()?;
+        self.validate_truth()?;
         if let Some(g) = &self.guard {
             require_positive("guard.bound_m", g.bound_m)?;
         }
@@ -457,6 +470,7 @@ impl ClusterConfig {
             _ => None,
         };
         Ok(ClusterSim {
+            truth_world: self.truth_world()?,
             formation,
             initial_states_eci: states,
             names,

@@ -8,13 +8,14 @@
 use super::cluster_config::{ClusterConfig, ContinuationAnchor, GuidanceMode, TargetVelocity};
 use super::cluster_guidance::{ChaserGuidance, GuidanceParams};
 use super::cluster_sensors::{GpsSensor, RelativePositionSensor};
+use super::cluster_truth::ClusterTruth;
 use super::failure_monitor::{FailureMonitor, MonitorParams};
 use super::formation_keeping::{FormationKeeper, KeepingParams};
 use super::fuel_aware::{FuelAwareParams, Phase, PlanContext, RendezvousChaser};
 use super::natural_formation::FormationDesign;
 use super::onboard_model::OnboardModel;
 use super::potential_field::FieldConstants;
-use crate::dynamics::{Atmosphere, Drag, ForceModel, ForceRhs, Gravity};
+use crate::dynamics::{Atmosphere, Drag, ForceModel, ForceRhs, Gravity, TruthWorld};
 use crate::error::{FfError, FfResult};
 use crate::frames::{eci_from_hill, hill_from_eci};
 use crate::integrators::rk4_step;
@@ -43,7 +44,7 @@ pub struct HeldFormation {
 }
 
 /// A resolved cluster scenario, ready to run (built by `ClusterConfig::build`).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ClusterSim {
     /// Initial ECI states of all satellites [m, m/s].
     pub initial_states_eci: Vec<State6>,
@@ -82,6 +83,9 @@ pub struct ClusterSim {
     /// The fuel-aware chasers' onboard model.
     pub onboard: OnboardModel,
     pub formation: Option<HeldFormation>,
+    /// The `[truth]` world every satellite flies (`cluster_truth.rs`); None: `gravity`
+    /// and the drag of `ballistic_coeffs_kg_m2`.
+    pub truth_world: Option<TruthWorld>,
 }
 
 /// Time histories, one row per planning instant (plus the final time).
@@ -248,7 +252,8 @@ impl ClusterSim {
         out.min_distance_pair = (i0, j0);
         let mut dv_cum = vec![0.0; n];
         let mut failed_applied = false;
-        let rule = StopRule::of(&fms[0]);
+        let mut truth = cfg.truth_world.as_ref().map(|w| ClusterTruth::new(w, n));
+        let rule = StopRule::of_truth(&fms[0], truth.as_ref().map(|t| t.world()));
 
         for k in 0..=n_cycles {
             let tick = k as i64 * replan.period;
@@ -372,8 +377,11 @@ impl ClusterSim {
             for sub in 0..steps_per_cycle {
                 let ts = s_from_ticks(tick + sub as i64 * step.period);
                 let t1 = s_from_ticks(tick + (sub as i64 + 1) * step.period);
-                for (s, fm) in x.iter_mut().zip(&fms) {
-                    *s = rk4_step(&ForceRhs::coast(fm), ts, s, h);
+                for (i, (s, fm)) in x.iter_mut().zip(&fms).enumerate() {
+                    *s = match truth.as_mut() {
+                        Some(tw) => tw.step(i, ts, s, h),
+                        None => rk4_step(&ForceRhs::coast(fm), ts, s, h),
+                    };
                 }
                 let (dmin, a, b) = closest_pair(&x);
                 if dmin < out.min_distance_m {

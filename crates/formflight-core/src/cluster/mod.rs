@@ -8,6 +8,7 @@ pub mod cluster_guidance;
 pub mod cluster_sensors;
 pub mod cluster_sim;
 pub mod cluster_starts;
+mod cluster_truth;
 pub mod collision_check;
 pub mod collision_monte_carlo;
 pub mod failure_monitor;

@@ -80,5 +80,9 @@ pub fn table1(mode: GuidanceMode) -> ClusterConfig {
         guard: None,
         monitor: None,
         formation: None,
+        truth: None,
+        epoch: None,
+        time_scale: None,
+        eop_file: None,
     }
 }

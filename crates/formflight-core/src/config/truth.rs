@@ -54,7 +54,7 @@ impl std::str::FromStr for AreaChoice {
     }
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TruthTable {
     pub gravity_degree: usize,

@@ -1,6 +1,7 @@
 //! Propagating one spacecraft under the truth: a tight adaptive run for references, and
 //! the fixed-step RK4 the simulations use.
 
+use super::slow_forces::SlowForceSampler;
 use super::truth_forces::{SpacecraftBody, TruthForces, TruthRhs};
 use crate::environment::EnvironmentProvider;
 use crate::error::FfResult;
@@ -49,8 +50,6 @@ impl TruthPropagation<'_> {
     /// States at the times `t_out` (ascending, each a whole number of steps `h_s` after
     /// `t0_s`) along one RK4 run, its slow-force samples kept from one output to the next.
     pub fn rk4_states(&self, t0_s: f64, x0: &State6, h_s: f64, t_out: &[f64]) -> Vec<State6> {
-        let rhs = self.rhs();
-        let zero = Vec3::zeros();
         let mut sampler = self.forces.sampler();
         let (mut x, mut k) = (*x0, 0usize);
         let mut out = Vec::with_capacity(t_out.len());
@@ -58,35 +57,43 @@ impl TruthPropagation<'_> {
             let k_end = ((t_end - t0_s) / h_s).round().max(0.0) as usize;
             while k < k_end {
                 let t = t0_s + k as f64 * h_s;
-                x = match sampler.as_mut() {
-                    None => rk4_step(&rhs, t, &x, h_s),
-                    Some(sampler) => {
-                        let surface = self.forces.start_step(
-                            sampler,
-                            &self.provider.at(t),
-                            t,
-                            &x,
-                            &self.body,
-                        );
-                        let sampler = &*sampler;
-                        let f = |ts: f64, xs: &State6| {
-                            let slow = surface.and_then(|s| Some((sampler.at(ts)?, s)));
-                            self.forces.derivative_sampled(
-                                &self.provider.at(ts),
-                                xs,
-                                &self.body,
-                                &zero,
-                                slow.as_ref().map(|(a, b)| (a, b)),
-                            )
-                        };
-                        rk4_step(&f, t, &x, h_s)
-                    }
-                };
+                x = self.step(sampler.as_mut(), t, &x, h_s);
                 k += 1;
             }
             out.push(x);
         }
         out
+    }
+
+    /// One RK4 step of `h_s` from `x` at `t_s`: with `sampler` (this model's, from
+    /// `TruthForces::sampler`, carried from step to step) the multirate truth, without it
+    /// every force at every stage. The body is held over the step.
+    pub fn step(
+        &self,
+        sampler: Option<&mut SlowForceSampler>,
+        t_s: f64,
+        x: &State6,
+        h_s: f64,
+    ) -> State6 {
+        let Some(sampler) = sampler else {
+            return rk4_step(&self.rhs(), t_s, x, h_s);
+        };
+        let zero = Vec3::zeros();
+        let surface = self
+            .forces
+            .start_step(sampler, &self.provider.at(t_s), t_s, x, &self.body);
+        let sampler = &*sampler;
+        let f = |ts: f64, xs: &State6| {
+            let slow = surface.and_then(|s| Some((sampler.at(ts)?, s)));
+            self.forces.derivative_sampled(
+                &self.provider.at(ts),
+                xs,
+                &self.body,
+                &zero,
+                slow.as_ref().map(|(a, b)| (a, b)),
+            )
+        };
+        rk4_step(&f, t_s, x, h_s)
     }
 }
 

@@ -594,4 +594,4 @@ impl FormationSim {
 
 #[cfg(test)]
 #[path = "formation_sim_tests.rs"]
-pub(super) mod tests;
+pub(crate) mod tests;

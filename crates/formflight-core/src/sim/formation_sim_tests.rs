@@ -6,7 +6,7 @@ use crate::astro::kepler::KeplerElements;
 use crate::control::Lqr;
 use crate::dynamics::{ForceModel, Gravity};
 
-pub(in crate::sim) fn config() -> FormationConfig {
+pub(crate) fn config() -> FormationConfig {
     let fm = ForceModel::new(Gravity::egm2008(2).unwrap(), None);
     FormationConfig {
         truth_model: fm.clone(),
