@@ -31,6 +31,14 @@ def _best(f, repeat):
     return min(ts), statistics.median(ts)
 
 
+def _edited(sc: ClusterScenario, **tables: dict) -> ClusterScenario:
+    """`sc` with the keys of `tables` replaced (a table given as {} is added with its defaults)."""
+    d = sc.model_dump(mode="json")
+    for name, keys in tables.items():
+        d[name] = {**(d.get(name) or {}), **keys}
+    return ClusterScenario.model_validate(d)
+
+
 def table1(repeat: int) -> None:
     sc = load_scenario("kimmich2009")
     res = run_cluster(sc)
@@ -46,10 +54,22 @@ def table1(repeat: int) -> None:
     best, med = _best(lambda: run_cluster(fuel), repeat)
     print(f"  fuel-aware (Lambert plan + field)     best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms"
           f"   (target <= 1000 ms; the paper's mode above is the yardstick of the same run)")
+    fuel6 = _edited(fuel, dynamics={"gravity_degree": 6}, guidance={"onboard_gravity_degree": 2})
+    best, med = _best(lambda: run_cluster(fuel6), repeat)
+    print(f"  fuel-aware, onboard J2, J2..J6 truth  best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms"
+          f"   (target <= 1000 ms)")
+    fuel_truth = _edited(fuel, truth={}, guidance={"onboard_gravity_degree": 2})
+    best, med = _best(lambda: run_cluster(fuel_truth), repeat)
+    print(f"  fuel-aware, onboard J2, [truth] world best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms"
+          f"   (EGM2008 20 x 20, Sun, Moon, HP drag, SRP, cube; multirate 10 s)")
     for name in ("cluster_hold_circular", "cluster_hold_rigid"):
         hold = load_scenario(name)
         best, med = _best(lambda: run_cluster(hold), repeat)
         print(f"  {name:22s} (3 sats, 20 orbits J2..J6, RK4 5 s)  best {best * 1e3:8.2f} ms   median {med * 1e3:8.2f} ms")
+    hold_truth = _edited(load_scenario("cluster_hold_circular"), truth={}, dynamics={"gravity_degree": 1})
+    best, med = _best(lambda: run_cluster(hold_truth), repeat)
+    print(f"  {'cluster_hold_circular':22s} (the same, [truth] world)        best {best * 1e3:8.2f} ms   "
+          f"median {med * 1e3:8.2f} ms")
     with tempfile.TemporaryDirectory() as tmp:
         best, med = _best(lambda: run_scenario("kimmich2009", tmp, animation=False), max(1, repeat // 5))
         print(f"  run_scenario without the GIF          best {best:8.3f} s    median {med:8.3f} s")
