@@ -144,3 +144,34 @@ fn a_truth_table_refuses_what_it_replaces_and_keeps_its_own_rules() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A second integrator: the lead of a cannonball world (its attitude then irrelevant),
+/// every force at every stage, against the core's adaptive DOP853 reference propagation
+/// of the same world over three orbits.
+#[test]
+fn the_coasting_lead_follows_the_adaptive_reference_of_the_same_world() {
+    let duration_s = 16_500.0;
+    let t = truth(&[
+        ("area_model", "cannonball".into()),
+        ("slow_forces_period_s", 0.0.into()),
+    ]);
+    let sim = coasting_table1(t, duration_s).build(1).unwrap();
+    let r = sim.run().unwrap();
+    let w = sim.truth_world.as_ref().unwrap();
+    let prop = crate::dynamics::truth_propagation::TruthPropagation {
+        forces: &w.forces,
+        provider: &*w.provider,
+        body: crate::dynamics::SpacecraftBody {
+            mass_kg: w.chief_mass_kg,
+            body_from_gcrf: crate::Mat3::identity(),
+        },
+    };
+    let x0 = sim.initial_states_eci[sim.lead];
+    let end = prop.dop853(0.0, &x0, &[duration_s], 1e-14, 1e-10).unwrap()[0];
+    let d = (end - r.states.last().unwrap()[sim.lead])
+        .fixed_rows::<3>(0)
+        .norm();
+    println!("RK4 1 s cluster lead vs DOP853 after {duration_s} s: {d:.3e} m");
+    // Ten times the 0.5 mm measured: RK4 at 1 s and the shadow's kinks stepped through.
+    assert!(d < 5e-3, "{d} m");
+}
