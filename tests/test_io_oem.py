@@ -244,3 +244,43 @@ def test_export_of_a_non_results_dir_fails_cleanly(tmp_path: Path):
     res = CliRunner().invoke(app, ["export-oem", str(tmp_path)])
     assert res.exit_code == 2
     assert "ephemeris.parquet" in res.stderr and "Traceback" not in res.stderr
+
+
+@pytest.mark.parametrize("system", ["TAI", "TT", "TDB", "GPS"])
+def test_epochs_in_the_chosen_time_system(system, tmp_path):
+    # The same states, their epochs written in another scale: read back by `oem` (astropy
+    # Time in that scale) and set against astropy's own conversion of the UTC epoch + t_s
+    # (t_s counts TAI seconds); GPS, which astropy has no scale for, as TAI - 19 s.
+    run_dir = tmp_path / "run"
+    (tmp_path / "s.toml").write_text(scenario_text("propagation"))
+    assert CliRunner().invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
+    res = CliRunner().invoke(app, ["export-oem", str(run_dir), "--spacecraft", "chief", "--time-system", system,
+                                   "--out", str(tmp_path / "o.oem")])
+    assert res.exit_code == 0, res.stdout + res.stderr
+    text = (tmp_path / "o.oem").read_text()
+    segs = parse_oem_kvn(text)
+    assert all(s["meta"]["TIME_SYSTEM"] == system for s in segs)
+    t, states = read_ephemerides(run_dir)
+    epochs = [e for s in segs for e in s["epochs"]]
+    assert len(epochs) == len(t)
+    truth = Time(EPOCH, scale="utc").tai + TimeDelta(t, format="sec")
+    if system == "GPS":
+        got = Time(epochs, scale="tai", precision=9) + TimeDelta(19.0, format="sec")
+        np.testing.assert_allclose((got - truth).to_value("s"), 0.0, atol=1e-6)
+    else:
+        got = Time(epochs, scale=system.lower(), precision=9)
+        # TDB: astropy's full ERFA series against the core's TDB - TT (a few us apart at most).
+        np.testing.assert_allclose((got - truth).to_value("s"), 0.0, atol=1e-5 if system == "TDB" else 1e-6)
+        seg = list(oem.OrbitEphemerisMessage.open(tmp_path / "o.oem"))[0]
+        sv = list(seg.states)
+        assert abs((sv[0].epoch - truth[0]).to_value("s")) < (1e-5 if system == "TDB" else 1e-6)
+        np.testing.assert_allclose(np.array([s.position for s in sv]) * 1e3, states["chief"][:, :3], atol=1e-3)
+
+
+def test_an_unknown_time_system_names_the_flag(tmp_path):
+    run_dir = tmp_path / "run"
+    (tmp_path / "s.toml").write_text(scenario_text("propagation"))
+    assert CliRunner().invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
+    res = CliRunner().invoke(app, ["export-oem", str(run_dir), "--time-system", "GMT"])
+    assert res.exit_code == 2 and "--time-system = 'GMT': allowed: one of UTC, TAI, TT, GPS, TDB" in res.stderr
+    assert "Traceback" not in res.stderr

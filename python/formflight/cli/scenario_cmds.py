@@ -120,6 +120,8 @@ def export_oem_cmd(
     stop: str = typer.Option(None, "--stop", help="End of the window: seconds since the epoch [s] or an "
                              "ISO 8601 UTC time."),
     degree: int = typer.Option(5, "--degree", help="Hermite INTERPOLATION_DEGREE written in the files (odd) [-]."),
+    time_system: str = typer.Option("UTC", "--time-system", help="TIME_SYSTEM of the epochs: UTC (leap seconds "
+                                    "labelled 23:59:60), TAI, TT, GPS or TDB."),
 ) -> None:
     """Write each spacecraft's ECI ephemeris as a CCSDS OEM (KVN): one file per spacecraft,
     a new segment at every impulsive velocity change."""
@@ -132,6 +134,7 @@ def export_oem_cmd(
                   transient=True) as bar:
         task = bar.add_task("oem", total=None)
         paths = export_oem(dir, out, spacecraft=spacecraft, step_s=step_s, start=start, stop=stop, degree=degree,
+                           time_system=time_system,
                            progress=lambda done, total: bar.update(task, completed=done, total=total))
     for path in paths:
         typer.echo(f"wrote {path}")

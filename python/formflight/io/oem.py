@@ -13,8 +13,10 @@ from pathlib import Path
 import numpy as np
 
 from formflight.io.atomic import atomic_open
-from formflight.io.epochs import utc_epoch, utc_iso
+from formflight.io.epochs import utc_epoch
 from formflight.io.results import EPHEMERIS_FILE, read_ephemerides_with_impulses, read_json
+from formflight.timescales import TIME_SCALES as TIME_SYSTEMS
+from formflight.timescales import time_labels
 
 DEFAULT_EPOCH_UTC = "2010-01-01T00:00:00"
 # Chiefs given by elements (and clusters) use the realisation of formflight's validation data.
@@ -115,7 +117,7 @@ def sampling_interval_s(t_s: np.ndarray) -> float:
 
 
 def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *, comment: str = "",
-              degree: int = DEFAULT_DEGREE, ref_frame: str = "EME2000",
+              degree: int = DEFAULT_DEGREE, ref_frame: str = "EME2000", time_system: str = "UTC",
               progress: Callable[[int], None] | None = None) -> Path:
     """Stream the OEM of one spacecraft to a file (atomically).
 
@@ -136,6 +138,8 @@ def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *,
     ref_frame : str
         REF_FRAME: the realisation of the simulation's inertial frame the initial states were
         given in (GCRF, ICRF or EME2000).
+    time_system : {"UTC", "TAI", "TT", "GPS", "TDB"}
+        TIME_SYSTEM of the epochs (UTC labels count leap seconds, 23:59:60 inside one).
     progress : callable, optional
         Called with the number of states written after each chunk.
 
@@ -149,6 +153,12 @@ def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *,
     ValueError
         NaN or infinite states.
     """
+    if time_system not in TIME_SYSTEMS:
+        raise ValueError(f"--time-system = {time_system!r}: allowed: one of {', '.join(TIME_SYSTEMS)}")
+
+    def labels(t: np.ndarray) -> list[str]:
+        return time_labels(epoch_utc, "UTC", t, time_system)
+
     obj = name.upper()
     with atomic_open(path, encoding="ascii") as f:
         now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%S")
@@ -158,18 +168,18 @@ def write_oem(path: Path, name: str, segments: list[Segment], epoch_utc: str, *,
             st = seg.states
             if not np.all(np.isfinite(st)):
                 raise ValueError(f"{name}: ephemeris holds NaN or infinite states; an OEM needs finite states")
-            ends = utc_iso(epoch_utc, seg.t_s[[0, -1]])
+            ends = labels(seg.t_s[[0, -1]])
             f.write("\nMETA_START\n")
             f.write("COMMENT The simulation's inertial frame, in the realisation its initial states were given in.\n")
             f.write(f"OBJECT_NAME = {obj}\nOBJECT_ID = FORMFLIGHT-{obj}\nCENTER_NAME = EARTH\n"
-                    f"REF_FRAME = {ref_frame}\nTIME_SYSTEM = UTC\nSTART_TIME = {ends[0]}\nSTOP_TIME = {ends[1]}\n")
+                    f"REF_FRAME = {ref_frame}\nTIME_SYSTEM = {time_system}\nSTART_TIME = {ends[0]}\nSTOP_TIME = {ends[1]}\n")
             n = len(seg.t_s)
             if n >= 2:
                 f.write(f"INTERPOLATION = {INTERPOLATION}\nINTERPOLATION_DEGREE = {min(degree, 2 * n - 1)}\n")
             f.write("META_STOP\n\n")
             for lo in range(0, n, _CHUNK_ROWS):
                 hi = min(n, lo + _CHUNK_ROWS)
-                stamps = utc_iso(epoch_utc, seg.t_s[lo:hi])
+                stamps = labels(seg.t_s[lo:hi])
                 km = (st[lo:hi] / 1000.0).tolist()
                 f.write("".join(f"{e} {r[0]:.9f} {r[1]:.9f} {r[2]:.9f} {r[3]:.12f} {r[4]:.12f} {r[5]:.12f}\n"
                                 for e, r in zip(stamps, km)))
@@ -272,7 +282,8 @@ def plan_export(results_dir: str | Path, out: str | Path | None = None, *, space
 
 def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacecraft: str | None = None,
                step_s: float | None = None, start: str | float | None = None, stop: str | float | None = None,
-               degree: int = DEFAULT_DEGREE, progress: Callable[[int, int], None] | None = None) -> list[Path]:
+               degree: int = DEFAULT_DEGREE, time_system: str = "UTC",
+               progress: Callable[[int, int], None] | None = None) -> list[Path]:
     """Write one OEM per spacecraft of a results directory.
 
     Parameters
@@ -290,6 +301,8 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacec
         Time window: seconds since the scenario epoch, or ISO 8601 UTC times.
     degree : int
         Hermite INTERPOLATION_DEGREE (odd, >= 1).
+    time_system : {"UTC", "TAI", "TT", "GPS", "TDB"}
+        TIME_SYSTEM of the epochs written (``--start``/``--stop`` stay UTC or seconds).
     progress : callable, optional
         ``progress(done, total)`` in states written.
 
@@ -305,6 +318,8 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacec
     """
     if not (isinstance(degree, int) and degree >= 1 and degree % 2 == 1):
         raise ValueError(f"--degree = {degree!r}: allowed: an odd whole number >= 1 (Hermite interpolation)")
+    if time_system not in TIME_SYSTEMS:
+        raise ValueError(f"--time-system = {time_system!r}: allowed: one of {', '.join(TIME_SYSTEMS)}")
     plans = list(plan_export(results_dir, out, spacecraft=spacecraft, step_s=step_s, start=start, stop=stop))
     total = sum(len(s.t_s) for _, _, segs, _, _, _ in plans for s in segs)
     done = 0
@@ -315,5 +330,6 @@ def export_oem(results_dir: str | Path, out: str | Path | None = None, *, spacec
         if progress is not None:
             progress(done, total)
 
-    return [write_oem(path, name, segs, epoch, comment=comment, degree=degree, ref_frame=frame, progress=tick)
+    return [write_oem(path, name, segs, epoch, comment=comment, degree=degree, ref_frame=frame,
+                      time_system=time_system, progress=tick)
             for path, name, segs, epoch, comment, frame in plans]
