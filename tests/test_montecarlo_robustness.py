@@ -177,3 +177,25 @@ def test_campaign_status_reads_a_dead_running_campaign_as_interrupted(tmp_path):
     with campaign_lock(tmp_path):
         assert campaign_status(tmp_path) == "running"
     assert os.path.exists(tmp_path / ".campaign.lock")
+
+
+def test_a_stop_signal_whose_exception_a_finalizer_dropped_still_stops_the_campaign(tmp_path):
+    # Python drops an exception raised inside a finalizer (a Parquet writer's __del__, say)
+    # with "Exception ignored": the signal handler's Terminated can vanish that way and the
+    # campaign went on to exit 0 (seen once in the Dask fault test). The handler also notes
+    # the signal; the campaign raises it at its next recorded run, which is kept.
+    from formflight.montecarlo import stop_signal
+    from formflight.montecarlo.stop_signal import Terminated
+
+    model = validate_scenario(small_case(6))
+    stop_signal.note(15)  # as if the handler's exception had been dropped
+    try:
+        with pytest.raises(Terminated) as info:
+            run_campaign(model, tmp_path, threads=1)
+    finally:
+        stop_signal.clear()
+    assert info.value.signum == 15
+    assert read_json(tmp_path / "manifest.json")["status"] == "interrupted"
+    assert len(list((tmp_path / "runs").glob("*.parquet"))) == 1
+    res = run_campaign(model, tmp_path, threads=1)  # a plain resume finishes it
+    assert res.completed == 6 and res.executed == 5

@@ -7,6 +7,9 @@ from pathlib import Path
 
 import typer
 
+from formflight.montecarlo import stop_signal
+from formflight.montecarlo.stop_signal import Terminated
+
 
 def mc_cmd(
     scenario: str = typer.Argument(..., help="Scenario file (.toml) or built-in name (see `formflight list`); its [montecarlo] table sets the dispersions."),
@@ -86,14 +89,6 @@ def mc_cmd(
               "--allow-failed exits 0 anyway", 1)
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (batch systems, `timeout`, containers), raised like Ctrl-C for a clean stop."""
-
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = signum
-
-
 @contextlib.contextmanager
 def _terminate_as_interrupt():
     import signal
@@ -104,10 +99,14 @@ def _terminate_as_interrupt():
         return
 
     def handler(signum, frame):
+        # Noted too: an exception raised inside a finalizer is dropped (stop_signal.py).
+        stop_signal.note(signum)
         raise Terminated(signum)
 
-    old = signal.signal(signal.SIGTERM, handler)
+    old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, old)
+        for s, h in old.items():
+            signal.signal(s, h)
+        stop_signal.clear()

@@ -19,6 +19,7 @@ import numpy as np
 
 from formflight.io.atomic import durable_replace
 from formflight.io.results import read_json, write_json
+from formflight.montecarlo import stop_signal
 from formflight.montecarlo.campaign_dir import (
     CampaignMismatch,
     campaign_lock,
@@ -403,6 +404,9 @@ def _run_locked(out: Path, nominal: dict, mc: MonteCarlo, runs: int, threads: in
         bar.advance(record["status"] != "ok")
         if on_record is not None:
             on_record(record)
+        # A stop signal whose exception a finalizer dropped stops the campaign here, the
+        # run just finished kept.
+        stop_signal.raise_if_pending()
 
     manifest("running")
     args = (nominal, mc.root_seed, mc.envelope_points)
@@ -416,6 +420,7 @@ def _run_locked(out: Path, nominal: dict, mc: MonteCarlo, runs: int, threads: in
                     accept(execute_run(nominal, i, mc.root_seed, mc.envelope_points))
             else:
                 _run_threads(todo, args, accept, threads)
+        stop_signal.raise_if_pending()
         if len(status) == runs and finalize:
             from formflight.montecarlo.statistics import finalize_campaign
 
