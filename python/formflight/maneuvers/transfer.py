@@ -30,6 +30,36 @@ from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.gravity import STANDARD_GRAVITY_M_S2
 
 
+def tank_is_empty(config: FionaConfig, deputy_mass_kg: float) -> bool:
+    """Whether the deputy at `deputy_mass_kg` has spent its propellant.
+
+    The mass is the wet mass less the sum of many small burns: an emptied tank may read a
+    rounding above or below the dry mass.
+
+    Parameters
+    ----------
+    config : FionaConfig
+        The settings (wet mass and propellant).
+    deputy_mass_kg : float
+        The deputy's mass [kg].
+
+    Returns
+    -------
+    bool
+        True when the propellant used is the whole load, to rounding.
+
+    Examples
+    --------
+    >>> from formflight.fiona.settings import FionaConfig
+    >>> c = FionaConfig()
+    >>> tank_is_empty(c, c.wet_mass_kg - c.propellant_kg), tank_is_empty(c, c.wet_mass_kg)
+    (True, False)
+    """
+    m = float(deputy_mass_kg)
+    used = config.wet_mass_kg - m
+    return bool(used >= config.propellant_kg * (1.0 - 1e-12) and m > 0.0 and used <= config.propellant_kg * (1.0 + 1e-9))
+
+
 def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None) -> dict:
     """The core configuration for planning: `FionaConfig.core_dict` with the thrust
     errors and the navigation off, the onboard model as the truth, and the deputy's mass
@@ -70,9 +100,7 @@ def planning_core_dict(config: FionaConfig, deputy_mass_kg: float | None = None)
     if deputy_mass_kg is not None:
         m = finite_positive("deputy_mass_kg", deputy_mass_kg)
         used = config.wet_mass_kg - m
-        # The mass is the wet mass less the sum of many small burns: an emptied tank may read
-        # a rounding above or below the dry mass.
-        if used >= config.propellant_kg * (1.0 - 1e-12) and m > 0.0 and used <= config.propellant_kg * (1.0 + 1e-9):
+        if tank_is_empty(config, m):
             raise ValueError(f"deputy_mass_kg = {m!r}: the tank is empty (dry mass "
                              f"{config.wet_mass_kg - config.propellant_kg:.6g} kg), no propellant is left to plan a transfer")
         if not (0.0 <= used < config.propellant_kg):

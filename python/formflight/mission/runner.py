@@ -16,6 +16,7 @@ from formflight.fiona.settings import FionaConfig, FormationSpec
 from formflight.fiona.station_keeping import formation_phase
 from formflight.gravity import STANDARD_GRAVITY_M_S2
 from formflight.maneuvers.separation import separation_impulses
+from formflight.maneuvers.transfer import tank_is_empty
 from formflight.scenario.station_keeping import (
     FormationPhase,
     MissionScenario,
@@ -181,7 +182,7 @@ def fallback_plan(planner, config: FionaConfig, chief, deputy, target: Formation
     >>> p = fallback_plan(plan_reconfiguration, config, c, d, target, kw, "phases.2",
     ...                   0.005, exc, warnings)  # doctest: +SKIP
     """
-    if "the tank is empty" in str(exc):
+    if tank_is_empty(config, kw["deputy_mass_kg"]):
         warnings.append(f"{key}: no propellant left, the transfer window is coasted")
         return None
     # A window too short for 60 s segments gets four.

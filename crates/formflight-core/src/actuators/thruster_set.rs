@@ -117,6 +117,11 @@ pub struct ThrusterSet {
     truth: Vec<Nozzle>,
     known: Vec<Nozzle>,
     duty: Vec<f64>,
+    /// Net force and torque of the nozzles as they are, and the force the flight
+    /// software expects: fixed for the run (duties, nozzles and centre of mass are).
+    force_body: Vec3,
+    torque_body_m: Vec3,
+    known_force_body: Vec3,
 }
 
 fn nozzle_positions(s: &ThrusterSetSettings) -> Vec<Vec3> {
@@ -171,12 +176,18 @@ impl ThrusterSet {
         } else {
             vec![1.0; truth.len()]
         };
-        Ok(ThrusterSet {
+        let mut set = ThrusterSet {
             settings,
             truth,
             known,
             duty,
-        })
+            force_body: Vec3::zeros(),
+            torque_body_m: Vec3::zeros(),
+            known_force_body: Vec3::zeros(),
+        };
+        (set.force_body, set.torque_body_m) = set.net(&set.truth);
+        set.known_force_body = set.net(&set.known).0;
+        Ok(set)
     }
 
     /// Each nozzle's duty (fraction of the pulse it fires).
@@ -197,14 +208,13 @@ impl ThrusterSet {
 
     /// The net force the flight software expects, over the nominal thrust, body frame.
     pub fn known_force_body(&self) -> Vec3 {
-        self.net(&self.known).0
+        self.known_force_body
     }
 
     /// One firing of `on_time_s` at `thrust_n` total nominal thrust; the impulse-bit
     /// errors drawn from `rng` (only when they are on, so other streams are unchanged).
     pub fn fire<R: Rng>(&self, thrust_n: f64, on_time_s: f64, rng: &mut R) -> SetFiring {
-        let (force, torque) = self.net(&self.truth);
-        let known = self.known_force_body();
+        let (force, torque, known) = (self.force_body, self.torque_body_m, self.known_force_body);
         let mut bit = 0.0;
         let sigma = self.settings.impulse_bit_sigma_n_s;
         if sigma > 0.0 && on_time_s > 0.0 {
